@@ -1,0 +1,706 @@
+"""The compile step: from a :class:`~engine.diagram.Diagram` to a runnable :class:`Model`.
+
+In order, collecting every problem before raising:
+
+1. evaluate the context (after ``--set`` overrides) in dependency order;
+2. look up each block type, check and evaluate its parameters, build the block instance;
+3. resolve links (ports by name; an input driven twice or left open is an error) and
+   activation links;
+4. resolve port sizes by propagation (inherited sizes flow along links; what stays unknown in a
+   loop defaults to 1) and check them;
+5. build the port graph with networkx (links, and inside a block an edge from each input to each
+   output that depends on it directly), report every algebraic loop with its cycle, and sort it:
+   output ports are grouped by topological generation into *calls* of ``Block.outputs``;
+6. give each block its rate: ``CONST`` (computed once), ``DISC`` (computed at the activations
+   of a set of event sources, held in between: explicit event inputs, or inherited from the
+   blocks driving it, as in Xcos) or ``CONT`` (computed whenever the solver needs it);
+7. lay out the flat signal vector and the continuous and discrete state vectors.
+
+The :class:`Model` is immutable: a run keeps its own state (:mod:`engine.simulate`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Mapping
+
+import networkx as nx
+import numpy as np
+
+from .block import Block, convert_param, make_params
+from .diagram import Diagram, PortRef
+from .errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
+from .expr import compile_expression
+from .registry import Registry, default_registry
+
+CONST, DISC, CONT = 0, 1, 2
+RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
+
+SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4")
+SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
+                   "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
+                   "time_tolerance": 1e-10}
+
+
+@dataclass(frozen=True)
+class Call:
+    """One call of ``blocks[block].outputs`` that writes the output ports ``ports``."""
+
+    block: int
+    ports: tuple[int, ...]
+
+
+@dataclass
+class CBlock:
+    """A block inside a model: the instance and where its data lives."""
+
+    index: int
+    name: str
+    block: Block
+    params: Any
+    line: int | None
+    in_src: list[slice]            # per input: the slice of the signal vector feeding it
+    in_src_block: list[int]        # per input: the block driving it
+    out: list[slice]               # per output: its slice of the signal vector
+    x: slice
+    z: slice
+    rate: int = CONT
+    activators: frozenset = frozenset()   # event sources (block, event output) activating it
+    event_in: list[list[tuple[int, int]]] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class RecordSpec:
+    name: str
+    ref: str
+    block: int
+    port: int
+    sl: slice
+    size: int
+
+
+@dataclass(frozen=True)
+class DelayLine:
+    """A history kept by the engine for a block input read in the past."""
+
+    block: int
+    input: int
+    src: slice
+    size: int
+    piecewise_constant: bool        # the source is CONST/DISC: jumps only at events
+    max_delay: float | None
+
+
+@dataclass
+class Model:
+    diagram: Diagram
+    context: Mapping[str, Any]
+    blocks: list[CBlock]
+    n_sig: int
+    x0: np.ndarray
+    z0: np.ndarray
+    calls: list[Call]
+    solver: Mapping[str, Any]
+    record: list[RecordSpec]
+    record_mode: Mapping[str, Any]
+    delay_lines: list[DelayLine]
+    event_targets: Mapping[tuple[int, int], tuple[tuple[int, int], ...]]
+    graph: nx.DiGraph
+    rhs_blocks: frozenset            # CONT blocks needed to evaluate derivatives
+    by_name: Mapping[str, int]
+
+    @property
+    def n_x(self) -> int:
+        return self.x0.size
+
+    def block(self, name: str) -> CBlock:
+        return self.blocks[self.by_name[name]]
+
+
+# -------------------------------------------------------------------------------------------
+def evaluate_context(diagram: Diagram, probs: ProblemList) -> dict[str, Any]:
+    """Evaluate the context entries in dependency order (overrides replace entries)."""
+    raw = dict(diagram.context)
+    lines = dict(diagram.context_lines)
+    for k, v in diagram.overrides.items():
+        if k not in raw:
+            from difflib import get_close_matches
+            close = get_close_matches(k, list(raw), n=3, cutoff=0.5)
+            hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
+            known = f"; the context has: {', '.join(raw)}" if raw else \
+                "; the diagram has no context"
+            probs.add(Where(diagram.path), f"--set {k}: no context entry '{k}'{hint}{known}")
+            continue
+        raw[k] = v
+        lines[k] = None
+    names = set(raw)
+    deps: dict[str, set[str]] = {}
+    exprs = {}
+    for k, v in raw.items():
+        try:
+            e = _compile_value(v, names)
+        except ExpressionError as exc:
+            where = Where(diagram.path, lines.get(k))
+            src = "--set " if lines.get(k) is None and k in diagram.overrides else ""
+            probs.add(where, f"{src}context '{k}': {exc}")
+            continue
+        exprs[k] = e
+        deps[k] = e[1]
+    g = nx.DiGraph()
+    g.add_nodes_from(exprs)
+    for k, ds in deps.items():
+        for d in ds:
+            if d in exprs:
+                g.add_edge(d, k)
+    values: dict[str, Any] = {}
+    try:
+        order = list(nx.topological_sort(g))
+    except nx.NetworkXUnfeasible:
+        cyc = nx.find_cycle(g)
+        path = " -> ".join([a for a, _ in cyc] + [cyc[0][0]])
+        probs.add(Where(diagram.path, lines.get(cyc[0][0])),
+                  f"context entries refer to each other in a circle: {path}")
+        return values
+    for k in order:
+        fn, ds = exprs[k]
+        if any(d not in values for d in ds):
+            continue
+        try:
+            values[k] = fn(values)
+        except (ArithmeticError, ValueError, TypeError, ExpressionError) as exc:
+            probs.add(Where(diagram.path, lines.get(k)), f"context '{k}': cannot evaluate: {exc}")
+    return values
+
+
+def _compile_value(v, names):
+    """A raw YAML value -> (function of the environment, names it uses)."""
+    if isinstance(v, bool):
+        return (lambda env, v=v: v), set()
+    if isinstance(v, (int, float)):
+        fv = float(v) if isinstance(v, float) else v
+        return (lambda env, fv=fv: fv), set()
+    if isinstance(v, str):
+        e = compile_expression(v, names)
+        return (lambda env, e=e: _plain(e.evaluate(env))), set(e.names)
+    if isinstance(v, tuple):
+        parts = [_compile_value(x, names) for x in v]
+        used = set().union(*[p[1] for p in parts]) if parts else set()
+        return (lambda env, parts=parts: [p[0](env) for p in parts]), used
+    raise ExpressionError(f"{v!r} is not a number, list or expression")
+
+
+def _plain(v):
+    if isinstance(v, np.ndarray):
+        return v.tolist() if v.ndim else float(v)
+    if isinstance(v, np.floating):
+        return float(v)
+    return v
+
+
+def _eval_param(q, raw, context):
+    """Evaluate a raw parameter value against the context, by the parameter's kind."""
+    if q.kind in ("str", "expr", "list"):
+        return raw
+    if q.kind == "choice":
+        if isinstance(raw, str) and raw in q.choices:
+            return raw
+        if isinstance(raw, str) and raw in context:
+            return context[raw]
+        return raw
+    if q.kind == "bool" and isinstance(raw, str) and raw.lower() in (
+            "on", "off", "yes", "no", "true", "false"):
+        return raw
+    fn, _ = _compile_value(raw, set(context))
+    return fn(context)
+
+
+# -------------------------------------------------------------------------------------------
+def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
+    """Check and compile a diagram. Raises :class:`DiagramError` with every problem found."""
+    reg = registry or default_registry()
+    probs = ProblemList()
+    path = diagram.path
+    W = lambda line=None, block=None, port=None: Where(path, line, block, port)  # noqa: E731
+
+    context = evaluate_context(diagram, probs)
+    solver = _solver_settings(diagram, context, probs)
+
+    # ---- blocks ------------------------------------------------------------------------
+    instances: list[tuple[Any, Block, Any]] = []   # (spec, block, params)
+    seen: dict[str, int] = {}
+    for spec in diagram.blocks:
+        if spec.name in seen:  # only possible for diagrams built in code
+            probs.add(W(spec.line, spec.name), "duplicate block name")
+            continue
+        seen[spec.name] = spec.line or 0
+        cls = reg.get(spec.type)
+        if cls is None:
+            close = reg.suggest(spec.type)
+            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else \
+                "; `blocksim blocks` lists the palette"
+            probs.add(W(spec.line, spec.name), f"unknown block type '{spec.type}'{hint}")
+            continue
+        values, ok = {}, True
+        declared = {q.name for q in cls.parameters}
+        for k in spec.params:
+            if k not in declared:
+                from difflib import get_close_matches
+                close = get_close_matches(k, list(declared), n=2, cutoff=0.5)
+                hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close \
+                    else ""
+                plist = ", ".join(q.name for q in cls.parameters) or "none"
+                probs.add(W(spec.param_lines.get(k, spec.line), spec.name),
+                          f"unknown parameter '{k}' for type '{spec.type}'{hint}; its "
+                          f"parameters are: {plist}")
+                ok = False
+        for q in cls.parameters:
+            line = spec.param_lines.get(q.name, spec.line)
+            if q.name not in spec.params:
+                if q.required:
+                    probs.add(W(spec.line, spec.name),
+                              f"missing parameter '{q.name}' ({q.doc or q.kind})")
+                    ok = False
+                    continue
+                raw = q.default
+                if isinstance(raw, (list, tuple)):
+                    raw = tuple(raw)
+            else:
+                raw = spec.params[q.name]
+            try:
+                v = _eval_param(q, raw, context)
+                v = convert_param(q, v)
+            except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
+                probs.add(W(line, spec.name), f"parameter '{q.name}': {exc}")
+                ok = False
+                continue
+            err = q.check_value(v)
+            if err:
+                probs.add(W(line, spec.name), f"parameter '{q.name}' {err}")
+                ok = False
+                continue
+            values[q.name] = v
+        if not ok:
+            continue
+        params = make_params(cls, values)
+        try:
+            blk = cls(spec.name, params, context)
+        except ParameterError as exc:
+            probs.add(W(spec.param_lines.get(exc.param, spec.line), spec.name),
+                      (f"parameter '{exc.param}': " if exc.param else "") + str(exc))
+            continue
+        except (ExpressionError, ValueError) as exc:
+            probs.add(W(spec.line, spec.name), str(exc))
+            continue
+        instances.append((spec, blk, params))
+
+    index = {spec.name: i for i, (spec, _, _) in enumerate(instances)}
+    known_names = {b.name for b in diagram.blocks}
+
+    # ---- links -------------------------------------------------------------------------
+    def find_block(ref: PortRef):
+        i = index.get(ref.block)
+        if i is None and ref.block not in known_names:
+            from difflib import get_close_matches
+            close = get_close_matches(ref.block, list(known_names), n=3, cutoff=0.5)
+            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+            probs.add(W(ref.line), f"'{ref}': no block named '{ref.block}'{hint}")
+        return i
+
+    def port_of(ref: PortRef, names: list[str], kind: str) -> int | None:
+        blk = instances[index[ref.block]][1]
+        if ref.port is None:
+            if len(names) == 1:
+                return 0
+            if not names:
+                probs.add(W(ref.line, ref.block), f"has no {kind} port")
+            else:
+                probs.add(W(ref.line, ref.block), f"has several {kind} ports "
+                          f"({', '.join(names)}): write {ref.block}.<port>")
+            return None
+        if ref.port in names:
+            return names.index(ref.port)
+        from difflib import get_close_matches
+        close = get_close_matches(ref.port, names, n=2, cutoff=0.5)
+        hint = f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+        have = ", ".join(names) if names else "none"
+        probs.add(W(ref.line, ref.block, ref.port),
+                  f"no {kind} port '{ref.port}' on {blk.type_name} block; {hint}"
+                  f"its {kind} ports are: {have}")
+        return None
+
+    driver: dict[tuple[int, int], tuple[int, int, int | None]] = {}  # (b, in) -> (b, out, line)
+    for link in diagram.links:
+        si = find_block(link.src)
+        so = None
+        if si is not None:
+            so = port_of(link.src, [o.name for o in instances[si][1].outputs_], "output")
+        for d in link.dsts:
+            di = find_block(d)
+            if di is None:
+                continue
+            dp = port_of(d, [p.name for p in instances[di][1].inputs], "input")
+            if dp is None or so is None or si is None:
+                continue
+            key = (di, dp)
+            if key in driver:
+                prev = driver[key]
+                pname = f"{instances[prev[0]][0].name}." \
+                        f"{instances[prev[0]][1].outputs_[prev[1]].name}"
+                probs.add(W(link.line, d.block, instances[di][1].inputs[dp].name),
+                          f"input driven twice: by {link.src} here and by {pname} "
+                          f"(line {prev[2]})")
+                continue
+            driver[key] = (si, so, link.line)
+
+    for i, (spec, blk, _) in enumerate(instances):
+        for j, ip in enumerate(blk.inputs):
+            if (i, j) not in driver:
+                probs.add(W(spec.line, spec.name, ip.name),
+                          "input is not connected (add a link '... -> "
+                          f"{spec.name}.{ip.name}')")
+
+    ev_drivers: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    event_targets: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for link in diagram.events:
+        si = find_block(link.src)
+        so = None
+        if si is not None:
+            so = port_of(link.src, instances[si][1].event_outputs, "event output")
+        for d in link.dsts:
+            di = find_block(d)
+            if di is None:
+                continue
+            dp = port_of(d, instances[di][1].event_inputs, "event input")
+            if dp is None or so is None or si is None:
+                continue
+            ev_drivers.setdefault((di, dp), []).append((si, so))
+            event_targets.setdefault((si, so), []).append((di, dp))
+    for i, (spec, blk, _) in enumerate(instances):
+        for j, name in enumerate(blk.event_inputs):
+            if (i, j) not in ev_drivers:
+                probs.add(W(spec.line, spec.name, name),
+                          f"event input '{name}' is not activated (add an event link "
+                          f"'clock -> {spec.name}' under 'events:')")
+
+    if probs:
+        probs.raise_if_any()
+
+    # ---- sizes -------------------------------------------------------------------------
+    in_size: dict[tuple[int, int], int | None] = {}
+    out_size: dict[tuple[int, int], int | None] = {}
+    for i, (_, blk, _) in enumerate(instances):
+        for j, ip in enumerate(blk.inputs):
+            in_size[(i, j)] = ip.size if isinstance(ip.size, int) else None
+        for j, op in enumerate(blk.outputs_):
+            out_size[(i, j)] = op.size if isinstance(op.size, int) else None
+
+    def known_sizes(i):
+        blk = instances[i][1]
+        s = {ip.name: in_size[(i, j)] for j, ip in enumerate(blk.inputs)}
+        s.update({op.name: out_size[(i, j)] for j, op in enumerate(blk.outputs_)})
+        return s
+
+    def propagate():
+        changed = True
+        while changed:
+            changed = False
+            for (di, dp), (si, so, _) in driver.items():
+                if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
+                    in_size[(di, dp)] = out_size[(si, so)]
+                    changed = True
+            for i, (_, blk, _) in enumerate(instances):
+                for j, op in enumerate(blk.outputs_):
+                    if out_size[(i, j)] is not None:
+                        continue
+                    s = None
+                    if op.size is None:
+                        inh = [in_size[(i, k)] for k, ip in enumerate(blk.inputs)
+                               if ip.size is None]
+                        if inh and all(v is not None for v in inh):
+                            s = max(inh)
+                    elif isinstance(op.size, str):
+                        try:
+                            s = in_size[(i, blk.in_index(op.size))]
+                        except KeyError:
+                            s = known_sizes(i).get(op.size)
+                    elif callable(op.size):
+                        s = op.size(known_sizes(i))
+                    if s is not None:
+                        out_size[(i, j)] = int(s)
+                        changed = True
+
+    propagate()
+    while any(v is None for v in out_size.values()) or any(v is None for v in in_size.values()):
+        # a loop of inherited sizes: default the first open output (or input) to 1
+        k = next((k for k, v in out_size.items() if v is None), None)
+        if k is not None:
+            out_size[k] = 1
+        else:
+            k = next(k for k, v in in_size.items() if v is None)
+            in_size[k] = 1
+        propagate()
+
+    for (di, dp), (si, so, line) in driver.items():
+        dspec = instances[di][1].inputs[dp]
+        if in_size[(di, dp)] != out_size[(si, so)]:
+            sname = f"{instances[si][0].name}.{instances[si][1].outputs_[so].name}"
+            probs.add(W(line, instances[di][0].name, dspec.name),
+                      f"size mismatch: {sname} has size {out_size[(si, so)]}, the input "
+                      f"expects {in_size[(di, dp)]}")
+    for i, (spec, blk, params) in enumerate(instances):
+        blk.sizes = known_sizes(i)
+        if probs:
+            continue
+        try:
+            msg = blk.check_sizes()
+        except Exception as exc:  # a user block's bug: still a clear message
+            msg = f"check_sizes failed: {exc}"
+        if msg:
+            probs.add(W(spec.line, spec.name), msg)
+    probs.raise_if_any()
+
+    # ---- port graph, algebraic loops, order --------------------------------------------
+    g = nx.DiGraph()
+    for i, (spec, blk, _) in enumerate(instances):
+        for j, op in enumerate(blk.outputs_):
+            g.add_node(("o", i, j))
+            deps = range(len(blk.inputs)) if op.depends_on is None else \
+                [blk.in_index(n) for n in op.depends_on]
+            for k in deps:
+                g.add_edge(("i", i, k), ("o", i, j))
+        for k, _ in enumerate(blk.inputs):
+            g.add_node(("i", i, k))
+    for (di, dp), (si, so, _) in driver.items():
+        g.add_edge(("o", si, so), ("i", di, dp))
+
+    def pname(node):
+        kind, i, j = node
+        blk = instances[i][1]
+        return f"{blk.name}.{(blk.outputs_ if kind == 'o' else blk.inputs)[j].name}"
+
+    loops = [c for c in nx.strongly_connected_components(g) if len(c) > 1]
+    for comp in loops:
+        cyc = nx.find_cycle(g.subgraph(comp))
+        nodes = [a for a, _ in cyc]
+        # start the printed cycle at an output port
+        k = next((n for n, nd in enumerate(nodes) if nd[0] == "o"), 0)
+        nodes = nodes[k:] + nodes[:k]
+        text = " -> ".join(pname(n) for n in nodes + [nodes[0]])
+        first = instances[nodes[0][1]][0]
+        probs.add(W(first.line, first.name),
+                  f"algebraic loop (outputs that depend on themselves at the same instant): "
+                  f"{text}. Break it with a block that is not direct feedthrough "
+                  f"(integrator, unit delay, time delay, memory)")
+    probs.raise_if_any()
+
+    calls: list[Call] = []
+    for gen in nx.topological_generations(g):
+        per_block: dict[int, list[int]] = {}
+        for node in gen:
+            if node[0] == "o":
+                per_block.setdefault(node[1], []).append(node[2])
+        for bi in sorted(per_block):
+            calls.append(Call(bi, tuple(sorted(per_block[bi]))))
+
+    # ---- layout ------------------------------------------------------------------------
+    n_sig = 0
+    out_slices: dict[tuple[int, int], slice] = {}
+    for i, (_, blk, _) in enumerate(instances):
+        for j in range(len(blk.outputs_)):
+            n = out_size[(i, j)]
+            out_slices[(i, j)] = slice(n_sig, n_sig + n)
+            n_sig += n
+    x_parts, z_parts = [], []
+    nx_, nz_ = 0, 0
+    cblocks: list[CBlock] = []
+    for i, (spec, blk, params) in enumerate(instances):
+        try:
+            x0 = np.asarray(blk.initial_continuous_state(params), dtype=float).reshape(-1)
+            z0 = np.asarray(blk.initial_discrete_state(params), dtype=float).reshape(-1)
+        except Exception as exc:
+            probs.add(W(spec.line, spec.name), f"cannot build the initial state: {exc}")
+            continue
+        x_parts.append(x0)
+        z_parts.append(z0)
+        cb = CBlock(
+            index=i, name=spec.name, block=blk, params=params, line=spec.line,
+            in_src=[out_slices[driver[(i, k)][:2]] for k in range(len(blk.inputs))],
+            in_src_block=[driver[(i, k)][0] for k in range(len(blk.inputs))],
+            out=[out_slices[(i, j)] for j in range(len(blk.outputs_))],
+            x=slice(nx_, nx_ + x0.size), z=slice(nz_, nz_ + z0.size),
+            event_in=[ev_drivers.get((i, k), []) for k in range(len(blk.event_inputs))])
+        nx_ += x0.size
+        nz_ += z0.size
+        cblocks.append(cb)
+    probs.raise_if_any()
+
+    _assign_rates(cblocks)
+
+    # RHS cone: CONT blocks whose outputs reach the inputs of blocks with continuous state
+    need: set[int] = set()
+    stack = [cb.index for cb in cblocks if cb.x.stop > cb.x.start]
+    while stack:
+        bi = stack.pop()
+        for src in cblocks[bi].in_src_block:
+            if cblocks[src].rate == CONT and src not in need:
+                need.add(src)
+                stack.append(src)
+    need |= {cb.index for cb in cblocks if cb.x.stop > cb.x.start}
+
+    # ---- delay lines -------------------------------------------------------------------
+    delay_lines = []
+    for cb in cblocks:
+        for name in cb.block.history_inputs:
+            k = cb.block.in_index(name)
+            src = cb.in_src_block[k]
+            delay_lines.append(DelayLine(cb.index, k, cb.in_src[k], cb.in_src[k].stop -
+                                         cb.in_src[k].start,
+                                         cblocks[src].rate != CONT, cb.block.max_history))
+
+    # ---- recording ---------------------------------------------------------------------
+    record = []
+    for rname, ref in diagram.record:
+        bi = index.get(ref.block)
+        if bi is None:
+            find_block(ref)
+            continue
+        blk = instances[bi][1]
+        j = port_of(ref, [o.name for o in blk.outputs_], "output")
+        if j is None:
+            continue
+        sl = out_slices[(bi, j)]
+        record.append(RecordSpec(rname, str(ref), bi, j, sl, sl.stop - sl.start))
+    for cb in cblocks:   # scopes: their input, under their name
+        rname = getattr(cb.block, "records_as", None)
+        if rname is None:
+            continue
+        if any(r.name == rname for r in record):
+            probs.add(W(cb.line, cb.name), f"recorded name '{rname}' is used twice")
+            continue
+        src, so = driver[(cb.index, 0)][:2]
+        sl = out_slices[(src, so)]
+        ref = f"{instances[src][0].name}.{instances[src][1].outputs_[so].name}"
+        record.append(RecordSpec(rname, ref, src, so, sl, sl.stop - sl.start))
+    rmode = dict(diagram.record_mode)
+    if "on" in rmode:
+        on = rmode["on"]
+        if not isinstance(on, str) or on.split(".")[0] not in index:
+            probs.add(W(diagram.record_line), f"record: 'on: {on}' must name a clock block")
+        else:
+            ref = PortRef(on.split(".")[0], on.split(".")[1] if "." in on else None,
+                          diagram.record_line)
+            eo = port_of(ref, instances[index[ref.block]][1].event_outputs, "event output")
+            if eo is not None:
+                rmode["on"] = (index[ref.block], eo)
+    if "every" in rmode:
+        try:
+            fn, _ = _compile_value(rmode["every"], set(context))
+            ev = float(fn(context))
+            if not ev > 0:
+                raise ValueError(f"must be > 0, got {ev:g}")
+            rmode["every"] = ev
+        except (ExpressionError, ValueError, TypeError) as exc:
+            probs.add(W(diagram.record_line), f"record: 'every' {exc}")
+    if "decimate" in rmode:
+        d = rmode["decimate"]
+        if isinstance(d, bool) or not isinstance(d, int) or d < 1:
+            probs.add(W(diagram.record_line), f"record: 'decimate' must be an integer >= 1, "
+                                              f"got {d!r}")
+    probs.raise_if_any()
+
+    return Model(
+        diagram=diagram, context=MappingProxyType(context), blocks=cblocks, n_sig=n_sig,
+        x0=np.concatenate(x_parts) if x_parts else np.zeros(0),
+        z0=np.concatenate(z_parts) if z_parts else np.zeros(0),
+        calls=calls, solver=MappingProxyType(solver), record=record,
+        record_mode=MappingProxyType(rmode), delay_lines=delay_lines,
+        event_targets=MappingProxyType({k: tuple(v) for k, v in event_targets.items()}),
+        graph=g, rhs_blocks=frozenset(need), by_name=MappingProxyType(index))
+
+
+def _assign_rates(cblocks: list[CBlock]) -> None:
+    """CONT if the block has continuous state, zero crossings or depends on time; DISC with
+    its event sources if it has event inputs; otherwise inherited from its drivers (Xcos)."""
+    inherit = []
+    for cb in cblocks:
+        blk = cb.block
+        explicit = frozenset(src for srcs in cb.event_in for src in srcs)
+        if cb.x.stop > cb.x.start or blk.time_dependent or blk.n_zero_crossings:
+            cb.rate, cb.activators = CONT, explicit
+        elif blk.event_inputs:
+            cb.rate, cb.activators = DISC, explicit
+        else:
+            cb.rate, cb.activators = CONST, frozenset()
+            inherit.append(cb)
+    changed = True
+    while changed:
+        changed = False
+        for cb in inherit:
+            rate, acts = CONST, set()
+            for src in cb.in_src_block:
+                s = cblocks[src]
+                rate = max(rate, s.rate)
+                if s.rate == DISC:
+                    acts |= s.activators
+            if rate == CONT:
+                acts = set()
+            if rate != cb.rate or frozenset(acts) != cb.activators:
+                cb.rate, cb.activators = rate, frozenset(acts)
+                changed = True
+
+
+def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str, Any]:
+    s = dict(SOLVER_DEFAULTS)
+    lines = diagram.solver_lines
+    for k, v in diagram.solver.items():
+        line = lines.get(k)
+        if k == "method":
+            if not isinstance(v, str):
+                probs.add(Where(diagram.path, line), f"solver method must be text, got {v!r}")
+                continue
+            match = {m.lower(): m for m in SOLVER_METHODS}.get(v.lower())
+            if match is None:
+                probs.add(Where(diagram.path, line), f"unknown solver method '{v}'; choose "
+                                                     f"one of {', '.join(SOLVER_METHODS)}")
+                continue
+            s[k] = match
+            continue
+        if v is None:
+            s[k] = None
+            continue
+        try:
+            fn, _ = _compile_value(v, set(context))
+            val = float(fn(context))
+        except (ExpressionError, ValueError, TypeError) as exc:
+            probs.add(Where(diagram.path, line), f"solver setting '{k}': {exc}")
+            continue
+        if k in ("rtol", "atol", "max_step", "first_step", "step", "time_tolerance") and \
+                not val > 0:
+            probs.add(Where(diagram.path, line), f"solver setting '{k}' must be > 0, got "
+                                                 f"{val:g}")
+            continue
+        if k in ("final_time", "start_time") and not math.isfinite(val):
+            probs.add(Where(diagram.path, line), f"solver setting '{k}' must be finite")
+            continue
+        s[k] = val
+    if s["final_time"] <= s["start_time"]:
+        probs.add(Where(diagram.path, lines.get("final_time")),
+                  f"final_time ({s['final_time']:g}) must be after start_time "
+                  f"({s['start_time']:g})")
+    return s
+
+
+def load_and_compile(path, overrides: Mapping[str, Any] | None = None,
+                     solver: Mapping[str, Any] | None = None,
+                     registry: Registry | None = None) -> Model:
+    """Convenience: read a file, apply overrides, compile."""
+    from .diagram import load
+    d = load(path)
+    if overrides or solver:
+        d = d.with_overrides(overrides, solver)
+    return compile_diagram(d, registry)
+
+
+__all__ = ["compile_diagram", "load_and_compile", "Model", "CBlock", "Call", "CONST", "DISC",
+           "CONT", "DiagramError"]

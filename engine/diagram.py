@@ -1,0 +1,349 @@
+"""The diagram file: reading, checking its shape, and the immutable description it becomes.
+
+A diagram is a YAML mapping::
+
+    blocksim: 1                      # format version (required)
+    title: Sampled sine through a delay
+    context:                         # named parameters; numbers or expressions of earlier ones
+      f: 5
+      w: 2*pi*f
+    blocks:                          # name -> type and parameters
+      src:   {type: sine, amplitude: 1, frequency: w, phase: 0.5}
+      clk:   {type: clock, period: 1e-3, offset: 0}
+      hold:  {type: samphold}
+      delay: {type: time_delay, delay: 0.01, initial: 0}
+    links:                           # output port -> one or more input ports
+      - src.y -> hold.u
+      - hold.y -> delay.u
+    events:                          # activation links, clock -> blocks (event ports)
+      - clk -> hold
+    solver: {method: LSODA, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: 1}
+    record:                          # what is kept, and under which names
+      on: clk                        # or `every: 1e-3`, or nothing: every solver step and event
+      signals: {y: delay.y}
+
+Reading produces a :class:`Diagram`: frozen, with every value still as written (expressions
+are evaluated by the compile step, against the context after ``--set`` overrides), and with the
+line of every piece so that later errors can point at it.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import Any, Mapping
+
+from .errors import DiagramError, ProblemList, Where
+from .yamlio import LMap, LSeq, load_yaml
+
+FORMAT_VERSION = 1
+TOP_KEYS = ("blocksim", "title", "description", "context", "blocks", "links", "events",
+            "solver", "record")
+SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "first_step", "step", "final_time",
+               "start_time", "time_tolerance")
+RECORD_KEYS = ("on", "every", "signals", "decimate")
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class PortRef:
+    """``block.port`` as written; ``port`` is None when only the block was named."""
+
+    block: str
+    port: str | None
+    line: int | None
+
+    def __str__(self) -> str:
+        return self.block if self.port is None else f"{self.block}.{self.port}"
+
+
+@dataclass(frozen=True)
+class BlockSpec:
+    name: str
+    type: str
+    params: Mapping[str, Any]          # raw values (numbers, expression texts, lists)
+    line: int | None
+    param_lines: Mapping[str, int]
+
+
+@dataclass(frozen=True)
+class LinkSpec:
+    src: PortRef
+    dsts: tuple[PortRef, ...]
+    line: int | None
+
+
+@dataclass(frozen=True)
+class Diagram:
+    """A diagram as read from a file: immutable, values unevaluated, lines remembered."""
+
+    path: str | None
+    source_hash: str
+    title: str
+    context: Mapping[str, Any]
+    context_lines: Mapping[str, int]
+    blocks: tuple[BlockSpec, ...]
+    links: tuple[LinkSpec, ...]
+    events: tuple[LinkSpec, ...]
+    solver: Mapping[str, Any]
+    solver_lines: Mapping[str, int]
+    record_mode: Mapping[str, Any]
+    record: tuple[tuple[str, PortRef], ...]
+    record_line: int | None = None
+    overrides: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+
+    def where(self, line: int | None = None, block: str | None = None,
+              port: str | None = None) -> Where:
+        return Where(self.path, line, block, port)
+
+    def block(self, name: str) -> BlockSpec | None:
+        for b in self.blocks:
+            if b.name == name:
+                return b
+        return None
+
+    def with_overrides(self, overrides: Mapping[str, Any] | None = None,
+                       solver: Mapping[str, Any] | None = None) -> "Diagram":
+        """A new diagram whose context entries (and solver settings) are replaced."""
+        new_over = dict(self.overrides)
+        new_over.update(overrides or {})
+        new_solver = dict(self.solver)
+        new_solver.update({k: v for k, v in (solver or {}).items() if v is not None})
+        return replace(self, overrides=MappingProxyType(new_over),
+                       solver=MappingProxyType(new_solver))
+
+
+def load(path: str | os.PathLike) -> Diagram:
+    """Read and shape-check a diagram file. Raises :class:`DiagramError` listing all problems."""
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except OSError as exc:
+        raise DiagramError([_problem(path, None, f"cannot read the file: {exc.strerror}")])
+    return loads(text, path)
+
+
+def _problem(path, line, msg):
+    from .errors import Problem
+    return Problem(Where(path, line), msg)
+
+
+def loads(text: str, path: str | None = "<string>") -> Diagram:
+    """Read a diagram from YAML text (``path`` is used in messages)."""
+    data = load_yaml(text, path)
+    probs = ProblemList()
+    W = lambda line=None, block=None, port=None: Where(path, line, block, port)  # noqa: E731
+
+    if not isinstance(data, LMap):
+        raise DiagramError([_problem(path, getattr(data, "line", 1),
+                                     "a diagram must be a YAML mapping with 'blocksim', "
+                                     "'blocks', 'links', ...")])
+    for k in data:
+        if k not in TOP_KEYS:
+            probs.add(W(data.line_of(k)), f"unknown section '{k}'" + _near(k, TOP_KEYS) +
+                      f"; sections are: {', '.join(TOP_KEYS)}")
+    version = data.get("blocksim")
+    if version is None:
+        probs.add(W(data.line), f"missing format version: add 'blocksim: {FORMAT_VERSION}' "
+                                "at the top")
+    elif version != FORMAT_VERSION:
+        probs.add(W(data.line_of("blocksim")),
+                  f"format version {version!r} is not supported (this blocksim reads "
+                  f"version {FORMAT_VERSION})")
+
+    # context ------------------------------------------------------------------------------
+    ctx_raw = data.get("context") or LMap()
+    context, context_lines = {}, {}
+    if not isinstance(ctx_raw, LMap):
+        probs.add(W(data.line_of("context")), "'context' must be a mapping of name: value")
+    else:
+        for k, v in ctx_raw.items():
+            if not isinstance(k, str) or not _NAME.match(k):
+                probs.add(W(ctx_raw.line_of(k)), f"context name {k!r} is not a valid name "
+                                                 "(letters, digits, _; not starting with a digit)")
+                continue
+            if isinstance(v, (LMap,)) or v is None:
+                probs.add(W(ctx_raw.line_of(k)), f"context '{k}' must be a number, a list or "
+                                                 "an expression")
+                continue
+            context[k] = _freeze(v)
+            context_lines[k] = ctx_raw.line_of(k)
+
+    # blocks -------------------------------------------------------------------------------
+    blocks_raw = data.get("blocks")
+    blocks: list[BlockSpec] = []
+    if blocks_raw is None:
+        probs.add(W(data.line), "missing section 'blocks'")
+    elif not isinstance(blocks_raw, LMap):
+        probs.add(W(data.line_of("blocks")), "'blocks' must be a mapping of name: {type: ..., "
+                                             "parameters...}")
+    else:
+        for name, spec in blocks_raw.items():
+            line = blocks_raw.line_of(name)
+            if not isinstance(name, str) or not _NAME.match(name):
+                probs.add(W(line), f"block name {name!r} is not a valid name (letters, digits, "
+                                   "_; not starting with a digit)")
+                continue
+            if isinstance(spec, str):
+                spec_map = LMap(type=spec)
+                spec_map.line = line
+                spec_map.lines["type"] = line
+                spec = spec_map
+            if not isinstance(spec, LMap):
+                probs.add(W(line, name), "a block must be a mapping with 'type' and its "
+                                         "parameters")
+                continue
+            btype = spec.get("type")
+            if not isinstance(btype, str):
+                probs.add(W(spec.line_of("type") if "type" in spec else line, name),
+                          "missing 'type' (the block's kind from the palette, e.g. gain)")
+                continue
+            params = {k: _freeze(v) for k, v in spec.items() if k != "type"}
+            plines = {k: spec.line_of(k) for k in params}
+            blocks.append(BlockSpec(name, btype, MappingProxyType(params), line,
+                                    MappingProxyType(plines)))
+
+    links = _read_links(data, "links", path, probs)
+    events = _read_links(data, "events", path, probs)
+
+    # solver -------------------------------------------------------------------------------
+    solver_raw = data.get("solver") or LMap()
+    solver, solver_lines = {}, {}
+    if not isinstance(solver_raw, LMap):
+        probs.add(W(data.line_of("solver")), "'solver' must be a mapping (method, rtol, atol, "
+                                             "max_step, final_time, ...)")
+    else:
+        for k, v in solver_raw.items():
+            if k not in SOLVER_KEYS:
+                probs.add(W(solver_raw.line_of(k)), f"unknown solver setting '{k}'" +
+                          _near(k, SOLVER_KEYS) + f"; settings are: {', '.join(SOLVER_KEYS)}")
+                continue
+            solver[k] = _freeze(v)
+            solver_lines[k] = solver_raw.line_of(k)
+
+    # record -------------------------------------------------------------------------------
+    rec_raw = data.get("record") or LMap()
+    record: list[tuple[str, PortRef]] = []
+    record_mode: dict[str, Any] = {}
+    if isinstance(rec_raw, LSeq):  # short form: a list of block.port (named as written)
+        r2 = LMap(signals=LMap({str(v): v for v in rec_raw}))
+        r2.line = rec_raw.line
+        r2["signals"].lines = {str(v): rec_raw.line_of(i) for i, v in enumerate(rec_raw)}
+        rec_raw = r2
+    if not isinstance(rec_raw, LMap):
+        probs.add(W(data.line_of("record")), "'record' must be a mapping with 'signals' "
+                                             "(name: block.port) and optionally 'on' or 'every'")
+    else:
+        for k, v in rec_raw.items():
+            if k not in RECORD_KEYS:
+                probs.add(W(rec_raw.line_of(k)), f"unknown record setting '{k}'" +
+                          _near(k, RECORD_KEYS))
+            elif k != "signals":
+                record_mode[k] = _freeze(v)
+        if "on" in record_mode and "every" in record_mode:
+            probs.add(W(rec_raw.line_of("every")), "record: give either 'on' (a clock) or "
+                                                   "'every' (a sample period), not both")
+        sig = rec_raw.get("signals") or LMap()
+        if isinstance(sig, LSeq):
+            s2 = LMap({str(v): v for v in sig})
+            s2.lines = {str(v): sig.line_of(i) for i, v in enumerate(sig)}
+            sig = s2
+        if not isinstance(sig, LMap):
+            probs.add(W(rec_raw.line_of("signals")), "record signals must be a mapping "
+                                                     "name: block.port")
+        else:
+            for rname, ref in sig.items():
+                rl = sig.line_of(rname)
+                if not isinstance(rname, str) or not rname.strip():
+                    probs.add(W(rl), f"recorded name {rname!r} must be text")
+                    continue
+                if rname == "t":
+                    probs.add(W(rl), "'t' is reserved for the time column; pick another name")
+                    continue
+                pr = _parse_ref(ref, rl, path, probs)
+                if pr is not None:
+                    record.append((rname, pr))
+
+    title = data.get("title") or (os.path.splitext(os.path.basename(path))[0] if path
+                                  else "diagram")
+    probs.raise_if_any()
+    return Diagram(
+        path=path, source_hash=hashlib.sha256(text.encode()).hexdigest(), title=str(title),
+        context=MappingProxyType(context), context_lines=MappingProxyType(context_lines),
+        blocks=tuple(blocks), links=tuple(links), events=tuple(events),
+        solver=MappingProxyType(solver), solver_lines=MappingProxyType(solver_lines),
+        record_mode=MappingProxyType(record_mode), record=tuple(record),
+        record_line=getattr(rec_raw, "line", None))
+
+
+_ARROW = re.compile(r"\s*->\s*")
+
+
+def _read_links(data: LMap, key: str, path, probs: ProblemList) -> list[LinkSpec]:
+    raw = data.get(key)
+    out: list[LinkSpec] = []
+    if raw is None:
+        return out
+    if not isinstance(raw, LSeq):
+        probs.add(Where(path, data.line_of(key)),
+                  f"'{key}' must be a list of 'from -> to' links")
+        return out
+    for i, item in enumerate(raw):
+        line = raw.line_of(i)
+        if isinstance(item, str):
+            parts = _ARROW.split(item.strip())
+            if len(parts) != 2 or not parts[0] or not parts[1]:
+                probs.add(Where(path, line), f"link '{item}' must read 'block.port -> "
+                                             "block.port' (several targets separated by commas)")
+                continue
+            src_txt, dst_txt = parts
+            dst_list = [d for d in re.split(r"[,\s]+", dst_txt.strip().strip("[]")) if d]
+        elif isinstance(item, LMap):
+            extra = set(item) - {"from", "to"}
+            if extra or "from" not in item or "to" not in item:
+                probs.add(Where(path, line), "a link mapping needs exactly 'from' and 'to'")
+                continue
+            src_txt = item["from"]
+            dst = item["to"]
+            dst_list = list(dst) if isinstance(dst, LSeq) else [dst]
+        else:
+            probs.add(Where(path, line), f"link {item!r} must be text 'a.y -> b.u' or a "
+                                         "mapping {from: a.y, to: [b.u, c.u]}")
+            continue
+        src = _parse_ref(src_txt, line, path, probs)
+        dsts = [d for d in (_parse_ref(d, line, path, probs) for d in dst_list) if d]
+        if src is not None and dsts:
+            out.append(LinkSpec(src, tuple(dsts), line))
+    return out
+
+
+def _parse_ref(txt, line, path, probs: ProblemList) -> PortRef | None:
+    if not isinstance(txt, str):
+        probs.add(Where(path, line), f"{txt!r} is not a port reference like block.port")
+        return None
+    t = txt.strip()
+    parts = t.split(".")
+    if len(parts) == 1 and _NAME.match(parts[0]):
+        return PortRef(parts[0], None, line)
+    if len(parts) == 2 and _NAME.match(parts[0]) and _NAME.match(parts[1]):
+        return PortRef(parts[0], parts[1], line)
+    probs.add(Where(path, line), f"'{t}' is not a port reference like block.port")
+    return None
+
+
+def _freeze(v):
+    if isinstance(v, LSeq):
+        return tuple(_freeze(x) for x in v)
+    if isinstance(v, LMap):
+        return MappingProxyType({k: _freeze(x) for k, x in v.items()})
+    return v
+
+
+def _near(name, options) -> str:
+    import difflib
+    close = difflib.get_close_matches(str(name), list(options), n=2, cutoff=0.6)
+    return f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""

@@ -1,0 +1,89 @@
+"""Recording: an observer of a run, outside the engine's logic.
+
+Modes (the diagram's ``record:`` section):
+
+- default: a sample after every accepted solver step and after every event (post-event
+  values), plus the start and the final time;
+- ``every: h``: samples on the grid ``start + k*h`` (integer ``k``), read from the solver's
+  dense output, so recording does not change the steps the solver takes; a grid point that is
+  also an event time gets the post-event value;
+- ``on: clock``: a sample at each tick of that clock, taken after the event's outputs are
+  computed and before the state updates (what Xcos's TOWS_c on that clock sees).
+
+``decimate: N`` keeps one sample in N (of whichever mode).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+class Recorder:
+    def __init__(self, model, start_time: float):
+        self.specs = model.record
+        rm = model.record_mode
+        self.every = rm.get("every")
+        self.on = rm.get("on")
+        self.mode = "on" if self.on is not None else ("every" if self.every else "steps")
+        self.decimate = int(rm.get("decimate", 1))
+        self.t0 = start_time
+        self._count = 0
+        self._k = 0
+        self.times: list[float] = []
+        self.rows: list[np.ndarray] = []
+        idx = []
+        for s in self.specs:
+            idx.extend(range(s.sl.start, s.sl.stop))
+        self.index = np.array(idx, dtype=np.intp)
+
+    @property
+    def active(self) -> bool:
+        return bool(self.specs)
+
+    def take(self, t: float, sig: np.ndarray) -> None:
+        self._count += 1
+        if (self._count - 1) % self.decimate:
+            return
+        self.times.append(t)
+        self.rows.append(sig[self.index])
+
+    # -- grid mode ------------------------------------------------------------------------
+    def grid_time(self, k: int) -> float:
+        return self.t0 + k * self.every
+
+    def grid_between(self, t_old: float, t_new: float, include_end: bool, ttol: float):
+        """Grid times in (t_old, t_new) (and t_new itself if ``include_end``), consumed."""
+        out = []
+        while True:
+            tg = self.grid_time(self._k)
+            if tg < t_old - ttol:
+                self._k += 1
+                continue
+            if tg <= t_old + ttol and self._k > 0 and self.times and \
+                    abs(self.times[-1] - tg) <= ttol:
+                self._k += 1
+                continue
+            if tg < t_new - ttol or (include_end and tg <= t_new + ttol):
+                out.append(min(max(tg, t_old), t_new))
+                self._k += 1
+                continue
+            return out
+
+    def is_grid_point(self, t: float, ttol: float) -> bool:
+        tg = self.grid_time(self._k)
+        if abs(tg - t) <= ttol:
+            self._k += 1
+            return True
+        return False
+
+    # -- results --------------------------------------------------------------------------
+    def arrays(self) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        t = np.array(self.times, dtype=float)
+        data = np.array(self.rows, dtype=float).reshape(len(self.times), len(self.index))
+        out = {}
+        col = 0
+        for s in self.specs:
+            block = data[:, col:col + s.size]
+            out[s.name] = block[:, 0].copy() if s.size == 1 else block.copy()
+            col += s.size
+        return t, out
+

@@ -1,0 +1,112 @@
+"""YAML reading that remembers where every value came from.
+
+PyYAML's safe loader, changed in two ways: mappings and sequences come back as
+:class:`LMap` / :class:`LSeq` that record the line (1-based) of the node and of each key or item,
+and a duplicated key in a mapping is an error (plain PyYAML keeps the last one silently, which
+would let a diagram define the same block twice without anybody noticing).
+"""
+from __future__ import annotations
+
+import yaml
+
+from .errors import DiagramError, Problem, Where
+
+
+class LMap(dict):
+    """A dict that knows the line of itself (``line``) and of each key (``lines[key]``)."""
+
+    line: int | None = None
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.lines: dict = {}
+
+    def line_of(self, key) -> int | None:
+        return self.lines.get(key, self.line)
+
+
+class LSeq(list):
+    """A list that knows the line of itself (``line``) and of each item (``lines[i]``)."""
+
+    line: int | None = None
+
+    def __init__(self, *a):
+        super().__init__(*a)
+        self.lines: list = []
+
+    def line_of(self, i) -> int | None:
+        return self.lines[i] if 0 <= i < len(self.lines) else self.line
+
+
+class _Loader(yaml.SafeLoader):
+    pass
+
+
+def _construct_mapping(loader, node, deep=False):
+    loader.flatten_mapping(node)
+    m = LMap()
+    m.line = node.start_mark.line + 1
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise DiagramError(Problem(Where(loader.name, key_node.start_mark.line + 1),
+                                       f"a mapping key must be a plain value, got {key!r}"))
+        if key in m:
+            raise DiagramError(Problem(
+                Where(loader.name, key_node.start_mark.line + 1),
+                f"duplicate key '{key}' (first defined at line {m.lines[key]})"))
+        m[key] = loader.construct_object(value_node, deep=True)
+        m.lines[key] = key_node.start_mark.line + 1
+    return m
+
+
+def _construct_sequence(loader, node, deep=False):
+    s = LSeq()
+    s.line = node.start_mark.line + 1
+    for child in node.value:
+        s.append(loader.construct_object(child, deep=True))
+        s.lines.append(child.start_mark.line + 1)
+    return s
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+
+# YAML 1.1 reads `on`, `off`, `yes`, `no` as booleans (so `record: {on: clk}` would have the
+# key True). Follow YAML 1.2: only true/false are booleans.
+_Loader.yaml_implicit_resolvers = {k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
+                                   for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver("tag:yaml.org,2002:bool",
+                              __import__("re").compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                              list("tTfF"))
+
+# YAML 1.1 reads "1e-4" as a string (it wants "1.0e-4"); engineers write 1e-4, so accept it.
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    __import__("re").compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |\.[0-9_]+(?:[eE][-+][0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", __import__("re").X),
+    list("-+0123456789."))
+
+
+def load_yaml(text: str, filename: str) -> object:
+    """Parse YAML text; syntax errors become a :class:`DiagramError` naming file and line."""
+    loader = _Loader(text)
+    loader.name = filename
+    try:
+        return loader.get_single_data()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else None
+        msg = exc.problem or str(exc)
+        if exc.context:
+            msg = f"{exc.context}, {msg}"
+        raise DiagramError(Problem(Where(filename, line), f"YAML syntax error: {msg}")) from None
+    except yaml.YAMLError as exc:
+        raise DiagramError(Problem(Where(filename), f"YAML error: {exc}")) from None
+    finally:
+        loader.dispose()
