@@ -33,6 +33,7 @@ An event at exactly the final time is not executed (as in Xcos).
 """
 from __future__ import annotations
 
+import heapq
 import math
 import time as _time
 from dataclasses import asdict, dataclass, field
@@ -56,6 +57,7 @@ class Stats:
     cold_restarts: int = 0
     hot_restarts: int = 0
     zero_crossings: int = 0
+    breakpoints: int = 0
     root_find_evaluations: int = 0
     recorded_samples: int = 0
     wall_time: float = 0.0
@@ -203,6 +205,16 @@ class Run:
             self.next_t[key] = _tick(k, period, offset)
         self.period = {key: (p, o) for key, p, o in self.sources}
 
+        # a fixed delay of a piecewise-constant signal that feeds the continuous part jumps at
+        # t_event + delay: the solver must restart there (a breakpoint), not step over it
+        self.breaks: list[float] = []
+        self.line_break = {}
+        for k, (dl, _) in enumerate(self.lines):
+            blk = blocks[dl.block].block
+            if dl.piecewise_constant and dl.block in self.relevant and \
+                    blk.min_history is not None and blk.min_history == blk.max_history:
+                self.line_break[k] = blk.min_history
+
     # -- evaluation -----------------------------------------------------------------------
     def _pass(self, calls, t, x):
         sig, z = self.sig, self.z
@@ -309,6 +321,9 @@ class Run:
 
     # -- checks ---------------------------------------------------------------------------
     def _check_finite(self, t, x):
+        s = float(np.sum(x)) + float(np.sum(self.sig))
+        if s - s == 0.0:   # finite sum: every entry finite (NaN/Inf make s - s NaN)
+            return
         if not np.all(np.isfinite(x)):
             for cb in self.m.blocks:
                 if cb.x.stop > cb.x.start and not np.all(np.isfinite(x[cb.x])):
@@ -361,11 +376,32 @@ class Run:
         return p
 
     def _next_event(self):
-        if not self.next_t:
-            return math.inf, frozenset()
-        tmin = min(self.next_t.values())
+        """The next event time and the clocks firing then (empty for a breakpoint)."""
+        tmin = min(self.next_t.values()) if self.next_t else math.inf
+        if self.breaks and self.breaks[0] < tmin - self.ttol:
+            return self.breaks[0], frozenset()
         fired = frozenset(k for k, v in self.next_t.items() if v - tmin <= self.ttol)
         return tmin, fired
+
+    def _push_break(self, k, t):
+        d = self.line_break.get(k)
+        if d is not None:
+            heapq.heappush(self.breaks, t + d)
+
+    def _breakpoint(self, t):
+        """A delayed jump arrives: evaluate at ``t`` and restart the solver there."""
+        while self.breaks and self.breaks[0] <= t + self.ttol:
+            heapq.heappop(self.breaks)
+        self.stats.breakpoints += 1
+        self._reselect_all(t, self.x)
+        self._pass(self.cont_calls, t, self.x)
+        self._after_point(t, self.x)
+        rec = self.rec
+        if rec.active and rec.mode == "steps":
+            rec.take(t, self.sig)
+        elif rec.active and rec.mode == "every" and rec.is_grid_point(t, self.ttol):
+            rec.take(t, self.sig)
+        return True
 
     def _event(self, t, fired, first=False):
         self.stats.events += 1
@@ -402,6 +438,10 @@ class Run:
         for k in plan.pc_lines:
             dl, h = self.lines[k]
             h.append_value(t, self.sig[dl.src])
+            self._push_break(k, t)
+        while self.breaks and self.breaks[0] <= t + self.ttol:   # coincides with this event
+            heapq.heappop(self.breaks)
+            plan = _Plan(plan.calls, plan.updates, True, plan.record_on, plan.pc_lines)
         self._after_point(t, x)
         return plan.critical
 
@@ -626,6 +666,7 @@ class Run:
         for k, (dl, h) in enumerate(self.lines):
             if dl.piecewise_constant:
                 h.append_value(t, self.sig[dl.src])
+                self._push_break(k, t)
         self._after_point(t, self.x)
         rec = self.rec
         if rec.active and rec.mode == "steps":
@@ -645,9 +686,12 @@ class Run:
                 self._integrate_to(t_target, cold)
             if not executes:
                 break
+            self.t = t_ev
+            if not fired:
+                cold = self._breakpoint(t_ev)
+                continue
             first = fired not in first_seen
             first_seen.add(fired)
-            self.t = t_ev
             cold = self._event(t_ev, fired, first=first)
             if self.progress is not None and self.stats.events % 512 == 0:
                 now = _time.monotonic()
