@@ -3,10 +3,13 @@ from __future__ import annotations
 
 from engine.registry import classes_in
 
-from . import continuous, delay, discrete, math_ops, sinks, sources
+from . import (continuous, control, delay, discrete, friction, math_ops, motor, nonlinear, rfpt,
+               sinks, sources)
 
-PALETTE = [c for mod in (sources, math_ops, continuous, discrete, delay, sinks)
-           for c in classes_in(mod)]
+#: general-purpose sections, then the paper's domain blocks (eqs. 1-8 of the RFPT-MRAC paper)
+MODULES = (sources, math_ops, nonlinear, continuous, discrete, delay, sinks,
+           motor, friction, rfpt, control)
+PALETTE = [c for mod in MODULES for c in classes_in(mod)]
 
 
 def palette():

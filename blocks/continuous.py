@@ -1,4 +1,4 @@
-"""Continuous: integrator (with optional limits and reset)."""
+"""Continuous: integrator (with optional limits and reset), transfer function, state space."""
 from __future__ import annotations
 
 import numpy as np
@@ -106,3 +106,145 @@ class Integrator(Block):
             if p.limits:
                 x = np.clip(x, p.lower, p.upper)
         return x, z
+
+
+def _strip_leading_zeros(v: np.ndarray) -> np.ndarray:
+    nz = np.nonzero(v)[0]
+    return v[nz[0]:] if nz.size else v[-1:]
+
+
+class TransferFunction(Block):
+    """Transfer function (SISO, proper), realised in controllable canonical form.
+
+    Equation: Y(s) / U(s) = (b_0 s^m + ... + b_m) / (a_0 s^n + ... + a_n), m <= n, coefficients
+    in descending powers of s (leading zeros are ignored). Realisation (after dividing by a_0,
+    with the numerator padded to n + 1 coefficients b_0 .. b_n):
+    dx_1/dt = -a_1 x_1 - ... - a_n x_n + u, dx_k/dt = x_{k-1} (k = 2 .. n),
+    y = (b_1 - a_1 b_0) x_1 + ... + (b_n - a_n b_0) x_n + b_0 u, x(start) = 0.
+    A denominator of degree 0 makes a pure gain (no state).
+    Inputs: u (size 1). Outputs: y (size 1); direct feedthrough only if deg num = deg den
+    (b_0 != 0): a strictly proper transfer function breaks algebraic loops.
+    Parameters: num, den (lists of numbers; deg num <= deg den, den not all zero).
+    Events: none.
+    Xcos: CLR (numerator and denominator as polynomials in s; same realisation idea and
+    feedthrough rule, zero initial state). Xcos's CLR can be given a SIMO numerator; blocksim's
+    is SISO.
+    """
+
+    type_name = "transfer_function"
+    category = "continuous"
+    xcos = "CLR"
+    parameters = (
+        Param("num", "vector", 1.0, "numerator coefficients, descending powers of s"),
+        Param("den", "vector", (1.0, 1.0), "denominator coefficients, descending powers of s"),
+    )
+
+    def setup(self, p):
+        num = _strip_leading_zeros(np.asarray(p.num, dtype=float))
+        den = _strip_leading_zeros(np.asarray(p.den, dtype=float))
+        if not np.any(den):
+            raise ParameterError("den", "the denominator must not be zero")
+        if num.size > den.size:
+            raise ParameterError("num", f"the transfer function is improper (numerator degree "
+                                        f"{num.size - 1} > denominator degree {den.size - 1}); "
+                                        "blocksim cannot differentiate its input")
+        self.order = den.size - 1
+        self.feedthrough = num.size == den.size and bool(num[0])
+        self.add_input("u", size=1)
+        self.add_output("y", size=1, depends_on=None if self.feedthrough else ())
+
+    def _coefficients(self, p):
+        """(a_1..a_n, c_1..c_n, d) from the runtime values of num and den."""
+        num = _strip_leading_zeros(np.asarray(p.num, dtype=float))
+        den = _strip_leading_zeros(np.asarray(p.den, dtype=float))
+        a = den[1:] / den[0]
+        b = np.concatenate([np.zeros(den.size - num.size), num]) / den[0]
+        return a, b[1:] - a * b[0], b[0]
+
+    def initial_continuous_state(self, p):
+        return np.zeros(self.order)
+
+    def outputs(self, t, x, z, u, p):
+        a, c, d = self._coefficients(p)
+        y = c @ x if self.order else 0.0
+        if self.feedthrough or (not self.order):
+            y = y + d * u[0][0]
+        return (np.array([y]),)
+
+    def derivatives(self, t, x, z, u, p):
+        a, _, _ = self._coefficients(p)
+        dx = np.empty(self.order)
+        if self.order:
+            dx[0] = u[0][0] - a @ x
+            dx[1:] = x[:-1]
+        return dx
+
+
+class StateSpace(Block):
+    """Continuous linear system in state-space form.
+
+    Equation: dx/dt = A x + B u, y = C x + D u, x(start) = x0.
+    Inputs: u (size m, the columns of B). Outputs: y (size p, the rows of C); direct
+    feedthrough only if D has a nonzero entry (decided from D's value when the diagram is
+    compiled).
+    Parameters: A (n x n), B (n x m; for one input a row [b_1, ..., b_n] is read as the
+    column), C (p x n), D (p x m, or 0 for zeros: the default), x0 (initial state, a number for
+    all or n numbers; default 0).
+    Events: none.
+    Xcos: CLSS (same parameters; Xcos also decides feedthrough from D).
+    """
+
+    type_name = "state_space"
+    category = "continuous"
+    xcos = "CLSS"
+    parameters = (
+        Param("A", "matrix", doc="state matrix (n x n)"),
+        Param("B", "matrix", doc="input matrix (n x m)"),
+        Param("C", "matrix", doc="output matrix (p x n)"),
+        Param("D", "matrix", 0.0, "feedthrough matrix (p x m), 0 for none"),
+        Param("x0", "vector", 0.0, "initial state"),
+    )
+
+    def setup(self, p):
+        A, B, C, D = self._matrices(p)
+        n, m, q = A.shape[0], B.shape[1], C.shape[0]
+        if np.size(p.x0) not in (1, n):
+            raise ParameterError("x0", f"x0 must have {n} entries (the size of A) or 1, got "
+                                       f"{np.size(p.x0)}")
+        self.n, self.m, self.p = n, m, q
+        self.feedthrough = bool(np.any(D))
+        self.add_input("u", size=m)
+        self.add_output("y", size=q, depends_on=None if self.feedthrough else ())
+
+    @staticmethod
+    def _matrices(p):
+        A, B, C, D = (np.asarray(v, dtype=float) for v in (p.A, p.B, p.C, p.D))
+        if A.ndim != 2 or A.shape[0] != A.shape[1] or A.size == 0:
+            raise ParameterError("A", f"A must be a square matrix, got shape {A.shape}")
+        n = A.shape[0]
+        if B.shape[0] != n and B.shape == (1, n):
+            B = B.T
+        if B.shape[0] != n:
+            raise ParameterError("B", f"B must have {n} rows (as A), got shape {B.shape}")
+        if C.shape[1] != n:
+            raise ParameterError("C", f"C must have {n} columns (as A), got shape {C.shape}")
+        if D.size == 1 and D.reshape(-1)[0] == 0:
+            D = np.zeros((C.shape[0], B.shape[1]))
+        if D.shape != (C.shape[0], B.shape[1]):
+            raise ParameterError("D", f"D must be {C.shape[0]} x {B.shape[1]} (rows of C x "
+                                      f"columns of B), got shape {D.shape}")
+        return A, B, C, D
+
+    def initial_continuous_state(self, p):
+        return np.broadcast_to(np.asarray(p.x0, dtype=float), (self.n,)).copy()
+
+    def outputs(self, t, x, z, u, p):
+        A, B, C, D = self._matrices(p)
+        y = C @ x
+        if self.feedthrough:
+            y = y + D @ u[0]
+        return (y,)
+
+    def derivatives(self, t, x, z, u, p):
+        A, B, C, D = self._matrices(p)
+        return A @ x + B @ u[0]

@@ -44,3 +44,60 @@ class TimeDelay(Block):
         if v is None:
             return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
         return (v,)
+
+
+class VariableDelay(Block):
+    """Variable time delay.
+
+    Equation: y(t) = u(t - d(t)) with d = clip(delay input, 0, max_delay); y = initial while
+    t - d is before the start of the run.
+    When t - d falls at or after the end of the recorded past (inside the solver step being
+    taken, e.g. d = 0 or d shorter than the step), the output is the current input u(t): so
+    the block is direct feedthrough in both inputs. Before anything is recorded (at the start,
+    and inside the first solver step) the output is ``initial`` for d > 0 and u(t) for d = 0.
+    Inputs: u (any size), delay (size 1, the delay d(t) [s]). Outputs: y (size of u), direct
+    feedthrough.
+    Parameters: max_delay > 0 [s] (the delay is clamped to it; it bounds the history kept),
+    initial (output before the delayed signal starts).
+    History: kept by the engine, as for ``time_delay``; unlike it, solver steps are *not* capped
+    at the delay (it may be 0), so with a delay shorter than the solver's step the output is
+    u(t) rather than u(t - d) inside that step: set ``max_step`` below the smallest delay when
+    that matters.
+    Events: none.
+    Xcos: VARIABLE_DELAY (inputs [u; delay], max delay, initial input, buffer size). Xcos
+    interpolates linearly in a fixed-size buffer; blocksim's history grows as needed (no buffer
+    size parameter).
+    """
+
+    type_name = "variable_delay"
+    category = "delay"
+    xcos = "VARIABLE_DELAY"
+    parameters = (
+        Param("max_delay", "float", doc="the largest delay", min=0, strict=True, unit="s"),
+        Param("initial", "vector", 0.0, "output before the delayed signal starts"),
+    )
+
+    def setup(self, p):
+        self.add_input("u")
+        self.add_input("delay", size=1)
+        self.add_output("y", size="u")
+        self.time_dependent = True
+        self.history_inputs = ["u"]
+        self.max_history = p.max_delay
+
+    def outputs(self, t, x, z, u, p, hist):
+        d = min(max(float(u[1][0]), 0.0), p.max_delay)
+        tq = t - d
+        h = hist[0]
+        t_end = h.t_end
+        if t_end is None:
+            # nothing recorded yet: the start of the run (or inside its first solver step)
+            if d > 0:
+                return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
+            return (u[0],)
+        if tq >= t_end:
+            return (u[0],)
+        v = h.at(tq)
+        if v is None:
+            return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
+        return (v,)

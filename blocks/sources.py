@@ -1,4 +1,4 @@
-"""Sources: constant, time, step, sine, and a signal given by an expression of t."""
+"""Sources: constant, time, step, ramp, pulse, sine, and a signal given by an expression of t."""
 from __future__ import annotations
 
 import numpy as np
@@ -140,10 +140,123 @@ class Signal(Block):
             raise ParameterError("expr", str(exc)) from None
         self.add_output("y", size=p.size)
         self.time_dependent = True
-        self.env = {k: self.context[k] for k in self.expr.names if k != "t"}
+        # context lists become arrays: ``k * 2`` must not repeat a Python list
+        self.env = {k: _as_value(self.context[k]) for k in self.expr.names if k != "t"}
+
+    def check_sizes(self):
+        try:
+            with np.errstate(all="ignore"):
+                n = np.size(self.expr.evaluate({**self.env, "t": 0.0}))
+        except (ExpressionError, ValueError, TypeError) as exc:
+            return f"cannot evaluate the expression at t = 0: {exc}"
+        if n not in (1, self.sizes["y"]):
+            return (f"the expression gives {n} values, the output has size {self.sizes['y']} "
+                    "(set the parameter 'size')")
+        return None
 
     def outputs(self, t, x, z, u, p):
         env = dict(self.env)
         env["t"] = t
         return (np.broadcast_to(np.asarray(self.expr.evaluate(env), float),
                                 (self.sizes["y"],)),)
+
+
+def _as_value(v):
+    """A context value as the expression language wants it (lists become arrays)."""
+    if isinstance(v, (list, tuple)):
+        return np.asarray(v, dtype=float)
+    return v
+
+
+class Ramp(Block):
+    """Ramp.
+
+    Equation: y = initial for t < start; y = initial + slope * (t - start) for t >= start
+    (continuous; its slope jumps at ``start``).
+    Outputs: y (size of the broadcast parameters). Parameters: slope, start [s], initial.
+    Events: the engine schedules an event at ``start`` (event output ``kink``) so the solver
+    does not step over the change of slope.
+    Xcos: RAMP (slope, start time, initial value; Xcos locates the start time with a zero
+    crossing instead of an event).
+    """
+
+    type_name = "ramp"
+    category = "sources"
+    xcos = "RAMP"
+    parameters = (
+        Param("slope", "vector", 1.0, "slope from the start time on", unit="1/s"),
+        Param("start", "float", 0.0, "start time of the ramp", unit="s"),
+        Param("initial", "vector", 0.0, "value before the start time"),
+    )
+
+    def setup(self, p):
+        n = max(np.size(p.slope), np.size(p.initial))
+        if np.size(p.slope) not in (1, n) or np.size(p.initial) not in (1, n):
+            raise ParameterError("slope", "slope and initial must have the same size (or 1)")
+        self.add_output("y", size=n)
+        self.add_event_output("kink")
+        self.time_dependent = True
+
+    def schedule(self, p):
+        return [(0, np.inf, p.start)]
+
+    def outputs(self, t, x, z, u, p):
+        n = self.sizes["y"]
+        v = p.initial + p.slope * (t - p.start) if t >= p.start else p.initial
+        return (np.broadcast_to(v, (n,)),)
+
+
+class Pulse(Block):
+    """Periodic rectangular pulse.
+
+    Equation: y = amplitude for delay + k T <= t < delay + (k + width) T (k = 0, 1, ...,
+    T = period), y = 0 otherwise (also before ``delay``). Right-continuous: at a rising time the
+    output is already ``amplitude``, at a falling time already 0. Times within 1e-9 periods of
+    a jump count as the jump (so that the event times ``delay + k T``, rounded, fall on the
+    right side).
+    Outputs: y (size of ``amplitude``).
+    Parameters: amplitude, period > 0 [s], width (fraction of the period, 0 < width < 1),
+    delay >= 0 [s] (time of the first rise).
+    Events: two event outputs, ``rise`` (at delay + k T) and ``fall`` (at delay + (k + width)
+    T): the engine fires them so the solver never steps over a jump; they can also activate
+    other blocks (a sample-hold on ``rise``). As for ``step``, the engine evaluates the
+    derivatives at the end of the step that lands on a jump with the value *after* it, so an
+    integrated pulse carries an error of the order of the solver tolerance per jump (with the
+    fixed-step RK4: h/6 times the jump).
+    Xcos: PULSE_SC (amplitude, period, pulse width in % of the period, phase delay; blocksim
+    takes the width as a fraction, and, like Xcos, outputs 0 before the phase delay).
+    """
+
+    type_name = "pulse"
+    category = "sources"
+    xcos = "PULSE_SC"
+    parameters = (
+        Param("amplitude", "vector", 1.0, "value during the pulse"),
+        Param("period", "float", 1.0, "period", min=0, strict=True, unit="s"),
+        Param("width", "float", 0.5, "pulse width as a fraction of the period", min=0,
+              max=1, strict=True),
+        Param("delay", "float", 0.0, "time of the first rise", min=0, unit="s"),
+    )
+
+    #: a time within this many periods of a jump counts as the jump
+    TOL = 1e-9
+
+    def setup(self, p):
+        self.add_output("y", size=int(np.size(p.amplitude)))
+        self.add_event_output("rise")
+        self.add_event_output("fall")
+        self.time_dependent = True
+
+    def schedule(self, p):
+        return [(0, p.period, p.delay), (1, p.period, p.delay + p.width * p.period)]
+
+    def high(self, t, p) -> bool:
+        tau = (t - p.delay) / p.period
+        if tau < -self.TOL:
+            return False
+        frac = tau - np.floor(tau + self.TOL)
+        return frac < p.width - self.TOL
+
+    def outputs(self, t, x, z, u, p):
+        n = self.sizes["y"]
+        return (np.broadcast_to(p.amplitude if self.high(t, p) else 0.0 * p.amplitude, (n,)),)
