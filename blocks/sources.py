@@ -54,8 +54,10 @@ class Step(Block):
     Equation: y = before for t < time, y = after for t >= time (right-continuous: at
     t = time the output is ``after``).
     Outputs: y (size of ``after``). Parameters: time, before, after.
-    Events: the engine schedules an event at ``time`` so the solver does not step over the
-    jump (Xcos's STEP_FUNCTION does the same with an internal event).
+    Events: an event at ``time``; the output is computed at the start and at that event and
+    held in between (``holds_output``), so the solver never sees the jump inside a step, not
+    even at a stage evaluated at the event time (Xcos's STEP_FUNCTION is an event-driven
+    superblock too).
     Xcos: STEP_FUNCTION / STEP.
     """
 
@@ -74,7 +76,7 @@ class Step(Block):
             raise ParameterError("after", "before and after must have the same size")
         self.add_output("y", size=n)
         self.add_event_output("jump")
-        self.time_dependent = True
+        self.holds_output = True
 
     def schedule(self, p):
         return [(0, np.inf, p.time)]
@@ -219,10 +221,9 @@ class Pulse(Block):
     delay >= 0 [s] (time of the first rise).
     Events: two event outputs, ``rise`` (at delay + k T) and ``fall`` (at delay + (k + width)
     T): the engine fires them so the solver never steps over a jump; they can also activate
-    other blocks (a sample-hold on ``rise``). As for ``step``, the engine evaluates the
-    derivatives at the end of the step that lands on a jump with the value *after* it, so an
-    integrated pulse carries an error of the order of the solver tolerance per jump (with the
-    fixed-step RK4: h/6 times the jump).
+    other blocks (a sample-hold on ``rise``). The output is computed at the start and at these
+    events only and held in between (``holds_output``), so an integrated pulse is exact to
+    rounding: no solver stage sees the jump early.
     Xcos: PULSE_SC (amplitude, period, pulse width in % of the period, phase delay; blocksim
     takes the width as a fraction, and, like Xcos, outputs 0 before the phase delay).
     """
@@ -245,7 +246,7 @@ class Pulse(Block):
         self.add_output("y", size=int(np.size(p.amplitude)))
         self.add_event_output("rise")
         self.add_event_output("fall")
-        self.time_dependent = True
+        self.holds_output = True
 
     def schedule(self, p):
         return [(0, p.period, p.delay), (1, p.period, p.delay + p.width * p.period)]

@@ -176,6 +176,10 @@ class Block:
         self.event_outputs: list[str] = []
         #: outputs depend on ``t`` explicitly (sources, delays): the block is always active
         self.time_dependent: bool = False
+        #: outputs change only at the block's own scheduled events (step, pulse): the engine
+        #: computes them at the start and at those events and holds them in between, so a
+        #: solver stage at the event time still sees the value before the jump
+        self.holds_output: bool = False
         #: names of inputs whose past the block reads through ``hist`` (delays)
         self.history_inputs: list[str] = []
         #: the largest delay the block will ask its history for (bounds the memory), or None

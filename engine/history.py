@@ -125,13 +125,13 @@ class History:
 
     def at(self, tq: float) -> np.ndarray | None:
         """The signal at ``tq``; ``None`` before the history starts."""
-        tq = tq + max(self.ttol, 4.5e-16 * abs(tq))
-        if len(self.t0) <= self.start or tq < self.t0[self.start]:
-            if len(self.t0) > self.start and tq < self.t0[self.start] and self.start > 0:
+        ts = tq + max(self.ttol, 4.5e-16 * abs(tq))   # selects the entry; tq interpolates
+        if len(self.t0) <= self.start or ts < self.t0[self.start]:
+            if len(self.t0) > self.start and ts < self.t0[self.start] and self.start > 0:
                 raise LookupError(f"history read at t = {tq:.12g}, older than the kept "
                                   f"window (max delay {self.max_delay})")
             return None
-        k = self._find(tq)
+        k = self._find(ts)
         row = self.vals[k]
         if self.pc:
             return row[0]
@@ -139,7 +139,7 @@ class History:
         h = b - a
         if h <= 0:
             return row[3]
-        s = (tq - a) / h
+        s = max(0.0, (tq - a) / h)
         if s >= 1.0:
             return row[3]   # past the last segment: hold its end (callers cap steps to avoid it)
         # cubic Lagrange through s = 0, 1/3, 2/3, 1

@@ -39,6 +39,10 @@ class Recorder:
     def active(self) -> bool:
         return bool(self.specs)
 
+    def keeps_next(self) -> bool:
+        """Will the next :meth:`take` keep its sample (decimation)?"""
+        return self._count % self.decimate == 0
+
     def take(self, t: float, sig: np.ndarray) -> None:
         self._count += 1
         if (self._count - 1) % self.decimate:
@@ -68,10 +72,10 @@ class Recorder:
                 continue
             return out
 
-    def is_grid_point(self, t: float, ttol: float) -> bool:
+    def is_grid_point(self, t: float, ttol: float, consume: bool = True) -> bool:
         tg = self.grid_time(self._k)
         if abs(tg - t) <= ttol:
-            self._k += 1
+            self._k += consume
             return True
         return False
 

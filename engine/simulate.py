@@ -150,7 +150,8 @@ class Run:
         self.all_calls = [call_tuple(c) for c in m.calls]
         rate = [cb.rate for cb in blocks]
         self.cont_calls = [ct for ct in self.all_calls if rate[ct[0]] == CONT]
-        self.init_calls = [ct for ct in self.all_calls if rate[ct[0]] in (CONST, CONT)]
+        self.init_calls = [ct for ct in self.all_calls if rate[ct[0]] in (CONST, CONT)
+                           or blocks[ct[0]].block.holds_output]
         self.rhs_calls = [ct for ct in self.cont_calls if ct[0] in m.rhs_blocks]
         self.deriv = [(cb.index, cb.block.derivatives, cb.params, tuple(cb.in_src), cb.x, cb.z)
                       for cb in blocks if cb.x.stop > cb.x.start]
@@ -293,15 +294,22 @@ class Run:
     def _surfaces(self, t, x):
         g = np.empty(self.n_zc)
         sig, z = self.sig, self.z
-        for bi, blk, p, ins, xs, zs, gs in self.zc_blocks:
-            g[gs] = blk.zero_crossings(t, x[xs], z[zs], tuple([sig[s] for s in ins]), p)
+        bi = None
+        try:
+            for bi, blk, p, ins, xs, zs, gs in self.zc_blocks:
+                g[gs] = blk.zero_crossings(t, x[xs], z[zs], tuple([sig[s] for s in ins]), p)
+        except Exception as exc:
+            raise self._block_error(bi, "zero_crossings", exc, t) from exc
         return g
 
     def _select(self, bi, t, x, crossed):
         cb = self.m.blocks[bi]
         u = tuple([self.sig[s] for s in cb.in_src])
-        zn = cb.block.select_modes(t, x[cb.x], self.z[cb.z], u, cb.params, crossed)
-        self.z[cb.z] = zn
+        try:
+            zn = cb.block.select_modes(t, x[cb.x], self.z[cb.z], u, cb.params, crossed)
+            self.z[cb.z] = zn
+        except Exception as exc:
+            raise self._block_error(bi, "select_modes", exc, t) from exc
 
     def _reselect_all(self, t, x):
         """Choose every mode afresh from the current signals (start, after critical events)."""
@@ -343,13 +351,36 @@ class Run:
                                               cb.block.outputs_[j].name)
 
     # -- events ---------------------------------------------------------------------------
-    def _plan(self, fired: frozenset) -> _Plan:
-        p = self._plans.get(fired)
+    def _plan(self, fired: frozenset, recording: bool) -> _Plan:
+        """What an event of these clocks computes (cached per set of clocks).
+
+        Outputs are computed for the activated blocks and for the continuous blocks they read
+        (transitively), plus, when a sample is taken at this event, the recorded blocks and
+        what they read. Other continuous outputs are not needed at the event: the solver
+        evaluates what it reads.
+        """
+        key = (fired, recording)
+        p = self._plans.get(key)
         if p is not None:
             return p
         blocks = self.m.blocks
         act = {cb.index for cb in blocks if cb.activators & fired}
-        calls = [c for c in self.all_calls if blocks[c[0]].rate == CONT or c[0] in act]
+        targets = set(act)
+        if recording:
+            targets |= {r.block for r in self.m.record}
+        # continuous blocks upstream of a target, through continuous blocks (held outputs of
+        # discrete blocks that are not activated keep their value)
+        need = {b for b in targets if blocks[b].rate == CONT}
+        stack = list(targets)
+        seen = set(targets)
+        while stack:
+            b = stack.pop()
+            for src in blocks[b].in_src_block:
+                if src not in seen and blocks[src].rate == CONT:
+                    seen.add(src)
+                    need.add(src)
+                    stack.append(src)
+        calls = [c for c in self.all_calls if c[0] in act or c[0] in need]
         order = {}
         for i, c in enumerate(self.m.calls):
             order.setdefault(c.block, i)
@@ -367,12 +398,12 @@ class Run:
                     critical = True
                     break
         on = self.rec.on
-        record_on = self.rec.mode == "on" and on in fired
+        record_on = recording and self.rec.mode == "on" and on in fired
         pc_lines = [k for k, (dl, _) in enumerate(self.lines)
                     if dl.piecewise_constant and blocks[blocks[dl.block].in_src_block[dl.input]]
                     .index in act]
         p = _Plan(calls, upd, critical, record_on, pc_lines)
-        self._plans[fired] = p
+        self._plans[key] = p
         return p
 
     def _next_event(self):
@@ -396,12 +427,16 @@ class Run:
         self._reselect_all(t, self.x)
         self._pass(self.cont_calls, t, self.x)
         self._after_point(t, self.x)
+        self._sample_point(t)
+        return True
+
+    def _sample_point(self, t):
+        """The default and grid recorders at a point where the values are final."""
         rec = self.rec
         if rec.active and rec.mode == "steps":
             rec.take(t, self.sig)
         elif rec.active and rec.mode == "every" and rec.is_grid_point(t, self.ttol):
-            rec.take(t, self.sig)
-        return True
+            rec.take(rec.grid_time(rec._k - 1), self.sig)
 
     def _event(self, t, fired, first=False):
         self.stats.events += 1
@@ -413,14 +448,19 @@ class Run:
                 del self.next_t[key]
             else:
                 self.next_t[key] = nt
-        plan = self._plan(fired)
+        rec = self.rec
+        take_on = rec.active and rec.mode == "on" and rec.on in fired
+        recording = rec.active and rec.keeps_next() and (
+            take_on or rec.mode == "steps" or
+            (rec.mode == "every" and rec.is_grid_point(t, self.ttol, consume=False)))
+        plan = self._plan(fired, recording)
         x = self.x
         if first:
             self._checked_pass(plan.calls, t, x)
         else:
             self._pass(plan.calls, t, x)
-        if plan.record_on:
-            self.rec.take(t, self.sig)
+        if take_on:   # (a dropped sample of a decimated recording still counts)
+            rec.take(t, self.sig)
         if plan.updates:
             sig, z = self.sig, self.z
             for bi, fn, p, ins, xs, zs, flags in plan.updates:
@@ -432,7 +472,7 @@ class Run:
                     _check_update(self.m.blocks[bi], xn, zn, t)
                 x[xs] = xn
                 z[zs] = zn
-        if plan.critical:
+        if plan.critical and (plan.updates or self.n_zc):
             self._reselect_all(t, x)
             self._pass(self.cont_calls, t, x)
         for k in plan.pc_lines:
@@ -443,6 +483,7 @@ class Run:
             heapq.heappop(self.breaks)
             plan = _Plan(plan.calls, plan.updates, True, plan.record_on, plan.pc_lines)
         self._after_point(t, x)
+        self._sample_point(t)
         return plan.critical
 
     def _after_point(self, t, x):
@@ -487,7 +528,7 @@ class Run:
             if rec.mode == "steps":
                 rec.take(b, self.sig)
             elif rec.mode == "every" and rec.is_grid_point(b, self.ttol):
-                rec.take(b, self.sig)
+                rec.take(rec.grid_time(rec._k - 1), self.sig)   # the grid's own time
         for _, hist in self.lines:
             hist.prune(b)
 
@@ -510,13 +551,10 @@ class Run:
             if hi < b:   # an earlier crossing already cut the interval: still crossed at hi?
                 if np.sign(g_at(hi)[i]) == s_lo:
                     continue
-            g_lo, g_hi = s_lo * 1.0, None
-            f_lo = None
-            f_hi = None
             # Illinois (modified regula falsi) keeping a bracket [lo, hi], hi past the root
-            f_lo = g_at(lo)[i] if f_lo is None else f_lo
+            f_lo = g_at(lo)[i]
             f_hi = g_at(hi)[i]
-            if np.sign(f_lo) != s_lo:   # crossing at a already: take a
+            if np.sign(f_lo) != s_lo:   # already crossed at a: take a
                 t_c = lo
                 continue
             xtol = 1e-12 * max(1.0, abs(hi))
@@ -538,7 +576,6 @@ class Run:
                     if side == 1:
                         f_lo *= 0.5
                     side = 1
-            del g_lo, g_hi
             t_c = hi
         x_c = dense(t_c)
         self._pass(self.cont_calls, t_c, x_c)
@@ -557,6 +594,7 @@ class Run:
             integ.extend(t_target)
         stats = self.stats
         last_progress = _time.monotonic()
+        n_same, t_last_c = 0, None
         while integ.t < t_target:
             try:
                 integ.step()
@@ -574,28 +612,50 @@ class Run:
                 dense = None
                 if self.n_zc:
                     g = self._surfaces(b, xb)
-                    undetermined = self.zc_sign == 0
-                    if undetermined.any():
-                        self.zc_sign[undetermined] = np.sign(g[undetermined])
-                    if np.any((self.zc_sign != 0) & (np.sign(g) != self.zc_sign)):
+                    sg = np.sign(g)
+                    left_zero = (self.zc_sign == 0) & (sg != 0)
+                    if left_zero.any():
+                        # a surface that sat exactly on zero has left it: its block chooses
+                        # the mode it should have had since the step began; if that changes
+                        # the mode, the step is redone from its start
+                        dirs0 = np.where(left_zero, sg, 0).astype(int)
+                        self.zc_sign[left_zero] = sg[left_zero]
+                        if self._switch(a, self.x, dirs0):
+                            integ.restart(a, self.x, t_target)
+                            continue
+                        self._pass(self.cont_calls, b, xb)
+                    crossed = (self.zc_sign != 0) & (sg != self.zc_sign)
+                    b_loc, g_loc = b, g
+                    if not crossed.any() and b > a:
+                        # a surface may have crossed twice inside the step: look at its middle
                         dense = integ.dense()
-                        t_c, x_c, dirs = self._locate(a, b, dense, g)
+                        tm = 0.5 * (a + b)
+                        xm = dense(tm)
+                        self._pass(self.cont_calls, tm, xm)
+                        gm = self._surfaces(tm, xm)
+                        if np.any((self.zc_sign != 0) & (np.sign(gm) != self.zc_sign)):
+                            b_loc, g_loc = tm, gm
+                            crossed = np.array([True])
+                        else:
+                            self._pass(self.cont_calls, b, xb)
+                    if crossed.any():
+                        dense = integ.dense()
+                        t_c, x_c, dirs = self._locate(a, b_loc, dense, g_loc)
                         stats.zero_crossings += 1
-                        self._per_step(a, t_c, dense, end_is_event=False) \
-                            if t_c < b else None
-                        if t_c >= b:
+                        if t_c < b:
+                            self._per_step(a, t_c, dense, end_is_event=False)
+                        else:
                             self._per_step(a, b, dense, end_is_event=end_is_event)
-                        self._pass(self.cont_calls, t_c, x_c)
-                        for bi, _, _, _, _, _, gs in self.zc_blocks:
-                            d = dirs[gs]
-                            if d.any():
-                                self._select(bi, t_c, x_c, d)
-                        self._pass(self.cont_calls, t_c, x_c)
+                        self._switch(t_c, x_c, dirs)
                         self.zc_sign = np.sign(self._surfaces(t_c, x_c))
                         self.t, self.x = t_c, np.array(x_c, dtype=float)
                         self._after_point(t_c, self.x)
-                        if self.rec.active and self.rec.mode == "steps" and t_c < b:
-                            self.rec.take(t_c, self.sig)
+                        n_same = n_same + 1 if t_c == t_last_c else 0
+                        t_last_c = t_c
+                        if n_same > 50:
+                            raise SimulationError("zero crossings chatter: more than 50 at "
+                                                  "the same instant (modes keep switching)",
+                                                  t_c, self._zc_owner(dirs))
                         integ.restart(t_c, self.x, t_target)
                         continue
                 if self.cont_lines or (self.rec.active and self.rec.mode == "every"):
@@ -610,6 +670,26 @@ class Run:
                     last_progress = now
         self.x = np.array(self.x, dtype=float)
         self.t = t_target
+
+    def _switch(self, t, x, dirs) -> bool:
+        """Let the blocks whose surfaces crossed (``dirs``) choose modes at ``(t, x)``;
+        re-evaluate the continuous outputs if a mode changed. Returns whether one did."""
+        self._pass(self.cont_calls, t, x)
+        z_before = self.z.copy()
+        for bi, _, _, _, _, _, gs in self.zc_blocks:
+            d = dirs[gs]
+            if d.any():
+                self._select(bi, t, x, d)
+        changed = not np.array_equal(z_before, self.z)
+        if changed:
+            self._pass(self.cont_calls, t, x)
+        return changed
+
+    def _zc_owner(self, dirs):
+        for bi, _, _, _, _, _, gs in self.zc_blocks:
+            if np.any(dirs[gs]):
+                return self.m.blocks[bi].name
+        return None
 
     def _stiffest_block(self, t, y):
         try:
@@ -668,11 +748,9 @@ class Run:
                 h.append_value(t, self.sig[dl.src])
                 self._push_break(k, t)
         self._after_point(t, self.x)
+        if not (fired and t_ev <= t + self.ttol and t_ev < self.tf - self.ttol):
+            self._sample_point(t)   # (the event at the start took it already)
         rec = self.rec
-        if rec.active and rec.mode == "steps":
-            rec.take(t, self.sig)
-        elif rec.active and rec.mode == "every" and rec.is_grid_point(t, self.ttol):
-            rec.take(t, self.sig)
         cold = True
         if self.progress is not None:
             self.progress(t, self.tf)

@@ -161,9 +161,9 @@ record: {{every: 0.05, signals: {{y: p.y, i: i.y}}}}
     r = blocksim.run(d)
     assert r.stats.events == 15                   # 8 rises (0.15 ... 2.95), 7 falls
     exact = pulse_integral(r.t, 3, 0.4, 0.25, 0.15)
-    # ~2e-9: the solver's last stage before each event sees the value after the jump (an
-    # engine matter, see the Pulse docstring); a wrong edge would cost >= 3 * 0.05
-    assert np.abs(r["i"] - exact).max() < 1e-8
+    # the pulse holds its output between its own events, so the integral of a piecewise
+    # constant is exact to rounding (a wrong edge would cost >= 3 * 0.05)
+    assert np.abs(r["i"] - exact).max() < 1e-12
 
 
 def test_pulse_events_activate_other_blocks():
