@@ -26,7 +26,7 @@ class PDTracking(Block):
     def setup(self, p):
         for n in ("q_ref", "qd_ref", "qdd_ref", "q", "qd"):
             self.add_input(n)
-        self.add_output("qdd_des")
+        self.add_output("qdd_des", unit="rad/s²")
 
     def outputs(self, t, x, z, u, p):
         q_ref, qd_ref, qdd_ref, q, qd = u
@@ -54,7 +54,7 @@ class PIDTracking(Block):
     def setup(self, p):
         for n in ("q_ref", "qd_ref", "qdd_ref", "q", "qd", "e_int"):
             self.add_input(n)
-        self.add_output("qdd_des")
+        self.add_output("qdd_des", unit="rad/s²")
 
     def outputs(self, t, x, z, u, p):
         q_ref, qd_ref, qdd_ref, q, qd, e_int = u
@@ -96,8 +96,8 @@ class DCMotorInverse(Block):
     def setup(self, p):
         for n in ("qdd_req", "q", "qd"):
             self.add_input(n, size=1)
-        self.add_output("U", size=1)
-        self.add_output("Qe_des", size=1)
+        self.add_output("U", size=1, unit="V")
+        self.add_output("Qe_des", size=1, unit="N·m")
 
     def outputs(self, t, x, z, u, p):
         qdd, q, qd = u[0], u[1], u[2]

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 
 
 class TimeDelay(Block):
@@ -42,7 +42,7 @@ class TimeDelay(Block):
     def outputs(self, t, x, z, u, p, hist):
         v = hist[0].at(t - p.delay)
         if v is None:
-            return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
+            return (fit(p.initial, self.sizes["y"]),)
         return (v,)
 
 
@@ -93,11 +93,11 @@ class VariableDelay(Block):
         if t_end is None:
             # nothing recorded yet: the start of the run (or inside its first solver step)
             if d > 0:
-                return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
+                return (fit(p.initial, self.sizes["y"]),)
             return (u[0],)
         if tq >= t_end:
             return (u[0],)
         v = h.at(tq)
         if v is None:
-            return (np.broadcast_to(p.initial, (self.sizes["y"],)),)
+            return (fit(p.initial, self.sizes["y"]),)
         return (v,)

@@ -27,8 +27,8 @@ class _AxleFriction(Block):
 
     def setup(self, p):
         self.add_input("qd", doc="angular velocity at the motor axle [rad/s]")
-        self.add_output("Q", size="qd", doc="torque on the motor axle [N·m]")
-        self.add_output("F", size="qd", doc="force at the tool [N]")
+        self.add_output("Q", size="qd", doc="torque on the motor axle", unit="N·m")
+        self.add_output("F", size="qd", doc="force at the tool", unit="N")
 
     def force(self, v, p):  # pragma: no cover - abstract
         raise NotImplementedError

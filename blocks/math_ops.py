@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 from engine.errors import ExpressionError, ParameterError
 from engine.expr import compile_expression
 
@@ -81,7 +81,7 @@ class Sum(Block):
         y = self.signs[0] * u[0]
         for s, v in zip(self.signs[1:], u[1:]):
             y = y + s * v
-        return (np.broadcast_to(y, (self.sizes["y"],)),)
+        return (fit(y, self.sizes["y"]),)
 
 
 # ---- helpers --------------------------------------------------------------------------------
@@ -166,7 +166,7 @@ class Product(Block):
         y = u[0] if self.ops[0] > 0 else 1.0 / u[0]
         for s, v in zip(self.ops[1:], u[1:]):
             y = y * v if s > 0 else y / v
-        return (np.broadcast_to(y, (self.sizes["y"],)),)
+        return (fit(y, self.sizes["y"]),)
 
 
 _MATH_FUNCTIONS = {
@@ -336,8 +336,7 @@ class Expression(Block):
         return self.expr.evaluate(self._env(u), z if self.zc else None)
 
     def outputs(self, t, x, z, u, p):
-        return (np.broadcast_to(np.asarray(self._value(u, z), dtype=float),
-                                (self.sizes["y"],)),)
+        return (fit(self._value(u, z), self.sizes["y"]),)
 
     def zero_crossings(self, t, x, z, u, p):
         return np.array([np.ravel(g)[0] for g in self._surfaces(u, z)], dtype=float)

@@ -46,11 +46,11 @@ class DCMotor(Block):
     def setup(self, p):
         self.add_input("U", size=1, doc="control voltage [V]")
         self.add_input("Q_ext", size=1, doc="external torque on the axle [N·m]")
-        self.add_output("q", size=1, depends_on=(), doc="axle angle [rad]")
-        self.add_output("qd", size=1, depends_on=(), doc="axle angular velocity [rad/s]")
+        self.add_output("q", size=1, depends_on=(), doc="axle angle", unit="rad")
+        self.add_output("qd", size=1, depends_on=(), doc="axle angular velocity", unit="rad/s")
         self.add_output("qdd", size=1, depends_on=("Q_ext",),
-                        doc="axle angular acceleration [rad/s²]")
-        self.add_output("Qe", size=1, depends_on=(), doc="electromagnetic torque [N·m]")
+                        doc="axle angular acceleration", unit="rad/s²")
+        self.add_output("Qe", size=1, depends_on=(), doc="electromagnetic torque", unit="N·m")
 
     def initial_continuous_state(self, p):
         return np.array([p.q0, p.qd0, p.Qe0])
@@ -90,9 +90,9 @@ class Inertia(Block):
 
     def setup(self, p):
         self.add_input("T", size=1, doc="torque [N·m]")
-        self.add_output("q", size=1, depends_on=())
-        self.add_output("qd", size=1, depends_on=())
-        self.add_output("qdd", size=1)
+        self.add_output("q", size=1, depends_on=(), unit="rad")
+        self.add_output("qd", size=1, depends_on=(), unit="rad/s")
+        self.add_output("qdd", size=1, unit="rad/s²")
 
     def initial_continuous_state(self, p):
         return np.array([p.q0, p.qd0])

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 
 
 def sigma_sat(x):
@@ -63,4 +63,4 @@ class RFPTDeformer(Block):
         y = (prev + p.Kc) * (1.0 + p.Bc * self.sigma(p.Ac * (resp - des))) - p.Kc
         if p.enabled == 0.0:
             y = des
-        return (np.broadcast_to(y, (self.sizes["y"],)),)
+        return (fit(y, self.sizes["y"]),)

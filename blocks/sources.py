@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 from engine.errors import ExpressionError, ParameterError
 from engine.expr import compile_expression
 
@@ -84,7 +84,7 @@ class Step(Block):
     def outputs(self, t, x, z, u, p):
         n = self.sizes["y"]
         v = p.after if t >= p.time else p.before
-        return (np.broadcast_to(v, (n,)),)
+        return (fit(v, n),)
 
 
 class Sine(Block):
@@ -159,8 +159,7 @@ class Signal(Block):
     def outputs(self, t, x, z, u, p):
         env = dict(self.env)
         env["t"] = t
-        return (np.broadcast_to(np.asarray(self.expr.evaluate(env), float),
-                                (self.sizes["y"],)),)
+        return (fit(self.expr.evaluate(env), self.sizes["y"]),)
 
 
 def _as_value(v):
@@ -205,7 +204,7 @@ class Ramp(Block):
     def outputs(self, t, x, z, u, p):
         n = self.sizes["y"]
         v = p.initial + p.slope * (t - p.start) if t >= p.start else p.initial
-        return (np.broadcast_to(v, (n,)),)
+        return (fit(v, n),)
 
 
 class Pulse(Block):
@@ -260,4 +259,4 @@ class Pulse(Block):
 
     def outputs(self, t, x, z, u, p):
         n = self.sizes["y"]
-        return (np.broadcast_to(p.amplitude if self.high(t, p) else 0.0 * p.amplitude, (n,)),)
+        return (fit(p.amplitude if self.high(t, p) else 0.0 * p.amplitude, n),)

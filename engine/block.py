@@ -144,6 +144,7 @@ class OutputPort:
     size: Any = None
     depends_on: tuple[str, ...] | None = ALL
     doc: str = ""
+    unit: str = ""
 
 
 @dataclass(frozen=True)
@@ -198,9 +199,9 @@ class Block:
         self.inputs.append(InputPort(name, size, doc))
 
     def add_output(self, name: str, size=None, depends_on: Sequence[str] | None = ALL,
-                   doc: str = "") -> None:
+                   doc: str = "", unit: str = "") -> None:
         dep = None if depends_on is None else tuple(depends_on)
-        self.outputs_.append(OutputPort(name, size, dep, doc))
+        self.outputs_.append(OutputPort(name, size, dep, doc, unit))
 
     def add_event_input(self, name: str = "in") -> None:
         self.event_inputs.append(name)
@@ -364,5 +365,17 @@ def convert_param(q: Param, value: Any) -> Any:
     return value
 
 
-def is_finite_number(v) -> bool:
-    return isinstance(v, (int, float)) and math.isfinite(v)
+def fit(v, n: int) -> np.ndarray:
+    """``v`` as a 1-D float array of size ``n`` (a scalar or size-1 value is repeated).
+
+    The cheap path for the common case (already the right shape) matters: blocks call this
+    in every evaluation, and ``np.broadcast_to`` costs microseconds.
+    """
+    if type(v) is np.ndarray and v.shape == (n,):
+        return v
+    if type(v) is float or type(v) is np.float64:
+        return np.full(n, v)
+    a = np.asarray(v, dtype=float)
+    if a.shape == (n,):
+        return a
+    return np.broadcast_to(a.reshape(-1) if a.size == 1 else a, (n,))
