@@ -119,8 +119,15 @@ class Model:
 
 
 # -------------------------------------------------------------------------------------------
-def evaluate_context(diagram: Diagram, probs: ProblemList) -> dict[str, Any]:
-    """Evaluate the context entries in dependency order (overrides replace entries)."""
+def evaluate_context(diagram: Diagram, probs: ProblemList,
+                     failed: set[str] | None = None) -> dict[str, Any]:
+    """Evaluate the context entries in dependency order (overrides replace entries).
+
+    ``failed`` (if given) receives the names that could not be evaluated, their own problem
+    already reported, and those depending on them (not reported again), so that the compile
+    step does not also call them "unknown names" where they are used.
+    """
+    failed = set() if failed is None else failed
     raw = dict(diagram.context)
     lines = dict(diagram.context_lines)
     for k, v in diagram.overrides.items():
@@ -144,6 +151,7 @@ def evaluate_context(diagram: Diagram, probs: ProblemList) -> dict[str, Any]:
             where = Where(diagram.path, lines.get(k))
             src = "--set " if lines.get(k) is None and k in diagram.overrides else ""
             probs.add(where, f"{src}context '{k}': {exc}")
+            failed.add(k)
             continue
         exprs[k] = e
         deps[k] = e[1]
@@ -161,16 +169,32 @@ def evaluate_context(diagram: Diagram, probs: ProblemList) -> dict[str, Any]:
         path = " -> ".join([a for a, _ in cyc] + [cyc[0][0]])
         probs.add(Where(diagram.path, lines.get(cyc[0][0])),
                   f"context entries refer to each other in a circle: {path}")
+        failed.update(raw)
         return values
     for k in order:
         fn, ds = exprs[k]
         if any(d not in values for d in ds):
+            failed.add(k)          # depends on an entry whose problem is reported
             continue
         try:
             values[k] = fn(values)
         except (ArithmeticError, ValueError, TypeError, ExpressionError) as exc:
             probs.add(Where(diagram.path, lines.get(k)), f"context '{k}': cannot evaluate: {exc}")
+            failed.add(k)
+    failed.update(set(raw) - set(values) - set(exprs))
     return values
+
+
+def _names_used(raw) -> set[str]:
+    """The names an unevaluated value refers to (empty if it does not parse)."""
+    if isinstance(raw, str):
+        try:
+            return set(compile_expression(raw, None).names)
+        except ExpressionError:
+            return set()
+    if isinstance(raw, (tuple, list)):
+        return set().union(*(_names_used(x) for x in raw)) if raw else set()
+    return set()
 
 
 def _compile_value(v, names):
@@ -223,7 +247,8 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     path = diagram.path
     W = lambda line=None, block=None, port=None: Where(path, line, block, port)  # noqa: E731
 
-    context = evaluate_context(diagram, probs)
+    failed_ctx: set[str] = set()
+    context = evaluate_context(diagram, probs, failed_ctx)
     solver = _solver_settings(diagram, context, probs)
 
     # ---- blocks ------------------------------------------------------------------------
@@ -242,6 +267,10 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
             probs.add(W(spec.line, spec.name), f"unknown block type '{spec.type}'{hint}")
             continue
         values, ok = {}, True
+        if failed_ctx and any(_names_used(v) & failed_ctx for v in spec.params.values()):
+            # uses a context entry whose problem is reported: nothing more to say here
+            # (and no "unknown name" for a name the context does have)
+            continue
         declared = {q.name for q in cls.parameters}
         for k in spec.params:
             if k not in declared:
@@ -271,7 +300,13 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 v = _eval_param(q, raw, context)
                 v = convert_param(q, v)
             except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
-                probs.add(W(line, spec.name), f"parameter '{q.name}': {exc}")
+                if isinstance(exc, ExpressionError) and isinstance(raw, str) and \
+                        q.kind in ("float", "vector", "matrix", "int"):
+                    probs.add(W(line, spec.name),
+                              f"parameter '{q.name}' must be a number (or an expression of "
+                              f"context names), got the text '{raw}': {exc}")
+                else:
+                    probs.add(W(line, spec.name), f"parameter '{q.name}': {exc}")
                 ok = False
                 continue
             err = q.check_value(v)
@@ -330,6 +365,9 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         return None
 
     driver: dict[tuple[int, int], tuple[int, int, int | None]] = {}  # (b, in) -> (b, out, line)
+    # inputs a link was written for whose source has a problem of its own (reported): they are
+    # not also "not connected"
+    attempted: set[tuple[int, int]] = set()
     for link in diagram.links:
         si = find_block(link.src)
         so = None
@@ -340,6 +378,8 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
             if di is None:
                 continue
             dp = port_of(d, [p.name for p in instances[di][1].inputs], "input")
+            if dp is not None and (so is None or si is None):
+                attempted.add((di, dp))
             if dp is None or so is None or si is None:
                 continue
             key = (di, dp)
@@ -355,13 +395,14 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
 
     for i, (spec, blk, _) in enumerate(instances):
         for j, ip in enumerate(blk.inputs):
-            if (i, j) not in driver:
+            if (i, j) not in driver and (i, j) not in attempted:
                 probs.add(W(spec.line, spec.name, ip.name),
                           "input is not connected (add a link '... -> "
                           f"{spec.name}.{ip.name}')")
 
     ev_drivers: dict[tuple[int, int], list[tuple[int, int]]] = {}
     event_targets: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    attempted_ev: set[tuple[int, int]] = set()
     for link in diagram.events:
         si = find_block(link.src)
         so = None
@@ -372,13 +413,15 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
             if di is None:
                 continue
             dp = port_of(d, instances[di][1].event_inputs, "event input")
+            if dp is not None and (so is None or si is None):
+                attempted_ev.add((di, dp))
             if dp is None or so is None or si is None:
                 continue
             ev_drivers.setdefault((di, dp), []).append((si, so))
             event_targets.setdefault((si, so), []).append((di, dp))
     for i, (spec, blk, _) in enumerate(instances):
         for j, name in enumerate(blk.event_inputs):
-            if (i, j) not in ev_drivers:
+            if (i, j) not in ev_drivers and (i, j) not in attempted_ev:
                 probs.add(W(spec.line, spec.name, name),
                           f"event input '{name}' is not activated (add an event link "
                           f"'clock -> {spec.name}' under 'events:')")

@@ -69,6 +69,8 @@ _CMPOPS = {
     ast.GtE: lambda a, b: a >= b, ast.Eq: lambda a, b: a == b, ast.NotEq: lambda a, b: a != b,
 }
 
+_OP_TEXT = {ast.Is: "is", ast.IsNot: "is not", ast.In: "in", ast.NotIn: "not in"}
+
 Env = Mapping[str, Any]
 Node = Callable[[Env, Any, Any], Any]  # (env, modes, surfaces) -> value
 
@@ -106,10 +108,12 @@ class _Compiler:
         self.zc = zero_crossing
         self.names: set[str] = set()
         self.n_surf = 0
+        #: blanks before the text (it is parsed stripped; columns count from the original)
+        self.lead = len(text) - len(text.lstrip())
 
     def fail(self, node, msg):
         col = getattr(node, "col_offset", None)
-        where = f" at column {col + 1}" if col is not None else ""
+        where = f" at column {col + 1 + self.lead}" if col is not None else ""
         raise ExpressionError(f"in expression '{self.text}'{where}: {msg}")
 
     def surface(self) -> int:
@@ -195,6 +199,9 @@ class _Compiler:
         if len(node.ops) != 1:
             self.fail(node, "chained comparisons are not allowed; use 'and'")
         op = type(node.ops[0])
+        if op not in _CMPOPS:
+            self.fail(node, f"operator '{_OP_TEXT.get(op, op.__name__)}' is not allowed "
+                            "(comparisons are < <= > >= == !=)")
         a, b = self.build(node.left), self.build(node.comparators[0])
         cmp = _CMPOPS[op]
         if not self.zc:
@@ -220,9 +227,28 @@ class _Compiler:
 
     def n_BoolOp(self, node):
         vals = [self.build(v) for v in node.values]
-        if isinstance(node.op, ast.And):
-            return lambda env, m, s: _as_float(all(bool(v(env, m, s)) for v in vals))
-        return lambda env, m, s: _as_float(any(bool(v(env, m, s)) for v in vals))
+        is_and = isinstance(node.op, ast.And)
+        combine = np.logical_and if is_and else np.logical_or
+
+        def boolop(env, m, s):
+            if s is None:   # short-circuit while the operands are scalars
+                out = None
+                for v in vals:
+                    x = v(env, m, s)
+                    if out is None:
+                        out = x
+                    else:
+                        out = combine(out, x)
+                    if np.ndim(out) == 0 and bool(out) != is_and:
+                        break
+            else:           # zero crossings: keep every operand's surfaces current
+                xs = [v(env, m, s) for v in vals]
+                out = xs[0]
+                for x in xs[1:]:
+                    out = combine(out, x)
+            return _as_float(np.asarray(np.asarray(out, dtype=bool), dtype=float)
+                             if np.ndim(out) else bool(out))
+        return boolop
 
     def n_IfExp(self, node):
         c, a, b = self.build(node.test), self.build(node.body), self.build(node.orelse)
@@ -312,8 +338,12 @@ def compile_expression(text: str, allowed: set[str] | frozenset[str] | None = No
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
-        raise ExpressionError(f"in expression '{text}': syntax error at column "
-                              f"{(exc.offset or 0)}: {exc.msg}") from None
+        lead = len(text) - len(text.lstrip())
+        col = exc.offset if exc.offset and exc.offset > 0 else len(text.strip()) + 1
+        col = min(col, len(text.strip()) + 1) + lead
+        what = "empty expression" if not text.strip() else exc.msg
+        raise ExpressionError(f"in expression '{text}': syntax error at column {col}: "
+                              f"{what}") from None
     c = _Compiler(text, set(allowed) if allowed is not None else None,
                   functions if functions is not None else FUNCTIONS, zero_crossing)
     root = c.build(tree)

@@ -54,8 +54,8 @@ class Stats:
     rhs_evaluations: int = 0
     output_passes: int = 0
     events: int = 0
-    cold_restarts: int = 0
-    hot_restarts: int = 0
+    restarts: int = 0          # solver re-initialised after a discontinuity (critical event)
+    continuations: int = 0     # solver continued past a harmless event
     zero_crossings: int = 0
     breakpoints: int = 0
     root_find_evaluations: int = 0
@@ -332,23 +332,31 @@ class Run:
         s = float(np.sum(x)) + float(np.sum(self.sig))
         if s - s == 0.0:   # finite sum: every entry finite (NaN/Inf make s - s NaN)
             return
-        if not np.all(np.isfinite(x)):
-            for cb in self.m.blocks:
-                if cb.x.stop > cb.x.start and not np.all(np.isfinite(x[cb.x])):
-                    raise SimulationError("its continuous state became non-finite "
-                                          f"({_fmt(x[cb.x])}); the system is unstable or "
-                                          "the solver diverged", t, cb.name)
-        if not np.all(np.isfinite(self.sig)):
-            for c in self.all_calls:
-                cb = self.m.blocks[c[0]]
-                for j, sl in c[4]:
-                    v = self.sig[sl]
-                    if not np.all(np.isfinite(v)):
-                        srcs_ok = all(np.all(np.isfinite(self.sig[s])) for s in c[3])
-                        why = " (its inputs are finite)" if srcs_ok else ""
+        # the first block, in the compiled order, whose output is bad while its inputs and
+        # its own state are fine produced the bad value
+        for c in self.all_calls:
+            cb = self.m.blocks[c[0]]
+            for j, sl in c[4]:
+                v = self.sig[sl]
+                if not np.all(np.isfinite(v)):
+                    ins_ok = all(np.all(np.isfinite(self.sig[s_])) for s_ in c[3])
+                    own_ok = np.all(np.isfinite(x[cb.x]))
+                    if ins_ok and own_ok:
                         raise SimulationError(f"output '{cb.block.outputs_[j].name}' is "
-                                              f"{_fmt(v)}{why}", t, cb.name,
+                                              f"{_fmt(v)} (its inputs are finite)", t, cb.name,
                                               cb.block.outputs_[j].name)
+        for cb in self.m.blocks:
+            if cb.x.stop > cb.x.start and not np.all(np.isfinite(x[cb.x])):
+                raise SimulationError("its continuous state became non-finite "
+                                      f"({_fmt(x[cb.x])}); the system is unstable or "
+                                      "the solver diverged", t, cb.name)
+        for c in self.all_calls:
+            cb = self.m.blocks[c[0]]
+            for j, sl in c[4]:
+                if not np.all(np.isfinite(self.sig[sl])):
+                    raise SimulationError(f"output '{cb.block.outputs_[j].name}' is "
+                                          f"{_fmt(self.sig[sl])}", t, cb.name,
+                                          cb.block.outputs_[j].name)
 
     # -- events ---------------------------------------------------------------------------
     def _plan(self, fired: frozenset, recording: bool) -> _Plan:
@@ -692,16 +700,27 @@ class Run:
         return None
 
     def _stiffest_block(self, t, y):
+        """The block to blame for a solver failure: the state that moves fastest, or, when
+        what drives it comes from a stateless source (1/(1-t) near its pole), that source."""
         try:
-            dx = self._rhs(t, np.asarray(y, dtype=float))
+            y = np.asarray(y, dtype=float)
+            dx = self._rhs(t, y)
             scale = np.abs(dx) / (1.0 + np.abs(y))
             i = int(np.nanargmax(np.where(np.isfinite(scale), scale, np.inf)))
-            for cb in self.m.blocks:
-                if cb.x.start <= i < cb.x.stop:
-                    return cb.name
+            blocks = self.m.blocks
+            owner = next(cb for cb in blocks if cb.x.start <= i < cb.x.stop)
+            cur, seen = owner, {owner.index}
+            while cur.in_src:
+                mags = [float(np.max(np.abs(self.sig[s]))) if s.stop > s.start else 0.0
+                        for s in cur.in_src]
+                src = blocks[cur.in_src_block[int(np.argmax(mags))]]
+                if src.index in seen or src.x.stop > src.x.start:
+                    return owner.name        # a loop through states: the state's block
+                seen.add(src.index)
+                cur = src
+            return cur.name if cur is not owner else owner.name
         except Exception:
             return None
-        return None
 
     # -- the run --------------------------------------------------------------------------
     def run(self) -> Result:
@@ -717,8 +736,8 @@ class Run:
                 error = SimulationError("interrupted", self.t)
         st = self.stats
         st.wall_time = _time.perf_counter() - wall0
-        st.cold_restarts = self.integ.cold_restarts
-        st.hot_restarts = self.integ.hot_restarts
+        st.restarts = self.integ.restarts
+        st.continuations = self.integ.continuations
         t, sigs = self.rec.arrays()
         st.recorded_samples = int(t.size)
         return Result(t=t, signals=sigs, stats=st, status=status, error=error, t_end=self.t,

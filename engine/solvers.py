@@ -16,8 +16,10 @@ existing object instead:
 - LSODA: ``istate = 1`` on the same ODEPACK work arrays (LSODA then restarts at order 1 and
   chooses its own first step, exactly a cold restart), new ``tcrit``;
 - RK45 / DOP853 / RK4: new ``t``, ``y`` and the first-same-as-last derivative ``f`` recomputed
-  (the cache that must be refreshed after a jump); the step size is kept (a hot restart: error
-  control shrinks it if the jump demands);
+  (the cache that must be refreshed after a jump, diffrax's ``made_jump``); the step size is
+  kept rather than chosen afresh (error control shrinks it if the jump demands). So for RK45
+  and DOP853 the steps after a restart can differ from a new solver's; LSODA, Radau, BDF and
+  RK4 restart exactly as a new solver would (``tests/test_solvers.py``);
 - Radau / BDF: a new solver object (their Jacobian and history would need several private
   fields reset; they are for stiff diagrams without fast clocks).
 
@@ -143,8 +145,8 @@ class Integrator:
         self.step_size = step if step is not None else (
             max_step if math.isfinite(max_step) else 1e-3)
         self.s = None
-        self.cold_restarts = 0
-        self.hot_restarts = 0
+        self.restarts = 0        # re-initialised after a discontinuity
+        self.continuations = 0   # continued past a harmless event (hot)
         self.nsteps = 0
         self._nfev_done = 0
 
@@ -169,9 +171,9 @@ class Integrator:
             if s is not None:
                 self._nfev_done += getattr(s, "nfev", 0)
             self.s = self._new(t, y, t_bound)
-            self.cold_restarts += s is not None
+            self.restarts += s is not None
             return
-        self.cold_restarts += 1
+        self.restarts += 1
         if self.method == "LSODA":
             ls = s._lsoda_solver
             integ = ls._integrator
@@ -189,7 +191,7 @@ class Integrator:
     def extend(self, t_bound: float) -> None:
         """Continue from the current point to a later bound (nothing jumped)."""
         s = self.s
-        self.hot_restarts += 1
+        self.continuations += 1
         if isinstance(s, LSODA):
             s._lsoda_solver._integrator.rwork[0] = t_bound
         s.t_bound = t_bound
@@ -215,9 +217,19 @@ class Integrator:
     def step(self) -> None:
         """One step; raises :class:`SolverFailure` with the solver's message."""
         s = self.s
-        msg = s.step()
+        t_before = s.t
+        try:
+            msg = s.step()
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            # implicit methods factorise the Jacobian: non-finite values fail there
+            raise SolverFailure(f"{type(exc).__name__}: {exc}") from None
         if s.status == "failed":
             raise SolverFailure(msg or "the solver failed")
+        if not s.t > t_before:
+            # LSODA reports success with a zero step once the state overflows, or near a
+            # singularity where t + h rounds to t: never accept a step that does not advance
+            raise SolverFailure(f"the step size underflowed at t = {t_before!r} (the state "
+                                "grows without bound or the derivative is singular)")
         self.nsteps += 1
         # LSODA can stop a rounding error short of tcrit: land on the bound exactly
         if s.t < s.t_bound and s.t_bound - s.t <= 1e-12 * max(1.0, abs(s.t_bound)):
