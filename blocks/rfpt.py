@@ -11,11 +11,12 @@ def sigma_sat(x):
     return np.clip(x, -1.0, 1.0)
 
 
-_SIGMAS = {
-    "sat": sigma_sat,
-    "sigma2": lambda x: x / (1.0 + np.abs(x)),
-    "tanh": np.tanh,
-}
+def sigma2(x):
+    """σ₂(x) = x / (1 + |x|)."""
+    return x / (1.0 + np.abs(x))
+
+
+_SIGMAS = {"sat": sigma_sat, "sigma2": sigma2, "tanh": np.tanh}
 
 
 class RFPTDeformer(Block):

@@ -293,7 +293,13 @@ def params_type(block_cls: type[Block]) -> type:
     key = (block_cls, names)
     t = _PARAM_TYPES.get(key)
     if t is None:
-        t = collections.namedtuple(f"{block_cls.__name__}Params", names)
+        # registered under a unique module-level name so that instances pickle (sweeps send
+        # compiled models to worker processes)
+        tname = "_P_" + "".join(c if c.isalnum() else "_" for c in
+                                f"{block_cls.__module__}_{block_cls.__qualname__}")
+        t = collections.namedtuple(tname, names)
+        t.__module__ = __name__
+        globals()[tname] = t
         _PARAM_TYPES[key] = t
     return t
 

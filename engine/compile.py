@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from types import MappingProxyType
+from .frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
 import networkx as nx
@@ -109,6 +109,7 @@ class Model:
     graph: nx.DiGraph
     rhs_blocks: frozenset            # CONT blocks needed to evaluate derivatives
     by_name: Mapping[str, int]
+    figures: list = field(default_factory=list)   # engine.figures.FigureSpec
 
     @property
     def n_x(self) -> int:
@@ -650,9 +651,13 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         if isinstance(d, bool) or not isinstance(d, int) or d < 1:
             probs.add(W(diagram.record_line), f"record: 'decimate' must be an integer >= 1, "
                                               f"got {d!r}")
+    from .figures import parse_figures
+    figures, fprobs = parse_figures(diagram.figures, diagram.figure_lines, path,
+                                    {r.name for r in record} | set(context))
+    probs.problems.extend(fprobs)
     probs.raise_if_any()
 
-    return Model(
+    return Model(figures=figures,
         diagram=diagram, context=MappingProxyType(context), blocks=cblocks, n_sig=n_sig,
         x0=np.concatenate(x_parts) if x_parts else np.zeros(0),
         z0=np.concatenate(z_parts) if z_parts else np.zeros(0),
@@ -723,8 +728,9 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
             continue
         if k in ("rtol", "atol", "max_step", "first_step", "step", "time_tolerance") and \
                 not val > 0:
-            probs.add(Where(diagram.path, line), f"solver setting '{k}' must be > 0, got "
-                                                 f"{val:g}")
+            where = "" if line else " (given on the command line)"
+            probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be > 0, "
+                                                 f"got {val:g}")
             continue
         if k in ("final_time", "start_time") and not math.isfinite(val):
             probs.add(Where(diagram.path, line), f"solver setting '{k}' must be finite")

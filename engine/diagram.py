@@ -32,7 +32,7 @@ import hashlib
 import os
 import re
 from dataclasses import dataclass, field, replace
-from types import MappingProxyType
+from .frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
 from .errors import DiagramError, ProblemList, Where
@@ -40,7 +40,7 @@ from .yamlio import LMap, LSeq, load_yaml
 
 FORMAT_VERSION = 1
 TOP_KEYS = ("blocksim", "title", "description", "context", "blocks", "links", "events",
-            "solver", "record")
+            "solver", "record", "figures")
 SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "first_step", "step", "final_time",
                "start_time", "time_tolerance")
 RECORD_KEYS = ("on", "every", "signals", "decimate")
@@ -94,6 +94,9 @@ class Diagram:
     record: tuple[tuple[str, PortRef], ...]
     record_line: int | None = None
     overrides: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    #: the ``figures:`` section as written (checked by the compile step, engine/figures.py)
+    figures: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    figure_lines: Mapping[str, int] = field(default_factory=lambda: MappingProxyType({}))
 
     def where(self, line: int | None = None, block: str | None = None,
               port: str | None = None) -> Where:
@@ -111,9 +114,13 @@ class Diagram:
         new_over = dict(self.overrides)
         new_over.update(overrides or {})
         new_solver = dict(self.solver)
-        new_solver.update({k: v for k, v in (solver or {}).items() if v is not None})
+        given = {k: v for k, v in (solver or {}).items() if v is not None}
+        new_solver.update(given)
+        # a setting given on the command line has no line in the file
+        lines = {k: v for k, v in self.solver_lines.items() if k not in given}
         return replace(self, overrides=MappingProxyType(new_over),
-                       solver=MappingProxyType(new_solver))
+                       solver=MappingProxyType(new_solver),
+                       solver_lines=MappingProxyType(lines))
 
 
 def load(path: str | os.PathLike) -> Diagram:
@@ -268,6 +275,12 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
                 if pr is not None:
                     record.append((rname, pr))
 
+    figs = data.get("figures") or LMap()
+    if not isinstance(figs, LMap):
+        probs.add(W(data.line_of("figures")), "'figures' must be a mapping name: {title, "
+                                              "panels, ...}")
+        figs = LMap()
+
     title = data.get("title") or (os.path.splitext(os.path.basename(path))[0] if path
                                   else "diagram")
     probs.raise_if_any()
@@ -277,7 +290,9 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
         blocks=tuple(blocks), links=tuple(links), events=tuple(events),
         solver=MappingProxyType(solver), solver_lines=MappingProxyType(solver_lines),
         record_mode=MappingProxyType(record_mode), record=tuple(record),
-        record_line=getattr(rec_raw, "line", None))
+        record_line=getattr(rec_raw, "line", None),
+        figures=MappingProxyType({k: _freeze(v) for k, v in figs.items()}),
+        figure_lines=MappingProxyType({k: figs.line_of(k) for k in figs}))
 
 
 _ARROW = re.compile(r"\s*->\s*")

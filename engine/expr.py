@@ -99,6 +99,10 @@ class Expression:
     def __repr__(self) -> str:  # pragma: no cover - debugging aid
         return f"Expression({self.text!r})"
 
+    def __reduce__(self):
+        # the closure tree does not pickle; the text does (recompiled, with the names it uses)
+        return (_recompile, (self.text, tuple(sorted(self.names)), self.n_surfaces > 0))
+
 
 class _Compiler:
     def __init__(self, text: str, allowed: set[str] | None, functions, zero_crossing: bool):
@@ -348,6 +352,10 @@ def compile_expression(text: str, allowed: set[str] | frozenset[str] | None = No
                   functions if functions is not None else FUNCTIONS, zero_crossing)
     root = c.build(tree)
     return Expression(text, frozenset(c.names), c.n_surf, root)
+
+
+def _recompile(text, names, zero_crossing):
+    return compile_expression(text, set(names) | set(CONSTANTS), zero_crossing)
 
 
 def evaluate(text: str, env: Env | None = None) -> Any:
