@@ -14,17 +14,11 @@ never as a traceback.
 from __future__ import annotations
 
 import argparse
-import dataclasses
-import inspect
 import sys
 import time
 from pathlib import Path
-from types import MappingProxyType
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
-
-PALETTE_ORDER = ("sources", "math", "nonlinear", "continuous", "discrete", "delay", "sinks")
-
 
 # -- argument parsing -----------------------------------------------------------------------
 def _assignment(text: str) -> tuple[str, str]:
@@ -79,7 +73,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory (default: runs/<diagram file stem>, relative to "
                         "the current directory)")
     r.add_argument("--plot", action="store_true",
-                   help="also plot the recorded signals (signals.png, signals-2.png, ...)")
+                   help="also plot the recorded signals (signals.png, signals-2.png, ...) and "
+                        "the diagram's figures that this run provides (its figures: section)")
+    r.add_argument("--figures", action="store_true",
+                   help="make every figure of the diagram's figures: section: this run, plus "
+                        "one run per other context a figure asks for (implies --plot)")
     r.set_defaults(func=cmd_run)
 
     v = sub.add_parser("validate", help="check a diagram without running it",
@@ -105,6 +103,9 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--out", metavar="PNG",
                    help="image file (default: runs/<diagram file stem>/diagram.png)")
     d.set_defaults(func=cmd_draw)
+
+    from engine import sweep_cli      # blocksim sweep / plot-sweep (studies)
+    sweep_cli.register(sub, add_set)
     return p
 
 
@@ -130,9 +131,6 @@ def _load_model(args):
     overrides = dict(args.sets)
     if overrides or solver:
         diagram = diagram.with_overrides(overrides, solver)
-        # settings from the command line have no line in the file
-        lines = {k: v for k, v in diagram.solver_lines.items() if k not in solver}
-        diagram = dataclasses.replace(diagram, solver_lines=MappingProxyType(lines))
     return compile_diagram(diagram), overrides
 
 
@@ -185,12 +183,18 @@ def cmd_run(args) -> int:
                           command=["blocksim"] + list(args.argv),
                           wall_time=time.perf_counter() - wall0)
     written = [p.name for p in paths.values()]
-    if args.plot:
+    if args.plot or args.figures:
+        from engine.figures import draw_figures
         from engine.plotting import plot_signals
         pngs = plot_signals(result, out_dir, model)
+        pngs += draw_figures(model.figures, result, model.context, out_dir)
         written += [p.name for p in pngs]
         update_run_info(paths["json"], plots=[p.name for p in pngs],
                         wall_time=time.perf_counter() - wall0)
+    if args.figures:
+        failed = _figure_runs(args, model, overrides, out_dir, written)
+        if failed and result.error is None:
+            return EXIT_FAILED
     st = result.stats
     status = result.status if result.ok else f"{result.status} at t = {result.t_end:.9g}"
     print(f"{status}: {st.recorded_samples} samples, {st.steps} steps, {st.events} events, "
@@ -202,6 +206,45 @@ def cmd_run(args) -> int:
         _err(result.error)
         return EXIT_FAILED
     return EXIT_OK
+
+
+def _figure_runs(args, model, overrides, out_dir, written) -> bool:
+    """The other runs the diagram's figures need: one per distinct figure context that this
+    run does not provide, written to ``out_dir/<name=value,...>/``; their figures go into
+    ``out_dir`` with the others. Returns whether one of them failed."""
+    from engine.compile import compile_diagram
+    from engine.figures import draw_figures, matches
+    from engine.results import write_results
+    from engine.simulate import simulate
+
+    todo = []
+    for fig in model.figures:
+        if not matches(fig, model.context) and fig.context not in todo:
+            todo.append(fig.context)
+    failed = False
+    for ctx in todo:
+        name = ",".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                        for k, v in ctx.items())
+        d = model.diagram.with_overrides({**overrides, **{k: v for k, v in ctx.items()}})
+        m = compile_diagram(d)
+        print(f"figure run {name} ...", flush=True)
+        bar = Progress()
+        try:
+            res = simulate(m, progress=bar)
+        finally:
+            bar.clear()
+        write_results(out_dir / name, res, m, overrides={**overrides, **ctx},
+                      command=["blocksim"] + list(args.argv) + [f"(figure run {name})"],
+                      wall_time=res.stats.wall_time)
+        pngs = draw_figures([f for f in m.figures if f.context == ctx], res, m.context,
+                            out_dir)
+        written += [p.name for p in pngs]
+        print(f"  {res.status}: {res.stats.recorded_samples} samples, {res.stats.wall_time:.3g}"
+              f" s -> {out_dir / name}/; figures {', '.join(p.name for p in pngs)}")
+        if res.error is not None:
+            _err(res.error)
+            failed = True
+    return failed
 
 
 def cmd_validate(args) -> int:
@@ -235,192 +278,8 @@ def cmd_draw(args) -> int:
     return EXIT_OK
 
 
-# -- the palette -----------------------------------------------------------------------------
-def _size_text(size) -> str:
-    if isinstance(size, int):
-        return str(size)
-    if size is None:
-        return "inherited"
-    if isinstance(size, str):
-        return f"size of {size}"
-    return "computed"
-
-
-def _example_value(q):
-    """A value inside ``q``'s bounds, to instantiate a block whose parameter is required."""
-    if q.kind in ("float", "vector", "matrix", "int"):
-        v = (q.min + 1) if q.min is not None else (min(q.max, 1) if q.max is not None else 1)
-        return int(v) if q.kind == "int" else float(v)
-    if q.kind == "expr":
-        return "0"
-    if q.kind == "choice":
-        return q.choices[0] if q.choices else None
-    if q.kind == "bool":
-        return False
-    return "x"
-
-
-def block_ports(cls):
-    """``(ports, exact)``: the ports of ``cls`` built with default parameters (``exact``), or
-    with example values for required ones (not exact), or ``None`` when that fails."""
-    from engine.block import convert_param, make_params
-
-    exact = all(not q.required for q in cls.parameters)
-    try:
-        values = {}
-        for q in cls.parameters:
-            raw = _example_value(q) if q.required else q.default
-            values[q.name] = convert_param(q, tuple(raw) if isinstance(raw, list) else raw)
-        blk = cls("example", make_params(cls, values), {})
-    except Exception:
-        return None, exact
-    ports = {
-        "inputs": [(i.name, _size_text(i.size)) for i in blk.inputs],
-        "outputs": [(o.name, _size_text(o.size) +
-                     ("" if o.depends_on is None else
-                      (", not direct feedthrough" if not o.depends_on else
-                       f", depends directly on {', '.join(o.depends_on)}")))
-                    for o in blk.outputs_],
-        "event inputs": list(blk.event_inputs),
-        "event outputs": list(blk.event_outputs),
-    }
-    return ports, exact
-
-
-def _default_text(q) -> str:
-    if q.required:
-        return "required"
-    d = q.default
-    if isinstance(d, bool):
-        return "true" if d else "false"
-    if isinstance(d, float):
-        return f"{d:g}"
-    if isinstance(d, (list, tuple)):
-        return "[" + ", ".join(str(x) for x in d) + "]"
-    return str(d)
-
-
-def _grouped(reg):
-    groups: dict[str, list] = {}
-    for name in reg.names():
-        cls = reg.get(name)
-        groups.setdefault(cls.category, []).append(cls)
-    order = [c for c in PALETTE_ORDER if c in groups] + sorted(set(groups) - set(PALETTE_ORDER))
-    return [(c, groups[c]) for c in order]
-
-
-def _port_lines(cls) -> list[str]:
-    ports, exact = block_ports(cls)
-    if ports is None:
-        return ["ports depend on parameters"]
-    lines = []
-    for kind in ("inputs", "outputs"):
-        items = ports[kind]
-        txt = ", ".join(f"{n} ({s})" for n, s in items) if items else "none"
-        lines.append(f"{kind}: {txt}")
-    for kind in ("event inputs", "event outputs"):
-        if ports[kind]:
-            lines.append(f"{kind}: {', '.join(ports[kind])}")
-    if not exact:
-        lines.append("(ports shown for example values of the required parameters; they may "
-                     "depend on the parameters)")
-    return lines
-
-
-def _param_line(q) -> str:
-    bits = [q.kind, f"default {_default_text(q)}" if not q.required else "required"]
-    if q.bounds_text():
-        bits.append(q.bounds_text())
-    if q.kind == "choice" and q.choices:
-        bits.append("one of " + ", ".join(map(str, q.choices)))
-    if q.unit:
-        bits.append(f"[{q.unit}]")
-    return f"{q.name} ({'; '.join(bits)})" + (f": {q.doc}" if q.doc else "")
-
-
-def _doc_body(cls) -> str:
-    doc = inspect.cleandoc(cls.__doc__ or "")
-    return doc.split("\n", 1)[1].strip() if "\n" in doc else ""
-
-
-def palette_text(reg, one=None) -> str:
-    out = []
-    groups = [(one.category, [one])] if one is not None else _grouped(reg)
-    for cat, classes in groups:
-        if one is None:
-            out.append(f"{cat}:")
-        for cls in classes:
-            xcos = f"  [Xcos: {cls.xcos}]" if cls.xcos else ""
-            out.append(f"  {cls.type_name} - {cls.summary()}{xcos}")
-            if one is not None and _doc_body(cls):
-                out.append("")
-                out.extend("    " + ln if ln else "" for ln in _doc_body(cls).splitlines())
-                out.append("")
-            out.extend(f"    {ln}" for ln in _port_lines(cls))
-            if cls.parameters:
-                out.append("    parameters:")
-                out.extend(f"      {_param_line(q)}" for q in cls.parameters)
-            else:
-                out.append("    parameters: none")
-        if one is None:
-            out.append("")
-    return "\n".join(out).rstrip() + "\n"
-
-
-def _md(text) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
-
-
-def palette_markdown(reg) -> str:
-    out = ["# Block reference", "",
-           "Generated by `blocksim blocks --markdown`; do not edit by hand.", ""]
-    groups = _grouped(reg)
-    for cat, classes in groups:
-        out.append(f"- **{cat}**: " + ", ".join(f"[`{c.type_name}`](#{c.type_name})"
-                                                for c in classes))
-    out.append("")
-    for cat, classes in groups:
-        out += [f"## {cat.capitalize()}", ""]
-        for cls in classes:
-            out += [f'<a id="{cls.type_name}"></a>', "", f"### `{cls.type_name}`: "
-                    f"{cls.summary()}", ""]
-            if cls.xcos:
-                out += [f"Mirrors Xcos `{cls.xcos}`.", ""]
-            body = _doc_body(cls)
-            if body:
-                out += ["```text", body, "```", ""]
-            ports, exact = block_ports(cls)
-            if ports is None:
-                out += ["Ports depend on the parameters.", ""]
-            else:
-                rows = [("input", n, s) for n, s in ports["inputs"]] + \
-                       [("output", n, s) for n, s in ports["outputs"]] + \
-                       [("event input", n, "") for n in ports["event inputs"]] + \
-                       [("event output", n, "") for n in ports["event outputs"]]
-                if rows:
-                    out += ["| port | name | size |", "|---|---|---|"]
-                    out += [f"| {k} | `{n}` | {_md(s)} |" for k, n, s in rows]
-                else:
-                    out.append("No ports.")
-                if not exact:
-                    out += ["", "*Ports shown for example values of the required "
-                                "parameters.*"]
-                out.append("")
-            if cls.parameters:
-                out += ["| parameter | kind | default | bounds | unit | description |",
-                        "|---|---|---|---|---|---|"]
-                for q in cls.parameters:
-                    bounds = q.bounds_text() or (
-                        "one of " + ", ".join(map(str, q.choices)) if q.choices else "")
-                    out.append(f"| `{q.name}` | {q.kind} | {_md(_default_text(q))} | "
-                               f"{_md(bounds)} | {_md(q.unit)} | {_md(q.doc)} |")
-            else:
-                out.append("No parameters.")
-            out.append("")
-    return "\n".join(out).rstrip() + "\n"
-
-
 def cmd_blocks(args) -> int:
+    from engine.palette_doc import palette_markdown, palette_text
     from engine.registry import default_registry
 
     reg = default_registry()

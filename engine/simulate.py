@@ -189,6 +189,9 @@ class Run:
                                 max_step, s.get("first_step"), s.get("step"))
         self.need_step_pass = bool(self.n_zc or self.cont_lines or
                                    (self.rec.active and self.rec.mode != "on"))
+        # with only a grid recorder, a step needs the outputs only when a grid point is due
+        self.grid_only = not (self.n_zc or self.cont_lines) and self.rec.active and \
+            self.rec.mode == "every"
 
         # clocks
         self.sources = []   # [(src key, period, offset)]
@@ -615,7 +618,8 @@ class Run:
             if not np.all(np.isfinite(xb)):
                 self._check_finite(b, xb)
             end_is_event = b >= t_target and t_target < self.tf
-            if self.need_step_pass:
+            if self.need_step_pass and not (
+                    self.grid_only and self.rec.grid_time(self.rec._k) > b + self.ttol):
                 self._pass(self.cont_calls, b, xb)
                 dense = None
                 if self.n_zc:

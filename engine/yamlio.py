@@ -43,20 +43,27 @@ class _Loader(yaml.SafeLoader):
 
 
 def _construct_mapping(loader, node, deep=False):
-    loader.flatten_mapping(node)
+    n_explicit = sum(1 for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge")
+    loader.flatten_mapping(node)       # pairs merged in by `<<: *anchor` come first
+    n_merged = len(node.value) - n_explicit
     m = LMap()
     m.line = node.start_mark.line + 1
-    for key_node, value_node in node.value:
+    from_merge: set = set()            # keys an explicit key may override
+    for i, (key_node, value_node) in enumerate(node.value):
         key = loader.construct_object(key_node, deep=True)
         try:
             hash(key)
         except TypeError:
             raise DiagramError(Problem(Where(loader.name, key_node.start_mark.line + 1),
                                        f"a mapping key must be a plain value, got {key!r}"))
-        if key in m:
+        if i >= n_merged and key in m and key not in from_merge:
             raise DiagramError(Problem(
                 Where(loader.name, key_node.start_mark.line + 1),
                 f"duplicate key '{key}' (first defined at line {m.lines[key]})"))
+        if i < n_merged:
+            from_merge.add(key)
+        else:
+            from_merge.discard(key)
         m[key] = loader.construct_object(value_node, deep=True)
         m.lines[key] = key_node.start_mark.line + 1
     return m
