@@ -5,7 +5,8 @@
     (y,) = call_outputs(blk, p, [1.0, 2.0])
 
 ``instantiate`` converts and checks parameter values as a diagram would (defaults filled in),
-builds the block, and sets the port sizes the compile step would have resolved.
+builds the block, and sets the port sizes the compile step would have resolved: the fixed
+sizes the block declares, and those given in ``sizes`` for inherited ports.
 """
 from __future__ import annotations
 
@@ -28,7 +29,10 @@ def instantiate(cls: type[Block], sizes: dict[str, int] | None = None, /,
         raise TypeError(f"unknown parameters for {cls.type_name}: {sorted(unknown)}")
     p = make_params(cls, vals)
     blk = cls("b", p, context=context or {})
-    blk.sizes = dict(sizes or {})
+    # ports declared with a fixed size get it; ``sizes`` gives (or overrides) the others
+    declared = {port.name: port.size for port in blk.inputs + blk.outputs_
+                if isinstance(port.size, int)}
+    blk.sizes = {**declared, **dict(sizes or {})}
     return blk, p
 
 

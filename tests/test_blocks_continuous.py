@@ -6,18 +6,13 @@ from scipy.linalg import expm
 
 import blocksim
 from blocks.continuous import StateSpace, TransferFunction
-from engine.block import convert_param, make_params
+from engine.testing import instantiate
 from engine.errors import DiagramError, ParameterError
 
 Z0 = np.zeros(0)
 
 
-def make(cls, port_sizes=None, /, **values):
-    vals = {q.name: convert_param(q, values.get(q.name, q.default)) for q in cls.parameters}
-    p = make_params(cls, vals)
-    blk = cls("b", p, context={})
-    blk.sizes = dict(port_sizes or {})
-    return blk, p
+make = instantiate   # a block from parameter values, port sizes set (engine.testing)
 
 
 def realisation(blk, p, n, m=1):

@@ -6,17 +6,11 @@ import pytest
 
 import blocksim
 from blocks.math_ops import Demux, Expression, MathFunction, Mux, Product
-from engine.block import convert_param, make_params
+from engine.testing import instantiate
 from engine.errors import DiagramError, ParameterError
 
 
-def make(cls, port_sizes=None, /, context=None, **values):
-    """A block instance from parameter values (as a diagram would give them), sizes set."""
-    vals = {q.name: convert_param(q, values.get(q.name, q.default)) for q in cls.parameters}
-    p = make_params(cls, vals)
-    blk = cls("b", p, context=context or {})
-    blk.sizes = dict(port_sizes or {})
-    return blk, p
+make = instantiate   # a block from parameter values, port sizes set (engine.testing)
 
 
 def out(blk, p, *u, t=0.0, z=None):

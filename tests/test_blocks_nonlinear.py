@@ -7,19 +7,14 @@ from scipy.special import lambertw
 
 import blocksim
 from blocks.nonlinear import ABOVE, BELOW, LINEAR, DeadZone, Saturation, Sigma2, SigmaSat
-from engine.block import convert_param, make_params
+from engine.testing import instantiate
 from engine.errors import DiagramError, ParameterError
 
 ROOT = Path(__file__).resolve().parents[1]
 X0 = np.zeros(0)
 
 
-def make(cls, port_sizes=None, /, **values):
-    vals = {q.name: convert_param(q, values.get(q.name, q.default)) for q in cls.parameters}
-    p = make_params(cls, vals)
-    blk = cls("b", p, context={})
-    blk.sizes = dict(port_sizes or {})
-    return blk, p
+make = instantiate   # a block from parameter values, port sizes set (engine.testing)
 
 
 def sat_exact(t):

@@ -6,18 +6,13 @@ import pytest
 
 import blocksim
 from blocks.sources import Constant, Pulse, Ramp, Signal, Sine, Step, Time
-from engine.block import convert_param, make_params
+from engine.testing import instantiate
 from engine.errors import DiagramError, ParameterError
 
 Z0 = np.zeros(0)
 
 
-def make(cls, port_sizes=None, /, context=None, **values):
-    vals = {q.name: convert_param(q, values.get(q.name, q.default)) for q in cls.parameters}
-    p = make_params(cls, vals)
-    blk = cls("b", p, context=context or {})
-    blk.sizes = dict(port_sizes or {o.name: o.size for o in blk.outputs_})
-    return blk, p
+make = instantiate   # a block from parameter values, port sizes set (engine.testing)
 
 
 def y(blk, p, t):
