@@ -184,6 +184,10 @@ class Run:
             md = getattr(blocks[dl.block].block, "min_history", None)
             if md:
                 max_step = min(max_step, md)
+        if self.x.size == 0 and self.cont_lines and math.isinf(max_step):
+            # no state to pace the steps, yet a continuous signal's history is sampled per
+            # step: without a max_step, take 1000 steps over the run (docs/semantics.md)
+            max_step = (self.tf - self.t0) / 1000.0
         self.max_step = max_step
         self.integ = Integrator(s["method"], self._rhs, self.x.size, s["rtol"], s["atol"],
                                 max_step, s.get("first_step"), s.get("step"))
