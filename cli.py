@@ -93,6 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("type", nargs="?", help="a block type (e.g. gain)")
     b.add_argument("--markdown", action="store_true",
                    help="emit the reference page as Markdown (docs/blocks.md)")
+    b.add_argument("--diagram", metavar="FILE",
+                   help="also list the block types this diagram adds (its plugins: and "
+                        "library: folders)")
     b.set_defaults(func=cmd_blocks)
 
     d = sub.add_parser("draw", help="draw a picture of a diagram",
@@ -250,8 +253,8 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
 def cmd_validate(args) -> int:
     model, _ = _load_model(args)
     d = model.diagram
-    n_links = sum(len(link.dsts) for link in d.links)
-    n_events = sum(len(link.dsts) for link in d.events)
+    n_links = sum(len(link.dsts) for link in model.links)
+    n_events = sum(len(link.dsts) for link in model.events)
     clocks = []
     for cb in model.blocks:
         if cb.block.event_outputs:
@@ -280,9 +283,9 @@ def cmd_draw(args) -> int:
 
 def cmd_blocks(args) -> int:
     from engine.palette_doc import palette_markdown, palette_text
-    from engine.registry import default_registry
+    from engine.subsystems import palette_registry
 
-    reg = default_registry()
+    reg = palette_registry(getattr(args, "diagram", None))
     if args.type:
         cls = reg.get(args.type)
         if cls is None:

@@ -1,16 +1,24 @@
-"""Friction laws at a motor axle: the paper's soft tissue (eq. 4) and linear drag (eq. 2).
+"""Friction laws at a motor axle: the friction library.
 
-Every law here has the same interface, so they are interchangeable in a diagram:
-input ``qd`` (angular velocity at the motor axle [rad/s]), outputs ``Q`` (torque on the axle
-[N·m]) and ``F`` (force at the tool [N]); parameters ``nu`` (gear ratio) and ``S`` (arm
-length [m]) map between the two: the tool speed is v = ν S q̇ and the torque of a force F is
-Q = ν S F.
+Every law has the same interface, so they are interchangeable in a diagram (the ``tissue``
+block of ``diagrams/mrac_master_slave.yaml``): input ``qd`` (angular velocity at the motor axle
+[rad/s]), outputs ``Q`` (torque on the axle [N·m]) and ``F`` (force at the tool [N], opposing
+the motion); parameters ``nu`` (gear ratio) and ``S`` (arm length [m]) map between the two: the
+tool speed is v = ν S q̇ and the torque of a force F is Q = ν S F.
+
+Here, as Python blocks: the paper's tissue (eq. 4), linear drag (eq. 2), a one-line law
+(``friction_expr``), Dahl, LuGre and Karnopp. Coulomb + viscous and Stribeck are YAML
+subsystems in ``blocks/library/`` (``type: coulomb_viscous``, ``type: stribeck``), and
+``examples/plugins/my_friction.py`` is a user's Python file (``plugins:``); nothing of this is
+special-cased in the engine. ``docs/compose-a-block.md`` shows how to write another one.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from engine.block import Block, Param
+from engine.errors import ExpressionError, ParameterError
+from engine.expr import compile_expression
 
 
 def sigma2(x):
@@ -82,3 +90,258 @@ class LinearDrag(_AxleFriction):
 
     def force(self, v, p):
         return -p.C * v
+
+
+class FrictionExpr(_AxleFriction):
+    """A static friction law written as one expression of the tool speed: one line of YAML.
+
+    Equation: v = ν S q̇, F = expr(v, qd, context names), Q = ν S F. For example
+    ``{type: friction_expr, F: "-(Fc*sign(v) + Fv*v)", zero_crossing: true, nu: nu, S: S}``
+    with ``Fc``, ``Fv`` from the diagram's context (write the minus sign: F opposes motion).
+    Inputs: qd [rad/s]. Outputs: Q [N·m], F [N] (direct feedthrough).
+    Parameters: F (expression text in ``v`` [m/s], ``qd`` [rad/s] and context names),
+    zero_crossing (bool, default false), nu, S.
+    Events: with ``zero_crossing: true`` every discontinuous operator (``sign``, ``abs``,
+    comparisons, ``min``/``max``, the condition of ``a if c else b``) gets a surface, located
+    by the engine, exactly as in the ``expression`` block (whose language this is).
+    Xcos: none (an EXPRESSION between two gains, packaged with the friction interface). The
+    ``expression`` block writes the same law as ``-(Fc*sign(u1) + Fv*u1)`` with input v.
+    """
+
+    type_name = "friction_expr"
+    parameters = (
+        Param("F", "expr", doc="the force [N] as an expression of v [m/s], qd and context "
+                               "names, e.g. -(Fc*sign(v) + Fv*v)"),
+        Param("zero_crossing", "bool", False, "locate the switching of sign, abs, "
+                                              "comparisons, min, max"),
+    ) + _AxleFriction._common
+
+    def setup(self, p):
+        super().setup(p)
+        allowed = set(self.context) | {"v", "qd"}
+        try:
+            self.expr = compile_expression(p.F, allowed, zero_crossing=p.zero_crossing)
+        except ExpressionError as exc:
+            raise ParameterError("F", str(exc)) from None
+        self.zc = bool(p.zero_crossing)
+        self.env = {k: _as_value(self.context[k]) for k in self.expr.names
+                    if k not in ("v", "qd")}
+
+    @property
+    def n_zero_crossings(self):
+        return self.expr.n_surfaces if self.zc else 0
+
+    def check_sizes(self):
+        if self.zc and self.sizes.get("qd", 1) != 1:
+            return "with zero_crossing the input qd must have size 1"
+        return None
+
+    def initial_discrete_state(self, p):
+        return np.ones(self.expr.n_surfaces) if self.zc else np.zeros(0)
+
+    def _env(self, u, p):
+        env = dict(self.env)
+        env["qd"] = u[0]
+        env["v"] = p.nu * p.S * u[0]
+        return env
+
+    def _surfaces(self, u, z, p):
+        s = [0.0] * self.expr.n_surfaces
+        self.expr.evaluate(self._env(u, p), z, s)
+        return np.array([np.ravel(g)[0] for g in s], dtype=float)
+
+    def outputs(self, t, x, z, u, p):
+        f = self.expr.evaluate(self._env(u, p), z if self.zc else None)
+        f = np.broadcast_to(np.asarray(f, dtype=float).reshape(-1), u[0].shape)
+        return (p.nu * p.S * f, f)
+
+    def zero_crossings(self, t, x, z, u, p):
+        return self._surfaces(u, z, p)
+
+    def select_modes(self, t, x, z, u, p, crossed):
+        if not self.zc:
+            return z
+        if crossed is None:
+            s = self._surfaces(u, None, p)
+            return np.where(s < 0, -1.0, 1.0)
+        return np.where(crossed != 0, crossed, z).astype(float)
+
+
+def _as_value(v):
+    return np.asarray(v, dtype=float) if isinstance(v, (list, tuple)) else v
+
+
+class DahlFriction(_AxleFriction):
+    """Dahl's dynamic friction (Dahl 1968): a force that builds up like a spring, then saturates.
+
+    Equation, with v = ν S q̇ and the internal friction force φ (state, φ(0) = F0)::
+
+        dφ/dt = σ₀ v · |1 − (φ/Fc) sgn v|^α · sgn(1 − (φ/Fc) sgn v)
+        F = −φ,   Q = ν S F
+
+    With α = 1 this is dφ/dt = σ₀ (v − |v| φ / Fc); at constant v > 0 from φ(0) = 0,
+    φ(t) = Fc (1 − exp(−σ₀ v t / Fc)), so F → −Fc (Coulomb) after a "distance" Fc/σ₀.
+    Inputs: qd [rad/s]. Outputs: Q [N·m], F [N] (no direct feedthrough: F is the state, so
+    the block breaks algebraic loops).
+    Parameters: sigma0 (rest stiffness σ₀ [N/m]), Fc (Coulomb force [N]), alpha (shape, α > 0),
+    F0 (initial force [N]), nu, S.
+    Reference: P. R. Dahl, "A solid friction model", The Aerospace Corporation, TOR-0158
+    (3107-18)-1, 1968. Xcos: none.
+    """
+
+    type_name = "dahl_friction"
+    parameters = (
+        Param("sigma0", "float", 1e5, "rest stiffness", min=0, strict=True, unit="N/m"),
+        Param("Fc", "float", 1.0, "Coulomb force", min=0, strict=True, unit="N"),
+        Param("alpha", "float", 1.0, "shape exponent", min=0, strict=True),
+        Param("F0", "float", 0.0, "initial friction force", unit="N"),
+    ) + _AxleFriction._common
+
+    def setup(self, p):
+        self.add_input("qd", size=1, doc="angular velocity at the motor axle [rad/s]")
+        self.add_output("Q", size=1, depends_on=(), doc="torque on the motor axle", unit="N·m")
+        self.add_output("F", size=1, depends_on=(), doc="force at the tool", unit="N")
+
+    def initial_continuous_state(self, p):
+        return np.array([p.F0])
+
+    def derivatives(self, t, x, z, u, p):
+        v = p.nu * p.S * u[0][0]
+        r = 1.0 - x[0] / p.Fc * np.sign(v)
+        if p.alpha == 1.0:
+            return np.array([p.sigma0 * v * r])
+        return np.array([p.sigma0 * v * abs(r) ** p.alpha * np.sign(r)])
+
+    def outputs(self, t, x, z, u, p):
+        f = -x
+        return (p.nu * p.S * f, f)
+
+
+def stribeck_curve(v, Fc, Fs, vs, Fv=0.0):
+    """The Stribeck friction magnitude g(v) sgn v + Fv v, g(v) = Fc + (Fs − Fc) exp(−(v/vs)²)."""
+    return np.sign(v) * (Fc + (Fs - Fc) * np.exp(-(v / vs) ** 2)) + Fv * v
+
+
+class LuGreFriction(_AxleFriction):
+    """The LuGre dynamic friction model (Canudas de Wit, Olsson, Åström, Lischinsky 1995).
+
+    Equation, with v = ν S q̇ and the mean bristle deflection z [m] (state, z(0) = z0)::
+
+        g(v)  = Fc + (Fs − Fc) exp(−(v/vs)²)          (the Stribeck curve)
+        dz/dt = v − σ₀ |v| z / g(v)
+        F     = −(σ₀ z + σ₁ dz/dt + σ₂ v),   Q = ν S F
+
+    At a constant velocity z settles at g(v) sgn(v)/σ₀, and F at −(g(v) sgn v + σ₂ v): the
+    Stribeck curve (``type: stribeck`` with Fv = σ₂). Around v = 0 the bristles act as a
+    stiff spring (pre-sliding displacement), so stiction needs no switching.
+    Inputs: qd [rad/s]. Outputs: Q [N·m], F [N] (direct feedthrough, through σ₁ and σ₂).
+    Parameters: sigma0 [N/m], sigma1 [N·s/m], sigma2 (viscous) [N·s/m], Fc, Fs [N],
+    vs [m/s], z0 [m], nu, S. Defaults: the paper's example (σ₀ = 1e5, σ₁ = √1e5, σ₂ = 0.4,
+    Fc = 1, Fs = 1.5, vs = 0.001).
+    Reference: C. Canudas de Wit, H. Olsson, K. J. Åström, P. Lischinsky, "A new model for
+    control of systems with friction", IEEE Trans. Automatic Control 40(3):419-425, 1995.
+    Xcos: none.
+    """
+
+    type_name = "lugre_friction"
+    parameters = (
+        Param("sigma0", "float", 1e5, "bristle stiffness", min=0, strict=True, unit="N/m"),
+        Param("sigma1", "float", 1e5 ** 0.5, "bristle damping", min=0, unit="N·s/m"),
+        Param("sigma2", "float", 0.4, "viscous coefficient", min=0, unit="N·s/m"),
+        Param("Fc", "float", 1.0, "Coulomb force", min=0, strict=True, unit="N"),
+        Param("Fs", "float", 1.5, "stiction force", min=0, strict=True, unit="N"),
+        Param("vs", "float", 1e-3, "Stribeck velocity", min=0, strict=True, unit="m/s"),
+        Param("z0", "float", 0.0, "initial bristle deflection", unit="m"),
+    ) + _AxleFriction._common
+
+    def setup(self, p):
+        self.add_input("qd", size=1, doc="angular velocity at the motor axle [rad/s]")
+        self.add_output("Q", size=1, doc="torque on the motor axle", unit="N·m")
+        self.add_output("F", size=1, doc="force at the tool", unit="N")
+
+    def initial_continuous_state(self, p):
+        return np.array([p.z0])
+
+    def _dz(self, v, z, p):
+        g = p.Fc + (p.Fs - p.Fc) * np.exp(-(v / p.vs) ** 2)
+        return v - p.sigma0 * abs(v) * z / g
+
+    def derivatives(self, t, x, z, u, p):
+        v = p.nu * p.S * u[0][0]
+        return np.array([self._dz(v, x[0], p)])
+
+    def outputs(self, t, x, z, u, p):
+        v = p.nu * p.S * u[0][0]
+        f = np.array([-(p.sigma0 * x[0] + p.sigma1 * self._dz(v, x[0], p) + p.sigma2 * v)])
+        return (p.nu * p.S * f, f)
+
+
+class KarnoppFriction(_AxleFriction):
+    """Karnopp's stick–slip friction (Karnopp 1985), with a stick velocity band.
+
+    Equation, with v = ν S q̇ and the band |v| < Δv counted as "stuck"::
+
+        slipping, |v| ≥ Δv:  F = −(Fc sgn v + Fv v)
+        sticking, |v| < Δv:  F = −sat(Fa, Fs)      with the applied force Fa (input, optional)
+                             F = −Fs v / Δv         without it (the default)
+
+    Karnopp's model holds the body at rest by balancing the applied force Fa (up to the
+    stiction force Fs) inside the band, and needs Fa as an input: set
+    ``applied_force: true`` to get an input ``Fa`` [N] (the tool-side force of everything but
+    friction, positive along v). A friction block in the MRAC diagram has only the velocity,
+    so by default the band is a stiff damper that reaches ±Fs at the band's edges: it stops
+    a body whose driving force is below Fs within Δv of rest, and releases it with the drop
+    from Fs to Fc (the stick–slip jump) once the force exceeds Fs.
+    Inputs: qd [rad/s] (and Fa [N] with ``applied_force``). Outputs: Q [N·m], F [N].
+    Parameters: Fc, Fs [N], Fv [N·s/m], dv (band half-width Δv [m/s]), applied_force, nu, S.
+    Events: two zero-crossing surfaces, v − Δv and v + Δv: the zone (slip −, stick, slip +)
+    is a mode frozen during each solver step and switched at the located crossing.
+    Reference: D. Karnopp, "Computer simulation of stick-slip friction in mechanical dynamic
+    systems", ASME J. Dynamic Systems, Measurement, and Control 107(1):100-103, 1985.
+    Xcos: none.
+    """
+
+    type_name = "karnopp_friction"
+    parameters = (
+        Param("Fc", "float", 1.0, "Coulomb (sliding) force", min=0, unit="N"),
+        Param("Fs", "float", 1.5, "stiction (breakaway) force", min=0, unit="N"),
+        Param("Fv", "float", 0.0, "viscous coefficient", min=0, unit="N·s/m"),
+        Param("dv", "float", 1e-4, "stick band half-width", min=0, strict=True, unit="m/s"),
+        Param("applied_force", "bool", False, "add an input Fa: the applied force [N]"),
+    ) + _AxleFriction._common
+
+    def setup(self, p):
+        self.add_input("qd", size=1, doc="angular velocity at the motor axle [rad/s]")
+        if p.applied_force:
+            self.add_input("Fa", size=1, doc="applied tool-side force, positive along v [N]")
+        self.add_output("Q", size=1, doc="torque on the motor axle", unit="N·m")
+        self.add_output("F", size=1, doc="force at the tool", unit="N")
+
+    @property
+    def n_zero_crossings(self):
+        return 2
+
+    def initial_discrete_state(self, p):
+        return np.ones(2)
+
+    def zero_crossings(self, t, x, z, u, p):
+        v = p.nu * p.S * u[0][0]
+        return np.array([v - p.dv, v + p.dv])
+
+    def select_modes(self, t, x, z, u, p, crossed):
+        if crossed is None:
+            return np.where(self.zero_crossings(t, x, z, u, p) < 0, -1.0, 1.0)
+        return np.where(crossed != 0, crossed, z).astype(float)
+
+    def outputs(self, t, x, z, u, p):
+        v = p.nu * p.S * u[0][0]
+        if z[0] > 0:                       # above the band: slipping forward
+            f = -(p.Fc + p.Fv * v)
+        elif z[1] < 0:                     # below the band: slipping backward
+            f = -(-p.Fc + p.Fv * v)
+        elif p.applied_force:
+            f = -min(max(u[1][0], -p.Fs), p.Fs)
+        else:
+            f = -p.Fs * v / p.dv
+        f = np.array([f])
+        return (p.nu * p.S * f, f)

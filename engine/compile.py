@@ -29,10 +29,11 @@ import networkx as nx
 import numpy as np
 
 from .block import Block, convert_param, make_params
-from .diagram import Diagram, PortRef
+from .diagram import Diagram, LinkSpec, PortRef
 from .errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
 from .expr import compile_expression
 from .registry import Registry, default_registry
+from .subsystems import FRef, Origin
 
 CONST, DISC, CONT = 0, 1, 2
 RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
@@ -110,6 +111,10 @@ class Model:
     rhs_blocks: frozenset            # CONT blocks needed to evaluate derivatives
     by_name: Mapping[str, int]
     figures: list = field(default_factory=list)   # engine.figures.FigureSpec
+    #: the links and activation links between leaf blocks, after flattening subsystems
+    #: (block names scoped: ``tissue.law``); ``diagram.links`` are the top file's, as written
+    links: tuple = ()
+    events: tuple = ()
 
     @property
     def n_x(self) -> int:
@@ -126,13 +131,33 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
 
     ``failed`` (if given) receives the names that could not be evaluated, their own problem
     already reported, and those depending on them (not reported again), so that the compile
-    step does not also call them "unknown names" where they are used.
+    step does not also call them "unknown names" where they are used. A subsystem file
+    compiled on its own has its parameters, at their defaults, as context entries too.
     """
     failed = set() if failed is None else failed
-    raw = dict(diagram.context)
-    lines = dict(diagram.context_lines)
+    raw: dict[str, Any] = {}
+    lines: dict[str, int | None] = {}
+    params: set[str] = set()
+    if diagram.subsystem is not None:
+        for q in diagram.subsystem.parameters:
+            params.add(q.name)
+            lines[q.name] = q.line
+            if q.required and q.name not in diagram.overrides:
+                probs.add(Where(diagram.path, q.line),
+                          f"parameter '{q.name}' has no default: give one (or --set "
+                          f"{q.name}=...) to use this subsystem on its own")
+                failed.add(q.name)
+                continue
+            raw[q.name] = q.default
+    for k, v in diagram.context.items():
+        if k in params:
+            probs.add(Where(diagram.path, diagram.context_lines.get(k)),
+                      f"context '{k}' has the name of a parameter of the subsystem")
+            continue
+        raw[k] = v
+        lines[k] = diagram.context_lines.get(k)
     for k, v in diagram.overrides.items():
-        if k not in raw:
+        if k not in raw and k not in failed:
             from difflib import get_close_matches
             close = get_close_matches(k, list(raw), n=3, cutoff=0.5)
             hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
@@ -140,8 +165,27 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
                 "; the diagram has no context"
             probs.add(Where(diagram.path), f"--set {k}: no context entry '{k}'{hint}{known}")
             continue
+        failed.discard(k)
         raw[k] = v
         lines[k] = None
+
+    def add(k, msg):
+        probs.add(Where(diagram.path, lines.get(k)), msg)
+
+    def label(k, stage):
+        kind = "parameter" if k in params else "context"
+        if stage == "parse" and lines.get(k) is None and k in diagram.overrides:
+            return f"--set {kind}"
+        return kind
+
+    return evaluate_entries(raw, add, failed, label)
+
+
+def evaluate_entries(raw: Mapping[str, Any], add, failed: set[str],
+                     label=lambda k, stage="": "context") -> dict[str, Any]:
+    """Evaluate named raw values (numbers, lists, expressions of each other) in dependency
+    order. ``add(name, message)`` reports a problem; ``label(name, stage)`` names the entry
+    in messages ("context", "parameter"). Names that fail go into ``failed``."""
     names = set(raw)
     deps: dict[str, set[str]] = {}
     exprs = {}
@@ -149,9 +193,7 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
         try:
             e = _compile_value(v, names)
         except ExpressionError as exc:
-            where = Where(diagram.path, lines.get(k))
-            src = "--set " if lines.get(k) is None and k in diagram.overrides else ""
-            probs.add(where, f"{src}context '{k}': {exc}")
+            add(k, f"{label(k, 'parse')} '{k}': {exc}")
             failed.add(k)
             continue
         exprs[k] = e
@@ -168,8 +210,8 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
     except nx.NetworkXUnfeasible:
         cyc = nx.find_cycle(g)
         path = " -> ".join([a for a, _ in cyc] + [cyc[0][0]])
-        probs.add(Where(diagram.path, lines.get(cyc[0][0])),
-                  f"context entries refer to each other in a circle: {path}")
+        add(cyc[0][0], f"{label(cyc[0][0], 'cycle')} entries refer to each other in a "
+                       f"circle: {path}")
         failed.update(raw)
         return values
     for k in order:
@@ -180,7 +222,7 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
         try:
             values[k] = fn(values)
         except (ArithmeticError, ValueError, TypeError, ExpressionError) as exc:
-            probs.add(Where(diagram.path, lines.get(k)), f"context '{k}': cannot evaluate: {exc}")
+            add(k, f"{label(k, 'eval')} '{k}': cannot evaluate: {exc}")
             failed.add(k)
     failed.update(set(raw) - set(values) - set(exprs))
     return values
@@ -252,23 +294,19 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     context = evaluate_context(diagram, probs, failed_ctx)
     solver = _solver_settings(diagram, context, probs)
 
-    # ---- blocks ------------------------------------------------------------------------
-    instances: list[tuple[Any, Block, Any]] = []   # (spec, block, params)
-    seen: dict[str, int] = {}
-    for spec in diagram.blocks:
-        if spec.name in seen:  # only possible for diagrams built in code
-            probs.add(W(spec.line, spec.name), "duplicate block name")
-            continue
-        seen[spec.name] = spec.line or 0
-        cls = reg.get(spec.type)
-        if cls is None:
-            close = reg.suggest(spec.type)
-            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else \
-                "; `blocksim blocks` lists the palette"
-            probs.add(W(spec.line, spec.name), f"unknown block type '{spec.type}'{hint}")
-            continue
+    # ---- subsystems, blocks --------------------------------------------------------------
+    from .subsystems import flatten
+    flat = flatten(diagram, context, failed_ctx, reg, probs)
+
+    instances: list[tuple[Any, Block, Any]] = []   # (flat block, block, params)
+    for fb in flat.blocks:
+        spec, cls, scope, origin = fb.spec, fb.cls, fb.scope, fb.origin
+
+        def P(line, msg, port=None, fb=fb):
+            fb.origin.add(probs, line, msg, fb.name, port)
+
         values, ok = {}, True
-        if failed_ctx and any(_names_used(v) & failed_ctx for v in spec.params.values()):
+        if fb.failed and any(_names_used(v) & fb.failed for v in spec.params.values()):
             # uses a context entry whose problem is reported: nothing more to say here
             # (and no "unknown name" for a name the context does have)
             continue
@@ -280,16 +318,15 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close \
                     else ""
                 plist = ", ".join(q.name for q in cls.parameters) or "none"
-                probs.add(W(spec.param_lines.get(k, spec.line), spec.name),
-                          f"unknown parameter '{k}' for type '{spec.type}'{hint}; its "
-                          f"parameters are: {plist}")
+                P(spec.param_lines.get(k, spec.line),
+                  f"unknown parameter '{k}' for type '{spec.type}'{hint}; its "
+                  f"parameters are: {plist}")
                 ok = False
         for q in cls.parameters:
             line = spec.param_lines.get(q.name, spec.line)
             if q.name not in spec.params:
                 if q.required:
-                    probs.add(W(spec.line, spec.name),
-                              f"missing parameter '{q.name}' ({q.doc or q.kind})")
+                    P(spec.line, f"missing parameter '{q.name}' ({q.doc or q.kind})")
                     ok = False
                     continue
                 raw = q.default
@@ -298,21 +335,20 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
             else:
                 raw = spec.params[q.name]
             try:
-                v = _eval_param(q, raw, context)
+                v = _eval_param(q, raw, scope)
                 v = convert_param(q, v)
             except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
                 if isinstance(exc, ExpressionError) and isinstance(raw, str) and \
                         q.kind in ("float", "vector", "matrix", "int"):
-                    probs.add(W(line, spec.name),
-                              f"parameter '{q.name}' must be a number (or an expression of "
-                              f"context names), got the text '{raw}': {exc}")
+                    P(line, f"parameter '{q.name}' must be a number (or an expression of "
+                            f"context names), got the text '{raw}': {exc}")
                 else:
-                    probs.add(W(line, spec.name), f"parameter '{q.name}': {exc}")
+                    P(line, f"parameter '{q.name}': {exc}")
                 ok = False
                 continue
             err = q.check_value(v)
             if err:
-                probs.add(W(line, spec.name), f"parameter '{q.name}' {err}")
+                P(line, f"parameter '{q.name}' {err}")
                 ok = False
                 continue
             values[q.name] = v
@@ -320,39 +356,38 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
             continue
         params = make_params(cls, values)
         try:
-            blk = cls(spec.name, params, context)
+            blk = cls(fb.name, params, scope)
         except ParameterError as exc:
-            probs.add(W(spec.param_lines.get(exc.param, spec.line), spec.name),
-                      (f"parameter '{exc.param}': " if exc.param else "") + str(exc))
+            P(spec.param_lines.get(exc.param, spec.line),
+              (f"parameter '{exc.param}': " if exc.param else "") + str(exc))
             continue
         except (ExpressionError, ValueError) as exc:
-            probs.add(W(spec.line, spec.name), str(exc))
+            P(spec.line, str(exc))
             continue
-        instances.append((spec, blk, params))
+        except Exception as exc:  # a user block's bug: a clear message, not a traceback
+            where = f" (class {cls.__name__} from {fb.plugin or cls.__module__})"
+            P(spec.line, f"{cls.type_name}: setup() raised {type(exc).__name__}: {exc}{where}")
+            continue
+        msg = _api_problem(blk, cls)
+        if msg:
+            P(spec.line, f"{msg} (class {cls.__name__} from {fb.plugin or cls.__module__})")
+            continue
+        instances.append((fb, blk, params))
 
-    index = {spec.name: i for i, (spec, _, _) in enumerate(instances)}
-    known_names = {b.name for b in diagram.blocks}
+    index = {fb.name: i for i, (fb, _, _) in enumerate(instances)}
 
     # ---- links -------------------------------------------------------------------------
-    def find_block(ref: PortRef):
-        i = index.get(ref.block)
-        if i is None and ref.block not in known_names:
-            from difflib import get_close_matches
-            close = get_close_matches(ref.block, list(known_names), n=3, cutoff=0.5)
-            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-            probs.add(W(ref.line), f"'{ref}': no block named '{ref.block}'{hint}")
-        return i
-
-    def port_of(ref: PortRef, names: list[str], kind: str) -> int | None:
+    def port_of(ref, names: list[str], kind: str) -> int | None:
         blk = instances[index[ref.block]][1]
+        add = ref.origin.add
         if ref.port is None:
             if len(names) == 1:
                 return 0
             if not names:
-                probs.add(W(ref.line, ref.block), f"has no {kind} port")
+                add(probs, ref.line, f"has no {kind} port", ref.block)
             else:
-                probs.add(W(ref.line, ref.block), f"has several {kind} ports "
-                          f"({', '.join(names)}): write {ref.block}.<port>")
+                add(probs, ref.line, f"has several {kind} ports ({', '.join(names)}): write "
+                                     f"{ref.block.rpartition('.')[2]}.<port>", ref.block)
             return None
         if ref.port in names:
             return names.index(ref.port)
@@ -360,22 +395,25 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         close = get_close_matches(ref.port, names, n=2, cutoff=0.5)
         hint = f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
         have = ", ".join(names) if names else "none"
-        probs.add(W(ref.line, ref.block, ref.port),
-                  f"no {kind} port '{ref.port}' on {blk.type_name} block; {hint}"
-                  f"its {kind} ports are: {have}")
+        add(probs, ref.line, f"no {kind} port '{ref.port}' on {blk.type_name} block; {hint}"
+                             f"its {kind} ports are: {have}", ref.block, ref.port)
         return None
+
+    def leaf(ref):
+        return None if ref is None else index.get(ref.block)
 
     driver: dict[tuple[int, int], tuple[int, int, int | None]] = {}  # (b, in) -> (b, out, line)
     # inputs a link was written for whose source has a problem of its own (reported): they are
     # not also "not connected"
     attempted: set[tuple[int, int]] = set()
-    for link in diagram.links:
-        si = find_block(link.src)
+    link_of: dict[tuple[int, int], Any] = {}
+    for link in flat.links:
+        si = leaf(link.src)
         so = None
         if si is not None:
             so = port_of(link.src, [o.name for o in instances[si][1].outputs_], "output")
         for d in link.dsts:
-            di = find_block(d)
+            di = leaf(d)
             if di is None:
                 continue
             dp = port_of(d, [p.name for p in instances[di][1].inputs], "input")
@@ -388,29 +426,33 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 prev = driver[key]
                 pname = f"{instances[prev[0]][0].name}." \
                         f"{instances[prev[0]][1].outputs_[prev[1]].name}"
-                probs.add(W(link.line, d.block, instances[di][1].inputs[dp].name),
-                          f"input driven twice: by {link.src} here and by {pname} "
-                          f"(line {prev[2]})")
+                pl = link_of[key]
+                at = f"line {prev[2]}" if pl.origin.file == link.origin.file else \
+                    f"{pl.origin.file}:{prev[2]}"
+                link.origin.add(probs, link.line, f"input driven twice: by {link.src} here and "
+                                f"by {pname} ({at})", d.block, instances[di][1].inputs[dp].name)
                 continue
             driver[key] = (si, so, link.line)
+            link_of[key] = link
 
-    for i, (spec, blk, _) in enumerate(instances):
+    for i, (fb, blk, _) in enumerate(instances):
         for j, ip in enumerate(blk.inputs):
-            if (i, j) not in driver and (i, j) not in attempted:
-                probs.add(W(spec.line, spec.name, ip.name),
-                          "input is not connected (add a link '... -> "
-                          f"{spec.name}.{ip.name}')")
+            if (i, j) not in driver and (i, j) not in attempted and \
+                    (fb.name, ip.name) not in flat.attempted and \
+                    (fb.name, None) not in flat.attempted:
+                fb.origin.add(probs, fb.spec.line, "input is not connected (add a link "
+                              f"'... -> {fb.spec.name}.{ip.name}')", fb.name, ip.name)
 
     ev_drivers: dict[tuple[int, int], list[tuple[int, int]]] = {}
     event_targets: dict[tuple[int, int], list[tuple[int, int]]] = {}
     attempted_ev: set[tuple[int, int]] = set()
-    for link in diagram.events:
-        si = find_block(link.src)
+    for link in flat.events:
+        si = leaf(link.src)
         so = None
         if si is not None:
             so = port_of(link.src, instances[si][1].event_outputs, "event output")
         for d in link.dsts:
-            di = find_block(d)
+            di = leaf(d)
             if di is None:
                 continue
             dp = port_of(d, instances[di][1].event_inputs, "event input")
@@ -420,12 +462,23 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 continue
             ev_drivers.setdefault((di, dp), []).append((si, so))
             event_targets.setdefault((si, so), []).append((di, dp))
-    for i, (spec, blk, _) in enumerate(instances):
+    for i, (fb, blk, _) in enumerate(instances):
         for j, name in enumerate(blk.event_inputs):
-            if (i, j) not in ev_drivers and (i, j) not in attempted_ev:
-                probs.add(W(spec.line, spec.name, name),
-                          f"event input '{name}' is not activated (add an event link "
-                          f"'clock -> {spec.name}' under 'events:')")
+            if (i, j) not in ev_drivers and (i, j) not in attempted_ev and \
+                    (fb.name, name) not in flat.attempted_ev and \
+                    (fb.name, None) not in flat.attempted_ev:
+                fb.origin.add(probs, fb.spec.line, f"event input '{name}' is not activated (add "
+                              f"an event link 'clock -> {fb.spec.name}' under 'events:')",
+                              fb.name, name)
+
+    rec_ports = []        # recorded signals: checked now, with the other reference problems
+    for rname, ref in flat.record:
+        bi = index.get(ref.block)
+        if bi is None:
+            continue
+        j = port_of(ref, [o.name for o in instances[bi][1].outputs_], "output")
+        if j is not None:
+            rec_ports.append((rname, ref, bi, j))
 
     if probs:
         probs.raise_if_any()
@@ -489,19 +542,19 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         dspec = instances[di][1].inputs[dp]
         if in_size[(di, dp)] != out_size[(si, so)]:
             sname = f"{instances[si][0].name}.{instances[si][1].outputs_[so].name}"
-            probs.add(W(line, instances[di][0].name, dspec.name),
-                      f"size mismatch: {sname} has size {out_size[(si, so)]}, the input "
-                      f"expects {in_size[(di, dp)]}")
-    for i, (spec, blk, params) in enumerate(instances):
+            link_of[(di, dp)].origin.add(
+                probs, line, f"size mismatch: {sname} has size {out_size[(si, so)]}, the "
+                f"input expects {in_size[(di, dp)]}", instances[di][0].name, dspec.name)
+    for i, (fb, blk, params) in enumerate(instances):
         blk.sizes = known_sizes(i)
         if probs:
             continue
         try:
             msg = blk.check_sizes()
         except Exception as exc:  # a user block's bug: still a clear message
-            msg = f"check_sizes failed: {exc}"
+            msg = f"check_sizes() raised {type(exc).__name__}: {exc}"
         if msg:
-            probs.add(W(spec.line, spec.name), msg)
+            fb.origin.add(probs, fb.spec.line, msg, fb.name)
     probs.raise_if_any()
 
     # ---- port graph, algebraic loops, order --------------------------------------------
@@ -532,10 +585,10 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         nodes = nodes[k:] + nodes[:k]
         text = " -> ".join(pname(n) for n in nodes + [nodes[0]])
         first = instances[nodes[0][1]][0]
-        probs.add(W(first.line, first.name),
-                  f"algebraic loop (outputs that depend on themselves at the same instant): "
-                  f"{text}. Break it with a block that is not direct feedthrough "
-                  f"(integrator, unit delay, time delay, memory)")
+        first.origin.add(probs, first.spec.line,
+                         f"algebraic loop (outputs that depend on themselves at the same "
+                         f"instant): {text}. Break it with a block that is not direct "
+                         f"feedthrough (integrator, unit delay, time delay, memory)", first.name)
     probs.raise_if_any()
 
     calls: list[Call] = []
@@ -558,17 +611,22 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     x_parts, z_parts = [], []
     nx_, nz_ = 0, 0
     cblocks: list[CBlock] = []
-    for i, (spec, blk, params) in enumerate(instances):
+    for i, (fb, blk, params) in enumerate(instances):
         try:
             x0 = np.asarray(blk.initial_continuous_state(params), dtype=float).reshape(-1)
             z0 = np.asarray(blk.initial_discrete_state(params), dtype=float).reshape(-1)
         except Exception as exc:
-            probs.add(W(spec.line, spec.name), f"cannot build the initial state: {exc}")
+            fb.origin.add(probs, fb.spec.line, f"cannot build the initial state: {exc}", fb.name)
+            continue
+        msg = _state_problem(blk, x0, z0)
+        if msg:
+            fb.origin.add(probs, fb.spec.line, msg + f" (class {type(blk).__name__} from "
+                          f"{fb.plugin or type(blk).__module__})", fb.name)
             continue
         x_parts.append(x0)
         z_parts.append(z0)
         cb = CBlock(
-            index=i, name=spec.name, block=blk, params=params, line=spec.line,
+            index=i, name=fb.name, block=blk, params=params, line=fb.spec.line,
             in_src=[out_slices[driver[(i, k)][:2]] for k in range(len(blk.inputs))],
             in_src_block=[driver[(i, k)][0] for k in range(len(blk.inputs))],
             out=[out_slices[(i, j)] for j in range(len(blk.outputs_))],
@@ -604,23 +662,19 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
 
     # ---- recording ---------------------------------------------------------------------
     record = []
-    for rname, ref in diagram.record:
-        bi = index.get(ref.block)
-        if bi is None:
-            find_block(ref)
-            continue
-        blk = instances[bi][1]
-        j = port_of(ref, [o.name for o in blk.outputs_], "output")
-        if j is None:
-            continue
+    for rname, ref, bi, j in rec_ports:
         sl = out_slices[(bi, j)]
         record.append(RecordSpec(rname, str(ref), bi, j, sl, sl.stop - sl.start))
     for cb in cblocks:   # scopes: their input, under their name
         rname = getattr(cb.block, "records_as", None)
         if rname is None:
             continue
+        prefix = flat.prefix.get(cb.name, "")
+        if prefix and not rname.startswith(prefix):   # a scope inside a subsystem
+            rname = prefix + rname
         if any(r.name == rname for r in record):
-            probs.add(W(cb.line, cb.name), f"recorded name '{rname}' is used twice")
+            fb = instances[cb.index][0]
+            fb.origin.add(probs, cb.line, f"recorded name '{rname}' is used twice", cb.name)
             continue
         src, so = driver[(cb.index, 0)][:2]
         sl = out_slices[(src, so)]
@@ -629,11 +683,15 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     rmode = dict(diagram.record_mode)
     if "on" in rmode:
         on = rmode["on"]
-        if not isinstance(on, str) or on.split(".")[0] not in index:
+        ref = None
+        if isinstance(on, str) and on in index:
+            ref = FRef(on, None, diagram.record_line, Origin(path))
+        elif isinstance(on, str) and on.rpartition(".")[0] in index:
+            ref = FRef(on.rpartition(".")[0], on.rpartition(".")[2], diagram.record_line,
+                       Origin(path))
+        if ref is None:
             probs.add(W(diagram.record_line), f"record: 'on: {on}' must name a clock block")
         else:
-            ref = PortRef(on.split(".")[0], on.split(".")[1] if "." in on else None,
-                          diagram.record_line)
             eo = port_of(ref, instances[index[ref.block]][1].event_outputs, "event output")
             if eo is not None:
                 rmode["on"] = (index[ref.block], eo)
@@ -664,7 +722,51 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         calls=calls, solver=MappingProxyType(solver), record=record,
         record_mode=MappingProxyType(rmode), delay_lines=delay_lines,
         event_targets=MappingProxyType({k: tuple(v) for k, v in event_targets.items()}),
-        graph=g, rhs_blocks=frozenset(need), by_name=MappingProxyType(index))
+        graph=g, rhs_blocks=frozenset(need), by_name=MappingProxyType(index),
+        links=tuple(_plain_links(flat.links)), events=tuple(_plain_links(flat.events)))
+
+
+def _plain_links(links):
+    """Flattened links as LinkSpecs between leaf blocks (what engine.draw shows)."""
+    for link in links:
+        if link.src is None:
+            continue
+        yield LinkSpec(PortRef(link.src.block, link.src.port, link.line),
+                       tuple(PortRef(d.block, d.port, d.line) for d in link.dsts), link.line)
+
+
+def _overrides(cls, name: str) -> bool:
+    return getattr(cls, name) is not getattr(Block, name)
+
+
+def _api_problem(blk: Block, cls) -> str | None:
+    """Cheap checks of a block class against the API, before anything runs."""
+    if blk.outputs_ and not _overrides(cls, "outputs"):
+        return (f"declares output ports ({', '.join(o.name for o in blk.outputs_)}) but does "
+                "not define outputs(t, x, z, u, p)")
+    for o in blk.outputs_:
+        if o.depends_on:
+            bad = [n for n in o.depends_on if n not in {i.name for i in blk.inputs}]
+            if bad:
+                return (f"output '{o.name}' depends_on names no input port: "
+                        f"{', '.join(bad)}")
+    return None
+
+
+def _state_problem(blk: Block, x0, z0) -> str | None:
+    """After sizes are known: the declared states and surfaces have their callbacks."""
+    cls = type(blk)
+    if x0.size and not _overrides(cls, "derivatives"):
+        return (f"has a continuous state of size {x0.size} but does not define "
+                "derivatives(t, x, z, u, p)")
+    try:
+        nzc = int(blk.n_zero_crossings)
+    except Exception as exc:  # noqa: BLE001
+        return f"n_zero_crossings raised {type(exc).__name__}: {exc}"
+    if nzc and not _overrides(cls, "zero_crossings"):
+        return (f"declares {nzc} zero-crossing surface(s) but does not define "
+                "zero_crossings(t, x, z, u, p)")
+    return None
 
 
 def _assign_rates(cblocks: list[CBlock]) -> None:

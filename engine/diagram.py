@@ -39,13 +39,62 @@ from .errors import DiagramError, ProblemList, Where
 from .yamlio import LMap, LSeq, load_yaml
 
 FORMAT_VERSION = 1
-TOP_KEYS = ("blocksim", "title", "description", "context", "blocks", "links", "events",
-            "solver", "record", "figures")
+TOP_KEYS = ("blocksim", "title", "description", "subsystem", "plugins", "library", "context",
+            "blocks", "links", "events", "solver", "record", "figures")
+SUBSYSTEM_KEYS = ("doc", "category", "parameters", "inputs", "outputs", "event_inputs",
+                  "event_outputs")
+SUB_PARAM_KEYS = ("default", "doc", "unit")
 SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "first_step", "step", "final_time",
                "start_time", "time_tolerance")
 RECORD_KEYS = ("on", "every", "signals", "decimate")
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class SubParam:
+    """A parameter a subsystem file declares (its "mask"): a default (raw) and a description."""
+
+    name: str
+    default: Any                       # raw value (number, list, expression text) or REQUIRED
+    doc: str
+    unit: str
+    line: int | None
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+
+@dataclass(frozen=True)
+class SubPort:
+    """A port of a subsystem: an input maps to one or more inner inputs, an output to one inner
+    output (``refs`` has one element); event ports likewise."""
+
+    name: str
+    refs: tuple["PortRef", ...]
+    doc: str
+    line: int | None
+
+
+@dataclass(frozen=True)
+class SubsystemSpec:
+    """The ``subsystem:`` section: what a diagram file offers when used as a block."""
+
+    doc: str
+    category: str
+    parameters: tuple[SubParam, ...]
+    inputs: tuple[SubPort, ...]
+    outputs: tuple[SubPort, ...]
+    event_inputs: tuple[SubPort, ...]
+    event_outputs: tuple[SubPort, ...]
+    line: int | None
+
+    def param(self, name: str) -> SubParam | None:
+        return next((q for q in self.parameters if q.name == name), None)
+
+
+REQUIRED = type("REQUIRED", (), {"__repr__": lambda self: "REQUIRED"})()
 
 
 @dataclass(frozen=True)
@@ -97,6 +146,19 @@ class Diagram:
     #: the ``figures:`` section as written (checked by the compile step, engine/figures.py)
     figures: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
     figure_lines: Mapping[str, int] = field(default_factory=lambda: MappingProxyType({}))
+    #: the ``subsystem:`` section (ports and parameters offered when used as a block), or None
+    subsystem: SubsystemSpec | None = None
+    #: ``plugins:``: Python files (as written, relative to this file) and their lines
+    plugins: tuple[tuple[str, int | None], ...] = ()
+    #: ``library:``: folders searched for subsystems named by type (as written) and their lines
+    library: tuple[tuple[str, int | None], ...] = ()
+
+    @property
+    def folder(self) -> str:
+        """The folder relative paths in this file are taken from."""
+        if self.path and not self.path.startswith("<"):
+            return os.path.dirname(os.path.abspath(self.path))
+        return os.getcwd()
 
     def where(self, line: int | None = None, block: str | None = None,
               port: str | None = None) -> Where:
@@ -281,6 +343,10 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
                                               "panels, ...}")
         figs = LMap()
 
+    subsystem = _read_subsystem(data, path, probs)
+    plugins = _read_paths(data, "plugins", path, probs, ".py")
+    library = _read_paths(data, "library", path, probs, None)
+
     title = data.get("title") or (os.path.splitext(os.path.basename(path))[0] if path
                                   else "diagram")
     probs.raise_if_any()
@@ -292,7 +358,130 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
         record_mode=MappingProxyType(record_mode), record=tuple(record),
         record_line=getattr(rec_raw, "line", None),
         figures=MappingProxyType({k: _freeze(v) for k, v in figs.items()}),
-        figure_lines=MappingProxyType({k: figs.line_of(k) for k in figs}))
+        figure_lines=MappingProxyType({k: figs.line_of(k) for k in figs}),
+        subsystem=subsystem, plugins=plugins, library=library)
+
+
+def _read_paths(data: LMap, key: str, path, probs: ProblemList, ext: str | None):
+    raw = data.get(key)
+    if raw is None:
+        return ()
+    if isinstance(raw, str):
+        raw2 = LSeq([raw])
+        raw2.line = data.line_of(key)
+        raw2.lines = [data.line_of(key)]
+        raw = raw2
+    if not isinstance(raw, LSeq):
+        probs.add(Where(path, data.line_of(key)), f"'{key}' must be a list of paths")
+        return ()
+    out = []
+    for i, v in enumerate(raw):
+        line = raw.line_of(i)
+        if not isinstance(v, str) or not v.strip():
+            probs.add(Where(path, line), f"{key}: {v!r} is not a path")
+            continue
+        if ext and not v.endswith(ext):
+            probs.add(Where(path, line), f"{key}: '{v}' must be a {ext} file")
+            continue
+        out.append((v.strip(), line))
+    return tuple(out)
+
+
+def _read_subsystem(data: LMap, path, probs: ProblemList) -> SubsystemSpec | None:
+    raw = data.get("subsystem")
+    if raw is None:
+        return None
+    line = data.line_of("subsystem")
+    if not isinstance(raw, LMap):
+        probs.add(Where(path, line), "'subsystem' must be a mapping with 'parameters', "
+                                     "'inputs' and 'outputs'")
+        return None
+    for k in raw:
+        if k not in SUBSYSTEM_KEYS:
+            probs.add(Where(path, raw.line_of(k)), f"unknown subsystem setting '{k}'" +
+                      _near(k, SUBSYSTEM_KEYS) + f"; settings are: {', '.join(SUBSYSTEM_KEYS)}")
+    params = []
+    praw = raw.get("parameters") or LMap()
+    if not isinstance(praw, LMap):
+        probs.add(Where(path, raw.line_of("parameters")),
+                  "subsystem 'parameters' must be a mapping name: default (or name: "
+                  "{default: ..., doc: ...})")
+        praw = LMap()
+    for name, v in praw.items():
+        pl = praw.line_of(name)
+        if not isinstance(name, str) or not _NAME.match(name):
+            probs.add(Where(path, pl), f"parameter name {name!r} is not a valid name")
+            continue
+        doc, unit, default = "", "", v
+        if isinstance(v, LMap):
+            for k in v:
+                if k not in SUB_PARAM_KEYS:
+                    probs.add(Where(path, v.line_of(k)), f"parameter '{name}': unknown key "
+                              f"'{k}'{_near(k, SUB_PARAM_KEYS)}; keys are: "
+                              f"{', '.join(SUB_PARAM_KEYS)}")
+            doc, unit = str(v.get("doc", "") or ""), str(v.get("unit", "") or "")
+            default = v["default"] if "default" in v else REQUIRED
+        if default is None:
+            default = REQUIRED
+        if isinstance(default, LMap):
+            probs.add(Where(path, pl), f"parameter '{name}': the default must be a number, a "
+                                       "list or an expression")
+            continue
+        params.append(SubParam(name, REQUIRED if default is REQUIRED else _freeze(default),
+                               doc, unit, pl))
+
+    def ports(key, kind):
+        out = []
+        r = raw.get(key) or LMap()
+        if not isinstance(r, LMap):
+            probs.add(Where(path, raw.line_of(key)), f"subsystem '{key}' must be a mapping "
+                      f"port: inner port (or port: {{{'to' if kind == 'in' else 'from'}: ..., "
+                      "doc: ...}})")
+            return ()
+        for name, v in r.items():
+            pl = r.line_of(name)
+            if not isinstance(name, str) or not _NAME.match(name):
+                probs.add(Where(path, pl), f"port name {name!r} is not a valid name")
+                continue
+            doc = ""
+            key2 = "to" if kind == "in" else "from"
+            if isinstance(v, LMap):
+                extra = set(v) - {key2, "doc"}
+                if extra or key2 not in v:
+                    probs.add(Where(path, pl), f"port '{name}': write {{{key2}: <inner port>, "
+                                               "doc: ...}")
+                    continue
+                doc, v = str(v.get("doc") or ""), v[key2]
+            if isinstance(v, str):
+                items = [x for x in re.split(r"[,\s]+", v.strip().strip("[]")) if x]
+            elif isinstance(v, LSeq):
+                items = list(v)
+            else:
+                probs.add(Where(path, pl), f"port '{name}': {v!r} is not an inner port "
+                                           "reference like block.port")
+                continue
+            refs = [r_ for r_ in (_parse_ref(x, pl, path, probs) for x in items) if r_]
+            if not refs:
+                probs.add(Where(path, pl), f"port '{name}' must name an inner port")
+                continue
+            if kind == "out" and len(refs) != 1:
+                probs.add(Where(path, pl), f"output port '{name}' must name exactly one inner "
+                                           "output")
+                continue
+            out.append(SubPort(name, tuple(refs), doc, pl))
+        return tuple(out)
+
+    ins, outs = ports("inputs", "in"), ports("outputs", "out")
+    eins, eouts = ports("event_inputs", "in"), ports("event_outputs", "out")
+    for group in ((ins, outs), (eins, eouts)):
+        seen: dict[str, int | None] = {}
+        for p_ in group[0] + group[1]:
+            if p_.name in seen:
+                probs.add(Where(path, p_.line), f"port name '{p_.name}' is used twice (also "
+                                                f"line {seen[p_.name]})")
+            seen[p_.name] = p_.line
+    return SubsystemSpec(str(raw.get("doc") or ""), str(raw.get("category") or "library"),
+                         tuple(params), ins, outs, eins, eouts, line)
 
 
 _ARROW = re.compile(r"\s*->\s*")
@@ -342,11 +531,14 @@ def _parse_ref(txt, line, path, probs: ProblemList) -> PortRef | None:
         return None
     t = txt.strip()
     parts = t.split(".")
-    if len(parts) == 1 and _NAME.match(parts[0]):
-        return PortRef(parts[0], None, line)
-    if len(parts) == 2 and _NAME.match(parts[0]) and _NAME.match(parts[1]):
-        return PortRef(parts[0], parts[1], line)
-    probs.add(Where(path, line), f"'{t}' is not a port reference like block.port")
+    if all(_NAME.match(p) for p in parts):
+        # a scoped path: ``sub.inner.port`` is block ``sub.inner``, port ``port``; the compile
+        # step also reads it as block ``sub.inner.port`` without port when that is a block
+        if len(parts) == 1:
+            return PortRef(parts[0], None, line)
+        return PortRef(".".join(parts[:-1]), parts[-1], line)
+    probs.add(Where(path, line), f"'{t}' is not a port reference like block.port "
+                                 "(or sub.block.port inside a subsystem)")
     return None
 
 

@@ -45,9 +45,9 @@ def _resolve(port, names):
 
 def diagram_edges(model) -> list[_Edge]:
     """Every connection of the diagram, with port names resolved (``a -> b`` as ``a.y -> b.u``)."""
-    d = model.diagram
     edges = []
-    for links, event in ((d.links, False), (d.events, True)):
+    # the links between leaf blocks, after subsystems are flattened
+    for links, event in ((model.links, False), (model.events, True)):
         for link in links:
             sb = model.block(link.src.block).block
             sp = _resolve(link.src.port, sb.event_outputs if event else

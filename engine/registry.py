@@ -1,36 +1,80 @@
-"""The palette: block types by name.
+"""The palette: block types by name, and user blocks written in Python (plugins).
 
 The engine does not import the concrete blocks. Block types come from the entry-point group
 ``blocksim.blocks`` (each entry point is a module or a callable returning block classes);
 blocksim's own palette (the ``blocks`` package) registers itself there in ``pyproject.toml``
 and is imported directly when the package metadata is missing (running from a bare checkout).
+An entry point that fails to load does not stop blocksim: it is kept in
+:attr:`Registry.load_errors` and named in the "unknown block type" message of a diagram that
+uses one of its types (and by ``blocksim blocks``).
+
+A diagram adds block classes of its own with ``plugins: [my_blocks.py]`` (files relative to the
+diagram: every :class:`~engine.block.Block` subclass with a ``type_name`` in the file, or the
+file's ``PALETTE`` list) or names one class directly, ``type: my_blocks.py:MyBlock`` or
+``type: package.module:MyBlock``. :func:`load_plugin_file` and :func:`load_class` do the
+importing; every failure is a :class:`PluginError` naming the file (and line, when Python
+gives one), which the compile step reports at the diagram line that asked for it.
 """
 from __future__ import annotations
 
 import difflib
+import hashlib
 import importlib
+import importlib.util
 import inspect
+import os
+import re
+import sys
+import traceback
 from importlib import metadata
 from types import ModuleType
 from typing import Iterable
 
 from .block import Block
+from .errors import BlocksimError
 
 ENTRY_POINT_GROUP = "blocksim.blocks"
+_TYPE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+class PluginError(BlocksimError):
+    """A Python block file or class that cannot be used; ``file``/``line`` say where."""
+
+    def __init__(self, message: str, file: str | None = None, line: int | None = None):
+        self.file = file
+        self.line = line
+        super().__init__(message)
 
 
 class Registry:
     def __init__(self, classes: Iterable[type[Block]] = ()):
         self._types: dict[str, type[Block]] = {}
         self.origin: dict[str, str] = {}
+        #: entry points that could not be loaded: "entry point 'x' (mod:fn): error"
+        self.load_errors: list[str] = []
         for c in classes:
             self.add(c)
 
     def add(self, cls: type[Block], origin: str = "") -> None:
-        if not (inspect.isclass(cls) and issubclass(cls, Block)) or not cls.type_name:
-            raise TypeError(f"{cls!r} is not a Block subclass with a type_name")
+        problem = class_problem(cls)
+        if problem:
+            raise TypeError(problem)
         self._types[cls.type_name] = cls
         self.origin[cls.type_name] = origin or cls.__module__
+
+    def add_plugin(self, cls: type[Block], origin: str) -> None:
+        """Add a user class; a type name already taken by another class is a PluginError."""
+        problem = class_problem(cls)
+        if problem:
+            raise PluginError(problem, origin)
+        have = self._types.get(cls.type_name)
+        if have is not None and have is not cls:
+            raise PluginError(f"{cls.__name__} declares type_name '{cls.type_name}', which is "
+                              f"already the type of {have.__module__}.{have.__qualname__} "
+                              f"(from {self.origin.get(cls.type_name)}); pick another "
+                              "type_name", origin)
+        self._types[cls.type_name] = cls
+        self.origin[cls.type_name] = origin
 
     def add_module(self, mod: ModuleType, origin: str = "") -> None:
         for c in classes_in(mod):
@@ -52,7 +96,126 @@ class Registry:
         r = Registry()
         r._types = dict(self._types)
         r.origin = dict(self.origin)
+        r.load_errors = list(self.load_errors)
         return r
+
+
+def class_problem(cls) -> str | None:
+    """Why ``cls`` cannot be a block type (None if it can)."""
+    if not inspect.isclass(cls) or not issubclass(cls, Block):
+        return f"{cls!r} is not a block class (a subclass of engine.block.Block)"
+    if not cls.type_name:
+        return (f"class {cls.__name__} has no type_name (set the class attribute "
+                f"type_name = \"my_block\", the name diagrams use as type:)")
+    if not isinstance(cls.type_name, str) or not _TYPE_NAME.match(cls.type_name):
+        return (f"class {cls.__name__}: type_name {cls.type_name!r} is not a valid name "
+                "(letters, digits, _; not starting with a digit)")
+    return None
+
+
+# ---- user Python files -------------------------------------------------------------------
+_PLUGIN_CACHE: dict[tuple[str, float], ModuleType] = {}
+
+
+def _error_line(exc: BaseException, path: str) -> int | None:
+    if isinstance(exc, SyntaxError) and exc.filename and \
+            os.path.abspath(exc.filename) == path:
+        return exc.lineno
+    line = None
+    for fr in traceback.extract_tb(exc.__traceback__):
+        if fr.filename and os.path.abspath(fr.filename) == path:
+            line = fr.lineno
+    return line
+
+
+def load_plugin_file(path: str) -> ModuleType:
+    """Import a Python file of block classes (once per file version); PluginError if it fails."""
+    path = os.path.abspath(path)
+    try:
+        mtime = os.stat(path).st_mtime
+    except OSError as exc:
+        raise PluginError(f"plugin file {path} cannot be read: {exc.strerror}", path) from None
+    mod = _PLUGIN_CACHE.get((path, mtime))
+    if mod is not None:
+        return mod
+    stem = re.sub(r"\W", "_", os.path.splitext(os.path.basename(path))[0])
+    name = f"blocksim_plugin_{stem}_{hashlib.sha1(path.encode()).hexdigest()[:8]}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:  # pragma: no cover - not a .py file
+        raise PluginError(f"plugin file {path} is not a Python module", path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod      # so that classes defined in it pickle (sweeps)
+    try:
+        spec.loader.exec_module(mod)
+    except BaseException as exc:  # noqa: BLE001 - a user's file: report whatever it raises
+        sys.modules.pop(name, None)
+        if isinstance(exc, KeyboardInterrupt):
+            raise
+        line = _error_line(exc, path)
+        where = f"{path}:{line}" if line else path
+        raise PluginError(f"plugin file {where} failed to import: {type(exc).__name__}: "
+                          f"{exc}", path, line) from None
+    _PLUGIN_CACHE[(path, mtime)] = mod
+    return mod
+
+
+def plugin_classes(mod: ModuleType, path: str) -> list[type[Block]]:
+    """The block classes a plugin file offers (its ``PALETTE`` list, or every Block subclass
+    with a type_name defined in it); PluginError when there are none or one is broken."""
+    pal = getattr(mod, "PALETTE", None)
+    if pal is not None:
+        classes = list(pal)
+        for c in classes:
+            problem = class_problem(c)
+            if problem:
+                raise PluginError(f"plugin file {path}: PALETTE: {problem}", path)
+        return classes
+    mine = [v for v in vars(mod).values()
+            if inspect.isclass(v) and issubclass(v, Block) and v.__module__ == mod.__name__]
+    classes = [c for c in mine if c.type_name]
+    if not classes:
+        unnamed = [c.__name__ for c in mine]
+        why = (f"; {', '.join(unnamed)} {'has' if len(unnamed) == 1 else 'have'} no type_name "
+               "(set the class attribute type_name = \"my_block\")") if unnamed else \
+            " (a subclass of engine.block.Block with a type_name)"
+        raise PluginError(f"plugin file {path} defines no block type{why}", path)
+    for c in classes:
+        problem = class_problem(c)
+        if problem:
+            raise PluginError(f"plugin file {path}: {problem}", path)
+    return classes
+
+
+def load_class(spec: str, folder: str) -> tuple[type[Block], str]:
+    """``file.py:Class`` (relative to ``folder``) or ``package.module:Class`` -> (class, origin)."""
+    mod_txt, _, cls_name = spec.rpartition(":")
+    if not mod_txt or not cls_name:
+        raise PluginError(f"'{spec}' must read file.py:Class or module:Class")
+    if mod_txt.endswith(".py"):
+        path = os.path.abspath(os.path.join(folder, mod_txt))
+        mod = load_plugin_file(path)
+        origin = path
+    else:
+        try:
+            mod = importlib.import_module(mod_txt)
+        except BaseException as exc:  # noqa: BLE001
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            raise PluginError(f"module '{mod_txt}' failed to import: {type(exc).__name__}: "
+                              f"{exc}", getattr(exc, "filename", None) or mod_txt) from None
+        origin = getattr(mod, "__file__", None) or mod_txt
+    cls = getattr(mod, cls_name, None)
+    if cls is None:
+        have = [k for k, v in vars(mod).items() if inspect.isclass(v) and issubclass(v, Block)
+                and v.__module__ == mod.__name__]
+        hint = difflib.get_close_matches(cls_name, have, n=2, cutoff=0.5)
+        raise PluginError(f"{origin} has no class '{cls_name}'" +
+                          (f" (did you mean {' or '.join(repr(h) for h in hint)}?)" if hint
+                           else f"; its block classes: {', '.join(have) or 'none'}"), origin)
+    problem = class_problem(cls)
+    if problem:
+        raise PluginError(f"{origin}: {problem}", origin)
+    return cls, origin
 
 
 def classes_in(obj) -> list[type[Block]]:
@@ -85,11 +248,35 @@ def default_registry() -> Registry:
         except Exception:  # pragma: no cover - broken metadata
             eps = []
         for ep in eps:
-            obj = ep.load()
-            for c in classes_in(obj):
+            try:
+                obj = ep.load()
+                classes = classes_in(obj)
+                for c in classes:
+                    problem = class_problem(c)
+                    if problem:
+                        raise PluginError(problem)
+            except BaseException as exc:  # noqa: BLE001 - an installed package's bug
+                if isinstance(exc, KeyboardInterrupt):
+                    raise
+                dist = getattr(getattr(ep, "dist", None), "name", None)
+                reg.load_errors.append(
+                    f"entry point '{ep.name}' ({ep.value}"
+                    + (f", package {dist}" if dist else "") + ") of group "
+                    f"{ENTRY_POINT_GROUP} failed to load: {type(exc).__name__}: {exc}")
+                continue
+            for c in classes:
+                if c.type_name in reg and reg.get(c.type_name) is not c:
+                    reg.load_errors.append(
+                        f"entry point '{ep.name}': type '{c.type_name}' is already defined by "
+                        f"{reg.origin[c.type_name]}; kept that one")
+                    continue
                 reg.add(c, f"entry point {ep.name}")
             found_builtin |= ep.name == "builtin"
         if not found_builtin:
             reg.add_module(importlib.import_module("blocks"), "blocks")
+        # the subsystems shipped in blocks/library are palette types too (documentation-only
+        # classes: the compile step flattens their files)
+        from .subsystems import add_library_types, builtin_library
+        add_library_types(reg, (builtin_library(),))
         _DEFAULT = reg
     return _DEFAULT

@@ -184,9 +184,10 @@ class Run:
             md = getattr(blocks[dl.block].block, "min_history", None)
             if md:
                 max_step = min(max_step, md)
-        if self.x.size == 0 and self.cont_lines and math.isinf(max_step):
+        if self.x.size == 0 and (self.cont_lines or self.n_zc) and math.isinf(max_step):
             # no state to pace the steps, yet a continuous signal's history is sampled per
-            # step: without a max_step, take 1000 steps over the run (docs/semantics.md)
+            # step and surfaces are checked per step: without a max_step, take 1000 steps over
+            # the run (docs/semantics.md)
             max_step = (self.tf - self.t0) / 1000.0
         self.max_step = max_step
         self.integ = Integrator(s["method"], self._rhs, self.x.size, s["rtol"], s["atol"],
@@ -633,7 +634,15 @@ class Run:
                     if left_zero.any():
                         # a surface that sat exactly on zero has left it: its block chooses
                         # the mode it should have had since the step began; if that changes
-                        # the mode, the step is redone from its start
+                        # the mode, the step is redone from its start. The direction it left
+                        # in is read early in the step (it may have crossed back by its end)
+                        if b > a:
+                            tq = a + 1e-3 * (b - a)
+                            xq = integ.dense()(tq)
+                            self._pass(self.cont_calls, tq, xq)
+                            sq = np.sign(self._surfaces(tq, xq))
+                            sg = np.where(left_zero & (sq != 0), sq, sg)
+                            self._pass(self.cont_calls, b, xb)
                         dirs0 = np.where(left_zero, sg, 0).astype(int)
                         self.zc_sign[left_zero] = sg[left_zero]
                         if self._switch(a, self.x, dirs0):
@@ -813,17 +822,17 @@ class Run:
     def _check_deriv(self, t):
         if not self.deriv:
             return
-        dx = self._rhs(t, self.x.copy())
-        self.stats.rhs_evaluations -= 1
         for bi, fn, p, ins, xs, zs in self.deriv:
-            got = np.asarray(fn(t, self.x[xs], self.z[zs],
-                                tuple([self.sig[s] for s in ins]), p), dtype=float)
+            try:
+                got = np.asarray(fn(t, self.x[xs], self.z[zs],
+                                    tuple([self.sig[s] for s in ins]), p), dtype=float)
+            except Exception as exc:
+                raise self._block_error(bi, "derivatives", exc, t) from exc
             n = xs.stop - xs.start
             if got.size != n:
                 cb = self.m.blocks[bi]
                 raise SimulationError(f"derivatives() returned size {got.size}, the block's "
                                       f"continuous state has size {n}", t, cb.name)
-        del dx
 
 
 def _tick(k: int, period: float, offset: float) -> float:
