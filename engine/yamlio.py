@@ -83,8 +83,15 @@ _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _constr
 
 # YAML 1.1 reads `on`, `off`, `yes`, `no` as booleans (so `record: {on: clk}` would have the
 # key True). Follow YAML 1.2: only true/false are booleans.
-_Loader.yaml_implicit_resolvers = {k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-                                   for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+# It also reads `1:30` as the base-60 integer 90: follow YAML 1.2 for integers too.
+_Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag not in ("tag:yaml.org,2002:bool",
+                                                  "tag:yaml.org,2002:int")]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:int",
+    __import__("re").compile(r"^(?:[-+]?(?:0|[1-9][0-9_]*)|0x[0-9a-fA-F_]+|0o[0-7_]+)$"),
+    list("-+0123456789"))
 _Loader.add_implicit_resolver("tag:yaml.org,2002:bool",
                               __import__("re").compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
                               list("tTfF"))

@@ -1,0 +1,106 @@
+"""Throughput of ``blocksim sweep``'s backends.
+
+1. Speed-up: runs per second of a study of short MRAC runs (the paper's diagram, dt = 1e-3,
+   1 s: 1000 controller ticks, ~0.5 s a run with its compile) on 1 worker process and on a
+   process per local core, counting from the first run submitted (steady state) and with
+   the start-up of the workers; their ratio is the speed-up.
+2. Overhead: a study of near-empty runs (the skeleton diagram for 10 ms, ~2 ms a run) through
+   the serial loop, the process pool and a Dask LocalCluster, each with as many workers as
+   cores: time per run beyond the serial loop's, and the Dask backend's extra cost per run
+   against the process pool's. Start-up (starting workers, shipping the study) is reported
+   apart.
+
+    python benchmarks/sweep.py [--runs N] [--tiny-runs N]
+
+Ends with one line ``RESULT key=value ...``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def main() -> None:
+    from engine.study import (DaskBackend, ProcessBackend, SerialBackend, Study, parse_values,
+                              run_study)
+    from engine.study.backends import local_cores
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=12, help="MRAC runs per measurement")
+    ap.add_argument("--tiny-runs", type=int, default=200, help="near-empty runs")
+    a = ap.parse_args()
+    cores = local_cores()
+    print(f"machine: {platform.processor() or platform.machine()}, {cores} cores, "
+          f"Python {platform.python_version()}")
+
+    mrac = Study(str(ROOT / "diagrams" / "mrac_master_slave.yaml"),
+                 sets=(("dt", 1e-3), ("final_time", 1.0)),
+                 grid=(parse_values("Aw", f"20:40:{a.runs}"),),
+                 metrics=(("e", "max(abs(qM - qS))"),))
+    tiny = Study(str(ROOT / "diagrams" / "skeleton.yaml"), solver=(("final_time", 0.01),),
+                 grid=(parse_values("f", f"1:10:{a.tiny_runs}"),),
+                 metrics=(("peak", "max(abs(held))"),))
+
+    def measure(study, backend):
+        with tempfile.TemporaryDirectory() as d:
+            rep = run_study(study, Path(d) / "out", backend, progress=lambda *_: None)
+        assert rep.executed == study.n_runs and rep.failed == 0, rep.table
+        return rep
+
+    print(f"\n1. speed-up: {mrac.n_runs} MRAC runs (dt = 1e-3, final_time = 1 s)")
+    r_ser = measure(mrac, SerialBackend())
+    per_run = r_ser.loop_time / mrac.n_runs
+    print(f"   serial, in-process: {mrac.n_runs / r_ser.loop_time:6.2f} runs/s "
+          f"({per_run * 1e3:.0f} ms a run, of which compile "
+          f"{r_ser.table['compile_time'].mean() * 1e3:.1f} ms)")
+    r1 = measure(mrac, ProcessBackend(1))
+    rn = measure(mrac, ProcessBackend(cores))
+    rate1 = mrac.n_runs / r1.loop_time
+    raten = mrac.n_runs / rn.loop_time
+    cold1 = mrac.n_runs / (r1.startup_time + r1.loop_time)
+    coldn = mrac.n_runs / (rn.startup_time + rn.loop_time)
+    for n, r, rate, cold in ((1, r1, rate1, cold1), (cores, rn, raten, coldn)):
+        print(f"   {n} worker process{'es' if n > 1 else '  '}: {rate:6.2f} runs/s "
+              f"({cold:.2f} runs/s with the start-up of {r.startup_time:.2f} s)")
+    speedup = raten / rate1
+    print(f"   speed-up {speedup:.2f} on {cores} cores (ideal {cores}); with start-up "
+          f"{coldn / cold1:.2f}")
+
+    print(f"\n2. overhead: {tiny.n_runs} near-empty runs (skeleton, 10 ms simulated)")
+    rows = {}
+    for name, backend in (("serial", SerialBackend()), ("pool", ProcessBackend(cores)),
+                          ("dask", DaskBackend(local_workers=cores))):
+        rep = measure(tiny, backend)
+        rows[name] = rep
+        print(f"   {name:7s} start-up {rep.startup_time:6.3f} s, "
+              f"{rep.loop_time / tiny.n_runs * 1e3:7.3f} ms a run "
+              f"({tiny.n_runs / rep.loop_time:7.1f} runs/s), mean run inside the worker "
+              f"{rep.table['wall_time'].mean() * 1e3:.3f} ms")
+    per = {k: v.loop_time / tiny.n_runs for k, v in rows.items()}
+    # the pool runs `cores` at a time: its cost per run per worker is per * cores
+    pool_ovh = per["pool"] * cores - per["serial"]
+    dask_ovh = per["dask"] * cores - per["serial"]
+    print(f"   per-run overhead per worker over the serial loop: pool {pool_ovh * 1e3:.2f} ms, "
+          f"dask {dask_ovh * 1e3:.2f} ms; dask against pool: "
+          f"{(per['dask'] - per['pool']) * 1e3:+.2f} ms a run (wall, {cores} workers)")
+    print(f"RESULT cores={cores} mrac_runs={mrac.n_runs} serial_runs_per_s="
+          f"{mrac.n_runs / r_ser.loop_time:.3f} runs_per_s_1={rate1:.3f} "
+          f"runs_per_s_{cores}={raten:.3f} speedup={speedup:.3f} "
+          f"speedup_with_startup={coldn / cold1:.3f} "
+          f"pool_startup_s={rows['pool'].startup_time + 0:.3f} "
+          f"dask_startup_s={rows['dask'].startup_time:.3f} "
+          f"serial_ms_per_run={per['serial'] * 1e3:.3f} pool_ms_per_run={per['pool'] * 1e3:.3f} "
+          f"dask_ms_per_run={per['dask'] * 1e3:.3f} "
+          f"dask_overhead_ms_per_run={(per['dask'] - per['pool']) * 1e3:.3f}")
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("PYTHONWARNINGS", "ignore")
+    main()

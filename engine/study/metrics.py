@@ -1,0 +1,205 @@
+"""Metrics: one number per run, from an expression over the run's recorded signals.
+
+A metric is an expression of :mod:`engine.expr` (never Python) in the recorded signal names,
+``t`` (the recorded times) and the diagram's context entries (numbers), with these functions
+added (a vector signal gives one value per element):
+
+============================  ==============================================================
+``max(x)``, ``min(x)``         the largest / smallest sample (with two arguments,
+                               ``max(a, b)`` is still the elementwise maximum)
+``mean(x)``, ``rms(x)``,       mean, root mean square, standard deviation of the samples
+``std(x)``                     (with ``record: every:`` that is the time average)
+``integral(x)``                trapezoidal integral over ``t``
+``final(x)``, ``initial(x)``   the last / first sample
+``at(T, x)``                   the value at time ``T`` (linear interpolation)
+``argmax(x)``, ``argmin(x)``   the time of the largest / smallest sample
+``norm(v)``                    Euclidean norm of a vector signal, per sample (``v[i]`` is
+                               its element ``i``, over time)
+``after(T, x)``,               ``x`` restricted to ``t >= T``, ``t <= T``, ``a <= t <= b``:
+``before(T, x)``,              the other samples become NaN, and every reduction above
+``between(a, b, x)``           skips NaN samples
+============================  ==============================================================
+
+so the paper's tracking error after 5 s is ``max(after(5, abs(qM - qS)))``
+(equivalently ``max(abs(qM - qS) * (t >= 5))`` for a non-negative signal).
+A metric must reduce to one number; this is checked before the study runs, on a few dummy
+samples, together with the names it uses.
+"""
+from __future__ import annotations
+
+import warnings
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from ..errors import BlocksimError, ExpressionError
+from ..expr import FUNCTIONS, compile_expression
+from .design import StudyError
+
+
+class MetricError(BlocksimError):
+    """A metric that cannot be evaluated on a run's signals."""
+
+
+def _arr(x):
+    return np.asarray(x, dtype=float)
+
+
+def _along(x, t):
+    """``x`` as an array with time on the last axis (a constant is broadcast)."""
+    x = _arr(x)
+    if x.ndim == 0 or x.shape[-1] != t.shape[0]:      # a constant (number or vector)
+        x = np.broadcast_to(x[..., None], x.shape + t.shape)
+    return x
+
+
+def functions_for(t: np.ndarray) -> dict[str, tuple[Callable, int, int]]:
+    """The expression functions of a metric over recorded times ``t``. Arrays have time on
+    their last axis: a signal is ``(n,)``, a vector signal of size k ``(k, n)``."""
+    t = _arr(t)
+    n = t.shape[0]
+
+    def restrict(mask_fn):
+        def f(*args):
+            *bounds, x = args
+            return np.where(mask_fn(*[float(b) for b in bounds]), _along(x, t), np.nan)
+        return f
+
+    def reduce(fn_nan):
+        def f(x):
+            x = _along(x, t)
+            if n == 0:
+                return np.full(x.shape[:-1], np.nan) if x.ndim > 1 else np.nan
+            with warnings.catch_warnings():          # an all-NaN window gives NaN, quietly
+                warnings.simplefilter("ignore", RuntimeWarning)
+                return fn_nan(x, axis=-1)
+        return f
+
+    def mx(a, b=None):
+        return reduce(np.nanmax)(a) if b is None else np.maximum(a, b)
+
+    def mn(a, b=None):
+        return reduce(np.nanmin)(a) if b is None else np.minimum(a, b)
+
+    def rms(x):
+        return np.sqrt(reduce(np.nanmean)(np.square(_along(x, t))))
+
+    def pick(last: bool):
+        def f(x):
+            x = _along(x, t)
+            ok = ~np.isnan(x.reshape(-1, n)).all(axis=0) if n else np.zeros(0, bool)
+            idx = np.flatnonzero(ok)
+            if idx.size == 0:
+                return np.full(x.shape[:-1], np.nan) if x.ndim > 1 else np.nan
+            return x[..., idx[-1] if last else idx[0]]
+        return f
+
+    def integral(x):
+        x = _along(x, t)
+        seg = 0.5 * (x[..., 1:] + x[..., :-1]) * np.diff(t)
+        return np.nansum(seg, axis=-1)
+
+    def at(T, x):
+        x = _along(x, t)
+        flat = x.reshape(-1, n)
+        return np.array([np.interp(float(T), t, row) for row in flat]).reshape(x.shape[:-1])
+
+    def argt(fn):
+        def f(x):
+            x = _along(x, t)
+            if x.ndim > 1:
+                raise ValueError("argmax/argmin take one signal (index a vector: v[0])")
+            if n == 0 or np.all(np.isnan(x)):
+                return np.nan
+            return t[fn(x)]
+        return f
+
+    def norm(x):
+        x = _arr(x)
+        return np.sqrt(np.sum(np.square(x), axis=0)) if x.ndim > 1 else np.abs(x)
+
+    fns = dict(FUNCTIONS)
+    fns.update({
+        "max": (mx, 1, 2), "min": (mn, 1, 2),
+        "mean": (reduce(np.nanmean), 1, 1), "std": (reduce(np.nanstd), 1, 1),
+        "rms": (rms, 1, 1), "integral": (integral, 1, 1),
+        "final": (pick(True), 1, 1), "initial": (pick(False), 1, 1),
+        "at": (at, 2, 2), "argmax": (argt(np.nanargmax), 1, 1),
+        "argmin": (argt(np.nanargmin), 1, 1), "norm": (norm, 1, 1),
+        "after": (restrict(lambda T: t >= T), 2, 2),
+        "before": (restrict(lambda T: t <= T), 2, 2),
+        "between": (restrict(lambda a, b: (t >= a) & (t <= b)), 3, 3),
+    })
+    return fns
+
+
+#: the names of the functions a metric may call (for messages and docs)
+METRIC_FUNCTIONS = tuple(sorted(functions_for(np.zeros(1))))
+
+
+def evaluate_metric(name: str, text: str, t, signals: Mapping[str, np.ndarray],
+                    context: Mapping[str, Any]) -> float:
+    """The value of one metric on one run. Raises :class:`MetricError`."""
+    t = _arr(t)
+    env: dict[str, Any] = {k: v for k, v in context.items()
+                           if isinstance(v, (int, float, np.ndarray)) and not isinstance(v, bool)}
+    # a vector signal as (element, time): v[0] is its first element, over time
+    env.update({k: (_arr(v).T if np.ndim(v) == 2 else _arr(v)) for k, v in signals.items()})
+    env["t"] = t
+    try:
+        expr = compile_expression(text, set(env), functions=functions_for(t))
+        with np.errstate(all="ignore"):
+            v = np.asarray(expr.evaluate(env), dtype=float)
+    except ExpressionError as exc:
+        raise MetricError(f"metric '{name}': {exc}") from None
+    except (TypeError, ValueError, IndexError) as exc:
+        raise MetricError(f"metric '{name}' = {text}: {exc}") from None
+    if v.ndim >= 1 and v.shape[-1] == t.size and t.size > 1:
+        raise MetricError(f"metric '{name}' = {text} gives one value per recorded sample, "
+                          "not one number: reduce it with max(), mean(), rms(), final(), ...")
+    if v.size != 1:
+        raise MetricError(f"metric '{name}' = {text} gives {v.size} values (shape "
+                          f"{v.shape}), not one number: reduce it with max(), mean(), "
+                          "final(), ... (a vector signal: norm() first, or index it, x[0])")
+    return float(v.reshape(-1)[0])
+
+
+def check_metrics(metrics, model) -> None:
+    """Names and shape of every metric, on dummy samples of the model's recorded signals:
+    raises :class:`StudyError` before anything runs."""
+    if not metrics:
+        return
+    if not model.record:
+        raise StudyError("the diagram records no signals (its record: section), so there is "
+                         "nothing to compute metrics from")
+    t = np.array([0.0, 0.5, 1.0])
+    sigs = {r.name: (np.ones(3) if r.size == 1 else np.ones((3, r.size)))
+            for r in model.record}
+    names = set(sigs) | {"t"} | {k for k, v in model.context.items()
+                                 if isinstance(v, (int, float, np.ndarray))}
+    for name, text in metrics:
+        try:
+            compile_expression(text, names, functions=functions_for(t))
+        except ExpressionError as exc:
+            raise StudyError(f"metric '{name}': {exc}; it may use the recorded signals "
+                             f"({', '.join(sigs)}), t, the context entries and the functions "
+                             f"{', '.join(METRIC_FUNCTIONS)}") from None
+        try:
+            evaluate_metric(name, text, t, sigs, model.context)
+        except MetricError as exc:
+            raise StudyError(str(exc)) from None
+
+
+def decimate(t, signals: Mapping[str, np.ndarray], every: float | None):
+    """Keep the first sample at or after each multiple of ``every`` (from the first time)."""
+    t = _arr(t)
+    if every is None or t.size == 0:
+        return t, dict(signals)
+    grid = np.arange(t[0], t[-1] + every * 1e-9, every)
+    idx = np.unique(np.searchsorted(t, grid - 1e-12 * max(1.0, abs(t[-1]))))
+    idx = idx[idx < t.size]
+    return t[idx], {k: np.asarray(v)[idx] for k, v in signals.items()}
+
+
+__all__ = ["evaluate_metric", "check_metrics", "functions_for", "decimate", "MetricError",
+           "METRIC_FUNCTIONS"]

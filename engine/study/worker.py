@@ -1,0 +1,145 @@
+"""One run of a study, as executed on a worker (a pool process, a Dask worker, or in-process).
+
+The study is shipped to each worker once, as a :class:`Payload` (the base :class:`Diagram`
+with its ``--set`` overrides applied, the metric texts and what to keep), pickled to bytes;
+a task is only ``(run index, varied parameters)``. The worker keeps the unpickled payload,
+keyed by the study's hash, and compiles the diagram once per distinct parameter set (the
+last few compiled models are cached), never re-reading the YAML file.
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import time
+from collections import OrderedDict
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+#: compiled models kept per worker (a sweep rarely repeats a parameter set; retries do)
+CACHE_SIZE = 4
+
+
+@dataclass(frozen=True)
+class Payload:
+    key: str                                   # the study's hash
+    diagram: Any                               # engine.diagram.Diagram (base overrides applied)
+    metrics: tuple[tuple[str, str], ...]
+    keep_signals: bool
+    every: float | None
+
+
+class _WorkerState:
+    def __init__(self, payload: Payload):
+        self.p = payload
+        self.models: OrderedDict = OrderedDict()
+
+    def model(self, params: dict[str, float]):
+        from ..compile import compile_diagram
+        key = tuple(sorted(params.items()))
+        m = self.models.get(key)
+        if m is not None:
+            self.models.move_to_end(key)
+            return m, 0.0
+        t0 = time.perf_counter()
+        m = compile_diagram(self.p.diagram.with_overrides(params) if params else self.p.diagram)
+        dt = time.perf_counter() - t0
+        self.models[key] = m
+        while len(self.models) > CACHE_SIZE:
+            self.models.popitem(last=False)
+        return m, dt
+
+
+@dataclass(frozen=True)
+class Packed:
+    """A payload as shipped: the study's hash and the pickled :class:`Payload`."""
+
+    key: str
+    blob: bytes
+
+
+_STATES: dict[str, _WorkerState] = {}
+
+
+def _state(payload: Packed | None) -> _WorkerState:
+    if payload is None:
+        if len(_STATES) != 1:
+            raise RuntimeError("no study installed on this worker")
+        return next(iter(_STATES.values()))
+    st = _STATES.get(payload.key)
+    if st is None:
+        _STATES.clear()                            # one study at a time per worker
+        st = _STATES[payload.key] = _WorkerState(pickle.loads(payload.blob))
+    return st
+
+
+def init_pool(payload: Packed) -> None:
+    """Process-pool initializer: install the study; leave Ctrl-C to the parent process."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    warm_up(payload)
+
+
+def warm_up(payload: Packed) -> float:
+    """Install the study and compile its base diagram once: the imports and first-use costs
+    of a fresh worker (~0.5 s) are paid at start-up, not by its first run. Returns the pid."""
+    from .. import simulate  # noqa: F401  (the scheduler and the solvers' imports)
+    st = _state(payload)
+    try:
+        st.model({})
+    except Exception:       # a base diagram that does not compile alone: runs will say why
+        pass
+    return os.getpid()
+
+
+def pack(payload: Payload) -> Packed:
+    return Packed(payload.key, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]:
+    """Compile (or reuse), simulate, evaluate the metrics. Never raises for a bad run: the
+    row says ``status: failed`` and ``error``; ``interrupted`` when Ctrl-C stopped it."""
+    from ..errors import BlocksimError, DiagramError
+    from ..simulate import simulate
+    from .metrics import MetricError, decimate, evaluate_metric
+
+    index, params = task
+    st = _state(payload)
+    p = st.p
+    wall0 = time.perf_counter()
+    row: dict[str, Any] = {"run": index, "status": "ok", "error": None, "compile_time": 0.0,
+                           "t_end": float("nan")}
+    metrics = {name: float("nan") for name, _ in p.metrics}
+    signals = None
+    try:
+        model, row["compile_time"] = st.model(params)
+        res = simulate(model)
+        row["t_end"] = float(res.t_end)
+        if res.status == "interrupted":
+            row["status"] = "interrupted"
+        elif res.error is not None:
+            row["status"], row["error"] = "failed", str(res.error)
+        else:
+            for name, text in p.metrics:
+                metrics[name] = evaluate_metric(name, text, res.t, res.signals, model.context)
+        if p.keep_signals and row["status"] != "interrupted":
+            signals = decimate(res.t, res.signals, p.every)
+    except DiagramError as exc:                   # a parameter value the diagram rejects
+        row["status"], row["error"] = "failed", "; ".join(str(q) for q in exc.problems)
+    except (MetricError, BlocksimError) as exc:
+        row["status"], row["error"] = "failed", str(exc)
+    except KeyboardInterrupt:
+        row["status"] = "interrupted"
+    except Exception as exc:                      # a bug in a block: still only this run
+        row["status"], row["error"] = "failed", f"{type(exc).__name__}: {exc}"
+    row["wall_time"] = time.perf_counter() - wall0
+    row["metrics"] = metrics
+    row["params"] = params
+    if signals is not None:
+        row["signals"] = (np.asarray(signals[0]), {k: np.asarray(v)
+                                                   for k, v in signals[1].items()})
+    return row
+
+
+__all__ = ["Payload", "Packed", "run_task", "init_pool", "pack"]
