@@ -134,7 +134,10 @@ def _load_model(args):
     overrides = dict(args.sets)
     if overrides or solver:
         diagram = diagram.with_overrides(overrides, solver)
-    return compile_diagram(diagram), overrides
+    model = compile_diagram(diagram)
+    for w in model.warnings:
+        print(f"warning: {w}", file=sys.stderr)
+    return model, overrides
 
 
 class _InputError(Exception):
@@ -276,6 +279,12 @@ def cmd_draw(args) -> int:
 
     model, _ = _load_model(args)
     out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem / "diagram.png"
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    kinds = FigureCanvasAgg(Figure()).get_supported_filetypes()
+    if out.suffix.lstrip(".").lower() not in kinds:
+        raise _InputError(f"--out {out}: unknown picture format '{out.suffix}'; use one of "
+                          f"{', '.join('.' + k for k in sorted(kinds))}")
     path = draw_diagram(model, out)
     print(f"wrote {path}")
     return EXIT_OK

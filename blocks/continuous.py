@@ -31,8 +31,8 @@ class Integrator(Block):
     parameters = (
         Param("initial", "vector", 0.0, "initial state"),
         Param("limits", "bool", False, "clamp the state between lower and upper"),
-        Param("upper", "vector", np.inf, "upper limit (with limits)"),
-        Param("lower", "vector", -np.inf, "lower limit (with limits)"),
+        Param("upper", "vector", np.inf, "upper limit (with limits)", finite=False),
+        Param("lower", "vector", -np.inf, "lower limit (with limits)", finite=False),
         Param("reset", "bool", False, "add a reset event input and an x0 input"),
     )
 

@@ -102,8 +102,8 @@ class Saturation(_TwoBreakpoints):
     type_name = "saturation"
     xcos = "SATURATION"
     parameters = (
-        Param("upper", "vector", 1.0, "upper limit"),
-        Param("lower", "vector", -1.0, "lower limit"),
+        Param("upper", "vector", 1.0, "upper limit", finite=False),
+        Param("lower", "vector", -1.0, "lower limit", finite=False),
         Param("zero_crossing", "bool", True, "locate the instants u crosses the limits"),
     )
 

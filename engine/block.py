@@ -78,6 +78,8 @@ class Param:
     strict: bool = False
     choices: tuple = ()
     unit: str = ""
+    #: refuse ±inf (NaN is always refused); limits that may be infinite set this False
+    finite: bool = True
 
     @property
     def required(self) -> bool:
@@ -102,10 +104,10 @@ class Param:
         if self.kind not in NUMERIC_KINDS + ("int",):
             return None
         arr = np.asarray(value, dtype=float)
-        if arr.size and not np.all(np.isfinite(arr)) and (self.min is not None or
-                                                           self.max is not None):
-            if np.any(np.isnan(arr)):
-                return f"must be {self.bounds_text()}, got {_fmt(value)}"
+        if np.any(np.isnan(arr)):
+            return f"must be a number, got {_fmt(value)}"
+        if self.finite and np.any(np.isinf(arr)):
+            return f"must be finite, got {_fmt(value)} (a value beyond 1.8e308 overflows)"
         if self.min is not None:
             bad = arr <= self.min if self.strict else arr < self.min
             if np.any(bad):

@@ -38,6 +38,7 @@ from .subsystems import FRef, Origin
 CONST, DISC, CONT = 0, 1, 2
 RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
 
+MAX_PORT_SIZE = 10_000_000
 SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4")
 SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
@@ -111,6 +112,7 @@ class Model:
     rhs_blocks: frozenset            # CONT blocks needed to evaluate derivatives
     by_name: Mapping[str, int]
     figures: list = field(default_factory=list)   # engine.figures.FigureSpec
+    warnings: list = field(default_factory=list)  # things worth saying before a run
     #: the links and activation links between leaf blocks, after flattening subsystems
     #: (block names scoped: ``tissue.law``); ``diagram.links`` are the top file's, as written
     links: tuple = ()
@@ -547,6 +549,12 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 f"input expects {in_size[(di, dp)]}", instances[di][0].name, dspec.name)
     for i, (fb, blk, params) in enumerate(instances):
         blk.sizes = known_sizes(i)
+        big = {n: s for n, s in blk.sizes.items() if s is not None and s > MAX_PORT_SIZE}
+        if big:
+            n, s = next(iter(big.items()))
+            fb.origin.add(probs, fb.spec.line, f"port '{n}' would have size {s}; more than "
+                          f"{MAX_PORT_SIZE} elements is surely a mistake", fb.name, n)
+            continue
         if probs:
             continue
         try:
@@ -709,13 +717,37 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
         if isinstance(d, bool) or not isinstance(d, int) or d < 1:
             probs.add(W(diagram.record_line), f"record: 'decimate' must be an integer >= 1, "
                                               f"got {d!r}")
+    # clocks: a period below the time tolerance would merge every tick with the next; a run
+    # of more than 1e9 ticks is legal but worth a word before it starts
+    warnings = []
+    ttol = float(solver["time_tolerance"])
+    span = float(solver["final_time"]) - float(solver["start_time"])
+    for cb in cblocks:
+        if not cb.block.event_outputs:
+            continue
+        try:
+            sched = cb.block.schedule(cb.params)
+        except Exception as exc:
+            probs.add(W(cb.line, cb.name), f"schedule() raised {type(exc).__name__}: {exc}")
+            continue
+        for eo, period, offset in sched:
+            if math.isinf(period):
+                continue
+            if not period > 10 * ttol:
+                probs.add(W(cb.line, cb.name, cb.block.event_outputs[eo]),
+                          f"period {period:g} s is not above 10 x the time tolerance "
+                          f"({ttol:g} s): ticks that close are one event")
+            elif span / period > 1e9:
+                warnings.append(f"{path}: block '{cb.name}': {span / period:.3g} ticks until "
+                                f"final_time {solver['final_time']:g}; this run will take very "
+                                "long (about 0.4 ms per tick interpreted)")
     from .figures import parse_figures
     figures, fprobs = parse_figures(diagram.figures, diagram.figure_lines, path,
                                     {r.name for r in record} | set(context))
     probs.problems.extend(fprobs)
     probs.raise_if_any()
 
-    return Model(figures=figures,
+    return Model(figures=figures, warnings=warnings,
         diagram=diagram, context=MappingProxyType(context), blocks=cblocks, n_sig=n_sig,
         x0=np.concatenate(x_parts) if x_parts else np.zeros(0),
         z0=np.concatenate(z_parts) if z_parts else np.zeros(0),

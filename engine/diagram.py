@@ -193,6 +193,10 @@ def load(path: str | os.PathLike) -> Diagram:
             text = fh.read()
     except OSError as exc:
         raise DiagramError([_problem(path, None, f"cannot read the file: {exc.strerror}")])
+    except UnicodeDecodeError as exc:
+        raise DiagramError([_problem(path, None, f"cannot read the file: not UTF-8 text (byte "
+                                                 f"0x{exc.object[exc.start]:02x} at position "
+                                                 f"{exc.start})")]) from None
     return loads(text, path)
 
 

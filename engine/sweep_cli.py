@@ -171,7 +171,8 @@ def cmd_sweep(args) -> int:
     n_ok = int((df["status"] == "ok").sum())
     n_failed = int((df["status"] == "failed").sum())
     parts = [f"{len(df)}/{study.n_runs} runs done ({n_ok} ok, {n_failed} failed)",
-             f"{rep.executed} run{'s' if rep.executed > 1 else ''} now in {rep.wall_time:.3g} s on {rep.backend}"
+             f"{rep.executed} run{'s' if rep.executed > 1 else ''} now in {rep.wall_time:.3g} s "
+             f"({rep.backend})"
              if rep.executed else "nothing to run"]
     if rep.skipped:
         parts.append(f"{rep.skipped} done before")
@@ -190,7 +191,18 @@ def cmd_sweep(args) -> int:
 def cmd_plot_sweep(args) -> int:
     from engine.study.plot import plot_sweep
 
-    path = plot_sweep(args.dir, metric=args.metric, x=args.x, y=args.y, by=args.by,
-                      out=args.out)
+    import json
+
+    try:
+        path = plot_sweep(args.dir, metric=args.metric, x=args.x, y=args.y, by=args.by,
+                          out=args.out)
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        print(f"error: {args.dir}: the study's files are damaged: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:   # pyarrow's errors for a damaged runs.parquet
+        if type(exc).__module__.startswith("pyarrow"):
+            print(f"error: {args.dir}/runs.parquet is damaged: {exc}", file=sys.stderr)
+            return 2
+        raise
     print(f"wrote {path}")
     return 0

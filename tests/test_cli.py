@@ -488,3 +488,18 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
     assert info["status"] == "interrupted"
     _, data = read_csv(out / "signals.csv")
     assert 0 < data[-1, 0] < 1e5 and data.shape[0] > 1
+
+
+def test_docs_blocks_md_is_the_current_palette():
+    """docs/blocks.md is `blocksim blocks --markdown`; regenerate it when a block changes:
+    blocksim blocks --markdown > docs/blocks.md"""
+    import io
+    from contextlib import redirect_stdout
+
+    from cli import main as cli_main
+
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        assert cli_main(["blocks", "--markdown"]) == 0
+    path = Path(__file__).resolve().parents[1] / "docs" / "blocks.md"
+    assert buf.getvalue() == path.read_text(encoding="utf-8")

@@ -72,7 +72,7 @@ def is_study_file(path: str) -> bool:
     try:
         with open(path, encoding="utf-8") as fh:
             data = load_yaml(fh.read(), path)
-    except (OSError, DiagramError):
+    except (OSError, UnicodeDecodeError, DiagramError):
         return False
     return isinstance(data, dict) and "study" in data
 
@@ -84,6 +84,9 @@ def load_study(path: str) -> Study:
             data = load_yaml(fh.read(), path)
     except OSError as exc:
         raise StudyError(f"{path}: cannot read the file: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise StudyError(f"{path}: cannot read the file: not UTF-8 text (byte "
+                         f"0x{exc.object[exc.start]:02x} at position {exc.start})") from None
     except DiagramError as exc:
         raise StudyError(str(exc)) from None
 
