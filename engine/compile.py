@@ -648,15 +648,7 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     _assign_rates(cblocks)
 
     # RHS cone: CONT blocks whose outputs reach the inputs of blocks with continuous state
-    need: set[int] = set()
-    stack = [cb.index for cb in cblocks if cb.x.stop > cb.x.start]
-    while stack:
-        bi = stack.pop()
-        for src in cblocks[bi].in_src_block:
-            if cblocks[src].rate == CONT and src not in need:
-                need.add(src)
-                stack.append(src)
-    need |= {cb.index for cb in cblocks if cb.x.stop > cb.x.start}
+    need = continuous_upstream(cblocks, [cb.index for cb in cblocks if cb.x.stop > cb.x.start])
 
     # ---- delay lines -------------------------------------------------------------------
     delay_lines = []
@@ -799,6 +791,20 @@ def _state_problem(blk: Block, x0, z0) -> str | None:
         return (f"declares {nzc} zero-crossing surface(s) but does not define "
                 "zero_crossings(t, x, z, u, p)")
     return None
+
+
+def continuous_upstream(cblocks, seeds) -> set[int]:
+    """``seeds`` and every continuous block whose outputs reach one of them through
+    continuous blocks (held outputs of discrete blocks stop the walk)."""
+    out = set(seeds)
+    stack = list(seeds)
+    while stack:
+        bi = stack.pop()
+        for src in cblocks[bi].in_src_block:
+            if cblocks[src].rate == CONT and src not in out:
+                out.add(src)
+                stack.append(src)
+    return out
 
 
 def _assign_rates(cblocks: list[CBlock]) -> None:

@@ -41,7 +41,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .compile import CONST, CONT, DISC, Model
+from .compile import CONST, CONT, DISC, Model, continuous_upstream
 from .errors import SimulationError
 from .history import History
 from .recording import Recorder
@@ -168,15 +168,7 @@ class Run:
         self.zc_set = {b[0] for b in self.zc_blocks}
 
         # continuous-relevant blocks: what an event must not change without a restart
-        relevant = set(m.rhs_blocks) | self.zc_set
-        stack = list(relevant)
-        while stack:
-            bi = stack.pop()
-            for src in blocks[bi].in_src_block:
-                if blocks[src].rate == CONT and src not in relevant:
-                    relevant.add(src)
-                    stack.append(src)
-        self.relevant = relevant
+        self.relevant = continuous_upstream(blocks, set(m.rhs_blocks) | self.zc_set)
 
         # max step: the solver's, and no longer than the shortest delay of a continuous signal
         max_step = float(s["max_step"])
@@ -386,16 +378,7 @@ class Run:
             targets |= {r.block for r in self.m.record}
         # continuous blocks upstream of a target, through continuous blocks (held outputs of
         # discrete blocks that are not activated keep their value)
-        need = {b for b in targets if blocks[b].rate == CONT}
-        stack = list(targets)
-        seen = set(targets)
-        while stack:
-            b = stack.pop()
-            for src in blocks[b].in_src_block:
-                if src not in seen and blocks[src].rate == CONT:
-                    seen.add(src)
-                    need.add(src)
-                    stack.append(src)
+        need = {b for b in continuous_upstream(blocks, targets) if blocks[b].rate == CONT}
         calls = [c for c in self.all_calls if c[0] in act or c[0] in need]
         order = {}
         for i, c in enumerate(self.m.calls):

@@ -24,47 +24,14 @@ from __future__ import annotations
 import os
 from typing import Any
 
-import re
-
-import yaml
-
-from ..errors import DiagramError, Problem, Where
-from ..yamlio import LMap, _Loader
+from ..errors import DiagramError
+from ..yamlio import LMap, load_yaml     # YAML 1.2 integers: `Aw: 20:40:3` stays text
 
 from .design import Study, StudyError, parse_dist, parse_values
 
 KEYS = ("study", "title", "description", "diagram", "set", "solver", "grid", "random",
         "metrics", "keep_signals", "out")
 RANDOM_KEYS = ("samples", "seed", "dist")
-
-
-class _StudyLoader(_Loader):
-    """The diagram reader's YAML, without YAML 1.1's base-60 integers: ``Aw: 20:40:3`` is the
-    text of a range here, not the number 74403."""
-
-
-_StudyLoader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:int"]
-    for k, v in _Loader.yaml_implicit_resolvers.items()}
-_StudyLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:int",
-    re.compile(r"^(?:[-+]?0b[0-1_]+|[-+]?0[0-7_]+|[-+]?(?:0|[1-9][0-9_]*)"
-               r"|[-+]?0x[0-9a-fA-F_]+)$"), list("-+0123456789"))
-
-
-def load_yaml(text: str, filename: str):
-    loader = _StudyLoader(text)
-    loader.name = filename
-    try:
-        return loader.get_single_data()
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        raise DiagramError(Problem(Where(filename, mark.line + 1 if mark else None),
-                                   f"YAML syntax error: {exc.problem or exc}")) from None
-    except yaml.YAMLError as exc:
-        raise DiagramError(Problem(Where(filename), f"YAML error: {exc}")) from None
-    finally:
-        loader.dispose()
 
 
 def is_study_file(path: str) -> bool:
