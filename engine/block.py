@@ -382,7 +382,7 @@ def fit(v, n: int) -> np.ndarray:
     if type(v) is np.ndarray and v.shape == (n,):
         return v
     if type(v) is float or type(v) is np.float64:
-        return np.full(n, v)
+        return np.array((v,)) if n == 1 else np.full(n, v)
     a = np.asarray(v, dtype=float)
     if a.shape == (n,):
         return a

@@ -144,7 +144,7 @@ class Run:
         def call_tuple(c):
             cb = blocks[c.block]
             return (c.block, cb.block.outputs, cb.params, tuple(cb.in_src),
-                    tuple((j, cb.out[j]) for j in c.ports), cb.x, cb.z,
+                    tuple((j, cb.out[j]) for j in c.ports), _or_none(cb.x), _or_none(cb.z),
                     self.hist.get(c.block))
 
         self.all_calls = [call_tuple(c) for c in m.calls]
@@ -225,10 +225,12 @@ class Run:
             for c in calls:
                 _, fn, p, ins, outs, xs, zs, hist = c
                 u = tuple([sig[s] for s in ins])
+                xv = _EMPTY if xs is None else x[xs]   # (most blocks have no state: no view)
+                zv = _EMPTY if zs is None else z[zs]
                 if hist is None:
-                    ys = fn(t, x[xs], z[zs], u, p)
+                    ys = fn(t, xv, zv, u, p)
                 else:
-                    ys = fn(t, x[xs], z[zs], u, p, hist)
+                    ys = fn(t, xv, zv, u, p, hist)
                 for j, sl in outs:
                     sig[sl] = ys[j]
         except SimulationError:
@@ -246,8 +248,9 @@ class Run:
             try:
                 if select_modes and bi in self.zc_set:
                     self._select(bi, t, x, None)
-                ys = fn(t, x[xs], z[zs], u, p) if hist is None else fn(t, x[xs], z[zs], u, p,
-                                                                        hist)
+                xv = _EMPTY if xs is None else x[xs]
+                zv = _EMPTY if zs is None else z[zs]
+                ys = fn(t, xv, zv, u, p) if hist is None else fn(t, xv, zv, u, p, hist)
             except SimulationError:
                 raise
             except Exception as exc:
@@ -321,7 +324,9 @@ class Run:
             if bi in self.zc_set:
                 self._select(bi, t, x, None)
             u = tuple([sig[s] for s in ins])
-            ys = fn(t, x[xs], z[zs], u, p) if hist is None else fn(t, x[xs], z[zs], u, p, hist)
+            xv = _EMPTY if xs is None else x[xs]
+            zv = _EMPTY if zs is None else z[zs]
+            ys = fn(t, xv, zv, u, p) if hist is None else fn(t, xv, zv, u, p, hist)
             for j, sl in outs:
                 sig[sl] = ys[j]
         g = self._surfaces(t, x)
@@ -816,6 +821,15 @@ class Run:
                 cb = self.m.blocks[bi]
                 raise SimulationError(f"derivatives() returned size {got.size}, the block's "
                                       f"continuous state has size {n}", t, cb.name)
+
+
+_EMPTY = np.zeros(0)
+_EMPTY.flags.writeable = False
+
+
+def _or_none(sl: slice):
+    """A state slice, or None when it is empty (the pass then hands the block _EMPTY)."""
+    return sl if sl.stop > sl.start else None
 
 
 def _tick(k: int, period: float, offset: float) -> float:
