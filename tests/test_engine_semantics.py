@@ -267,17 +267,20 @@ def test_reset_takes_effect_at_the_event():
 
 
 # ---- failures --------------------------------------------------------------------------
+POLE = """
+    blocksim: 1
+    blocks:
+      s:   {type: signal, expr: '1/(1-t)'}
+      int: {type: integrator}
+    links:
+      - s.y -> int.u
+    solver: {final_time: 2}
+    record: {signals: {x: int.y}}
+    """      # the integral of 1/(1-t): the source's pole at t = 1 ends the run
+
+
 def test_division_by_zero_fails_with_time_and_block():
-    r = run("""
-        blocksim: 1
-        blocks:
-          s:   {type: signal, expr: '1/(1-t)'}
-          int: {type: integrator}
-        links:
-          - s.y -> int.u
-        solver: {final_time: 2}
-        record: {signals: {x: int.y}}
-        """, check=False)
+    r = run(POLE, check=False)
     assert r.status == "failed"
     e = r.error
     assert e.block == "s"
@@ -348,16 +351,7 @@ def test_unstable_loop_lsoda_fails_instead_of_hanging():
 
 
 def test_recorded_times_increase_to_a_blowup():
-    r = run("""
-        blocksim: 1
-        blocks:
-          s:   {type: signal, expr: '1/(1-t)'}
-          int: {type: integrator}
-        links:
-          - s.y -> int.u
-        solver: {final_time: 2}
-        record: {signals: {x: int.y}}
-        """, check=False)
+    r = run(POLE, check=False)
     assert r.status == "failed"
     assert np.all(np.diff(r.t) > 0)
     assert r["x"].max() < -np.log(np.finfo(float).eps) + 1
