@@ -33,11 +33,14 @@ def compile(diagram: Diagram | str, set: Mapping[str, Any] | None = None,  # noq
 
 def run(diagram: Diagram | Model | str, set: Mapping[str, Any] | None = None,  # noqa: A001
         final_time: float | None = None, solver: Mapping[str, Any] | None = None,
-        check: bool = True) -> Result:
+        check: bool = True, engine: str = "auto") -> Result:
     """Compile (unless given a model) and run once. With ``check`` a failed run raises
-    :class:`SimulationError` (its partial results are on ``exc.result``)."""
+    :class:`SimulationError` (its partial results are on ``exc.result``). ``engine``:
+    ``auto`` (compiled for long runs or when cached), ``compiled`` or ``interpreted``."""
+    import warnings
     model = diagram if isinstance(diagram, Model) else compile(diagram, set, solver)
-    res = simulate(model, final_time=final_time)
+    res = simulate(model, final_time=final_time, engine=engine,
+                   notice=lambda msg: warnings.warn(msg, stacklevel=3))
     if check and res.error is not None:
         res.error.result = res
         raise res.error

@@ -65,7 +65,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--final-time", type=_number_or_expr, metavar="T",
                    help="simulate until T (overrides solver.final_time)")
     r.add_argument("--solver", metavar="NAME",
-                   help="solver method: LSODA, RK45, DOP853, Radau, BDF or RK4")
+                   help="solver method: LSODA, RK45, DOP853, Radau, BDF, RK4 or RK8")
+    r.add_argument("--engine", choices=("auto", "compiled", "interpreted"), default="auto",
+                   help="compiled: fuse the diagram into one numba kernel (cached on disk); "
+                        "interpreted: the reference engine; auto (default): compiled when "
+                        "the run is long enough to pay for compiling, or already cached")
     r.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
     r.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
     r.add_argument("--max-step", type=_positive, metavar="X", help="largest solver step")
@@ -106,6 +110,12 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--out", metavar="PNG",
                    help="image file (default: runs/<diagram file stem>/diagram.png)")
     d.set_defaults(func=cmd_draw)
+    c = sub.add_parser("cache", help="where the compiled engine keeps its code; --clear",
+                       description="The compiled engine caches each diagram structure's "
+                                   "generated module and numba's machine code here "
+                                   "($BLOCKSIM_CACHE_DIR, default ~/.cache/blocksim).")
+    c.add_argument("--clear", action="store_true", help="delete the cached code")
+    c.set_defaults(func=cmd_cache)
 
     from engine import sweep_cli      # blocksim sweep / plot-sweep (studies)
     sweep_cli.register(sub, add_set)
@@ -182,7 +192,8 @@ def cmd_run(args) -> int:
     out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
     bar = Progress()
     try:
-        result = simulate(model, progress=bar)
+        result = simulate(model, progress=bar, engine=args.engine,
+                          notice=lambda msg: print(f"notice: {msg}", file=sys.stderr))
     finally:
         bar.clear()
     paths = write_results(out_dir, result, model, overrides=overrides,
@@ -204,7 +215,7 @@ def cmd_run(args) -> int:
     st = result.stats
     status = result.status if result.ok else f"{result.status} at t = {result.t_end:.9g}"
     print(f"{status}: {st.recorded_samples} samples, {st.steps} steps, {st.events} events, "
-          f"{st.wall_time:.3g} s -> {out_dir}/ ({', '.join(written)})")
+          f"{st.wall_time:.3g} s ({result.solver.get('engine', 'interpreted')}) -> {out_dir}/ ({', '.join(written)})")
     if result.status == "interrupted":
         _err(f"interrupted at t = {result.t_end:.9g}; partial results written")
         return EXIT_INTERRUPTED
@@ -236,7 +247,8 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
         print(f"figure run {name} ...", flush=True)
         bar = Progress()
         try:
-            res = simulate(m, progress=bar)
+            res = simulate(m, progress=bar, engine=args.engine,
+                           notice=lambda msg: print(f"notice: {msg}", file=sys.stderr))
         finally:
             bar.clear()
         write_results(out_dir / name, res, m, overrides={**overrides, **ctx},
@@ -251,6 +263,23 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
             _err(res.error)
             failed = True
     return failed
+
+
+def cmd_cache(args) -> int:
+    import shutil
+
+    from engine.codegen import cache_dir
+    d = cache_dir()
+    files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
+    size = sum(p.stat().st_size for p in files)
+    if args.clear:
+        if d.exists():
+            shutil.rmtree(d / "kernels", ignore_errors=True)
+        print(f"cleared {d} ({len(files)} files, {size / 1e6:.1f} MB)")
+    else:
+        n = len([p for p in files if p.suffix == ".py"])
+        print(f"{d}: {n} compiled diagram structures, {len(files)} files, {size / 1e6:.1f} MB")
+    return EXIT_OK
 
 
 def cmd_validate(args) -> int:

@@ -8,10 +8,21 @@ h = dt per controller cycle. Both runs must give the same trajectory (they are c
 recorded sample); the script prints both wall times, their ratio, and ends with a RESULT line.
 
     python benchmarks/mrac.py                       # dt = 1e-4, 30 s (the interpreted run: ~2 min)
+    python benchmarks/mrac.py --interpreted-time 3  # interpreted over 3 s, scaled to 30 s
     python benchmarks/mrac.py --final-time 3        # quicker
 
-The compiled execution path (issue 5) will add its warm and cold figures to this script; the
-hand-written loop is the physical limit it is measured against.
+Figures, each against the hand-written loop (the physical limit):
+
+- compiled, warm: the diagram on ``--engine compiled`` with its code loaded (second run in
+  this process);
+- compiled, cold: a new process with an empty kernel cache (``BLOCKSIM_CACHE_DIR``), so the
+  diagram's generated module and its kernels are compiled, timed from the start of
+  ``blocksim.run`` to its return (the engine's own loop, engine/cloop.py, is compiled once per
+  installation and cached by numba next to it: ``first_install_s`` also empties numba's cache,
+  ``NUMBA_CACHE_DIR``, and times that);
+- end to end: ``blocksim run diagrams/mrac_master_slave.yaml`` in a new process with a warm
+  cache, writing its results (what Xcos does in 3.3 s);
+- interpreted: the reference engine.
 """
 from __future__ import annotations
 
@@ -101,6 +112,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dt", type=float, default=1e-4)
     ap.add_argument("--final-time", type=float, default=30.0)
+    ap.add_argument("--interpreted-time", type=float, default=None,
+                    help="run the interpreted engine over this span only and scale its time "
+                         "linearly to the final time (it costs ~4.5 ms per simulated ms)")
+    ap.add_argument("--no-first-install", action="store_true",
+                    help="skip the run with an empty numba cache (about a minute)")
     args = ap.parse_args(argv)
 
     import blocksim
@@ -128,25 +144,98 @@ def main(argv=None):
         ht, hq, hu = hand_loop(n_ticks, dt, P, C, every)
         best = min(best, time.perf_counter() - t0)
 
-    t0 = time.perf_counter()
-    res = simulate(model)
-    t_interp = time.perf_counter() - t0
+    from engine import codegen
+    # compiled, warm (this process: compile or load once, then time the second run)
+    res = codegen.simulate_compiled(model)
+    warm = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        res = codegen.simulate_compiled(model)
+        warm = min(warm, time.perf_counter() - t0)
     bt, bq, bu = res.t[:-1], res["qS"][:-1], res["U"][:-1]   # (blocksim also records tf)
     n = min(bt.size, ht.size)
     assert np.allclose(bt[:n], ht[:n], rtol=0, atol=1e-9), "time bases differ"
     dq = float(np.abs(bq[:n] - hq[:n]).max())
     du = float(np.abs(bu[:n] - hu[:n]).max())
 
+    cold = _cold_run(dt, tf, numba_cache=False)
+    first = math.nan if args.no_first_install else _cold_run(dt, tf, numba_cache=True)
+    cli = _cli_run()
+
+    ti_span = args.interpreted_time or tf
+    m_i = blocksim.compile(ROOT / "diagrams" / "mrac_master_slave.yaml",
+                           set={"dt": repr(dt), "final_time": repr(ti_span)},
+                           solver={"method": "RK4", "step": dt})
+    t0 = time.perf_counter()
+    res_i = simulate(m_i)
+    t_interp = (time.perf_counter() - t0) * tf / ti_span
+    k = min(res_i.t.size, res.t.size)
+    d_ci = float(np.abs(res_i["qS"][:k] - res["qS"][:k]).max())
+
     print(f"MRAC diagram, dt = {dt:g} s, {tf:g} s: {n_ticks} controller ticks, RK4 with h = dt")
     print(f"  hand-written numba loop : {best:8.3f} s  ({best / n_ticks * 1e9:7.1f} ns/tick; "
           f"numba compile {t_compile:.2f} s)")
+    print(f"  blocksim compiled, warm : {warm:8.3f} s  ({warm / n_ticks * 1e9:7.1f} ns/tick)   "
+          f"warm / hand-written = {warm / best:.2f}")
+    print(f"  compiled, cold          : {cold:8.3f} s  (new diagram structure: its module and "
+          f"kernels compiled)")
+    print(f"  first run after install : {first:8.3f} s  (numba's cache empty too)")
+    print(f"  blocksim run (CLI, warm): {cli:8.3f} s  end to end, results written "
+          f"(Xcos: 3.3 s)")
+    scaled = f" (timed over {ti_span:g} s, scaled)" if ti_span != tf else ""
     print(f"  blocksim, interpreted   : {t_interp:8.3f} s  ({t_interp / n_ticks * 1e6:7.1f} "
-          f"us/tick)   interpreted / hand-written = {t_interp / best:,.0f}")
-    print(f"  same trajectory: max |qS difference| = {dq:.2e} rad, max |U difference| = "
-          f"{du:.2e} V over {n} samples")
-    print(f"RESULT hand_s={best:.4g} interpreted_s={t_interp:.4g} "
-          f"interpreted_ratio={t_interp / best:.4g} max_dq={dq:.3g} max_dU={du:.3g} "
-          f"ticks={n_ticks}")
+          f"us/tick){scaled}   interpreted / hand-written = {t_interp / best:,.0f}")
+    print(f"  same trajectory: compiled vs hand-written max |qS difference| = {dq:.2e} rad, "
+          f"max |U difference| = {du:.2e} V over {n} samples; compiled vs interpreted "
+          f"{d_ci:.2e} rad")
+    print(f"RESULT hand_s={best:.4g} warm_s={warm:.4g} warm_ratio={warm / best:.4g} "
+          f"cold_s={cold:.4g} first_install_s={first:.4g} cli_s={cli:.4g} "
+          f"interpreted_s={t_interp:.4g} interpreted_ratio={t_interp / best:.4g} "
+          f"max_dq={dq:.3g} max_dU={du:.3g} ticks={n_ticks}")
+
+
+_COLD = """
+import sys, time, warnings
+warnings.simplefilter("ignore")
+sys.path.insert(0, {root!r})
+import blocksim
+m = blocksim.compile({diagram!r}, set={{"dt": {dt!r}, "final_time": {tf!r}}},
+                     solver={{"method": "RK4", "step": {dt}}})
+t0 = time.perf_counter()
+r = blocksim.run(m, engine="compiled")
+print("COLD", time.perf_counter() - t0, r.solver["engine"])
+"""
+
+
+def _cold_run(dt, tf, numba_cache: bool) -> float:
+    import os
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, BLOCKSIM_CACHE_DIR=d)
+        if numba_cache:
+            env["NUMBA_CACHE_DIR"] = d
+        code = _COLD.format(root=str(ROOT), diagram=str(ROOT / "diagrams" /
+                                                        "mrac_master_slave.yaml"),
+                            dt=repr(dt), tf=repr(tf))
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True).stdout
+    line = [ln for ln in out.splitlines() if ln.startswith("COLD")][-1].split()
+    assert line[2] == "compiled", line
+    return float(line[1])
+
+
+def _cli_run() -> float:
+    import shutil
+    import subprocess
+    import tempfile
+    exe = shutil.which("blocksim") or str(Path(sys.executable).with_name("blocksim"))
+    with tempfile.TemporaryDirectory() as d:
+        cmd = [exe, "run", str(ROOT / "diagrams" / "mrac_master_slave.yaml"), "--out", d]
+        subprocess.run(cmd, capture_output=True, check=True)     # warms the cache
+        t0 = time.perf_counter()
+        subprocess.run(cmd, capture_output=True, check=True)
+        return time.perf_counter() - t0
 
 
 if __name__ == "__main__":

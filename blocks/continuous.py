@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 from engine.errors import ParameterError
+from engine.kernels import Kernel, bc
 
 FREE, HIGH, LOW = 0.0, 1.0, -1.0
 
@@ -107,6 +108,22 @@ class Integrator(Block):
                 x = np.clip(x, p.lower, p.upper)
         return x, z
 
+    def kernel(self):
+        # the x0 input exists only with reset: the update kernel reads u[1]
+        return Kernel(outputs=_integrator_outputs, derivatives=_integrator_derivatives,
+                      update=_integrator_update if self.params.reset else None,
+                      zero_crossings=_integrator_zero_crossings if self.params.limits else None,
+                      select_modes=_integrator_select_modes if self.params.limits else None)
+
+    def kernel_params(self, p):
+        """``[upper (n), lower (n), limits, reset]`` (the limits fitted to the state size)."""
+        n = self.n
+        if p.limits:
+            hi, lo = fit(p.upper, n), fit(p.lower, n)
+        else:
+            hi, lo = np.full(n, np.inf), np.full(n, -np.inf)
+        return np.concatenate([hi, lo, [float(bool(p.limits)), float(bool(p.reset))]])
+
 
 def _strip_leading_zeros(v: np.ndarray) -> np.ndarray:
     nz = np.nonzero(v)[0]
@@ -179,6 +196,17 @@ class TransferFunction(Block):
             dx[1:] = x[:-1]
         return dx
 
+    def kernel(self):
+        if self.order:
+            return Kernel(outputs=_tf_outputs, derivatives=_tf_derivatives)
+        return Kernel(outputs=_tf_outputs)
+
+    def kernel_params(self, p):
+        """``[order, direct, d, a_1..a_n, c_1..c_n]`` (direct: y has the d u term)."""
+        a, c, d = self._coefficients(p)
+        direct = self.feedthrough or not self.order
+        return np.concatenate([[float(self.order), 1.0 if direct else 0.0, d], a, c])
+
 
 class StateSpace(Block):
     """Continuous linear system in state-space form.
@@ -248,3 +276,159 @@ class StateSpace(Block):
     def derivatives(self, t, x, z, u, p):
         A, B, C, D = self._matrices(p)
         return A @ x + B @ u[0]
+
+    def kernel(self):
+        return Kernel(outputs=_ss_outputs, derivatives=_ss_derivatives)
+
+    def kernel_params(self, p):
+        """``[n, m, q, feedthrough, A, B, C, D]`` (matrices row by row, B as n x m)."""
+        A, B, C, D = self._matrices(p)
+        return np.concatenate([[float(self.n), float(self.m), float(self.p),
+                                1.0 if self.feedthrough else 0.0],
+                               A.reshape(-1), B.reshape(-1), C.reshape(-1), D.reshape(-1)])
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# integrator: p = [upper (n), lower (n), limits, reset]; modes z: FREE 0, HIGH 1, LOW -1
+def _integrator_outputs(t, x, z, u, p, y):
+    n = x.size
+    out = y[0]
+    if p[2 * n] != 0.0:
+        for i in range(n):
+            if z[i] == 1.0:
+                out[i] = p[i]
+            elif z[i] == -1.0:
+                out[i] = p[n + i]
+            else:
+                out[i] = x[i]
+    else:
+        for i in range(n):
+            out[i] = x[i]
+
+
+def _integrator_derivatives(t, x, z, u, p, dx):
+    n = x.size
+    v = u[0]
+    if p[2 * n] != 0.0:
+        for i in range(n):
+            dx[i] = bc(v, i) if z[i] == 0.0 else 0.0
+    else:
+        for i in range(n):
+            dx[i] = bc(v, i)
+
+
+def _integrator_zero_crossings(t, x, z, u, p, g):
+    n = x.size
+    if p[2 * n] == 0.0:
+        return
+    v = u[0]
+    for i in range(n):
+        du = bc(v, i)
+        if z[i] == 0.0:
+            g[i] = x[i] - p[i]
+            g[n + i] = x[i] - p[n + i]
+        else:
+            g[i] = du if z[i] == 1.0 else -1.0
+            g[n + i] = du if z[i] == -1.0 else 1.0
+
+
+def _integrator_select_modes(t, x, z, u, p, crossed, fresh):
+    n = x.size
+    if p[2 * n] == 0.0:
+        return
+    v = u[0]
+    for i in range(n):
+        du = bc(v, i)
+        if fresh:
+            if x[i] >= p[i] and du > 0:
+                z[i] = 1.0
+            elif x[i] <= p[n + i] and du < 0:
+                z[i] = -1.0
+            else:
+                z[i] = 0.0
+        elif z[i] == 0.0:
+            if crossed[i] > 0:
+                z[i] = 1.0 if du > 0 else 0.0
+            elif crossed[n + i] < 0:
+                z[i] = -1.0 if du < 0 else 0.0
+        elif z[i] == 1.0 and crossed[i] < 0:
+            z[i] = 0.0
+        elif z[i] == -1.0 and crossed[n + i] > 0:
+            z[i] = 0.0
+
+
+def _integrator_update(t, x, z, u, p, fired):
+    # only with reset (the x0 input is u[1]); fired[0] is the reset event
+    n = x.size
+    if p[2 * n + 1] == 0.0 or not fired[0]:
+        return
+    x0 = u[1]
+    limits = p[2 * n] != 0.0
+    for i in range(n):
+        v = bc(x0, i)
+        if limits:
+            # np.clip(v, lower, upper) = minimum(maximum(v, lower), upper), NaN-propagating
+            lo = p[n + i]
+            hi = p[i]
+            if v < lo:
+                v = lo
+            if v > hi:
+                v = hi
+        x[i] = v
+
+
+# transfer function: p = [order, direct, d, a_1..a_n, c_1..c_n]
+def _tf_outputs(t, x, z, u, p, y):
+    n = int(p[0])
+    acc = 0.0
+    for k in range(n):
+        acc += p[3 + n + k] * x[k]
+    if p[1] != 0.0:
+        acc = acc + p[2] * u[0][0]
+    y[0][0] = acc
+
+
+def _tf_derivatives(t, x, z, u, p, dx):
+    n = int(p[0])
+    acc = 0.0
+    for k in range(n):
+        acc += p[3 + k] * x[k]
+    dx[0] = u[0][0] - acc
+    for k in range(1, n):
+        dx[k] = x[k - 1]
+
+
+# state space: p = [n, m, q, feedthrough, A (n x n), B (n x m), C (q x n), D (q x m)]
+def _ss_outputs(t, x, z, u, p, y):
+    n = int(p[0])
+    m = int(p[1])
+    q = int(p[2])
+    ic = 4 + n * n + n * m
+    idd = ic + q * n
+    v = u[0]
+    out = y[0]
+    for r in range(q):
+        acc = 0.0
+        for k in range(n):
+            acc += p[ic + r * n + k] * x[k]
+        if p[3] != 0.0:
+            acc2 = 0.0
+            for k in range(m):
+                acc2 += p[idd + r * m + k] * v[k]
+            acc = acc + acc2
+        out[r] = acc
+
+
+def _ss_derivatives(t, x, z, u, p, dx):
+    n = int(p[0])
+    m = int(p[1])
+    ib = 4 + n * n
+    v = u[0]
+    for r in range(n):
+        acc = 0.0
+        for k in range(n):
+            acc += p[4 + r * n + k] * x[k]
+        acc2 = 0.0
+        for k in range(m):
+            acc2 += p[ib + r * m + k] * v[k]
+        dx[r] = acc + acc2

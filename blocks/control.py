@@ -1,9 +1,12 @@
 """Kinematic tracking policies and the approximate inverse model of the paper (eqs. 1, 5, 6)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.block import Block, Param
+from engine.kernels import Kernel, bc
 
 
 class PDTracking(Block):
@@ -33,6 +36,9 @@ class PDTracking(Block):
         L = p.Lambda
         return (qdd_ref + 2 * L * (qd_ref - qd) + L * L * (q_ref - q),)
 
+    def kernel(self):
+        return Kernel(outputs=_pd_outputs)
+
 
 class PIDTracking(Block):
     """Kinematically prescribed PID-type tracking (the paper's eq. 5: the slave's policy).
@@ -60,6 +66,9 @@ class PIDTracking(Block):
         q_ref, qd_ref, qdd_ref, q, qd, e_int = u
         L = p.Lambda
         return (qdd_ref + L ** 3 * e_int + 3 * L * L * (q_ref - q) + 3 * L * (qd_ref - qd),)
+
+    def kernel(self):
+        return Kernel(outputs=_pid_outputs)
 
 
 class DCMotorInverse(Block):
@@ -105,3 +114,36 @@ class DCMotorInverse(Block):
         qe_des = p.Theta * qdd + p.b * qd + p.m * p.g * p.S * np.sin(p.nu * q) - q_ext_model
         U = (p.R / p.K) * qe_des + p.K * qd
         return (U, qe_des)
+
+    def kernel(self):
+        return Kernel(outputs=_inverse_outputs)
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# the inputs broadcast as numpy does (size 1 repeats); p = [Lambda]
+def _pd_outputs(t, x, z, u, p, y):
+    L = p[0]
+    out = y[0]
+    for i in range(out.size):
+        out[i] = (bc(u[2], i) + 2 * L * (bc(u[1], i) - bc(u[4], i))
+                  + L * L * (bc(u[0], i) - bc(u[3], i)))
+
+
+def _pid_outputs(t, x, z, u, p, y):
+    L = p[0]
+    L3 = L ** 3.0
+    out = y[0]
+    for i in range(out.size):
+        out[i] = (bc(u[2], i) + L3 * bc(u[5], i) + 3 * L * L * (bc(u[0], i) - bc(u[3], i))
+                  + 3 * L * (bc(u[1], i) - bc(u[4], i)))
+
+
+# dc_motor_inverse: p = [R, K, Theta, b, m, g, S, nu, C]
+def _inverse_outputs(t, x, z, u, p, y):
+    qdd = u[0][0]
+    q = u[1][0]
+    qd = u[2][0]
+    q_ext_model = -p[8] * p[7] * p[7] * p[6] * p[6] * qd
+    qe_des = p[2] * qdd + p[3] * qd + p[4] * p[5] * p[6] * math.sin(p[7] * q) - q_ext_model
+    y[0][0] = (p[0] / p[1]) * qe_des + p[1] * qd
+    y[1][0] = qe_des

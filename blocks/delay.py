@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.block import Block, Param, fit
+from engine.kernels import Kernel, history_at, history_span
 
 
 class TimeDelay(Block):
@@ -44,6 +45,13 @@ class TimeDelay(Block):
         if v is None:
             return (fit(p.initial, self.sizes["y"]),)
         return (v,)
+
+    def kernel(self):
+        return Kernel(outputs=_time_delay_outputs)
+
+    def kernel_params(self, p):
+        """``[delay, initial (n)]`` (initial fitted to the output size)."""
+        return np.concatenate([[p.delay], fit(p.initial, self.sizes["y"])])
 
 
 class VariableDelay(Block):
@@ -101,3 +109,47 @@ class VariableDelay(Block):
         if v is None:
             return (fit(p.initial, self.sizes["y"]),)
         return (v,)
+
+    def kernel(self):
+        return Kernel(outputs=_variable_delay_outputs)
+
+    def kernel_params(self, p):
+        """``[max_delay, initial (n)]`` (initial fitted to the output size)."""
+        return np.concatenate([[p.max_delay], fit(p.initial, self.sizes["y"])])
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# p = [delay or max_delay, initial (n)]
+def _time_delay_outputs(t, x, z, u, p, y, H, lines):
+    out = y[0]
+    if not history_at(H, lines[0], t - p[0], out):
+        for j in range(out.size):
+            out[j] = p[1 + j]
+
+
+def _variable_delay_outputs(t, x, z, u, p, y, H, lines):
+    out = y[0]
+    d = u[1][0]
+    # min(max(d, 0.0), max_delay) as Python's builtins evaluate it (NaN stays NaN)
+    if 0.0 > d:
+        d = 0.0
+    if p[0] < d:
+        d = p[0]
+    tq = t - d
+    first, last = history_span(H, lines[0])
+    if first > last:
+        # nothing recorded yet: the start of the run (or inside its first solver step)
+        if d > 0:
+            for j in range(out.size):
+                out[j] = p[1 + j]
+        else:
+            for j in range(out.size):
+                out[j] = u[0][j]
+        return
+    if tq >= last:
+        for j in range(out.size):
+            out[j] = u[0][j]
+        return
+    if not history_at(H, lines[0], tq, out):
+        for j in range(out.size):
+            out[j] = p[1 + j]

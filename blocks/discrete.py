@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine.block import Block, Param
+from engine.kernels import Kernel
 
 
 class Clock(Block):
@@ -32,6 +33,9 @@ class Clock(Block):
     def schedule(self, p):
         return [(0, p.period, p.offset)]
 
+    def kernel(self):
+        return Kernel()   # nothing to compute: the engine reads schedule() when compiling
+
 
 class SampleHold(Block):
     """Sample-and-hold (zero-order hold).
@@ -59,6 +63,9 @@ class SampleHold(Block):
 
     def outputs(self, t, x, z, u, p):
         return (u[0],)
+
+    def kernel(self):
+        return Kernel(outputs=_samphold_outputs)
 
 
 class UnitDelay(Block):
@@ -92,3 +99,26 @@ class UnitDelay(Block):
 
     def update(self, t, x, z, u, p, fired):
         return x, u[0]
+
+    def kernel(self):
+        return Kernel(outputs=_unit_delay_outputs, update=_unit_delay_update)
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# (element loops, not ``y[0][:] = u[0]``: numba compiles slice assignment slowly)
+def _samphold_outputs(t, x, z, u, p, y):
+    v, out = u[0], y[0]
+    for i in range(out.size):
+        out[i] = v[i]
+
+
+def _unit_delay_outputs(t, x, z, u, p, y):
+    out = y[0]
+    for i in range(out.size):
+        out[i] = z[i]
+
+
+def _unit_delay_update(t, x, z, u, p, fired):
+    v = u[0]
+    for i in range(z.size):
+        z[i] = v[i]

@@ -14,11 +14,14 @@ special-cased in the engine. ``docs/compose-a-block.md`` shows how to write anot
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.block import Block, Param
 from engine.errors import ExpressionError, ParameterError
 from engine.expr import compile_expression
+from engine.kernels import Kernel
 
 
 def sigma2(x):
@@ -75,6 +78,9 @@ class TissueFriction(_AxleFriction):
         f = -(p.Cw * sigma2(r) - p.Aw * r ** 3 / (1.0 + (w / p.Bw) ** 4))
         return (p.nu * p.S * f, f)
 
+    def kernel(self):
+        return Kernel(outputs=_tissue_outputs)
+
 
 class LinearDrag(_AxleFriction):
     """Linear (viscous) drag of the reference material (the paper's eq. 2).
@@ -90,6 +96,9 @@ class LinearDrag(_AxleFriction):
 
     def force(self, v, p):
         return -p.C * v
+
+    def kernel(self):
+        return Kernel(outputs=_linear_drag_outputs)
 
 
 class FrictionExpr(_AxleFriction):
@@ -166,6 +175,31 @@ class FrictionExpr(_AxleFriction):
             return np.where(s < 0, -1.0, 1.0)
         return np.where(crossed != 0, crossed, z).astype(float)
 
+    # the compiled engine: the expression translated (engine.expr); p = [nu, S, context...]
+    def _kernel_layout(self):
+        from engine.expr import KernelName, context_kernel_names
+        ctx = context_kernel_names(self.env, 2)
+        if ctx is None:
+            return None
+        names, vals = ctx
+        names["qd"] = KernelName("u[0][{i}]", self.sizes["qd"])
+        names["v"] = KernelName("p[0] * p[1] * u[0][{i}]", self.sizes["qd"])
+        return names, vals
+
+    def kernel(self):
+        from engine.expr import expression_kernel, translate_expression
+        lay = self._kernel_layout()
+        tr = None if lay is None else translate_expression(self.expr, lay[0])
+        if tr is None:
+            return None
+        return expression_kernel(tr, self.sizes["qd"], ("y[0][{i}] = p[0] * p[1] * _v",
+                                                         "y[1][{i}] = _v"),
+                                 "friction_expr", self.zc)
+
+    def kernel_params(self, p):
+        lay = self._kernel_layout()
+        return np.concatenate([[p.nu, p.S]] + (lay[1] if lay else []))
+
 
 def _as_value(v):
     return np.asarray(v, dtype=float) if isinstance(v, (list, tuple)) else v
@@ -215,6 +249,9 @@ class DahlFriction(_AxleFriction):
     def outputs(self, t, x, z, u, p):
         f = -x
         return (p.nu * p.S * f, f)
+
+    def kernel(self):
+        return Kernel(outputs=_dahl_outputs, derivatives=_dahl_derivatives)
 
 
 def stribeck_curve(v, Fc, Fs, vs, Fv=0.0):
@@ -274,6 +311,9 @@ class LuGreFriction(_AxleFriction):
         v = p.nu * p.S * u[0][0]
         f = np.array([-(p.sigma0 * x[0] + p.sigma1 * self._dz(v, x[0], p) + p.sigma2 * v)])
         return (p.nu * p.S * f, f)
+
+    def kernel(self):
+        return Kernel(outputs=_lugre_outputs, derivatives=_lugre_derivatives)
 
 
 class KarnoppFriction(_AxleFriction):
@@ -345,3 +385,117 @@ class KarnoppFriction(_AxleFriction):
             f = -p.Fs * v / p.dv
         f = np.array([f])
         return (p.nu * p.S * f, f)
+
+    def kernel(self):
+        # the Fa input exists only with applied_force: two outputs kernels
+        return Kernel(outputs=_karnopp_outputs_fa if self.params.applied_force
+                      else _karnopp_outputs,
+                      zero_crossings=_karnopp_zero_crossings,
+                      select_modes=_karnopp_select_modes)
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# tissue_friction: p = [Aw, Bw, Cw, Dw, nu, S]
+def _tissue_outputs(t, x, z, u, p, y):
+    v = u[0]
+    Q = y[0]
+    F = y[1]
+    k = p[4] * p[5]
+    for i in range(F.size):
+        w = p[4] * v[i]
+        r = w / p[3]
+        f = -(p[2] * (r / (1.0 + abs(r))) - p[0] * r ** 3.0 / (1.0 + (w / p[1]) ** 4.0))
+        F[i] = f
+        Q[i] = k * f
+
+
+# linear_drag: p = [C, nu, S]
+def _linear_drag_outputs(t, x, z, u, p, y):
+    v = u[0]
+    Q = y[0]
+    F = y[1]
+    k = p[1] * p[2]
+    for i in range(F.size):
+        f = -p[0] * (k * v[i])
+        F[i] = f
+        Q[i] = k * f
+
+
+# dahl_friction: p = [sigma0, Fc, alpha, F0, nu, S]
+def _dahl_derivatives(t, x, z, u, p, dx):
+    v = p[4] * p[5] * u[0][0]
+    r = 1.0 - x[0] / p[1] * np.sign(v)
+    if p[2] == 1.0:
+        dx[0] = p[0] * v * r
+    else:
+        dx[0] = p[0] * v * abs(r) ** p[2] * np.sign(r)
+
+
+def _dahl_outputs(t, x, z, u, p, y):
+    f = -x[0]
+    y[0][0] = p[4] * p[5] * f
+    y[1][0] = f
+
+
+# lugre_friction: p = [sigma0, sigma1, sigma2, Fc, Fs, vs, z0, nu, S]
+def _lugre_derivatives(t, x, z, u, p, dx):
+    v = p[7] * p[8] * u[0][0]
+    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2.0)
+    dx[0] = v - p[0] * abs(v) * x[0] / g
+
+
+def _lugre_outputs(t, x, z, u, p, y):
+    v = p[7] * p[8] * u[0][0]
+    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2.0)
+    dz = v - p[0] * abs(v) * x[0] / g
+    f = -(p[0] * x[0] + p[1] * dz + p[2] * v)
+    y[0][0] = p[7] * p[8] * f
+    y[1][0] = f
+
+
+# karnopp_friction: p = [Fc, Fs, Fv, dv, nu, S]; modes z = sign of (v - dv, v + dv)
+def _karnopp_zero_crossings(t, x, z, u, p, g):
+    v = p[4] * p[5] * u[0][0]
+    g[0] = v - p[3]
+    g[1] = v + p[3]
+
+
+def _karnopp_select_modes(t, x, z, u, p, crossed, fresh):
+    if fresh:
+        v = p[4] * p[5] * u[0][0]
+        z[0] = -1.0 if v - p[3] < 0 else 1.0
+        z[1] = -1.0 if v + p[3] < 0 else 1.0
+    else:
+        for i in range(2):
+            if crossed[i] != 0:
+                z[i] = float(crossed[i])
+
+
+def _karnopp_outputs(t, x, z, u, p, y):
+    v = p[4] * p[5] * u[0][0]
+    if z[0] > 0:
+        f = -(p[0] + p[2] * v)
+    elif z[1] < 0:
+        f = -(-p[0] + p[2] * v)
+    else:
+        f = -p[1] * v / p[3]
+    y[0][0] = p[4] * p[5] * f
+    y[1][0] = f
+
+
+def _karnopp_outputs_fa(t, x, z, u, p, y):
+    v = p[4] * p[5] * u[0][0]
+    if z[0] > 0:
+        f = -(p[0] + p[2] * v)
+    elif z[1] < 0:
+        f = -(-p[0] + p[2] * v)
+    else:
+        # -min(max(Fa, -Fs), Fs) as Python's builtins evaluate it
+        fa = u[1][0]
+        if -p[1] > fa:
+            fa = -p[1]
+        if p[1] < fa:
+            fa = p[1]
+        f = -fa
+    y[0][0] = p[4] * p[5] * f
+    y[1][0] = f

@@ -1,11 +1,185 @@
 """Math: gain, sum, product, math functions, expression, mux, demux."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from engine.block import Block, Param, fit
 from engine.errors import ExpressionError, ParameterError
-from engine.expr import compile_expression
+from engine.expr import (KernelName, compile_expression, context_kernel_names,
+                         expression_kernel, translate_expression)
+from engine.kernels import Kernel, bc
+
+
+# ---- kernels (engine/kernels.py) -------------------------------------------------------------
+@njit(cache=True, error_model="numpy")
+def _divide(a, b):
+    """a / b with numpy's semantics (inf or nan for b = 0, as the interpreted arrays)."""
+    return a / b
+
+
+def _gain_outputs(t, x, z, u, p, y):
+    # p = the gain: one number, or one per element
+    u0 = u[0]
+    y0 = y[0]
+    for i in range(y0.size):
+        y0[i] = bc(p, i) * u0[i]
+
+
+def _gain_matrix_outputs(t, x, z, u, p, y):
+    # p = the matrix, row by row (y.size rows, u.size columns)
+    u0 = u[0]
+    y0 = y[0]
+    nc = u0.size
+    for r in range(y0.size):
+        acc = 0.0
+        for c in range(nc):
+            acc += p[r * nc + c] * u0[c]
+        y0[r] = acc
+
+
+def _sum_outputs(t, x, z, u, p, y):
+    # p = the signs, one per input
+    y0 = y[0]
+    for i in range(y0.size):
+        acc = p[0] * bc(u[0], i)
+        for j in range(1, len(u)):
+            acc = acc + p[j] * bc(u[j], i)
+        y0[i] = acc
+
+
+def _product_outputs(t, x, z, u, p, y):
+    # p = the ops, one per input (1: multiply, -1: divide)
+    y0 = y[0]
+    for i in range(y0.size):
+        v = bc(u[0], i)
+        if p[0] < 0:
+            v = _divide(1.0, v)
+        for j in range(1, len(u)):
+            if p[j] > 0:
+                v = v * bc(u[j], i)
+            else:
+                v = _divide(v, bc(u[j], i))
+        y0[i] = v
+
+
+def _product_reduce_outputs(t, x, z, u, p, y):
+    # one input: the product of its elements (or 1 / it)
+    u0 = u[0]
+    v = 1.0
+    for i in range(u0.size):
+        v = v * u0[i]
+    y[0][0] = v if p[0] > 0 else _divide(1.0, v)
+
+
+def _mathfn_outputs(t, x, z, u, p, y):
+    # p = [index of the function in _MATH_FUNCTIONS, 1 with zero crossings]
+    u0 = u[0]
+    y0 = y[0]
+    n = y0.size
+    f = int(p[0])
+    if p[1] != 0.0:               # abs / sign with the modes in z
+        if f == 13:
+            for i in range(n):
+                y0[i] = z[i] * u0[i]
+        else:
+            for i in range(n):
+                y0[i] = z[i]
+        return
+    if f == 0:
+        for i in range(n):
+            y0[i] = math.sin(u0[i])
+    elif f == 1:
+        for i in range(n):
+            y0[i] = math.cos(u0[i])
+    elif f == 2:
+        for i in range(n):
+            y0[i] = math.tan(u0[i])
+    elif f == 3:
+        for i in range(n):
+            y0[i] = math.asin(u0[i])
+    elif f == 4:
+        for i in range(n):
+            y0[i] = math.acos(u0[i])
+    elif f == 5:
+        for i in range(n):
+            y0[i] = math.atan(u0[i])
+    elif f == 6:
+        for i in range(n):
+            y0[i] = math.sinh(u0[i])
+    elif f == 7:
+        for i in range(n):
+            y0[i] = math.cosh(u0[i])
+    elif f == 8:
+        for i in range(n):
+            y0[i] = math.tanh(u0[i])
+    elif f == 9:
+        for i in range(n):
+            y0[i] = math.exp(u0[i])
+    elif f == 10:
+        for i in range(n):
+            y0[i] = math.log(u0[i])
+    elif f == 11:
+        for i in range(n):
+            y0[i] = math.log10(u0[i])
+    elif f == 12:
+        for i in range(n):
+            y0[i] = math.sqrt(u0[i])
+    elif f == 13:
+        for i in range(n):
+            y0[i] = abs(u0[i])
+    elif f == 14:
+        for i in range(n):
+            v = u0[i]
+            y0[i] = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else (0.0 if v == 0.0 else v))
+    elif f == 15:
+        for i in range(n):
+            y0[i] = u0[i] * u0[i]
+    elif f == 16:
+        for i in range(n):
+            y0[i] = np.floor(u0[i])
+    else:
+        for i in range(n):
+            y0[i] = np.ceil(u0[i])
+
+
+def _mathfn_zero_crossings(t, x, z, u, p, g):
+    u0 = u[0]
+    for i in range(g.size):
+        g[i] = u0[i]
+
+
+def _mathfn_select_modes(t, x, z, u, p, crossed, fresh):
+    u0 = u[0]
+    if fresh:
+        for i in range(z.size):
+            z[i] = -1.0 if u0[i] < 0.0 else 1.0
+    else:
+        for i in range(z.size):
+            if crossed[i] != 0:
+                z[i] = float(crossed[i])
+
+
+def _mux_outputs(t, x, z, u, p, y):
+    y0 = y[0]
+    k = 0
+    for j in range(len(u)):
+        uj = u[j]
+        for i in range(uj.size):
+            y0[k] = uj[i]
+            k += 1
+
+
+def _demux_outputs(t, x, z, u, p, y):
+    u0 = u[0]
+    k = 0
+    for j in range(len(y)):
+        yj = y[j]
+        for i in range(yj.size):
+            yj[i] = u0[k]
+            k += 1
 
 
 class Gain(Block):
@@ -42,6 +216,9 @@ class Gain(Block):
             return (p.gain @ u[0],)
         k = p.gain.reshape(-1)
         return ((k[0] if k.size == 1 else k) * u[0],)
+
+    def kernel(self):
+        return Kernel(outputs=_gain_matrix_outputs if self.matrix else _gain_outputs)
 
 
 class Sum(Block):
@@ -82,6 +259,12 @@ class Sum(Block):
         for s, v in zip(self.signs[1:], u[1:]):
             y = y + s * v
         return (fit(y, self.sizes["y"]),)
+
+    def kernel(self):
+        return Kernel(outputs=_sum_outputs)
+
+    def kernel_params(self, p):
+        return self.signs.astype(float)
 
 
 # ---- helpers --------------------------------------------------------------------------------
@@ -168,6 +351,12 @@ class Product(Block):
             y = y * v if s > 0 else y / v
         return (fit(y, self.sizes["y"]),)
 
+    def kernel(self):
+        return Kernel(outputs=_product_reduce_outputs if self.reduce else _product_outputs)
+
+    def kernel_params(self, p):
+        return self.ops.astype(float)
+
 
 _MATH_FUNCTIONS = {
     "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
@@ -236,6 +425,16 @@ class MathFunction(Block):
         if crossed is None:
             return np.where(u[0] < 0, -1.0, 1.0)
         return np.where(crossed != 0, crossed, z).astype(float)
+
+    def kernel(self):
+        if self.zc:
+            return Kernel(outputs=_mathfn_outputs, zero_crossings=_mathfn_zero_crossings,
+                          select_modes=_mathfn_select_modes)
+        return Kernel(outputs=_mathfn_outputs)
+
+    def kernel_params(self, p):
+        return np.array([float(list(_MATH_FUNCTIONS).index(p.function)),
+                         1.0 if self.zc else 0.0])
 
 
 class Expression(Block):
@@ -349,6 +548,31 @@ class Expression(Block):
             return np.where(s < 0, -1.0, 1.0)
         return np.where(crossed != 0, crossed, z).astype(float)
 
+    # the compiled engine: the expression translated; context values are data in p
+    def _kernel_layout(self):
+        env = {k: v for k, v in self.env.items() if k not in self.in_names}
+        ctx = context_kernel_names(env, 0)
+        if ctx is None:
+            return None
+        names, vals = ctx
+        for k, n in enumerate(self.in_names):
+            names[n] = KernelName(f"u[{k}][{{i}}]", self.sizes[n])
+        return names, vals
+
+    def kernel(self):
+        lay = self._kernel_layout()
+        if lay is None:
+            return None
+        tr = translate_expression(self.expr, lay[0])
+        if tr is None:
+            return None
+        return expression_kernel(tr, self.sizes["y"], ("y[0][{i}] = _v",), "expression",
+                                 self.zc)
+
+    def kernel_params(self, p):
+        lay = self._kernel_layout()
+        return np.concatenate(lay[1]) if lay and lay[1] else np.zeros(0)
+
 
 def _sizes_param(raw, name: str, context: dict) -> tuple[int | None, list[int | None]]:
     """``sizes`` of mux / demux: one entry n -> (n, [None]*n); a list -> (len, sizes)."""
@@ -403,6 +627,9 @@ class Mux(Block):
     def outputs(self, t, x, z, u, p):
         return (np.concatenate(u),)
 
+    def kernel(self):
+        return Kernel(outputs=_mux_outputs)
+
 
 class Demux(Block):
     """Demultiplexer: splits its input vector into parts.
@@ -453,3 +680,6 @@ class Demux(Block):
         if self.equal:
             return tuple(np.split(u[0], self.n))
         return tuple(np.split(u[0], self.cuts))
+
+    def kernel(self):
+        return Kernel(outputs=_demux_outputs)

@@ -1,9 +1,12 @@
 """Actuators: the DC motor of the paper (eq. 3) and a rigid inertia."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.block import Block, Param
+from engine.kernels import Kernel
 
 
 class DCMotor(Block):
@@ -69,6 +72,9 @@ class DCMotor(Block):
         dqe = (-p.R * x[2] - p.K * p.K * x[1] + p.K * u[0][0]) / p.L
         return np.array([x[1], qdd, dqe])
 
+    def kernel(self):
+        return Kernel(outputs=_dc_motor_outputs, derivatives=_dc_motor_derivatives)
+
 
 class Inertia(Block):
     """A rigid body turning about an axle: q̈ = T / I, integrated twice.
@@ -102,3 +108,37 @@ class Inertia(Block):
 
     def derivatives(self, t, x, z, u, p):
         return np.array([x[1], u[0][0] / p.I])
+
+    def kernel(self):
+        return Kernel(outputs=_inertia_outputs, derivatives=_inertia_derivatives)
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# dc_motor: p = [R, L, Theta, b, K, m, g, S, nu, q0, qd0, Qe0]
+def _dc_motor_outputs(t, x, z, u, p, y):
+    q_ext = u[1][0]
+    y[0][0] = x[0]
+    y[1][0] = x[1]
+    y[2][0] = (x[2] + q_ext - p[3] * x[1] - p[5] * p[6] * p[7] * math.sin(p[8] * x[0])) / p[2]
+    y[3][0] = x[2]
+
+
+def _dc_motor_derivatives(t, x, z, u, p, dx):
+    q_ext = u[1][0]
+    qdd = (x[2] + q_ext - p[3] * x[1] - p[5] * p[6] * p[7] * math.sin(p[8] * x[0])) / p[2]
+    dqe = (-p[0] * x[2] - p[4] * p[4] * x[1] + p[4] * u[0][0]) / p[1]
+    dx[0] = x[1]
+    dx[1] = qdd
+    dx[2] = dqe
+
+
+# inertia: p = [I, q0, qd0]
+def _inertia_outputs(t, x, z, u, p, y):
+    y[0][0] = x[0]
+    y[1][0] = x[1]
+    y[2][0] = u[0][0] / p[0]
+
+
+def _inertia_derivatives(t, x, z, u, p, dx):
+    dx[0] = x[1]
+    dx[1] = u[0][0] / p[0]

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
+from engine.block import Block, Param, fit
 from engine.errors import ParameterError
+from engine.kernels import Kernel, bc
 
 #: modes of a piecewise-linear block with two breakpoints (kept in ``z``, one per element)
 BELOW, LINEAR, ABOVE = -1.0, 0.0, 1.0
@@ -50,6 +51,23 @@ class _TwoBreakpoints(Block):
     def _piece(self, u, upper, lower, mode):
         """The output for input ``u`` on the piece ``mode`` (element-wise arrays)."""
         raise NotImplementedError
+
+    def _outputs_kernel(self):
+        """The subclass's outputs kernel (a module function below)."""
+        raise NotImplementedError
+
+    def kernel(self):
+        if self.zc:
+            return Kernel(outputs=self._outputs_kernel(),
+                          zero_crossings=_twobp_zero_crossings,
+                          select_modes=_twobp_select_modes)
+        return Kernel(outputs=self._outputs_kernel())
+
+    def kernel_params(self, p):
+        """``[upper (n), lower (n), zero_crossing]``: the limits fitted to the port size."""
+        upper, lower = self._limits(p)
+        n = self.n
+        return np.concatenate([fit(upper, n), fit(lower, n), [1.0 if self.zc else 0.0]])
 
     def _mode_of(self, u, upper, lower):
         """The piece ``u`` lies on: ABOVE for u >= upper, BELOW for u <= lower."""
@@ -110,6 +128,9 @@ class Saturation(_TwoBreakpoints):
     def _piece(self, u, upper, lower, mode):
         return np.where(mode == ABOVE, upper, np.where(mode == BELOW, lower, u)) * np.ones(self.n)
 
+    def _outputs_kernel(self):
+        return _saturation_outputs
+
 
 class SigmaSat(Saturation):
     """The unit saturation σ of the paper's equation (8).
@@ -154,6 +175,9 @@ class Sigma2(Block):
     def outputs(self, t, x, z, u, p):
         return (u[0] / (1.0 + np.abs(u[0])),)
 
+    def kernel(self):
+        return Kernel(outputs=_sigma2_outputs)
+
 
 class DeadZone(_TwoBreakpoints):
     """Dead zone (dead band).
@@ -179,3 +203,101 @@ class DeadZone(_TwoBreakpoints):
     def _piece(self, u, upper, lower, mode):
         return np.where(mode == ABOVE, u - upper,
                         np.where(mode == BELOW, u - lower, 0.0)) * np.ones(self.n)
+
+    def _outputs_kernel(self):
+        return _deadzone_outputs
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+# p = [upper (n), lower (n), zero_crossing]; the mode of element i is z[i] with zero crossing,
+# else the piece u lies on (ABOVE for u >= upper, BELOW for u <= lower).
+def _saturation_outputs(t, x, z, u, p, y):
+    n = (p.size - 1) // 2
+    zc = p[2 * n] != 0.0
+    v = u[0]
+    out = y[0]
+    for i in range(n):
+        vi = bc(v, i)
+        hi = p[i]
+        lo = p[n + i]
+        if zc:
+            m = z[i]
+        elif vi >= hi:
+            m = 1.0
+        elif vi <= lo:
+            m = -1.0
+        else:
+            m = 0.0
+        if m == 1.0:
+            out[i] = hi
+        elif m == -1.0:
+            out[i] = lo
+        else:
+            out[i] = vi
+
+
+def _deadzone_outputs(t, x, z, u, p, y):
+    n = (p.size - 1) // 2
+    zc = p[2 * n] != 0.0
+    v = u[0]
+    out = y[0]
+    for i in range(n):
+        vi = bc(v, i)
+        hi = p[i]
+        lo = p[n + i]
+        if zc:
+            m = z[i]
+        elif vi >= hi:
+            m = 1.0
+        elif vi <= lo:
+            m = -1.0
+        else:
+            m = 0.0
+        if m == 1.0:
+            out[i] = vi - hi
+        elif m == -1.0:
+            out[i] = vi - lo
+        else:
+            out[i] = 0.0
+
+
+def _twobp_zero_crossings(t, x, z, u, p, g):
+    n = (p.size - 1) // 2
+    v = u[0]
+    for i in range(min(n, g.size // 2)):
+        vi = bc(v, i)
+        g[i] = vi - p[i]
+        g[n + i] = vi - p[n + i]
+
+
+def _twobp_select_modes(t, x, z, u, p, crossed, fresh):
+    n = (p.size - 1) // 2
+    if p[2 * n] == 0.0:
+        return
+    v = u[0]
+    for i in range(n):
+        if fresh:
+            vi = bc(v, i)
+            if vi >= p[i]:
+                z[i] = 1.0
+            elif vi <= p[n + i]:
+                z[i] = -1.0
+            else:
+                z[i] = 0.0
+        else:
+            c_hi = crossed[i]
+            c_lo = crossed[n + i]
+            if c_lo < 0:
+                z[i] = -1.0
+            elif c_hi > 0:
+                z[i] = 1.0
+            elif c_hi < 0 or c_lo > 0:
+                z[i] = 0.0
+
+
+def _sigma2_outputs(t, x, z, u, p, y):
+    v = u[0]
+    out = y[0]
+    for i in range(out.size):
+        vi = bc(v, i)
+        out[i] = vi / (1.0 + abs(vi))

@@ -1,9 +1,12 @@
 """The Robust Fixed Point Transformation (RFPT) deformer (the paper's eqs. 7-8)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.block import Block, Param, fit
+from engine.kernels import Kernel, bc
 
 
 def sigma_sat(x):
@@ -65,3 +68,38 @@ class RFPTDeformer(Block):
         if p.enabled == 0.0:
             y = des
         return (fit(y, self.sizes["y"]),)
+
+    def kernel(self):
+        return Kernel(outputs=_rfpt_outputs)
+
+    def kernel_params(self, p):
+        """``[Kc, Bc, Ac, enabled, sigma]`` (sigma: 0 sat, 1 sigma2, 2 tanh)."""
+        return np.array([p.Kc, p.Bc, p.Ac, p.enabled,
+                         float(self.param("sigma").choices.index(p.sigma))])
+
+
+# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
+def _rfpt_outputs(t, x, z, u, p, y):
+    Kc = p[0]
+    Bc = p[1]
+    Ac = p[2]
+    kind = p[4]
+    out = y[0]
+    des, resp, prev = u[0], u[1], u[2]
+    for i in range(out.size):
+        d = bc(des, i)
+        if p[3] == 0.0:
+            out[i] = d
+            continue
+        s = Ac * (bc(resp, i) - d)
+        if kind == 0.0:
+            # np.clip(s, -1, 1), NaN-propagating
+            if s < -1.0:
+                s = -1.0
+            elif s > 1.0:
+                s = 1.0
+        elif kind == 1.0:
+            s = s / (1.0 + abs(s))
+        else:
+            s = math.tanh(s)
+        out[i] = (bc(prev, i) + Kc) * (1.0 + Bc * s) - Kc

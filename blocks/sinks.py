@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from engine.block import Block, Param
+from engine.kernels import Kernel
 
 
 class Scope(Block):
@@ -26,3 +27,6 @@ class Scope(Block):
 
     def outputs(self, t, x, z, u, p):
         return ()
+
+    def kernel(self):
+        return Kernel()   # nothing to compute: the engine records the input signal itself

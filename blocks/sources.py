@@ -1,11 +1,73 @@
 """Sources: constant, time, step, ramp, pulse, sine, and a signal given by an expression of t."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine.block import Block, Param, fit
 from engine.errors import ExpressionError, ParameterError
-from engine.expr import compile_expression
+from engine.expr import (KernelName, compile_expression, context_kernel_names,
+                         expression_kernel, translate_expression)
+from engine.kernels import Kernel
+
+
+# ---- kernels (engine/kernels.py) -------------------------------------------------------------
+def _constant_outputs(t, x, z, u, p, y):
+    y0 = y[0]
+    for i in range(y0.size):
+        y0[i] = p[i]
+
+
+def _time_outputs(t, x, z, u, p, y):
+    y[0][0] = t
+
+
+def _step_outputs(t, x, z, u, p, y):
+    # p = [time, before (n), after (n)]
+    y0 = y[0]
+    n = y0.size
+    off = 1 + n if t >= p[0] else 1
+    for i in range(n):
+        y0[i] = p[off + i]
+
+
+def _sine_outputs(t, x, z, u, p, y):
+    # p = [amplitude (n), frequency (n), phase (n), bias (n)]
+    y0 = y[0]
+    n = y0.size
+    for i in range(n):
+        y0[i] = p[i] * math.sin(p[n + i] * t + p[2 * n + i]) + p[3 * n + i]
+
+
+def _ramp_outputs(t, x, z, u, p, y):
+    # p = [slope (n), start, initial (n)]
+    y0 = y[0]
+    n = y0.size
+    start = p[n]
+    if t >= start:
+        for i in range(n):
+            y0[i] = p[n + 1 + i] + p[i] * (t - start)
+    else:
+        for i in range(n):
+            y0[i] = p[n + 1 + i]
+
+
+#: a time within this many periods of a jump of a pulse counts as the jump
+_PULSE_TOL = 1e-9
+
+
+def _pulse_outputs(t, x, z, u, p, y):
+    # p = [amplitude (n), period, width, delay]
+    y0 = y[0]
+    n = y0.size
+    tau = (t - p[n + 2]) / p[n]
+    high = False
+    if not tau < -_PULSE_TOL:
+        frac = tau - np.floor(tau + _PULSE_TOL)
+        high = frac < p[n + 1] - _PULSE_TOL
+    for i in range(n):
+        y0[i] = p[i] if high else 0.0 * p[i]
 
 
 class Constant(Block):
@@ -29,6 +91,9 @@ class Constant(Block):
     def outputs(self, t, x, z, u, p):
         return (p.value,)
 
+    def kernel(self):
+        return Kernel(outputs=_constant_outputs)
+
 
 class Time(Block):
     """Simulation time.
@@ -46,6 +111,9 @@ class Time(Block):
 
     def outputs(self, t, x, z, u, p):
         return (np.array([t]),)
+
+    def kernel(self):
+        return Kernel(outputs=_time_outputs)
 
 
 class Step(Block):
@@ -86,6 +154,13 @@ class Step(Block):
         v = p.after if t >= p.time else p.before
         return (fit(v, n),)
 
+    def kernel(self):
+        return Kernel(outputs=_step_outputs)
+
+    def kernel_params(self, p):
+        n = self.sizes["y"]
+        return np.concatenate(([p.time], fit(p.before, n), fit(p.after, n)))
+
 
 class Sine(Block):
     """Sine wave.
@@ -117,6 +192,14 @@ class Sine(Block):
 
     def outputs(self, t, x, z, u, p):
         return (p.amplitude * np.sin(p.frequency * t + p.phase) + p.bias,)
+
+    def kernel(self):
+        return Kernel(outputs=_sine_outputs)
+
+    def kernel_params(self, p):
+        n = self.sizes["y"]
+        return np.concatenate([fit(np.asarray(v, dtype=float).reshape(-1), n) for v in
+                               (p.amplitude, p.frequency, p.phase, p.bias)])
 
 
 class Signal(Block):
@@ -160,6 +243,28 @@ class Signal(Block):
         env = dict(self.env)
         env["t"] = t
         return (fit(self.expr.evaluate(env), self.sizes["y"]),)
+
+    # the compiled engine: the expression translated; context values are data in p
+    def _kernel_layout(self):
+        ctx = context_kernel_names(self.env, 0)
+        if ctx is None:
+            return None
+        names, vals = ctx
+        names["t"] = KernelName("t", 0)
+        return names, vals
+
+    def kernel(self):
+        lay = self._kernel_layout()
+        if lay is None:
+            return None
+        tr = translate_expression(self.expr, lay[0])
+        if tr is None:
+            return None
+        return expression_kernel(tr, self.sizes["y"], ("y[0][{i}] = _v",), "signal", False)
+
+    def kernel_params(self, p):
+        lay = self._kernel_layout()
+        return np.concatenate(lay[1]) if lay and lay[1] else np.zeros(0)
 
 
 def _as_value(v):
@@ -206,6 +311,13 @@ class Ramp(Block):
         v = p.initial + p.slope * (t - p.start) if t >= p.start else p.initial
         return (fit(v, n),)
 
+    def kernel(self):
+        return Kernel(outputs=_ramp_outputs)
+
+    def kernel_params(self, p):
+        n = self.sizes["y"]
+        return np.concatenate((fit(p.slope, n), [p.start], fit(p.initial, n)))
+
 
 class Pulse(Block):
     """Periodic rectangular pulse.
@@ -239,7 +351,7 @@ class Pulse(Block):
     )
 
     #: a time within this many periods of a jump counts as the jump
-    TOL = 1e-9
+    TOL = _PULSE_TOL
 
     def setup(self, p):
         self.add_output("y", size=int(np.size(p.amplitude)))
@@ -260,3 +372,10 @@ class Pulse(Block):
     def outputs(self, t, x, z, u, p):
         n = self.sizes["y"]
         return (fit(p.amplitude if self.high(t, p) else 0.0 * p.amplitude, n),)
+
+    def kernel(self):
+        return Kernel(outputs=_pulse_outputs)
+
+    def kernel_params(self, p):
+        return np.concatenate((fit(p.amplitude, self.sizes["y"]),
+                               [p.period, p.width, p.delay]))

@@ -39,6 +39,9 @@ Callbacks (override those that apply; all are pure):
 
 Event sources declare ``schedule(p) -> list of (event output index, period, offset)``: the
 engine fires output ``i`` at ``offset + k * period`` for integer ``k >= 0``.
+
+For the compiled engine a block also returns, from ``kernel()``, numba kernels of the same
+callbacks on flat arrays (the protocol is in :mod:`engine.kernels`).
 """
 from __future__ import annotations
 
@@ -254,6 +257,18 @@ class Block:
 
     def schedule(self, p) -> list[tuple[int, float, float]]:
         return []
+
+    # -- the compiled engine (engine/kernels.py) -------------------------------------------
+    def kernel(self):
+        """This block's compiled kernels (:class:`engine.kernels.Kernel`), or None: then a
+        diagram holding it runs on the interpreted engine. Called after sizes are resolved."""
+        return None
+
+    def kernel_params(self, p) -> np.ndarray:
+        """The flat float64 parameter array the kernels read (default: the runtime
+        parameters flattened in declaration order; see engine/kernels.py)."""
+        from .kernels import flatten_params
+        return flatten_params(self)
 
     # -- introspection --------------------------------------------------------------------
     @property

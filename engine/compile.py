@@ -39,7 +39,7 @@ CONST, DISC, CONT = 0, 1, 2
 RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
 
 MAX_PORT_SIZE = 10_000_000
-SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4")
+SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
 SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
                    "time_tolerance": 1e-10}

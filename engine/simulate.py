@@ -853,6 +853,18 @@ def _fmt(v) -> str:
 
 
 def simulate(model: Model, final_time: float | None = None,
-             progress: Callable[[float, float], None] | None = None) -> Result:
-    """Run a compiled model once. The model is not changed; run it again for another run."""
-    return Run(model, final_time, progress).run()
+             progress: Callable[[float, float], None] | None = None,
+             engine: str = "interpreted", notice: Callable[[str], None] | None = None
+             ) -> Result:
+    """Run a compiled model once. The model is not changed; run it again for another run.
+
+    ``engine``: ``interpreted`` (this module, the reference), ``compiled`` (one numba kernel,
+    :mod:`engine.codegen`; falls back here with a notice when the diagram cannot compile) or
+    ``auto`` (compiled when the run is long enough to pay for compiling, or already cached).
+    """
+    if engine != "interpreted":
+        from .codegen import run_model
+        return run_model(model, final_time, progress, engine, notice)
+    res = Run(model, final_time, progress).run()
+    res.solver["engine"] = "interpreted"
+    return res

@@ -33,7 +33,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, OdeSolver, Radau
 from scipy.integrate._ivp.base import DenseOutput
 
-METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4")
+METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
 
 
 class SolverFailure(Exception):
@@ -77,6 +77,36 @@ class RK4(OdeSolver):
     def _dense_output_impl(self):
         t0, y0, f0, t1, y1, f1 = self._prev
         return HermiteDense(t0, t1, y0, f0, y1, f1)
+
+
+class RK8(RK4):
+    """Fixed-step 8th-order Runge-Kutta: the 12 stages and 8th-order weights of
+    Dormand-Prince's DOP853 (scipy's tableau), without its error control; otherwise as
+    :class:`RK4` (step landing, Hermite dense output)."""
+
+    def __init__(self, fun, t0, y0, t_bound, step=1e-3, vectorized=False, **extraneous):
+        from scipy.integrate._ivp import dop853_coefficients as dc
+        super().__init__(fun, t0, y0, t_bound, step, vectorized)
+        n = dc.N_STAGES
+        self.A, self.B, self.C = dc.A[:n, :n], dc.B, dc.C[:n]
+
+    def _step_impl(self):
+        t, y, f, h = self.t, self.y, self.f, self.h
+        remaining = self.t_bound - t
+        if remaining <= h * (1 + 1e-9):
+            h = remaining
+            t_new = self.t_bound
+        else:
+            t_new = t + h
+        K = np.empty((self.B.size, y.size))
+        K[0] = f
+        for s in range(1, self.B.size):
+            K[s] = self.fun(t + self.C[s] * h, y + h * (self.A[s, :s] @ K[:s]))
+        y_new = y + h * (self.B @ K)
+        f_new = self.fun(t_new, y_new)
+        self._prev = (t, y, f, t_new, y_new, f_new)
+        self.t, self.y, self.f = t_new, y_new, f_new
+        return True, None
 
 
 class HermiteDense(DenseOutput):
@@ -155,8 +185,9 @@ class Integrator:
         if self.n == 0:
             return NullSolver(t, t_bound, self.max_step)
         m = self.method
-        if m == "RK4":
-            return RK4(self.fun, t, y, t_bound, step=min(self.step_size, self.max_step))
+        if m in ("RK4", "RK8"):
+            cls = RK4 if m == "RK4" else RK8
+            return cls(self.fun, t, y, t_bound, step=min(self.step_size, self.max_step))
         cls = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF}[m]
         kw = dict(rtol=self.rtol, atol=self.atol, max_step=self.max_step)
         if self.first_step is not None:

@@ -8,11 +8,11 @@ import pytest
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
 import blocksim
-from engine.solvers import METHODS, RK4, Integrator
+from engine.solvers import METHODS, RK4, RK8, Integrator
 
 ADAPTIVE = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
 SCIPY_CLASS = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF,
-               "RK4": RK4}
+               "RK4": RK4, "RK8": RK8}
 
 
 def load(text):
@@ -68,6 +68,15 @@ def test_harmonic_oscillator_rk4():
     e2 = osc_error(method="RK4", step=1e-2)
     assert 13 < e1 / e2 < 19
     assert e2 < 1e-7
+
+
+def test_harmonic_oscillator_rk8():
+    # eighth order: halving the step divides the error by ~256 (DOP853's 8th-order weights)
+    # (measured: 4.06e-10 at h = 0.4, 1.57e-12 at 0.2, ratio 259; RK4 at 0.2: 1.3e-4)
+    e1 = osc_error(method="RK8", step=0.4)
+    e2 = osc_error(method="RK8", step=0.2)
+    assert 150 < e1 / e2 < 400, e1 / e2
+    assert e2 < 1e-11
 
 
 RAMP = load("""

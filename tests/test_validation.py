@@ -462,7 +462,7 @@ def test_unknown_solver_method():
         """)
     assert p.where == Where("d.yaml", 5)
     assert p.message == ("unknown solver method 'RK23'; choose one of LSODA, RK45, DOP853, "
-                         "Radau, BDF, RK4")
+                         "Radau, BDF, RK4, RK8")
 
 
 def test_solver_method_case_insensitive():

@@ -10,6 +10,7 @@ tests check that both give the same trajectory.
 import numpy as np
 
 from engine.block import Block, Param
+from engine.kernels import Kernel
 
 
 class CoulombViscous(Block):
@@ -55,3 +56,26 @@ class CoulombViscous(Block):
         v = p.nu * p.S * u[0]
         f = -(p.Fc * z[0] + p.Fv * v)
         return (p.nu * p.S * f, f)
+
+    # -- for the compiled engine (engine/kernels.py): the same three functions on flat
+    # arrays, written in place; p is [Fc, Fv, nu, S] (the parameters in declaration order)
+    def kernel(self):
+        return Kernel(outputs=_outputs, zero_crossings=_surfaces, select_modes=_modes)
+
+
+def _outputs(t, x, z, u, p, y):
+    v = p[2] * p[3] * u[0][0]
+    f = -(p[0] * z[0] + p[1] * v)
+    y[0][0] = p[2] * p[3] * f
+    y[1][0] = f
+
+
+def _surfaces(t, x, z, u, p, g):
+    g[0] = p[2] * p[3] * u[0][0]
+
+
+def _modes(t, x, z, u, p, crossed, fresh):
+    if fresh:
+        z[0] = -1.0 if p[2] * p[3] * u[0][0] < 0 else 1.0
+    elif crossed[0] != 0:
+        z[0] = float(crossed[0])

@@ -1,0 +1,1010 @@
+"""The compiled engine's event loop (one module for every diagram, compiled once).
+
+The loop mirrors :mod:`engine.simulate`, which is the reference and documents every rule
+(docs/semantics.md); the steps have the same names (``_per_step``, ``_locate``, ``_switch``,
+``_event``, ``_after_point``, ``_sample_point``). What belongs to one diagram comes in as
+arguments: the eight functions :mod:`engine.codegen` generates for it (``FN``: the output
+passes, the derivatives, the zero-crossing surfaces and mode choice, the event's calls and
+updates), passed as numba first-class functions so that this module is compiled once and
+cached by numba for every diagram, and the structural numbers (``C``: sizes, the solver's
+tableau, the recording mode, the delay lines). Scalars of a run that survive a pause (the loop
+returns to Python every so many events, for the progress bar and Ctrl-C) live in the arrays
+``SF`` (floats) and ``SI`` (ints).
+"""
+import numpy as np
+from numba import njit, types
+
+_f8 = types.float64
+_a1 = types.float64[::1]
+_i1 = types.int64[::1]
+_a2 = types.float64[:, ::1]
+_a3 = types.float64[:, :, ::1]
+_i2 = types.int64[:, ::1]
+#: the histories: (t0, t1, vals, meta, fmeta), see engine/kernels.py
+H_TYPE = types.Tuple((_a2, _a2, _a3, _i2, _a2))
+#: signatures of the generated functions (engine/codegen.py)
+SIG_PASS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE)
+SIG_RHS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
+SIG_SURF = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
+SIG_SELECT = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _i1)
+SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _a1, _a1, _a1, _a1, H_TYPE)
+SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _a1, _a1, _a1, _a1, H_TYPE)
+_FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
+                                        SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES)]
+C_TYPE = types.Tuple((_i1, _i2, _a2, _a1, _a1, _a1, _a2))
+RUN_SIG = types.Tuple((H_TYPE, _a1, _a2))(
+    *_FT, C_TYPE, _a1, _a1, _a1, _a1, H_TYPE, _a1, _a2, _i1, _a1, _i1, _i1, _a1, _a1, _a1,
+    _a2, _i1, _i1, _a1, _a2, _a1, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _i1, _f8,
+    types.int64, types.int64)
+
+# SI slots
+_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP = range(9)
+# SF slots
+_T, _HABS, _TLASTC, _TFAIL = range(4)
+# stats slots
+(_S_STEPS, _S_RHS, _S_PASSES, _S_EVENTS, _S_RESTARTS, _S_CONT, _S_ZC, _S_BREAKS,
+ _S_ROOT) = range(9)
+# status codes
+OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW = 0, 1, 2, 3, 4, 5
+
+
+@njit(cache=True, inline='always')
+def _sgn(v):
+    return 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
+
+
+@njit(cache=True, inline='always')
+def _finite(x, sig):
+    s = 0.0
+    for i in range(x.size):
+        s += x[i]
+    for i in range(sig.size):
+        s += sig[i]
+    return s - s == 0.0
+
+
+# ---- histories -----------------------------------------------------------------------------
+@njit(cache=True)
+def _hist_slot(H, l):
+    t0, t1, vals, meta, fmeta = H
+    n = meta[l, 1]
+    cap = t0.shape[1]
+    if n < cap:
+        return H, n
+    start = meta[l, 0]
+    live = n - start
+    if live > cap // 2:       # more than half live: double every line's arrays
+        ncap = cap * 2
+        nt0 = np.zeros((t0.shape[0], ncap))
+        nt1 = np.zeros((t0.shape[0], ncap))
+        nv = np.zeros((t0.shape[0], ncap, vals.shape[2]))
+        for r in range(t0.shape[0]):
+            for k in range(cap):
+                nt0[r, k] = t0[r, k]
+                nt1[r, k] = t1[r, k]
+                for j in range(vals.shape[2]):
+                    nv[r, k, j] = vals[r, k, j]
+        t0, t1, vals = nt0, nt1, nv
+    # move the live entries of line l to the front
+    for k in range(live):
+        t0[l, k] = t0[l, start + k]
+        t1[l, k] = t1[l, start + k]
+        for j in range(vals.shape[2]):
+            vals[l, k, j] = vals[l, start + k, j]
+    hint = meta[l, 2] - start
+    meta[l, 2] = hint if hint > 0 else 0
+    meta[l, 0] = 0
+    meta[l, 1] = live
+    return (t0, t1, vals, meta, fmeta), live
+
+
+@njit(cache=True, inline='always')
+def _hist_append_value(H, l, t, sig, src, size):
+    t0, t1, vals, meta, fmeta = H
+    n = meta[l, 1]
+    if n > 0 and t0[l, n - 1] == t:        # same instant: the later value wins
+        for j in range(size):
+            vals[l, n - 1, j] = sig[src + j]
+        return H
+    H, i = _hist_slot(H, l)
+    t0, t1, vals, meta, fmeta = H
+    for j in range(size):
+        vals[l, i, j] = sig[src + j]
+    t0[l, i] = t
+    meta[l, 1] = i + 1
+    return H
+
+
+@njit(cache=True)
+def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size):
+    H, i = _hist_slot(H, l)
+    t0, t1, vals, meta, fmeta = H
+    for j in range(size):
+        vals[l, i, j] = v0[j]
+        vals[l, i, size + j] = v1[j]
+        vals[l, i, 2 * size + j] = v2[j]
+        vals[l, i, 3 * size + j] = v3[j]
+    t0[l, i] = a
+    t1[l, i] = b
+    meta[l, 1] = i + 1
+    return H
+
+
+@njit(cache=True, inline='always')
+def _hist_prune(H, l, now):
+    t0, t1, vals, meta, fmeta = H
+    md = fmeta[l, 0]
+    if not md < np.inf:
+        return
+    horizon = now - md * (1 + 1e-9) - 1e-12
+    n = meta[l, 1]
+    k = meta[l, 0]
+    if meta[l, 4] == 1:
+        while k + 1 < n and t0[l, k + 1] <= horizon:
+            k += 1
+    else:
+        while k < n - 1 and t1[l, k] < horizon:
+            k += 1
+    meta[l, 0] = k
+
+
+# ---- recording -----------------------------------------------------------------------------
+@njit(cache=True, inline='always')
+def _take(t, sig, rec_idx, rec_t, rec_v, SI, dec):
+    SI[_RCOUNT] += 1
+    if (SI[_RCOUNT] - 1) % dec:
+        return rec_t, rec_v
+    n = SI[_NREC]
+    if n == rec_t.size:
+        ncap = 2 * n + 16
+        nt = np.empty(ncap)
+        nv = np.empty((ncap, rec_v.shape[1]))
+        for k in range(n):
+            nt[k] = rec_t[k]
+            for j in range(rec_v.shape[1]):
+                nv[k, j] = rec_v[k, j]
+        rec_t, rec_v = nt, nv
+    rec_t[n] = t
+    for j in range(rec_idx.size):
+        rec_v[n, j] = sig[rec_idx[j]]
+    SI[_NREC] = n + 1
+    return rec_t, rec_v
+
+
+# ---- the solver step -----------------------------------------------------------------------
+@njit(cache=True)
+def _rms(v):
+    s = 0.0
+    for i in range(v.size):
+        s += v[i] * v[i]
+    return np.sqrt(s / v.size) if v.size else 0.0
+
+
+@njit(cache=True)
+def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H, stats, tmp, f1):
+    _rhs = FN[3]
+    # scipy.integrate._ivp.common.select_initial_step, order 4 (RK45)
+    if y0.size == 0:
+        return np.inf
+    interval = abs(t_bound - t0)
+    if interval == 0.0:
+        return 0.0
+    scale = atol + np.abs(y0) * rtol
+    d0 = _rms(y0 / scale)
+    d1 = _rms(f0 / scale)
+    if d0 < 1e-5 or d1 < 1e-5:
+        h0 = 1e-6
+    else:
+        h0 = 0.01 * d0 / d1
+    h0 = min(h0, interval)
+    for i in range(y0.size):
+        tmp[i] = y0[i] + h0 * f0[i]
+    _rhs(t0 + h0, tmp, z, sig, P, H, f1)
+    stats[_S_RHS] += 1
+    d2 = _rms((f1 - f0) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1 / 5)
+    return min(100 * h0, h1, interval, max_step)
+
+
+@njit(cache=True, inline='always')
+def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_step,
+          z, sig, P, H, stats):
+    _rhs = FN[3]
+    METHOD = C[0][1]
+    NSTAGES = C[0][2]
+    RK_A = C[2]
+    RK_B = C[3]
+    RK_C = C[4]
+    RK_E = C[5]
+    """One step from (t, y) towards t_bound. K[0] holds f(t, y) when SI[_FVALID]; on return
+    ynew holds the new state, K the stages (K[-1] = f(t_new, ynew) for RK45) and the
+    returned t_new > t, or t_new = t for a failed step (step size underflow)."""
+    n = y.size
+    if n == 0:
+        hh = t_bound - t
+        if hh > max_step * (1 + 1e-9):
+            return t + max_step
+        return t_bound
+    if SI[_FVALID] == 0:
+        _rhs(t, y, z, sig, P, H, K[0])
+        stats[_S_RHS] += 1
+        SI[_FVALID] = 1
+    if METHOD == 0 or METHOD == 1:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th order)
+        h = h_fixed
+        remaining = t_bound - t
+        if remaining <= h * (1 + 1e-9):
+            h = remaining
+            t_new = t_bound
+        else:
+            t_new = t + h
+        if METHOD == 0:
+            k1 = K[0]
+            for i in range(n):
+                tmp[i] = y[i] + 0.5 * h * k1[i]
+            _rhs(t + 0.5 * h, tmp, z, sig, P, H, K[1])
+            for i in range(n):
+                tmp[i] = y[i] + 0.5 * h * K[1][i]
+            _rhs(t + 0.5 * h, tmp, z, sig, P, H, K[2])
+            for i in range(n):
+                tmp[i] = y[i] + h * K[2][i]
+            _rhs(t_new, tmp, z, sig, P, H, K[3])
+            stats[_S_RHS] += 3
+            for i in range(n):
+                ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1][i] + 2.0 * K[2][i] + K[3][i])
+        else:
+            for s in range(1, NSTAGES):
+                for i in range(n):
+                    acc = 0.0
+                    for j in range(s):
+                        acc += RK_A[s, j] * K[j][i]
+                    tmp[i] = y[i] + h * acc
+                _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, K[s])
+            stats[_S_RHS] += NSTAGES - 1
+            for i in range(n):
+                acc = 0.0
+                for j in range(NSTAGES):
+                    acc += RK_B[j] * K[j][i]
+                ynew[i] = y[i] + h * acc
+        SI[_FVALID] = 0       # f(t_new) is computed when something needs it
+        return t_new
+    # RK45: scipy's RungeKutta._step_impl with the Dormand-Prince pair
+    min_step = 10 * abs(np.nextafter(t, np.inf) - t)
+    h_abs = SF[_HABS]
+    if h_abs > max_step:
+        h_abs = max_step
+    elif h_abs < min_step:
+        h_abs = min_step
+    rejected = False
+    while True:
+        if h_abs < min_step:
+            return t
+        t_new = t + h_abs
+        if t_new - t_bound > 0:
+            t_new = t_bound
+        h = t_new - t
+        h_abs = abs(h)
+        for s in range(1, NSTAGES):
+            for i in range(n):
+                acc = 0.0
+                for j in range(s):
+                    acc += RK_A[s, j] * K[j][i]
+                tmp[i] = y[i] + acc * h
+            _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, K[s])
+        for i in range(n):
+            acc = 0.0
+            for j in range(NSTAGES):
+                acc += K[j][i] * RK_B[j]
+            ynew[i] = y[i] + h * acc
+        _rhs(t + h, ynew, z, sig, P, H, K[NSTAGES])
+        stats[_S_RHS] += NSTAGES
+        err = 0.0
+        for i in range(n):
+            acc = 0.0
+            for j in range(NSTAGES + 1):
+                acc += K[j][i] * RK_E[j]
+            sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
+            e = acc * h / sc
+            err += e * e
+        err = np.sqrt(err / n)
+        if err < 1:
+            if err == 0:
+                factor = 10.0
+            else:
+                factor = min(10.0, 0.9 * err ** (-1 / 5))
+            if rejected:
+                factor = min(1.0, factor)
+            h_abs *= factor
+            break
+        h_abs *= max(0.2, 0.9 * err ** (-1 / 5))
+        rejected = True
+    SF[_HABS] = h_abs
+    return t_new
+
+
+@njit(cache=True)
+def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
+    METHOD = C[0][1]
+    """The last step's dense output at tq: cubic Hermite (fixed step; fb = f(b)) or
+    scipy's RK45 quartic interpolant (Q = K.T @ P, filled by _prepare_dense)."""
+    n = ya.size
+    h = b - a
+    if n == 0:
+        return
+    if METHOD == 2:
+        x = (tq - a) / h
+        for i in range(n):
+            acc = 0.0
+            pw = x
+            for j in range(4):
+                acc += Q[i, j] * pw
+                pw *= x
+            out[i] = ya[i] + h * acc
+        return
+    if h == 0:
+        for i in range(n):
+            out[i] = yb[i]
+        return
+    s = (tq - a) / h
+    h00 = (1 + 2 * s) * (1 - s) ** 2
+    h10 = s * (1 - s) ** 2
+    h01 = s * s * (3 - 2 * s)
+    h11 = s * s * (s - 1)
+    f0 = K[0]
+    for i in range(n):
+        out[i] = h00 * ya[i] + h10 * h * f0[i] + h01 * yb[i] + h11 * h * fb[i]
+
+
+@njit(cache=True)
+def _prepare_dense(FN, C, b, yb, K, fb, Q, SI, z, sig, P, H, stats):
+    _rhs = FN[3]
+    METHOD = C[0][1]
+    NSTAGES = C[0][2]
+    RK_P = C[6]
+    """Make the last step's dense output available (f at its end, or RK45's Q)."""
+    if yb.size == 0:
+        return
+    if METHOD == 2:
+        for i in range(yb.size):
+            for j in range(4):
+                acc = 0.0
+                for s in range(NSTAGES + 1):
+                    acc += K[s][i] * RK_P[s, j]
+                Q[i, j] = acc
+        return
+    if SI[_FVALID] == 0:
+        _rhs(b, yb, z, sig, P, H, fb)
+        stats[_S_RHS] += 1
+        SI[_FVALID] = 2      # fb is f(b): the next step takes it as its first stage
+
+
+@njit(cache=True, inline='always')
+def _earliest_break(bq, bqh, bqt):
+    best = -1
+    tb = np.inf
+    cap = bq.shape[1]
+    for l in range(bq.shape[0]):
+        if bqh[l] < bqt[l]:
+            v = bq[l, bqh[l] % cap]
+            if v < tb:
+                tb = v
+                best = l
+    return best
+
+
+@njit(cache=True, inline='always')
+def _push_break(l, t, bq, bqh, bqt, lb_delay):
+    d = lb_delay[l]
+    if not d == d:       # NaN: this line makes no breakpoints
+        return True
+    cap = bq.shape[1]
+    if bqt[l] - bqh[l] >= cap:
+        return False
+    bq[l, bqt[l] % cap] = t + d
+    bqt[l] += 1
+    return True
+
+
+@njit(cache=True, inline='always')
+def _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol):
+    N_SRC = C[0][3]
+    tmin = np.inf
+    for s in range(N_SRC):
+        if cnext[s] < tmin:
+            tmin = cnext[s]
+    l = _earliest_break(bq, bqh, bqt)
+    if l >= 0:
+        tb = bq[l, bqh[l] % bq.shape[1]]
+        if tb < tmin - ttol:
+            return tb, 0
+    M = 0
+    if tmin < np.inf:
+        for s in range(N_SRC):
+            if cnext[s] - tmin <= ttol:
+                M |= 1 << s
+    return tmin, M
+
+
+@njit(cache=True, inline='always')
+def _is_grid_point(t, SI, rec_every, t0, ttol, consume):
+    tg = t0 + SI[_RK] * rec_every
+    if abs(tg - t) <= ttol:
+        if consume:
+            SI[_RK] += 1
+        return True
+    return False
+
+
+@njit(cache=True, inline='always')
+def _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol):
+    REC_MODE = C[0][8]
+    if rec_idx.size == 0:
+        return rec_t, rec_v
+    if REC_MODE == 0:
+        return _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+    if REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, True):
+        return _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+    return rec_t, rec_v
+
+
+@njit(cache=True, inline='always')
+def _after_point(FN, C, t, x, sig, H, dl_last):
+    N_LINES = C[0][4]
+    LINE_PC = C[1][:, 0]
+    LINE_SRC = C[1][:, 1]
+    LINE_SIZE = C[1][:, 2]
+    for l in range(N_LINES):
+        if not LINE_PC[l]:
+            for j in range(LINE_SIZE[l]):
+                dl_last[l, j] = sig[LINE_SRC[l] + j]
+        _hist_prune(H, l, t)
+    return _finite(x, sig)
+
+
+@njit(cache=True)
+def _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats):
+    _pass_cont_fresh = FN[2]
+    _surf = FN[4]
+    N_ZC = C[0][0]
+    if N_ZC == 0:
+        return
+    _pass_cont_fresh(t, x, z, sig, P, H)
+    stats[_S_PASSES] += 1
+    _surf(t, x, z, sig, P, H, g)
+    for i in range(N_ZC):
+        zc_sign[i] = _sgn(g[i])
+
+
+@njit(cache=True)
+def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, stats):
+    _pass_cont = FN[1]
+    _select_crossed = FN[5]
+    _pass_cont(t, x, z, sig, P, H)
+    stats[_S_PASSES] += 1
+    for i in range(z.size):
+        zb[i] = z[i]
+    _select_crossed(t, x, z, sig, P, H, dirs)
+    changed = False
+    for i in range(z.size):
+        if zb[i] != z[i]:
+            changed = True
+    if changed:
+        _pass_cont(t, x, z, sig, P, H)
+        stats[_S_PASSES] += 1
+    return changed
+
+
+@njit(cache=True)
+def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, stats, gq):
+    _pass_cont = FN[1]
+    _surf = FN[4]
+    stats[_S_ROOT] += 1
+    _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q)
+    _pass_cont(tq, xq, z, sig, P, H)
+    stats[_S_PASSES] += 1
+    _surf(tq, xq, z, sig, P, H, gq)
+
+
+@njit(cache=True)
+def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z, sig, P, H,
+            stats, gq):
+    _pass_cont = FN[1]
+    _surf = FN[4]
+    N_ZC = C[0][0]
+    """Earliest crossing in (a, b_loc]: Illinois on the dense output (Run._locate). Fills
+    dirs; returns t_c just past the root."""
+    t_c = b_loc
+    for i in range(N_ZC):
+        s_lo = zc_sign[i]
+        if not (s_lo != 0 and _sgn(g_b[i]) != s_lo):
+            continue
+        lo, hi = a, t_c
+        if hi < b_loc:
+            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+            if _sgn(gq[i]) == s_lo:
+                continue
+        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+        f_lo = gq[i]
+        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+        f_hi = gq[i]
+        if _sgn(f_lo) != s_lo:
+            t_c = lo
+            continue
+        xtol = 1e-12 * max(1.0, abs(hi))
+        side = 0
+        for _ in range(200):
+            if hi - lo <= xtol:
+                break
+            tm = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+            if not (lo < tm < hi):
+                tm = 0.5 * (lo + hi)
+            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+            fm = gq[i]
+            if _sgn(fm) == s_lo:
+                lo, f_lo = tm, fm
+                if side == -1:
+                    f_hi *= 0.5
+                side = -1
+            else:
+                hi, f_hi = tm, fm
+                if side == 1:
+                    f_lo *= 0.5
+                side = 1
+        t_c = hi
+    _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q)
+    _pass_cont(t_c, xq, z, sig, P, H)
+    stats[_S_PASSES] += 1
+    _surf(t_c, xq, z, sig, P, H, gq)
+    for i in range(N_ZC):
+        dirs[i] = 0
+        if zc_sign[i] != 0 and _sgn(gq[i]) != zc_sign[i]:
+            dirs[i] = 1 if zc_sign[i] < 0 else -1
+    return t_c
+
+
+@njit(cache=True)
+def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last,
+              node1, node2, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol, tmp,
+              stats):
+    _pass_cont = FN[1]
+    N_LINES = C[0][4]
+    N_CONT_LINES = C[0][5]
+    REC_MODE = C[0][8]
+    LINE_PC = C[1][:, 0]
+    LINE_SRC = C[1][:, 1]
+    LINE_SIZE = C[1][:, 2]
+    """Work on an accepted step [a, b] (b <= b_step, the solver's step end)."""
+    interior = False
+    if N_CONT_LINES and b > a:
+        h = b - a
+        for which in range(2):
+            tm = a + (1 / 3 if which == 0 else 2 / 3) * h
+            _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q)
+            _pass_cont(tm, tmp, z, sig, P, H)
+            stats[_S_PASSES] += 1
+            for l in range(N_LINES):
+                if not LINE_PC[l]:
+                    for j in range(LINE_SIZE[l]):
+                        if which == 0:
+                            node1[l, j] = sig[LINE_SRC[l] + j]
+                        else:
+                            node2[l, j] = sig[LINE_SRC[l] + j]
+        interior = True
+    if rec_idx.size and REC_MODE == 1:
+        # Recorder.grid_between(a, b, include_end=False): consecutive grid indices
+        k = SI[_RK]
+        nrec = SI[_NREC]
+        while True:
+            tg = t0 + k * rec_every
+            if tg < a - ttol:
+                k += 1
+                continue
+            if tg <= a + ttol and k > 0 and nrec > 0 and abs(rec_t[nrec - 1] - tg) <= ttol:
+                k += 1
+                continue
+            break
+        k_first = k
+        while t0 + k * rec_every < b - ttol:
+            k += 1
+        SI[_RK] = k
+        for kk in range(k_first, k):
+            tg = min(max(t0 + kk * rec_every, a), b)
+            _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q)
+            _pass_cont(tg, tmp, z, sig, P, H)
+            stats[_S_PASSES] += 1
+            rec_t, rec_v = _take(tg, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+            interior = True
+    if b != b_step:
+        _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q)
+    else:
+        for i in range(yb.size):
+            tmp[i] = yb[i]
+    if interior:
+        _pass_cont(b, tmp, z, sig, P, H)
+        stats[_S_PASSES] += 1
+    if N_CONT_LINES and b > a:
+        for l in range(N_LINES):
+            if not LINE_PC[l]:
+                sz = LINE_SIZE[l]
+                src = LINE_SRC[l]
+                H = _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
+                                         sig[src:src + sz], sz)
+                for j in range(sz):
+                    dl_last[l, j] = sig[src + j]
+    if rec_idx.size and not end_is_event:
+        if REC_MODE == 0:
+            rec_t, rec_v = _take(b, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+        elif REC_MODE == 1 and _is_grid_point(b, SI, rec_every, t0, ttol, True):
+            rec_t, rec_v = _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v,
+                                 SI, rec_dec)
+    for l in range(N_LINES):
+        _hist_prune(H, l, b)
+    return H, rec_t, rec_v
+
+
+@njit(cache=True, inline='always')
+def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh,
+           bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec):
+    _pass_cont = FN[1]
+    _event_calls = FN[6]
+    _event_updates = FN[7]
+    N_ZC = C[0][0]
+    N_SRC = C[0][3]
+    N_LINES = C[0][4]
+    REC_MODE = C[0][8]
+    REC_ON_SRC = C[0][9]
+    CRITICAL_MASK = C[0][10]
+    LINE_PC = C[1][:, 0]
+    LINE_SRC = C[1][:, 1]
+    LINE_SIZE = C[1][:, 2]
+    LINE_ACT = C[1][:, 3]
+    stats[_S_EVENTS] += 1
+    for s in range(N_SRC):
+        if M & (1 << s):
+            ck[s] += 1
+            if per[s] < np.inf:
+                cnext[s] = off[s] + ck[s] * per[s]
+            else:
+                cnext[s] = np.inf
+    rec_active = rec_idx.size > 0
+    take_on = rec_active and REC_MODE == 2 and (M & (1 << REC_ON_SRC)) != 0
+    keeps = SI[_RCOUNT] % rec_dec == 0
+    recording = rec_active and keeps and (
+        take_on or REC_MODE == 0 or
+        (REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, False)))
+    _event_calls(M, recording, t, x, z, sig, P, H)
+    stats[_S_PASSES] += 1
+    if take_on:
+        rec_t, rec_v = _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+    has_upd = _event_updates(M, t, x, z, sig, P, H)
+    crit = (M & CRITICAL_MASK) != 0
+    if crit and (has_upd or N_ZC):
+        _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats)
+        _pass_cont(t, x, z, sig, P, H)
+        stats[_S_PASSES] += 1
+    for l in range(N_LINES):
+        if LINE_PC[l] and (M & LINE_ACT[l]) != 0:
+            H = _hist_append_value(H, l, t, sig, LINE_SRC[l], LINE_SIZE[l])
+            if not _push_break(l, t, bq, bqh, bqt, lb_delay):
+                SI[_STATUS] = BREAK_OVERFLOW
+                return H, rec_t, rec_v
+    while True:
+        l = _earliest_break(bq, bqh, bqt)
+        if l < 0 or bq[l, bqh[l] % bq.shape[1]] > t + ttol:
+            break
+        bqh[l] += 1
+        crit = True
+    if not _after_point(FN, C, t, x, sig, H, dl_last):
+        SI[_STATUS] = NONFINITE
+        SF[_TFAIL] = t
+        return H, rec_t, rec_v
+    rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0,
+                                 ttol)
+    SI[_COLD] = 1 if crit else 0
+    return H, rec_t, rec_v
+
+
+# ---- the run -------------------------------------------------------------------------------
+@njit(RUN_SIG, cache=True)
+def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v, SI, SF,
+               stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
+               t0, tf, ttol, h_fixed, rtol, atol, max_step, first_step,
+               rec_idx, rec_every, rec_dec, max_events):
+    FN = (f0, f1, f2, f3, f4, f5, f6, f7)
+    _pass_init = FN[0]
+    _pass_cont = FN[1]
+    _rhs = FN[3]
+    _surf = FN[4]
+    N_ZC = C[0][0]
+    METHOD = C[0][1]
+    NSTAGES = C[0][2]
+    N_LINES = C[0][4]
+    N_CONT_LINES = C[0][5]
+    NEED_STEP_PASS = C[0][6]
+    GRID_ONLY = C[0][7]
+    REC_MODE = C[0][8]
+    LINE_PC = C[1][:, 0]
+    LINE_SRC = C[1][:, 1]
+    LINE_SIZE = C[1][:, 2]
+    n = x.size
+    K = np.zeros((NSTAGES + 1, n))
+    ynew = np.zeros(n)
+    tmp = np.zeros(n)
+    fb = np.zeros(n)
+    Q = np.zeros((n, 4))
+    xa = np.zeros(n)
+    xq = np.zeros(n)
+    g = np.zeros(N_ZC)
+    gq = np.zeros(N_ZC)
+    sg = np.zeros(N_ZC)
+    dirs = np.zeros(N_ZC, dtype=np.int64)
+    zb = np.zeros(z.size)
+    mx = 1
+    for l in range(N_LINES):
+        mx = max(mx, LINE_SIZE[l])
+    node1 = np.zeros((N_LINES, mx))
+    node2 = np.zeros((N_LINES, mx))
+    rec_on = rec_idx.size > 0
+    events_done = 0
+    t = SF[_T]
+
+    if SI[_PHASE] == 0:
+        # -- the start (Run._run before its loop) --
+        _pass_init(t, x, z, sig, P, H)
+        stats[_S_PASSES] += 1
+        if N_ZC:
+            _surf(t, x, z, sig, P, H, g)
+            for i in range(N_ZC):
+                zc_sign[i] = _sgn(g[i])
+        t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
+        start_ev = M != 0 and t_ev <= t + ttol and t_ev < tf - ttol
+        if start_ev:
+            H, rec_t, rec_v = _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
+                                     cnext, per, off, bq, bqh, bqt, lb_delay, dl_last,
+                                     zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
+            if SI[_STATUS] == BREAK_OVERFLOW:
+                return H, rec_t, rec_v
+        for l in range(N_LINES):
+            if LINE_PC[l]:
+                H = _hist_append_value(H, l, t, sig, LINE_SRC[l], LINE_SIZE[l])
+                if not _push_break(l, t, bq, bqh, bqt, lb_delay):
+                    SI[_STATUS] = BREAK_OVERFLOW
+                    return H, rec_t, rec_v
+        if not _after_point(FN, C, t, x, sig, H, dl_last):
+            SI[_STATUS] = NONFINITE
+            SF[_TFAIL] = t
+            return H, rec_t, rec_v
+        if not start_ev:
+            rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+                                         rec_every, t0, ttol)
+        SI[_COLD] = 1
+        SI[_PHASE] = 1
+        SI[_FIRSTSTEP] = 1
+
+    while True:
+        t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
+        executes = t_ev < tf - ttol
+        t_target = t_ev if executes else tf
+        if t_target > t:
+            # -- _integrate_to --
+            if SI[_COLD]:
+                SI[_FVALID] = 0
+                if METHOD == 2 and n:
+                    _rhs(t, x, z, sig, P, H, K[0])
+                    stats[_S_RHS] += 1
+                    SI[_FVALID] = 1
+                    if SI[_FIRSTSTEP]:
+                        if first_step > 0:
+                            SF[_HABS] = min(first_step, t_target - t)
+                        else:
+                            SF[_HABS] = _initial_step(FN, C, t, x, t_target, max_step, K[0], rtol,
+                                                      atol, z, sig, P, H, stats, tmp, fb)
+                if not SI[_FIRSTSTEP]:
+                    stats[_S_RESTARTS] += 1
+                SI[_FIRSTSTEP] = 0
+            else:
+                stats[_S_CONT] += 1
+            while t < t_target:
+                a = t
+                b = _step(FN, C, t, x, t_target, K, ynew, tmp, SI, SF, h_fixed, rtol, atol,
+                          max_step, z, sig, P, H, stats)
+                if not b > a:
+                    SI[_STATUS] = STEP_UNDERFLOW
+                    SF[_TFAIL] = a
+                    SF[_T] = a
+                    return H, rec_t, rec_v
+                stats[_S_STEPS] += 1
+                for i in range(n):
+                    xa[i] = x[i]
+                if not _finite(ynew, sig[:0]):
+                    for i in range(n):
+                        x[i] = ynew[i]
+                    SI[_STATUS] = NONFINITE
+                    SF[_TFAIL] = b
+                    SF[_T] = b
+                    return H, rec_t, rec_v
+                end_is_event = b >= t_target and t_target < tf
+                dense_ready = False
+                if NEED_STEP_PASS and not (GRID_ONLY and t0 + SI[_RK] * rec_every > b + ttol):
+                    _pass_cont(b, ynew, z, sig, P, H)
+                    stats[_S_PASSES] += 1
+                    if N_ZC:
+                        _surf(b, ynew, z, sig, P, H, g)
+                        any_left = False
+                        for i in range(N_ZC):
+                            sg[i] = _sgn(g[i])
+                            if zc_sign[i] == 0 and sg[i] != 0:
+                                any_left = True
+                        if any_left:
+                            _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                            dense_ready = True
+                            if b > a:
+                                tq = a + 1e-3 * (b - a)
+                                _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q)
+                                _pass_cont(tq, xq, z, sig, P, H)
+                                _surf(tq, xq, z, sig, P, H, gq)
+                                stats[_S_PASSES] += 1
+                                for i in range(N_ZC):
+                                    if zc_sign[i] == 0 and _sgn(g[i]) != 0 and _sgn(gq[i]) != 0:
+                                        sg[i] = _sgn(gq[i])
+                                _pass_cont(b, ynew, z, sig, P, H)
+                                stats[_S_PASSES] += 1
+                            for i in range(N_ZC):
+                                left = zc_sign[i] == 0 and _sgn(g[i]) != 0
+                                dirs[i] = int(sg[i]) if left else 0
+                                if left:
+                                    zc_sign[i] = sg[i]
+                            if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, stats):
+                                SI[_FVALID] = 0
+                                if METHOD == 2:
+                                    _rhs(a, x, z, sig, P, H, K[0])
+                                    stats[_S_RHS] += 1
+                                    SI[_FVALID] = 1
+                                stats[_S_RESTARTS] += 1
+                                continue
+                            _pass_cont(b, ynew, z, sig, P, H)
+                            stats[_S_PASSES] += 1
+                        crossed = False
+                        for i in range(N_ZC):
+                            if zc_sign[i] != 0 and sg[i] != zc_sign[i]:
+                                crossed = True
+                        b_loc = b
+                        if not crossed and b > a:
+                            if not dense_ready:
+                                _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                                dense_ready = True
+                            tm = 0.5 * (a + b)
+                            _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q)
+                            _pass_cont(tm, xq, z, sig, P, H)
+                            _surf(tm, xq, z, sig, P, H, gq)
+                            stats[_S_PASSES] += 1
+                            for i in range(N_ZC):
+                                if zc_sign[i] != 0 and _sgn(gq[i]) != zc_sign[i]:
+                                    crossed = True
+                            if crossed:
+                                b_loc = tm
+                                for i in range(N_ZC):
+                                    g[i] = gq[i]
+                            else:
+                                _pass_cont(b, ynew, z, sig, P, H)
+                                stats[_S_PASSES] += 1
+                        if crossed:
+                            if not dense_ready:
+                                _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                                dense_ready = True
+                            t_c = _locate(FN, C, a, b_loc, g, dirs, xq, xa, ynew, K, fb, Q, b,
+                                          zc_sign, z, sig, P, H, stats, gq)
+                            stats[_S_ZC] += 1
+                            if t_c < b:
+                                H, rec_t, rec_v = _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q,
+                                                            False, z, sig, P, H, dl_last,
+                                                            node1, node2, rec_idx, rec_t,
+                                                            rec_v, SI, rec_dec, rec_every,
+                                                            t0, ttol, tmp, stats)
+                            else:
+                                H, rec_t, rec_v = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
+                                                            end_is_event, z, sig, P, H,
+                                                            dl_last, node1, node2, rec_idx,
+                                                            rec_t, rec_v, SI, rec_dec,
+                                                            rec_every, t0, ttol, tmp, stats)
+                            # x_c: the state at t_c (the interpreted engine's dense(t_c))
+                            _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q)
+                            _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, stats)
+                            _surf(t_c, xq, z, sig, P, H, g)
+                            for i in range(N_ZC):
+                                zc_sign[i] = _sgn(g[i])
+                            for i in range(n):
+                                x[i] = xq[i]
+                            t = t_c
+                            if not _after_point(FN, C, t, x, sig, H, dl_last):
+                                SI[_STATUS] = NONFINITE
+                                SF[_TFAIL] = t
+                                SF[_T] = t
+                                return H, rec_t, rec_v
+                            if t_c == SF[_TLASTC]:
+                                SI[_NSAME] += 1
+                            else:
+                                SI[_NSAME] = 0
+                            SF[_TLASTC] = t_c
+                            if SI[_NSAME] > 50:
+                                SI[_STATUS] = CHATTER
+                                SF[_TFAIL] = t
+                                SF[_T] = t
+                                return H, rec_t, rec_v
+                            SI[_FVALID] = 0
+                            if METHOD == 2:
+                                _rhs(t, x, z, sig, P, H, K[0])
+                                stats[_S_RHS] += 1
+                                SI[_FVALID] = 1
+                            stats[_S_RESTARTS] += 1
+                            continue
+                    if N_CONT_LINES or REC_MODE == 1:
+                        if not dense_ready:
+                            _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                            dense_ready = True
+                    H, rec_t, rec_v = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
+                                                sig, P, H, dl_last, node1, node2, rec_idx,
+                                                rec_t, rec_v, SI, rec_dec, rec_every, t0,
+                                                ttol, tmp, stats)
+                    if not _finite(ynew, sig):
+                        for i in range(n):
+                            x[i] = ynew[i]
+                        SI[_STATUS] = NONFINITE
+                        SF[_TFAIL] = b
+                        SF[_T] = b
+                        return H, rec_t, rec_v
+                for i in range(n):
+                    x[i] = ynew[i]
+                t = b
+                # the first stage of the next step: RK45 has it (FSAL), a fixed-step
+                # method has it when the dense output computed it
+                if METHOD == 2:
+                    for i in range(n):
+                        K[0][i] = K[NSTAGES][i]
+                elif SI[_FVALID] == 2:
+                    for i in range(n):
+                        K[0][i] = fb[i]
+                    SI[_FVALID] = 1
+            t = t_target
+        if not executes:
+            break
+        t = t_ev
+        SF[_T] = t
+        if M == 0:
+            # -- _breakpoint --
+            while True:
+                l = _earliest_break(bq, bqh, bqt)
+                if l < 0 or bq[l, bqh[l] % bq.shape[1]] > t + ttol:
+                    break
+                bqh[l] += 1
+            stats[_S_BREAKS] += 1
+            _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats)
+            _pass_cont(t, x, z, sig, P, H)
+            stats[_S_PASSES] += 1
+            if not _after_point(FN, C, t, x, sig, H, dl_last):
+                SI[_STATUS] = NONFINITE
+                SF[_TFAIL] = t
+                return H, rec_t, rec_v
+            rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+                                         rec_every, t0, ttol)
+            SI[_COLD] = 1
+            continue
+        H, rec_t, rec_v = _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
+                                 cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
+                                 g, ttol, t0, rec_idx, rec_every, rec_dec)
+        if SI[_STATUS] != OK:
+            return H, rec_t, rec_v
+        events_done += 1
+        if events_done >= max_events:
+            SI[_STATUS] = PAUSED
+            return H, rec_t, rec_v
+    t = tf
+    SF[_T] = tf
+    if rec_on and REC_MODE == 0 and (SI[_NREC] == 0 or rec_t[SI[_NREC] - 1] < tf):
+        _pass_cont(tf, x, z, sig, P, H)
+        stats[_S_PASSES] += 1
+        rec_t, rec_v = _take(tf, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+    SI[_PHASE] = 2
+    return H, rec_t, rec_v

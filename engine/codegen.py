@@ -1,0 +1,645 @@
+"""The compiled engine: a diagram becomes one numba module (``--engine compiled``).
+
+What is generated. From a compiled :class:`~engine.compile.Model` and the interpreted
+:class:`~engine.simulate.Run` built for it (which already holds every structural decision:
+call lists, the continuous cone of the derivatives, which clocks are critical, delay lines,
+breakpoints), this module writes the source of a Python module:
+
+- imports of the blocks' kernels (:mod:`engine.kernels`), each wrapped by ``numba.njit``;
+- one function per call list: ``_pass_init`` (the start), ``_pass_cont`` (every continuous
+  output), ``_pass_cont_fresh`` (the same, choosing modes afresh), ``_rhs`` (the derivatives'
+  cone, then the derivatives), ``_surf`` and ``_select_crossed`` (zero crossings),
+  ``_event_calls`` and ``_event_updates`` (what an event computes, for any set of simultaneous
+  clocks given as a bit mask: each call is guarded by the mask of the clocks that need it,
+  which is exactly the interpreted engine's per-event plan, since a plan is a union over the
+  clocks that fire);
+- the structural constants (sizes, method, recording mode, masks);
+- the event loop, :mod:`engine.cloop`, pasted as text.
+
+Every call passes views of three flat arrays (signals, states, parameters); slice bounds are
+literals, so the generated text is the diagram's structure and nothing else. Parameter values,
+initial states, clock periods, delays, tolerances and the final time are runtime arrays: a
+sweep or ``--set`` reuses the compiled code.
+
+The cache. The module is written to ``$BLOCKSIM_CACHE_DIR`` (default
+``$XDG_CACHE_HOME/blocksim``, i.e. ``~/.cache/blocksim``) under ``kernels/`` as
+``bsk_<hash>.py``, named by the SHA-256 of its text, of the kernel modules it imports and of
+the numba, numpy and Python versions; numba caches the machine code next to it
+(``__pycache__``). A second run of the same structure, in any process, loads it instead of
+compiling. ``blocksim cache`` shows the location and size; ``blocksim cache --clear`` (or
+deleting the directory) empties it.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import inspect
+import math
+import os
+import sys
+import time as _time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from .compile import CONT, DISC, Model
+from .errors import SimulationError
+from .simulate import Result, Run, Stats
+
+METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
+MAX_SOURCES = 62
+_FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes")
+
+
+class Unsupported(Exception):
+    """The diagram cannot run compiled (the message says why, in one line)."""
+
+
+def cache_dir() -> Path:
+    d = os.environ.get("BLOCKSIM_CACHE_DIR")
+    if d:
+        return Path(d)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "blocksim"
+
+
+# ---------------------------------------------------------------------------------------
+@dataclass
+class Plan:
+    """Everything a compiled run needs besides the module: built per run (cheap)."""
+
+    run: Run                       # the interpreted run state, for structure and blame
+    source: str
+    key: str
+    P: np.ndarray
+    method: str
+    C: tuple = ()                  # the structural numbers of engine.cloop (runtime arrays)
+
+
+def _tableau(method: str):
+    if method == "RK45":
+        from scipy.integrate import RK45
+        A, B, C, E, P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
+        return A, B, C, E, P, RK45.n_stages
+    if method == "RK8":
+        from scipy.integrate._ivp import dop853_coefficients as dc
+        ns = dc.N_STAGES
+        return dc.A[:ns, :ns], dc.B, dc.C[:ns], np.zeros(ns + 1), np.zeros((ns + 1, 4)), ns
+    # RK4 is written out in cloop._step; the arrays only give the shapes
+    return np.zeros((4, 4)), np.zeros(4), np.zeros(4), np.zeros(5), np.zeros((5, 4)), 4
+
+
+def _arr(a) -> str:
+    a = np.asarray(a)
+    if a.dtype.kind in "iub":
+        return f"np.array({a.astype(np.int64).tolist()!r}, dtype=np.int64)"
+    return f"np.array({np.asarray(a, float).tolist()!r}, dtype=np.float64)"
+
+
+def _sl(name: str, s: slice) -> str:
+    """A view of a float64 array: engine.kernels.view, without reference counting."""
+    return f"_V({name}, {s.start}, {s.stop})"
+
+
+class _Gen:
+    def __init__(self, model: Model, run: Run):
+        self.m = model
+        self.run = run
+        self.lines: list[str] = []
+        self.imports: dict[tuple[str, str], str] = {}   # (module, name) -> local name
+        self.sources: list[str] = []
+        self.kernels: list[dict[str, str | None]] = []  # per block: field -> local name
+        self.modules: set[str] = set()
+        self.inlined: set[str] = set()
+        P_parts, self.poff = [], []
+        off = 0
+        for cb in model.blocks:
+            blk = cb.block
+            k = blk.kernel()
+            if k is None:
+                raise Unsupported(f"block '{cb.name}' ({blk.type_name}) has no compiled "
+                                  "kernel")
+            p = k.params if k.params is not None else blk.kernel_params(cb.params)
+            p = np.ascontiguousarray(p, dtype=float).reshape(-1)
+            P_parts.append(p)
+            self.poff.append((off, off + p.size))
+            off += p.size
+            names = {}
+            src_names = {}
+            if k.source:
+                self.sources.append(k.source)
+            for f in _FIELDS:
+                fn = getattr(k, f)
+                if fn is None:
+                    names[f] = None
+                elif isinstance(fn, str):
+                    if not k.source:
+                        raise Unsupported(f"block '{cb.name}': kernel {f} names {fn!r} but "
+                                          "gives no source")
+                    key = ("<src>", fn)
+                    if key not in self.imports:
+                        self.imports[key] = f"_k{len(self.imports)}"
+                        src_names[key] = fn
+                    names[f] = self.imports[key]
+                else:
+                    mod = getattr(fn, "__module__", None)
+                    qn = getattr(fn, "__qualname__", "")
+                    if hasattr(fn, "py_func"):
+                        mod, qn = fn.py_func.__module__, fn.py_func.__qualname__
+                    if not mod or "<" in qn or "." in qn:
+                        raise Unsupported(f"block '{cb.name}': kernel {f} must be a "
+                                          f"module-level function (got {qn or fn!r})")
+                    key = (mod, qn)
+                    if key not in self.imports:
+                        self.imports[key] = f"_k{len(self.imports)}"
+                    names[f] = self.imports[key]
+                    self.modules.add(mod)
+            self.kernels.append(names)
+        self.P = np.concatenate(P_parts) if P_parts else np.zeros(0)
+        self.hist_lines: dict[int, list[int]] = {}
+        for li, (dl, _) in enumerate(run.lines):
+            self.hist_lines.setdefault(dl.block, []).append(li)
+        # zero-crossing offsets per block
+        self.zc = {bi: gs for bi, _, _, _, _, _, gs in run.zc_blocks}
+
+    # -- call text ---------------------------------------------------------------------------
+    def args(self, bi: int, xname="x") -> str:
+        cb = self.m.blocks[bi]
+        u = "".join(_sl("sig", s) + ", " for s in cb.in_src)
+        u = f"({u})" if cb.in_src else "()"
+        p0, p1 = self.poff[bi]
+        return f"t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {u}, P[{p0}:{p1}]"
+
+    def out_call(self, bi: int, xname="x", inline=False) -> str:
+        cb = self.m.blocks[bi]
+        fn = self.kernels[bi]["outputs"]
+        if fn is None:
+            return ""
+        if inline:
+            fn = self.inline(fn)
+        y = "".join(_sl("sig", s) + ", " for s in cb.out)
+        y = f"({y})" if cb.out else "()"
+        extra = ""
+        if cb.block.history_inputs:
+            lines = self.hist_lines.get(bi, [])
+            extra = ", H, (" + "".join(f"{li}, " for li in lines) + ")"
+        return f"{fn}({self.args(bi, xname)}, {y}{extra})"
+
+    def select_fresh(self, bi: int) -> str:
+        fn = self.kernels[bi]["select_modes"]
+        if fn is None:
+            return ""
+        gs = self.zc[bi]
+        return f"{fn}({self.args(bi)}, _ZI[{gs.start}:{gs.stop}], True)"
+
+    # -- functions ---------------------------------------------------------------------------
+    def fn(self, header: str, body: list[str], ret: str | None = None, sig="SIG_PASS"):
+        self.lines.append(f"@njit({sig}, cache=True)")
+        self.lines.append(f"def {header}:")
+        body = [b for b in body if b]
+        for b in body:
+            self.lines.append("    " + b)
+        if ret is not None:
+            self.lines.append(f"    return {ret}")
+        elif not body:
+            self.lines.append("    pass")
+        self.lines.append("")
+        self.lines.append("")
+
+    def inline(self, local: str) -> str:
+        """The kernel's dispatcher inlined at numba's IR level (for the derivatives' pass,
+        run four times a step: 2x faster, measured, at the cost of compiling it there)."""
+        self.inlined.add(local)
+        return local + "i"
+
+    def calls_body(self, calls, fresh=False, xname="x", inline=False) -> list[str]:
+        body = []
+        for c in calls:
+            bi = c[0]
+            if fresh and bi in self.zc:
+                body.append(self.select_fresh(bi))
+            body.append(self.out_call(bi, xname, inline))
+        return body
+
+    def generate(self) -> str:
+        run, m = self.run, self.m
+        sig = "(t, x, z, sig, P, H)"
+        self.fn(f"_pass_init{sig}", self.calls_body(run.init_calls, fresh=True))
+        self.fn(f"_pass_cont{sig}", self.calls_body(run.cont_calls))
+        self.fn(f"_pass_cont_fresh{sig}", self.calls_body(run.cont_calls, fresh=True))
+        body = self.calls_body(run.rhs_calls, xname="y", inline=True)
+        for bi, _, _, _, xs, _ in run.deriv:
+            fn = self.kernels[bi]["derivatives"]
+            if fn is None:
+                raise Unsupported(f"block '{m.blocks[bi].name}' has continuous state but no "
+                                  "derivatives kernel")
+            body.append(f"{self.inline(fn)}({self.args(bi, 'y')}, {_sl('dx', xs)})")
+        self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
+        body, body2 = [], []
+        for bi, _, _, _, _, _, gs in run.zc_blocks:
+            fz = self.kernels[bi]["zero_crossings"]
+            fs = self.kernels[bi]["select_modes"]
+            if fz is None or fs is None:
+                raise Unsupported(f"block '{m.blocks[bi].name}' has zero crossings but no "
+                                  "zero_crossings/select_modes kernel")
+            body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})")
+            body2.append(f"if np.any(dirs[{gs.start}:{gs.stop}] != 0):")
+            body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)")
+        self.fn("_surf(t, x, z, sig, P, H, g)", body, sig="SIG_SURF")
+        self.fn("_select_crossed(t, x, z, sig, P, H, dirs)", body2, sig="SIG_SELECT")
+        self._events()
+        return "\n".join(self.lines)
+
+    def _events(self):
+        run, m = self.run, self.m
+        blocks = m.blocks
+        srcs = [key for key, _, _ in run.sources]
+        bit = {key: 1 << i for i, key in enumerate(srcs)}
+        act_mask = [0] * len(blocks)        # sources activating each block
+        need_mask = [0] * len(blocks)       # sources whose events evaluate each block
+        crit = 0
+        from .compile import continuous_upstream
+        for key in srcs:
+            fired = frozenset([key])
+            plan = run._plan(fired, False)
+            for c in plan.calls:
+                need_mask[c[0]] |= bit[key]
+            for cb in blocks:
+                if key in cb.activators:
+                    act_mask[cb.index] |= bit[key]
+            if plan.critical:
+                crit |= bit[key]
+        rec_need = set()
+        if m.record:
+            targets = {r.block for r in m.record}
+            rec_need = {b for b in continuous_upstream(blocks, targets)
+                        if blocks[b].rate == CONT}
+        body = []
+        for c in run.all_calls:
+            bi = c[0]
+            cm = need_mask[bi]
+            rn = bi in rec_need
+            call = self.out_call(bi, inline=True)
+            if not call or (not cm and not rn):
+                continue
+            cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
+            body += [f"if {cond}:", f"    {call}"]
+        self.fn("_event_calls(M, rec, t, x, z, sig, P, H)", body, sig="SIG_EVENT_CALLS")
+        order = {}
+        for i, c in enumerate(m.calls):
+            order.setdefault(c.block, i)
+        body = ["has = False"]
+        for cb in sorted((b for b in blocks if act_mask[b.index]),
+                         key=lambda b: order.get(b.index, 1 << 30)):
+            if not cb.block.has_update:
+                continue
+            fn = self.kernels[cb.index]["update"]
+            if fn is None:      # (Kernel: a part left None has nothing to compute)
+                continue
+            flags = []
+            for ev in cb.event_in:
+                em = 0
+                for s in ev:
+                    em |= bit.get(s, 0)
+                flags.append(f"(M & {em}) != 0, ")
+            fl = "(" + "".join(flags) + ")" if flags else "()"
+            body += [f"if (M & {act_mask[cb.index]}) != 0:",
+                     f"    {fn}({self.args(cb.index)}, {fl})", "    has = True"]
+        self.fn("_event_updates(M, t, x, z, sig, P, H)", body, ret="has",
+                sig="SIG_EVENT_UPDATES")
+        self.crit = crit
+        self.line_act = []
+        for dl, _ in run.lines:
+            srcb = blocks[dl.block].in_src_block[dl.input]
+            self.line_act.append(act_mask[srcb])
+
+    def constants(self, method: str):
+        """The structural numbers the loop reads (engine/cloop.py's ``C``)."""
+        run, m = self.run, self.m
+        A, B, Cc, E, Pm, ns = _tableau(method)
+        rec = run.rec
+        mode = {"steps": 0, "every": 1, "on": 2}[rec.mode]
+        on_src = 0
+        if rec.mode == "on":
+            keys = [key for key, _, _ in run.sources]
+            on_src = keys.index(tuple(rec.on)) if tuple(rec.on) in keys else 0
+        cfg = np.array([run.n_zc, METHODS[method], ns, len(run.sources), len(run.lines),
+                        len(run.cont_lines), int(bool(run.need_step_pass)),
+                        int(bool(run.grid_only)), mode, on_src, self.crit], dtype=np.int64)
+        lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
+        for li, (dl, _) in enumerate(run.lines):
+            lines[li] = (int(dl.piecewise_constant), dl.src.start, dl.size, self.line_act[li])
+        f = lambda a, nd: np.ascontiguousarray(np.asarray(a, dtype=float).reshape(
+            a.shape if nd == a.ndim else (1, -1)))
+        return (cfg, lines, f(A, 2), f(B, 1), f(Cc, 1), f(E, 1), f(Pm, 2))
+
+
+def _module_hash(mod: str) -> str:
+    m = sys.modules.get(mod)
+    f = getattr(m, "__file__", None)
+    if not f:
+        return mod
+    try:
+        return hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
+    except OSError:
+        return mod
+
+
+def generate(model: Model, final_time: float | None = None) -> Plan:
+    """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be."""
+    s = model.solver
+    run = Run(model, final_time)
+    method = s["method"]
+    if model.n_x == 0:
+        method = "RK4" if method not in METHODS else method
+    if method not in METHODS:
+        raise Unsupported(f"solver {method} is not in the compiled engine (it has "
+                          f"{', '.join(METHODS)})")
+    if len(run.sources) > MAX_SOURCES:
+        raise Unsupported(f"more than {MAX_SOURCES} event sources")
+    g = _Gen(model, run)
+    body = g.generate()
+    head = ["# generated by blocksim (engine/codegen.py) for one diagram structure; the loop",
+            "# that calls these functions is engine/cloop.py",
+            "import math", "import numpy as np", "from numba import njit",
+            "from engine.kernels import bc, history_at, history_span, jitted, view as _V",
+            "from engine.cloop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT, "
+            "SIG_EVENT_CALLS,", "                          SIG_EVENT_UPDATES)", ""]
+    for (mod, name), local in g.imports.items():
+        if mod == "<src>":
+            continue
+        head.append(f"from {mod} import {name} as _raw{local}")
+        head.append(f"{local} = jitted(_raw{local})")
+    head.append("")
+    for src in dict.fromkeys(g.sources):
+        head.append(src)
+        head.append("")
+    for (mod, name), local in g.imports.items():
+        if mod == "<src>":
+            head.append(f"{local} = njit({name})")
+    for (mod, name), local in g.imports.items():
+        if local in g.inlined:
+            raw = name if mod == "<src>" else f"_raw{local}"
+            head.append(f"{local}i = njit(inline='always')({raw})")
+    head.append(f"_ZI = np.zeros({max(run.n_zc, 1)}, dtype=np.int64)")
+    head.append("")
+    text = "\n".join(head) + "\n\n" + body
+    import numba
+    h = hashlib.sha256()
+    h.update(text.encode())
+    for mod in sorted(g.modules | {"engine.kernels", "engine.cloop"}):
+        h.update(_module_hash(mod).encode())
+    h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
+    return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
+                C=g.constants(method))
+
+
+_LOADED: dict[str, Any] = {}
+
+
+def load_module(plan: Plan):
+    """The compiled module for ``plan``: from this process's memo, or the disk cache (numba
+    loads the machine code), or written and compiled now."""
+    mod = _LOADED.get(plan.key)
+    if mod is not None:
+        return mod
+    d = cache_dir() / "kernels"
+    d.mkdir(parents=True, exist_ok=True)
+    name = f"bsk_{plan.key}"
+    path = d / f"{name}.py"
+    if not path.exists() or path.read_text() != plan.source:
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(plan.source)
+        os.replace(tmp, path)
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    _LOADED[plan.key] = mod
+    return mod
+
+
+def is_cached(plan: Plan) -> bool:
+    """Whether the module's machine code is on disk already (a warm start)."""
+    if plan.key in _LOADED:
+        return True
+    d = cache_dir() / "kernels" / "__pycache__"
+    return d.is_dir() and any(p.name.startswith(f"bsk_{plan.key}") and p.suffix == ".nbi"
+                              for p in d.iterdir())
+
+
+# ---------------------------------------------------------------------------------------
+_STATS = ("steps", "rhs_evaluations", "output_passes", "events", "restarts", "continuations",
+          "zero_crossings", "breakpoints", "root_find_evaluations")
+
+
+def simulate_compiled(model: Model, final_time: float | None = None,
+                      progress: Callable[[float, float], None] | None = None,
+                      plan: Plan | None = None) -> Result:
+    """Run ``model`` on the compiled engine (raises :class:`Unsupported` before running if it
+    cannot). Same result as :func:`engine.simulate.simulate`, to the tolerance the tests
+    state (docs/performance.md)."""
+    wall0 = _time.perf_counter()
+    if plan is None:
+        plan = generate(model, final_time)
+    mod = load_module(plan)
+    from . import cloop
+    run = plan.run
+    m = model
+    s = m.solver
+    t0, tf, ttol = run.t0, run.tf, run.ttol
+    x = m.x0.astype(float).copy()
+    z = m.z0.astype(float).copy()
+    sig = np.zeros(max(m.n_sig, 0))
+    for cb in m.blocks:
+        if cb.rate == DISC:
+            init = cb.block.initial_outputs(cb.params)
+            if init is not None:
+                for j, v in enumerate(init):
+                    sig[cb.out[j]] = np.asarray(v, dtype=float).reshape(-1)
+    # histories
+    L = len(run.lines)
+    width = 4 * max([dl.size for dl, _ in run.lines] or [1])
+    cap = 256
+    H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
+         np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
+         np.zeros((max(L, 1), 2)))
+    for li, (dl, _) in enumerate(run.lines):
+        H[3][li, 3] = dl.size
+        H[3][li, 4] = int(dl.piecewise_constant)
+        H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
+        H[4][li, 1] = ttol
+    dl_last = np.zeros((max(L, 1), width // 4))
+    # clocks
+    S = len(run.sources)
+    ck = np.zeros(max(S, 1), dtype=np.int64)
+    cnext = np.full(max(S, 1), np.inf)
+    per = np.full(max(S, 1), np.inf)
+    off = np.zeros(max(S, 1))
+    finite_periods = []
+    for i, (key, period, offset) in enumerate(run.sources):
+        per[i], off[i] = period, offset
+        if key in run.k:
+            ck[i] = run.k[key]
+            cnext[i] = run.next_t[key]
+        if math.isfinite(period):
+            finite_periods.append(period)
+    lb = np.full(max(L, 1), np.nan)
+    bcap = 16
+    for li, d in run.line_break.items():
+        lb[li] = d
+        bcap = max(bcap, 16 + 2 * S + (int(math.ceil(d / min(finite_periods))) * 2
+                                       if finite_periods else 0))
+    bq = np.zeros((max(L, 1), bcap))
+    bqh = np.zeros(max(L, 1), dtype=np.int64)
+    bqt = np.zeros(max(L, 1), dtype=np.int64)
+    # recording
+    rec = run.rec
+    rec_idx = rec.index.astype(np.int64) if rec.active else np.zeros(0, dtype=np.int64)
+    every = float(rec.every) if rec.mode == "every" else 0.0
+    if rec.mode == "every":
+        ncap = int((tf - t0) / every) + 4
+    elif rec.mode == "on":
+        pr = dict(((k, p) for k, p, _ in run.sources)).get(tuple(rec.on), 1.0)
+        ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
+    else:
+        ncap = 4096
+    ncap = max(16, ncap // max(rec.decimate, 1) + 4)
+    rec_t = np.zeros(ncap)
+    rec_v = np.zeros((ncap, rec_idx.size))
+    SI = np.zeros(9, dtype=np.int64)
+    SF = np.zeros(4)
+    SF[0] = t0
+    SF[2] = np.nan
+    stats = np.zeros(9, dtype=np.int64)
+    zc_sign = np.zeros(max(run.n_zc, 1))
+    max_step = float(run.max_step)
+    step = s.get("step")
+    h_fixed = float(step) if step is not None else (max_step if math.isfinite(max_step)
+                                                    else 1e-3)
+    h_fixed = min(h_fixed, max_step)
+    first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
+    P = np.ascontiguousarray(plan.P)
+    status, error = "ok", None
+    chunk = 20000
+    last_progress = _time.monotonic()
+    if progress is not None:
+        progress(t0, tf)
+    try:
+        while True:
+            H, rec_t, rec_v = cloop.run_kernel(
+                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
+                mod._select_crossed, mod._event_calls, mod._event_updates, plan.C, P, x, z, sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh,
+                bqt, lb, dl_last, zc_sign, t0, tf, ttol, h_fixed, float(s["rtol"]),
+                float(s["atol"]), max_step, first_step, rec_idx, every,
+                int(max(rec.decimate, 1)), chunk)
+            code = int(SI[7])
+            if code == 4:           # paused: report progress, then go on
+                SI[7] = 0
+                if progress is not None and _time.monotonic() - last_progress > 0.1:
+                    progress(float(SF[0]), tf)
+                    last_progress = _time.monotonic()
+                continue
+            if code != 0:
+                error = _failure(run, code, float(SF[3]), x, z, sig, plan.method)
+                status = "failed"
+            break
+    except KeyboardInterrupt:
+        status = "interrupted"
+        error = SimulationError("interrupted", float(SF[0]))
+    st = Stats(**{k: int(v) for k, v in zip(_STATS, stats)})
+    n = int(SI[3])
+    t = rec_t[:n].copy()
+    data = rec_v[:n]
+    out, col = {}, 0
+    for spec in rec.specs:
+        blk = data[:, col:col + spec.size]
+        out[spec.name] = blk[:, 0].copy() if spec.size == 1 else blk.copy()
+        col += spec.size
+    st.recorded_samples = n
+    st.wall_time = _time.perf_counter() - wall0
+    if progress is not None and status == "ok":
+        progress(tf, tf)
+    return Result(t=t, signals=out, stats=st, status=status, error=error,
+                  t_end=float(SF[0]) if status != "ok" else tf,
+                  solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
+                          "engine": "compiled"},
+                  context=dict(m.context))
+
+
+def _failure(run: Run, code: int, t: float, x, z, sig, method: str) -> SimulationError:
+    run.sig[:] = sig
+    run.z[:] = z
+    if code == 1:
+        try:
+            with np.errstate(all="ignore"):
+                run._check_finite(t, np.asarray(x, dtype=float))
+        except SimulationError as exc:
+            return exc
+        return SimulationError("a value became non-finite", t)
+    if code == 2:
+        return SimulationError(f"solver {method} failed: the step size underflowed at t = "
+                               f"{t!r} (the state grows without bound or the derivative is "
+                               "singular)", t, run._stiffest_block(t, x))
+    if code == 3:
+        return SimulationError("zero crossings chatter: more than 50 at the same instant "
+                               "(modes keep switching)", t)
+    return SimulationError("a breakpoint queue overflowed (internal limit)", t)
+
+
+# ---------------------------------------------------------------------------------------
+ENGINES = ("auto", "compiled", "interpreted")
+#: ``auto`` compiles when the run is long enough to pay for it (or the code is cached):
+#: work = calls per pass x (clock ticks + 4 x solver steps); the interpreted engine costs
+#: ~7 µs per unit on the paper's diagram, compiling a new structure ~10-15 s
+AUTO_WORK = 2_000_000
+
+
+def expected_work(plan: Plan) -> float:
+    run = plan.run
+    span = run.tf - run.t0
+    ticks = sum(span / p for _, p, _ in run.sources if math.isfinite(p) and p > 0)
+    steps = 0.0
+    if plan.run.m.n_x:
+        s = plan.run.m.solver
+        if plan.method in ("RK4", "RK8"):
+            h = s.get("step") or (run.max_step if math.isfinite(run.max_step) else 1e-3)
+            steps = span / min(float(h), run.max_step)
+        elif math.isfinite(run.max_step):
+            steps = span / run.max_step
+    return len(run.all_calls) * (ticks + 4 * steps)
+
+
+def run_model(model: Model, final_time: float | None = None,
+              progress: Callable[[float, float], None] | None = None, engine: str = "auto",
+              notice: Callable[[str], None] | None = None) -> Result:
+    """Run on the engine asked for. ``compiled`` falls back to the interpreted engine with a
+    one-line notice when the diagram cannot be compiled; ``auto`` compiles when the run is
+    long (:data:`AUTO_WORK`) or its code is cached, and says so when it would have compiled
+    but cannot."""
+    from .simulate import simulate
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r} (one of {', '.join(ENGINES)})")
+    if engine == "interpreted":
+        return simulate(model, final_time, progress)
+    try:
+        plan = generate(model, final_time)
+    except Unsupported as exc:
+        if notice is not None and (engine == "compiled" or _long(model, final_time)):
+            notice(f"compiled engine not used: {exc}; running interpreted")
+        return simulate(model, final_time, progress)
+    if engine == "auto" and not (is_cached(plan) or expected_work(plan) >= AUTO_WORK):
+        return simulate(model, final_time, progress)
+    return simulate_compiled(model, final_time, progress, plan=plan)
+
+
+def _long(model, final_time) -> bool:
+    try:
+        run = Run(model, final_time)
+    except SimulationError:
+        return False
+    span = run.tf - run.t0
+    ticks = sum(span / p for _, p, _ in run.sources if math.isfinite(p) and p > 0)
+    return len(run.all_calls) * ticks >= AUTO_WORK

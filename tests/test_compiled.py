@@ -1,0 +1,247 @@
+"""The compiled engine against the interpreted one (the reference), diagram by diagram.
+
+Every example diagram, and small diagrams that exercise each part of the loop (solvers, zero
+crossings, continuous and piecewise-constant delays, breakpoints, every recording mode,
+decimation, failures), is run both ways. Agreement: the same sample times exactly, and values
+within 1e-9 absolute + 1e-9 relative (docs/performance.md): both engines do the same
+arithmetic in the same order, except numpy's dot products in RK45 (summation order), so what
+differs is rounding.
+"""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import blocksim
+from engine import codegen
+from engine.simulate import simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+TOL = 1e-9
+
+
+def both(model, final_time=None):
+    ri = simulate(model, final_time)
+    rc = codegen.simulate_compiled(model, final_time)
+    assert rc.solver["engine"] == "compiled"
+    return ri, rc
+
+
+def assert_same(ri, rc, tol=TOL, same_steps=True):
+    assert ri.status == rc.status, (ri.error, rc.error)
+    assert ri.t.size == rc.t.size, (ri.t.size, rc.t.size)
+    np.testing.assert_allclose(rc.t, ri.t, rtol=0, atol=1e-12)
+    for k in ri.keys():
+        a, b = ri[k], rc[k]
+        np.testing.assert_allclose(b, a, rtol=tol, atol=tol, err_msg=k)
+    assert ri.stats.events == rc.stats.events
+    assert ri.stats.zero_crossings == rc.stats.zero_crossings
+    if same_steps:
+        assert ri.stats.steps == rc.stats.steps
+
+
+def model_of(text, **kw):
+    return blocksim.compile(blocksim.loads(textwrap.dedent(text)), **kw)
+
+
+def test_skeleton_both_ways():
+    m = blocksim.compile(blocksim.load(ROOT / "diagrams" / "skeleton.yaml"),
+                         solver={"method": "RK45"})
+    assert_same(*both(m), tol=1e-7, same_steps=False)
+
+
+def test_mrac_both_ways_one_second():
+    m = blocksim.compile(blocksim.load(ROOT / "diagrams" / "mrac_master_slave.yaml"),
+                         set={"final_time": 0.5})
+    ri, rc = both(m)
+    assert_same(ri, rc)
+    assert np.max(np.abs(rc["qS"])) > 0.5      # a real trajectory, not zeros
+    # a parameter change reuses the compiled code and changes the answer like the reference
+    m2 = blocksim.compile(blocksim.load(ROOT / "diagrams" / "mrac_master_slave.yaml"),
+                          set={"final_time": 0.5, "Kc": -2000})
+    p1, p2 = codegen.generate(m), codegen.generate(m2)
+    assert p1.key == p2.key and not np.array_equal(p1.P, p2.P)
+    ri2, rc2 = both(m2)
+    assert_same(ri2, rc2)
+    assert np.max(np.abs(rc2["U"] - rc["U"])) > 1e-3
+
+
+PLANT = """
+blocksim: 1
+blocks:
+  src:   {type: sine, amplitude: 2, frequency: 3}
+  sat:   {type: saturation, upper: 1.2, lower: -0.7}
+  integ: {type: integrator, limits: true, upper: 0.3, lower: -0.25}
+  k:     {type: gain, gain: 4}
+  clk:   {type: clock, period: 0.01}
+  hold:  {type: samphold}
+  delay: {type: time_delay, delay: 0.05}
+  cdel:  {type: time_delay, delay: 0.03}
+  sum:   {type: sum, signs: "+-"}
+  lag:   {type: transfer_function, num: [1], den: [0.1, 1]}
+links:
+  - src.y -> sat.u
+  - sat.y -> integ.u
+  - integ.y -> k.u
+  - k.y -> hold.u
+  - hold.y -> delay.u
+  - delay.y -> sum.u1
+  - cdel.y -> sum.u2
+  - src.y -> cdel.u
+  - sum.y -> lag.u
+events:
+  - clk -> hold
+solver: {method: METHOD, rtol: 1e-8, atol: 1e-10, max_step: 0.01, step: 1e-3, final_time: 3}
+"""
+
+
+@pytest.mark.parametrize("method", ["RK4", "RK8", "RK45"])
+@pytest.mark.parametrize("record", ["signals: {x: integ.y, d: delay.y, y: lag.y, s: sat.y}",
+                                    "every: 0.004\n  signals: {x: integ.y, y: lag.y}",
+                                    "on: clk\n  decimate: 3\n  signals: {x: integ.y, d: sum.y}"])
+def test_zero_crossings_delays_and_recording(method, record):
+    """RK45 chooses its steps from error norms whose rounding differs (numpy's dot products
+    against plain loops: 6e-12 s in a step time after 8 steps), so its steps drift apart:
+    the grid and clock recordings are compared to the tolerance's order instead."""
+    if method == "RK45" and record.startswith("signals"):
+        pytest.skip("RK45's step times differ by rounding; compared on grids below")
+    text = PLANT.replace("METHOD", method) + "record:\n  " + record + "\n"
+    ri, rc = both(model_of(text))
+    if method == "RK45":
+        assert_same(ri, rc, tol=1e-6, same_steps=False)
+        assert abs(ri.stats.steps - rc.stats.steps) < 0.1 * ri.stats.steps
+    else:
+        assert_same(ri, rc)
+    assert rc.stats.zero_crossings >= 4            # the integrator hits both limits
+
+
+def test_breakpoints_of_a_delayed_jump_feeding_the_plant():
+    text = """
+    blocksim: 1
+    blocks:
+      src:   {type: sine, frequency: 7}
+      clk:   {type: clock, period: 0.013}
+      hold:  {type: samphold}
+      delay: {type: time_delay, delay: 0.0071}
+      integ: {type: integrator}
+    links:
+      - src.y -> hold.u
+      - hold.y -> delay.u
+      - delay.y -> integ.u
+    events:
+      - clk -> hold
+    solver: {method: RK45, rtol: 1e-9, atol: 1e-12, final_time: 1}
+    record: {on: clk, signals: {x: integ.y, d: delay.y}}
+    """
+    ri, rc = both(model_of(text))
+    assert ri.stats.breakpoints > 50
+    assert rc.stats.breakpoints == ri.stats.breakpoints
+    assert_same(ri, rc, tol=1e-7, same_steps=False)
+
+
+def test_a_failure_keeps_what_was_computed():
+    text = """
+    blocksim: 1
+    blocks:
+      one:   {type: constant, value: 1}
+      loop:  {type: sum, signs: "++"}
+      integ: {type: integrator, initial: 1}
+      sq:    {type: product, ops: "**"}
+    links:
+      - integ.y -> sq.u1
+      - integ.y -> sq.u2
+      - sq.y -> loop.u1
+      - one.y -> loop.u2
+      - loop.y -> integ.u
+    solver: {method: RK4, step: 1e-3, final_time: 5}
+    record: {signals: {x: integ.y}}
+    """
+    ri, rc = both(model_of(text))
+    assert ri.status == rc.status == "failed"
+    assert rc.t.size == ri.t.size > 100
+    np.testing.assert_allclose(rc["x"], ri["x"], rtol=1e-9, equal_nan=True)
+    assert str(rc.error) == str(ri.error)
+
+
+def test_fallback_notice_for_a_solver_not_compiled():
+    # (the skeleton has no continuous state: any method runs compiled there)
+    m = model_of(PLANT.replace("METHOD", "LSODA") + "record: {signals: {x: integ.y}}\n")
+    notes = []
+    res = simulate(m, engine="compiled", notice=notes.append)
+    assert res.solver["engine"] == "interpreted" and res.ok
+    assert len(notes) == 1 and "LSODA" in notes[0] and "interpreted" in notes[0]
+
+
+def test_fallback_notice_for_a_block_without_kernel(tmp_path):
+    plugin = tmp_path / "nokernel.py"
+    plugin.write_text(textwrap.dedent("""
+        import numpy as np
+        from engine.block import Block
+        class Twice(Block):
+            type_name = "twice"
+            def setup(self, p):
+                self.add_input("u")
+                self.add_output("y", size="u")
+            def outputs(self, t, x, z, u, p):
+                return (2 * u[0],)
+    """))
+    d = tmp_path / "d.yaml"
+    d.write_text(textwrap.dedent("""
+        blocksim: 1
+        plugins: [nokernel.py]
+        blocks:
+          s: {type: sine}
+          k: {type: "nokernel.py:Twice"}
+        links: [s.y -> k.u]
+        solver: {method: RK4, step: 0.01, final_time: 1}
+        record: {signals: {y: k.y}}
+    """))
+    notes = []
+    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
+    assert res.ok and res.solver["engine"] == "interpreted"
+    assert len(notes) == 1 and "'k'" in notes[0] and "no compiled kernel" in notes[0]
+
+
+def test_cache_is_keyed_by_structure_only(tmp_path, monkeypatch):
+    base = ROOT / "diagrams" / "skeleton.yaml"
+    m1 = blocksim.compile(blocksim.load(base), set={"f": 7}, solver={"method": "RK4"})
+    m2 = blocksim.compile(blocksim.load(base), set={"T": 0.02}, solver={"method": "RK4"})
+    m3 = blocksim.compile(blocksim.load(base), solver={"method": "RK45"})
+    k1, k2, k3 = (codegen.generate(m).key for m in (m1, m2, m3))
+    assert k1 == k2            # parameter values are data
+    assert k1 == k3            # so is the solver method (a number the loop reads)
+    monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path))
+    plan = codegen.generate(m1)
+    codegen._LOADED.pop(plan.key, None)
+    assert not codegen.is_cached(plan)
+    r = codegen.simulate_compiled(m1, plan=plan)
+    assert r.ok and (tmp_path / "kernels" / f"bsk_{plan.key}.py").exists()
+    assert codegen.is_cached(plan)
+
+
+@pytest.mark.parametrize("way", ["expression", "subsystem", "python"])
+def test_friction_three_ways_both_engines(tmp_path, way):
+    """The friction bench of test_friction_library (zero crossings of a Coulomb law written as
+    an expression, a YAML subsystem, and the user plugin with its own kernels)."""
+    from test_friction_library import BENCH, THREE_WAYS
+    plugins, law = THREE_WAYS[way]
+    text = textwrap.dedent(BENCH.format(plugins=plugins, law=law))
+    text = text.replace("solver: {", "solver: {method: RK45, ")
+    f = tmp_path / "bench.yaml"
+    f.write_text(text)
+    m = blocksim.compile(blocksim.load(f))
+    notes = []
+    rc = simulate(m, engine="compiled", notice=notes.append)
+    assert not notes and rc.solver["engine"] == "compiled"
+    ri = simulate(m)
+    assert ri.stats.zero_crossings >= 3
+    assert_same(ri, rc, tol=1e-6, same_steps=False)
+
+
+def test_peers_benchmark_diagram_both_ways():
+    m = blocksim.compile(blocksim.load(ROOT / "benchmarks" / "peers_diagram.yaml"),
+                         solver={"final_time": 0.5})
+    assert_same(*both(m))
