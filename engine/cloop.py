@@ -14,6 +14,8 @@ returns to Python every so many events, for the progress bar and Ctrl-C) live in
 import numpy as np
 from numba import njit, types
 
+from .kernels import row as _row
+
 _f8 = types.float64
 _a1 = types.float64[::1]
 _i1 = types.int64[::1]
@@ -229,7 +231,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
             return t + max_step
         return t_bound
     if SI[_FVALID] == 0:
-        _rhs(t, y, z, sig, P, H, K[0])
+        _rhs(t, y, z, sig, P, H, _row(K, 0))
         stats[_S_RHS] += 1
         SI[_FVALID] = 1
     if METHOD == 0 or METHOD == 1:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th order)
@@ -241,32 +243,32 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
         else:
             t_new = t + h
         if METHOD == 0:
-            k1 = K[0]
+            k1 = _row(K, 0)
             for i in range(n):
                 tmp[i] = y[i] + 0.5 * h * k1[i]
-            _rhs(t + 0.5 * h, tmp, z, sig, P, H, K[1])
+            _rhs(t + 0.5 * h, tmp, z, sig, P, H, _row(K, 1))
             for i in range(n):
-                tmp[i] = y[i] + 0.5 * h * K[1][i]
-            _rhs(t + 0.5 * h, tmp, z, sig, P, H, K[2])
+                tmp[i] = y[i] + 0.5 * h * K[1, i]
+            _rhs(t + 0.5 * h, tmp, z, sig, P, H, _row(K, 2))
             for i in range(n):
-                tmp[i] = y[i] + h * K[2][i]
-            _rhs(t_new, tmp, z, sig, P, H, K[3])
+                tmp[i] = y[i] + h * K[2, i]
+            _rhs(t_new, tmp, z, sig, P, H, _row(K, 3))
             stats[_S_RHS] += 3
             for i in range(n):
-                ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1][i] + 2.0 * K[2][i] + K[3][i])
+                ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
         else:
             for s in range(1, NSTAGES):
                 for i in range(n):
                     acc = 0.0
                     for j in range(s):
-                        acc += RK_A[s, j] * K[j][i]
+                        acc += RK_A[s, j] * K[j, i]
                     tmp[i] = y[i] + h * acc
-                _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, K[s])
+                _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
             stats[_S_RHS] += NSTAGES - 1
             for i in range(n):
                 acc = 0.0
                 for j in range(NSTAGES):
-                    acc += RK_B[j] * K[j][i]
+                    acc += RK_B[j] * K[j, i]
                 ynew[i] = y[i] + h * acc
         SI[_FVALID] = 0       # f(t_new) is computed when something needs it
         return t_new
@@ -290,21 +292,21 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
             for i in range(n):
                 acc = 0.0
                 for j in range(s):
-                    acc += RK_A[s, j] * K[j][i]
+                    acc += RK_A[s, j] * K[j, i]
                 tmp[i] = y[i] + acc * h
-            _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, K[s])
+            _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
         for i in range(n):
             acc = 0.0
             for j in range(NSTAGES):
-                acc += K[j][i] * RK_B[j]
+                acc += K[j, i] * RK_B[j]
             ynew[i] = y[i] + h * acc
-        _rhs(t + h, ynew, z, sig, P, H, K[NSTAGES])
+        _rhs(t + h, ynew, z, sig, P, H, _row(K, NSTAGES))
         stats[_S_RHS] += NSTAGES
         err = 0.0
         for i in range(n):
             acc = 0.0
             for j in range(NSTAGES + 1):
-                acc += K[j][i] * RK_E[j]
+                acc += K[j, i] * RK_E[j]
             sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
             e = acc * h / sc
             err += e * e
@@ -352,7 +354,7 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
     h10 = s * (1 - s) ** 2
     h01 = s * s * (3 - 2 * s)
     h11 = s * s * (s - 1)
-    f0 = K[0]
+    f0 = _row(K, 0)
     for i in range(n):
         out[i] = h00 * ya[i] + h10 * h * f0[i] + h01 * yb[i] + h11 * h * fb[i]
 
@@ -371,7 +373,7 @@ def _prepare_dense(FN, C, b, yb, K, fb, Q, SI, z, sig, P, H, stats):
             for j in range(4):
                 acc = 0.0
                 for s in range(NSTAGES + 1):
-                    acc += K[s][i] * RK_P[s, j]
+                    acc += K[s, i] * RK_P[s, j]
                 Q[i, j] = acc
         return
     if SI[_FVALID] == 0:
@@ -451,14 +453,12 @@ def _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, 
 
 @njit(cache=True, inline='always')
 def _after_point(FN, C, t, x, sig, H, dl_last):
+    LINES = C[1]
     N_LINES = C[0][4]
-    LINE_PC = C[1][:, 0]
-    LINE_SRC = C[1][:, 1]
-    LINE_SIZE = C[1][:, 2]
     for l in range(N_LINES):
-        if not LINE_PC[l]:
-            for j in range(LINE_SIZE[l]):
-                dl_last[l, j] = sig[LINE_SRC[l] + j]
+        if not LINES[l, 0]:
+            for j in range(LINES[l, 2]):
+                dl_last[l, j] = sig[LINES[l, 1] + j]
         _hist_prune(H, l, t)
     return _finite(x, sig)
 
@@ -568,13 +568,11 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
 def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last,
               node1, node2, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol, tmp,
               stats):
+    LINES = C[1]
     _pass_cont = FN[1]
     N_LINES = C[0][4]
     N_CONT_LINES = C[0][5]
     REC_MODE = C[0][8]
-    LINE_PC = C[1][:, 0]
-    LINE_SRC = C[1][:, 1]
-    LINE_SIZE = C[1][:, 2]
     """Work on an accepted step [a, b] (b <= b_step, the solver's step end)."""
     interior = False
     if N_CONT_LINES and b > a:
@@ -585,12 +583,12 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             _pass_cont(tm, tmp, z, sig, P, H)
             stats[_S_PASSES] += 1
             for l in range(N_LINES):
-                if not LINE_PC[l]:
-                    for j in range(LINE_SIZE[l]):
+                if not LINES[l, 0]:
+                    for j in range(LINES[l, 2]):
                         if which == 0:
-                            node1[l, j] = sig[LINE_SRC[l] + j]
+                            node1[l, j] = sig[LINES[l, 1] + j]
                         else:
-                            node2[l, j] = sig[LINE_SRC[l] + j]
+                            node2[l, j] = sig[LINES[l, 1] + j]
         interior = True
     if rec_idx.size and REC_MODE == 1:
         # Recorder.grid_between(a, b, include_end=False): consecutive grid indices
@@ -626,9 +624,9 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         stats[_S_PASSES] += 1
     if N_CONT_LINES and b > a:
         for l in range(N_LINES):
-            if not LINE_PC[l]:
-                sz = LINE_SIZE[l]
-                src = LINE_SRC[l]
+            if not LINES[l, 0]:
+                sz = LINES[l, 2]
+                src = LINES[l, 1]
                 H = _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
                                          sig[src:src + sz], sz)
                 for j in range(sz):
@@ -647,6 +645,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
 @njit(cache=True, inline='always')
 def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh,
            bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec):
+    LINES = C[1]
     _pass_cont = FN[1]
     _event_calls = FN[6]
     _event_updates = FN[7]
@@ -656,10 +655,6 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
     REC_MODE = C[0][8]
     REC_ON_SRC = C[0][9]
     CRITICAL_MASK = C[0][10]
-    LINE_PC = C[1][:, 0]
-    LINE_SRC = C[1][:, 1]
-    LINE_SIZE = C[1][:, 2]
-    LINE_ACT = C[1][:, 3]
     stats[_S_EVENTS] += 1
     for s in range(N_SRC):
         if M & (1 << s):
@@ -685,8 +680,8 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
         _pass_cont(t, x, z, sig, P, H)
         stats[_S_PASSES] += 1
     for l in range(N_LINES):
-        if LINE_PC[l] and (M & LINE_ACT[l]) != 0:
-            H = _hist_append_value(H, l, t, sig, LINE_SRC[l], LINE_SIZE[l])
+        if LINES[l, 0] and (M & LINES[l, 3]) != 0:
+            H = _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
             if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                 SI[_STATUS] = BREAK_OVERFLOW
                 return H, rec_t, rec_v
@@ -712,6 +707,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
                t0, tf, ttol, h_fixed, rtol, atol, max_step, first_step,
                rec_idx, rec_every, rec_dec, max_events):
+    LINES = C[1]
     FN = (f0, f1, f2, f3, f4, f5, f6, f7)
     _pass_init = FN[0]
     _pass_cont = FN[1]
@@ -725,9 +721,6 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
     NEED_STEP_PASS = C[0][6]
     GRID_ONLY = C[0][7]
     REC_MODE = C[0][8]
-    LINE_PC = C[1][:, 0]
-    LINE_SRC = C[1][:, 1]
-    LINE_SIZE = C[1][:, 2]
     n = x.size
     K = np.zeros((NSTAGES + 1, n))
     ynew = np.zeros(n)
@@ -743,7 +736,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
     zb = np.zeros(z.size)
     mx = 1
     for l in range(N_LINES):
-        mx = max(mx, LINE_SIZE[l])
+        mx = max(mx, LINES[l, 2])
     node1 = np.zeros((N_LINES, mx))
     node2 = np.zeros((N_LINES, mx))
     rec_on = rec_idx.size > 0
@@ -767,8 +760,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
             if SI[_STATUS] == BREAK_OVERFLOW:
                 return H, rec_t, rec_v
         for l in range(N_LINES):
-            if LINE_PC[l]:
-                H = _hist_append_value(H, l, t, sig, LINE_SRC[l], LINE_SIZE[l])
+            if LINES[l, 0]:
+                H = _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
                 if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                     SI[_STATUS] = BREAK_OVERFLOW
                     return H, rec_t, rec_v
@@ -792,14 +785,14 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
             if SI[_COLD]:
                 SI[_FVALID] = 0
                 if METHOD == 2 and n:
-                    _rhs(t, x, z, sig, P, H, K[0])
+                    _rhs(t, x, z, sig, P, H, _row(K, 0))
                     stats[_S_RHS] += 1
                     SI[_FVALID] = 1
                     if SI[_FIRSTSTEP]:
                         if first_step > 0:
                             SF[_HABS] = min(first_step, t_target - t)
                         else:
-                            SF[_HABS] = _initial_step(FN, C, t, x, t_target, max_step, K[0], rtol,
+                            SF[_HABS] = _initial_step(FN, C, t, x, t_target, max_step, _row(K, 0), rtol,
                                                       atol, z, sig, P, H, stats, tmp, fb)
                 if not SI[_FIRSTSTEP]:
                     stats[_S_RESTARTS] += 1
@@ -859,7 +852,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                             if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, stats):
                                 SI[_FVALID] = 0
                                 if METHOD == 2:
-                                    _rhs(a, x, z, sig, P, H, K[0])
+                                    _rhs(a, x, z, sig, P, H, _row(K, 0))
                                     stats[_S_RHS] += 1
                                     SI[_FVALID] = 1
                                 stats[_S_RESTARTS] += 1
@@ -935,7 +928,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                 return H, rec_t, rec_v
                             SI[_FVALID] = 0
                             if METHOD == 2:
-                                _rhs(t, x, z, sig, P, H, K[0])
+                                _rhs(t, x, z, sig, P, H, _row(K, 0))
                                 stats[_S_RHS] += 1
                                 SI[_FVALID] = 1
                             stats[_S_RESTARTS] += 1
@@ -962,10 +955,10 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                 # method has it when the dense output computed it
                 if METHOD == 2:
                     for i in range(n):
-                        K[0][i] = K[NSTAGES][i]
+                        K[0, i] = K[NSTAGES, i]
                 elif SI[_FVALID] == 2:
                     for i in range(n):
-                        K[0][i] = fb[i]
+                        K[0, i] = fb[i]
                     SI[_FVALID] = 1
             t = t_target
         if not executes:

@@ -228,7 +228,10 @@ class _Gen:
         sig = "(t, x, z, sig, P, H)"
         self.fn(f"_pass_init{sig}", self.calls_body(run.init_calls, fresh=True))
         self.fn(f"_pass_cont{sig}", self.calls_body(run.cont_calls))
-        self.fn(f"_pass_cont_fresh{sig}", self.calls_body(run.cont_calls, fresh=True))
+        if run.zc_blocks:
+            self.fn(f"_pass_cont_fresh{sig}", self.calls_body(run.cont_calls, fresh=True))
+        else:       # no modes to choose: the same pass (one function less to compile)
+            self.lines += ["_pass_cont_fresh = _pass_cont", "", ""]
         body = self.calls_body(run.rhs_calls, xname="y", inline=True)
         for bi, _, _, _, xs, _ in run.deriv:
             fn = self.kernels[bi]["derivatives"]
@@ -281,7 +284,7 @@ class _Gen:
             bi = c[0]
             cm = need_mask[bi]
             rn = bi in rec_need
-            call = self.out_call(bi, inline=True)
+            call = self.out_call(bi)
             if not call or (not cm and not rn):
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
@@ -337,14 +340,16 @@ class _Gen:
 
 
 def _module_hash(mod: str) -> str:
+    """Hash of a module's file, found without importing it (engine.cloop compiles when
+    imported): the key must not depend on what this process has imported so far."""
     m = sys.modules.get(mod)
     f = getattr(m, "__file__", None)
     if not f:
-        return mod
-    try:
-        return hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
-    except OSError:
-        return mod
+        spec = importlib.util.find_spec(mod)
+        f = spec.origin if spec is not None else None
+    if not f:
+        raise Unsupported(f"kernel module {mod!r} has no file")
+    return hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
 
 
 def generate(model: Model, final_time: float | None = None) -> Plan:
@@ -378,7 +383,7 @@ def generate(model: Model, final_time: float | None = None) -> Plan:
         head.append("")
     for (mod, name), local in g.imports.items():
         if mod == "<src>":
-            head.append(f"{local} = njit({name})")
+            head.append(f"{local} = njit(cache=True)({name})")
     for (mod, name), local in g.imports.items():
         if local in g.inlined:
             raw = name if mod == "<src>" else f"_raw{local}"

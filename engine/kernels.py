@@ -201,3 +201,24 @@ def view(typingctx, arr, start, stop):
                        strides=[itemsize], itemsize=itemsize, meminfo=None)
         return out._getvalue()
     return sig, codegen
+
+
+@_intrinsic
+def row(typingctx, arr, i):
+    """Row ``i`` of a C-contiguous 2-D float64 array as a 1-D view without reference
+    counting (the solver's stage vectors, passed to the generated derivatives)."""
+    from numba.core import cgutils
+    from numba.np.arrayobj import make_array, populate_array
+    ret = _types.Array(_types.float64, 1, "C")
+    sig = ret(arr, i)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(signature.args[0])(context, builder, args[0])
+        out = make_array(ret)(context, builder)
+        shape = cgutils.unpack_tuple(builder, a.shape, 2)
+        k = context.cast(builder, args[1], signature.args[1], _types.intp)
+        itemsize = context.get_constant(_types.intp, 8)
+        populate_array(out, data=builder.gep(a.data, [builder.mul(k, shape[1])]),
+                       shape=[shape[1]], strides=[itemsize], itemsize=itemsize, meminfo=None)
+        return out._getvalue()
+    return sig, codegen
