@@ -10,9 +10,11 @@ timed run), so its peak memory (``ru_maxrss``) is its own. Printed: per configur
 compile-or-load time, the warm wall time, the cost per cycle and per block-cycle, and the peak
 memory; then the ratios the claims rest on:
 
-- ``block_slope``: cost per cycle at the largest N / at the smallest, divided by the ratio of
-  the N's (1.0 = exactly linear in the number of blocks);
-- ``cycle_slope``: the same against the number of cycles at fixed N (1.0 = linear);
+- ``block_slope``: cost per cycle at the largest N / at the next largest, divided by the ratio
+  of the N's (1.0 = linear in the number of blocks; a fixed cost per cycle, the loop's own,
+  makes small diagrams cost more per block, so the two largest are compared);
+- ``cycle_slope``: the same against the number of cycles at fixed N, the two longest runs
+  (1.0 = linear);
 - ``mem_growth``: peak memory of the longest run / the shortest, with decimated recording
   (bounded: about 1.0, whatever the number of cycles).
 
@@ -111,15 +113,17 @@ def main(argv=None):
         by_c.append(d)
         print(f"  {c:9d} {d['warm_s']:8.4f} {d['ns_per_cycle']:10.0f} {d['samples']:8d} "
               f"{d['maxrss_mb']:8.0f}")
-    a, b = by_n[0], by_n[-1]
+    a, b = by_n[-2], by_n[-1]
     block_slope = (b["ns_per_cycle"] / a["ns_per_cycle"]) / (b["blocks"] / a["blocks"])
-    a, b = by_c[0], by_c[-1]
+    compile_slope = (b["first_s"] / a["first_s"]) / (b["blocks"] / a["blocks"])
+    a, b = by_c[-2], by_c[-1]
     cycle_slope = (b["warm_s"] / a["warm_s"]) / (b["cycles"] / a["cycles"])
-    mem_growth = b["maxrss_mb"] / a["maxrss_mb"]
+    mem_growth = by_c[-1]["maxrss_mb"] / by_c[0]["maxrss_mb"]
     print(f"block_slope = {block_slope:.2f} (1.0: cost linear in blocks), cycle_slope = "
           f"{cycle_slope:.2f} (1.0: linear in cycles), mem_growth = {mem_growth:.2f} "
-          f"(1.0: bounded)")
+          f"(1.0: bounded), compile_slope = {compile_slope:.2f} (1.0: compile time linear)")
     print(f"RESULT block_slope={block_slope:.3g} cycle_slope={cycle_slope:.3g} "
+          f"compile_slope={compile_slope:.3g} "
           f"mem_growth={mem_growth:.3g} "
           + " ".join(f"ns_per_block_cycle_{d['blocks']}={d['ns_per_block_cycle']:.3g}"
                      for d in by_n)

@@ -49,6 +49,10 @@ from .errors import SimulationError
 from .simulate import Result, Run, Stats
 
 METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
+#: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
+INLINE_MAX_CALLS = 100_000
+#: glue functions longer than this many statements are split into helpers
+CHUNK = 24
 MAX_SOURCES = 62
 _FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes")
 
@@ -196,14 +200,47 @@ class _Gen:
 
     # -- functions ---------------------------------------------------------------------------
     def fn(self, header: str, body: list[str], ret: str | None = None, sig="SIG_PASS"):
+        """Write one glue function. A long body is split into helpers of at most
+        :data:`CHUNK` statements, called in order: numba's compile time grows faster than
+        linearly with a function's size (benchmarks/scaling.py), so bounded pieces keep a
+        large diagram's compile time proportional to its size."""
+        body = [b for b in body if b]
+        flag = ret is not None
+        if flag:
+            assert body and body[0] == f"{ret} = False"
+            body = body[1:]
+        stmts: list[list[str]] = []
+        for b in body:
+            if b.startswith("    ") and stmts:
+                stmts[-1].append(b)
+            else:
+                stmts.append([b])
+        name, params = header.split("(", 1)
+        params = params.rstrip(")")
+        if len(stmts) > CHUNK:
+            calls = []
+            for i in range(0, len(stmts), CHUNK):
+                part = f"{name}__{i // CHUNK}"
+                lines = [ln for st in stmts[i:i + CHUNK] for ln in st]
+                self.lines.append("@njit(cache=True)")
+                self.lines.append(f"def {part}({params}):")
+                if flag:
+                    self.lines.append(f"    {ret} = False")
+                self.lines += ["    " + ln for ln in lines]
+                if flag:
+                    self.lines.append(f"    return {ret}")
+                self.lines += ["", ""]
+                calls.append(f"{part}({params})")
+            stmts = [[f"{ret} = {c} or {ret}" if flag else c] for c in calls]
         self.lines.append(f"@njit({sig}, cache=True)")
         self.lines.append(f"def {header}:")
-        body = [b for b in body if b]
-        for b in body:
-            self.lines.append("    " + b)
-        if ret is not None:
+        if flag:
+            self.lines.append(f"    {ret} = False")
+        for st in stmts:
+            self.lines += ["    " + ln for ln in st]
+        if flag:
             self.lines.append(f"    return {ret}")
-        elif not body:
+        elif not stmts:
             self.lines.append("    pass")
         self.lines.append("")
         self.lines.append("")
@@ -232,13 +269,17 @@ class _Gen:
             self.fn(f"_pass_cont_fresh{sig}", self.calls_body(run.cont_calls, fresh=True))
         else:       # no modes to choose: the same pass (one function less to compile)
             self.lines += ["_pass_cont_fresh = _pass_cont", "", ""]
-        body = self.calls_body(run.rhs_calls, xname="y", inline=True)
+        # inlining is worth its compile time only for a small cone (numba's IR inlining grows
+        # faster than linearly: 99 blocks took 69 s, 300 blocks 782 s; benchmarks/scaling.py)
+        inline = len(run.rhs_calls) + len(run.deriv) <= INLINE_MAX_CALLS
+        body = self.calls_body(run.rhs_calls, xname="y", inline=inline)
         for bi, _, _, _, xs, _ in run.deriv:
             fn = self.kernels[bi]["derivatives"]
             if fn is None:
                 raise Unsupported(f"block '{m.blocks[bi].name}' has continuous state but no "
                                   "derivatives kernel")
-            body.append(f"{self.inline(fn)}({self.args(bi, 'y')}, {_sl('dx', xs)})")
+            fn = self.inline(fn) if inline else fn
+            body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})")
         self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs in run.zc_blocks:

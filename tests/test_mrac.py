@@ -1,7 +1,9 @@
 """The paper reproduced: diagrams/mrac_master_slave.yaml against the paper's statements.
 
 These are the numbers docs/reproduction.md reports. The dt = 1e-4 run (300,000 controller
-ticks) takes about two minutes on the interpreted engine; it is run once for the module.
+ticks) runs on the compiled engine (blocksim.run's ``auto``: a few seconds; two and a half
+minutes interpreted, and tests/test_compiled.py checks the two engines agree on this diagram);
+it is run once for the module.
 """
 from pathlib import Path
 
@@ -95,13 +97,18 @@ def test_tissue_slips_and_the_reference_material_does_not(coarse):
 
 
 def test_lsoda_and_fixed_step_rk4_agree():
-    """The same run with LSODA at a tight tolerance and with RK4 at a fixed step of 1e-4 s
-    (ten steps per tick): they agree to 1e-6 rad. At the paper's tolerances (1e-6) LSODA's
-    own error over 5 s is ~5e-4 rad, still 200 times below the tracking error."""
-    tight = run(dt=1e-3, final_time=5, solver={"rtol": 1e-10, "atol": 1e-12})
-    rk4 = run(dt=1e-3, final_time=5, solver={"method": "RK4", "step": 1e-4})
-    paper = run(dt=1e-3, final_time=5)
-    assert tight.ok and rk4.ok and np.array_equal(tight.t, rk4.t)
-    assert np.abs(tight["qS"] - rk4["qS"]).max() < 1e-6     # rad (|q^S| reaches 10)
-    assert np.abs(tight["U"] - rk4["U"]).max() < 1e-4       # V (|U| reaches 140)
+    """The same run with LSODA at a tight tolerance, with the diagram's RK4 at one step per
+    tick (h = dt) and with RK4 at 1e-4 s (ten steps per tick): they agree to 1e-6 rad. At the
+    paper's tolerances (1e-6) LSODA's own error over 5 s is ~5e-4 rad, still 200 times below
+    the tracking error."""
+    tight = run(dt=1e-3, final_time=5, solver={"method": "LSODA", "rtol": 1e-10,
+                                               "atol": 1e-12})
+    rk4 = run(dt=1e-3, final_time=5)
+    rk4_fine = run(dt=1e-3, final_time=5, solver={"method": "RK4", "step": 1e-4})
+    paper = run(dt=1e-3, final_time=5, solver={"method": "LSODA"})
+    assert rk4.solver["method"] == "RK4" and rk4.solver["step"] == 1e-3
+    for r in (rk4, rk4_fine):
+        assert tight.ok and r.ok and np.array_equal(tight.t, r.t)
+        assert np.abs(tight["qS"] - r["qS"]).max() < 1e-6     # rad (|q^S| reaches 10)
+        assert np.abs(tight["U"] - r["U"]).max() < 1e-4       # V (|U| reaches 140)
     assert np.abs(paper["qS"] - tight["qS"]).max() < 2e-3
