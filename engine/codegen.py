@@ -390,7 +390,15 @@ def _module_hash(mod: str) -> str:
         f = spec.origin if spec is not None else None
     if not f:
         raise Unsupported(f"kernel module {mod!r} has no file")
-    return hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
+    st = os.stat(f)
+    key = (f, st.st_mtime_ns, st.st_size)
+    h = _FILE_HASHES.get(key)
+    if h is None:       # (read once per file version: generate() runs for every run)
+        h = _FILE_HASHES[key] = hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
+    return h
+
+
+_FILE_HASHES: dict[tuple, str] = {}
 
 
 def generate(model: Model, final_time: float | None = None) -> Plan:
@@ -678,7 +686,14 @@ def run_model(model: Model, final_time: float | None = None,
         return simulate(model, final_time, progress)
     if engine == "auto" and not (is_cached(plan) or expected_work(plan) >= AUTO_WORK):
         return simulate(model, final_time, progress)
-    return simulate_compiled(model, final_time, progress, plan=plan)
+    try:
+        return simulate_compiled(model, final_time, progress, plan=plan)
+    except Exception as exc:  # a kernel raised (numba's errors carry no block): the
+        # interpreted engine reruns the diagram and names the block, never a wrong answer
+        if notice is not None:
+            notice(f"the compiled run stopped ({type(exc).__name__}: {exc}); running "
+                   "interpreted")
+        return simulate(model, final_time, progress)
 
 
 def _long(model, final_time) -> bool:

@@ -245,3 +245,48 @@ def test_peers_benchmark_diagram_both_ways():
     m = blocksim.compile(blocksim.load(ROOT / "benchmarks" / "peers_diagram.yaml"),
                          solver={"final_time": 0.5})
     assert_same(*both(m))
+
+
+def test_a_kernel_that_raises_reruns_interpreted(tmp_path):
+    """numba's exceptions name no block: the engine says so in one line and reruns the
+    diagram on the interpreted engine, which names it."""
+    plugin = tmp_path / "raiser.py"
+    plugin.write_text(textwrap.dedent("""
+        import numpy as np
+        from engine.block import Block
+        from engine.kernels import Kernel
+
+        def _out(t, x, z, u, p, y):
+            if t > 0.5:
+                raise ValueError("kernel refuses")
+            y[0][0] = u[0][0]
+
+        class Raiser(Block):
+            type_name = "raiser"
+            def setup(self, p):
+                self.add_input("u", size=1)
+                self.add_output("y", size=1)
+            def outputs(self, t, x, z, u, p):
+                if t > 0.5:
+                    raise ValueError("refuses")
+                return (u[0],)
+            def kernel(self):
+                return Kernel(outputs=_out)
+    """))
+    d = tmp_path / "d.yaml"
+    d.write_text(textwrap.dedent("""
+        blocksim: 1
+        plugins: [raiser.py]
+        blocks:
+          s: {type: sine}
+          r: {type: raiser}
+          i: {type: integrator}
+        links: [s.y -> r.u, r.y -> i.u]
+        solver: {method: RK4, step: 0.01, final_time: 1}
+        record: {signals: {y: i.y}}
+    """))
+    notes = []
+    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
+    assert len(notes) == 1 and "kernel refuses" in notes[0] and "interpreted" in notes[0]
+    assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
+    assert res.t.size > 40 and res.t[-1] <= 0.51

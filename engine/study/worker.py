@@ -114,7 +114,9 @@ def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]
     signals = None
     try:
         model, row["compile_time"] = st.model(params)
-        res = simulate(model)
+        # auto: long runs on the compiled engine; parameters are data, so every run of the
+        # study reuses one compiled module (from the disk cache in each worker process)
+        res = simulate(model, engine="auto")
         row["t_end"] = float(res.t_end)
         if res.status == "interrupted":
             row["status"] = "interrupted"
