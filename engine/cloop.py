@@ -11,8 +11,16 @@ tableau, the recording mode, the delay lines). Scalars of a run that survive a p
 returns to Python every so many events, for the progress bar and Ctrl-C) live in the arrays
 ``SF`` (floats) and ``SI`` (ints).
 """
+import warnings
+
 import numpy as np
 from numba import njit, types
+from numba.core.errors import NumbaExperimentalFeatureWarning
+
+# first-class function types are "experimental" in numba 0.68; the loop relies on them by
+# design (tests/test_compiled.py holds it to the interpreted engine), so the warning numba
+# prints at every compile of this module is not news for a user
+warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
 
 from .kernels import row as _row
 
