@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
-import inspect
 import math
 import os
 import sys
@@ -44,7 +43,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .compile import CONT, DISC, Model
+from .compile import CONT, DISC, Model, continuous_upstream
 from .errors import SimulationError
 from .simulate import Result, Run, Stats
 
@@ -304,7 +303,6 @@ class _Gen:
         act_mask = [0] * len(blocks)        # sources activating each block
         need_mask = [0] * len(blocks)       # sources whose events evaluate each block
         crit = 0
-        from .compile import continuous_upstream
         for key in srcs:
             fired = frozenset([key])
             plan = run._plan(fired, False)
@@ -361,7 +359,7 @@ class _Gen:
 
     def constants(self, method: str):
         """The structural numbers the loop reads (engine/cloop.py's ``C``)."""
-        run, m = self.run, self.m
+        run = self.run
         A, B, Cc, E, Pm, ns = _tableau(method)
         rec = run.rec
         mode = {"steps": 0, "every": 1, "on": 2}[rec.mode]
