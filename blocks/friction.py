@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from engine.block import Block, Param
 from engine.errors import ExpressionError, ParameterError
@@ -471,13 +472,21 @@ def _karnopp_select_modes(t, x, z, u, p, crossed, fresh):
                 z[i] = float(crossed[i])
 
 
+@njit(cache=True)
+def _karnopp_sliding(v, z, p):
+    """(True, F) while the modes in z say the body slides (forward, backward), else
+    (False, 0): the part both Karnopp kernels share."""
+    if z[0] > 0:
+        return True, -(p[0] + p[2] * v)
+    if z[1] < 0:
+        return True, -(-p[0] + p[2] * v)
+    return False, 0.0
+
+
 def _karnopp_outputs(t, x, z, u, p, y):
     v = p[4] * p[5] * u[0][0]
-    if z[0] > 0:
-        f = -(p[0] + p[2] * v)
-    elif z[1] < 0:
-        f = -(-p[0] + p[2] * v)
-    else:
+    sliding, f = _karnopp_sliding(v, z, p)
+    if not sliding:
         f = -p[1] * v / p[3]
     y[0][0] = p[4] * p[5] * f
     y[1][0] = f
@@ -485,11 +494,8 @@ def _karnopp_outputs(t, x, z, u, p, y):
 
 def _karnopp_outputs_fa(t, x, z, u, p, y):
     v = p[4] * p[5] * u[0][0]
-    if z[0] > 0:
-        f = -(p[0] + p[2] * v)
-    elif z[1] < 0:
-        f = -(-p[0] + p[2] * v)
-    else:
+    sliding, f = _karnopp_sliding(v, z, p)
+    if not sliding:
         # -min(max(Fa, -Fs), Fs) as Python's builtins evaluate it
         fa = u[1][0]
         if -p[1] > fa:

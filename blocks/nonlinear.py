@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from engine.block import Block, Param, fit
 from engine.errors import ParameterError
@@ -211,6 +212,19 @@ class DeadZone(_TwoBreakpoints):
 # ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
 # p = [upper (n), lower (n), zero_crossing]; the mode of element i is z[i] with zero crossing,
 # else the piece u lies on (ABOVE for u >= upper, BELOW for u <= lower).
+@njit(cache=True)
+def _piece(vi, hi, lo, zc, zi):
+    """The piece of a two-breakpoint law element i is on: its mode with zero crossings, else
+    ABOVE (1) for u >= upper, BELOW (-1) for u <= lower, 0 between."""
+    if zc:
+        return zi
+    if vi >= hi:
+        return 1.0
+    if vi <= lo:
+        return -1.0
+    return 0.0
+
+
 def _saturation_outputs(t, x, z, u, p, y):
     n = (p.size - 1) // 2
     zc = p[2 * n] != 0.0
@@ -220,14 +234,7 @@ def _saturation_outputs(t, x, z, u, p, y):
         vi = bc(v, i)
         hi = p[i]
         lo = p[n + i]
-        if zc:
-            m = z[i]
-        elif vi >= hi:
-            m = 1.0
-        elif vi <= lo:
-            m = -1.0
-        else:
-            m = 0.0
+        m = _piece(vi, hi, lo, zc, z[i] if zc else 0.0)
         if m == 1.0:
             out[i] = hi
         elif m == -1.0:
@@ -245,14 +252,7 @@ def _deadzone_outputs(t, x, z, u, p, y):
         vi = bc(v, i)
         hi = p[i]
         lo = p[n + i]
-        if zc:
-            m = z[i]
-        elif vi >= hi:
-            m = 1.0
-        elif vi <= lo:
-            m = -1.0
-        else:
-            m = 0.0
+        m = _piece(vi, hi, lo, zc, z[i] if zc else 0.0)
         if m == 1.0:
             out[i] = vi - hi
         elif m == -1.0:
