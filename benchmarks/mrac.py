@@ -115,6 +115,9 @@ def main(argv=None):
     ap.add_argument("--interpreted-time", type=float, default=None,
                     help="run the interpreted engine over this span only and scale its time "
                          "linearly to the final time (it costs ~4.5 ms per simulated ms)")
+    ap.add_argument("--repeat", type=int, default=7,
+                    help="timed runs of the hand-written loop and of the warm compiled run, "
+                         "alternately; the best of each is reported")
     ap.add_argument("--no-first-install", action="store_true",
                     help="skip the run with an empty numba cache (about a minute)")
     args = ap.parse_args(argv)
@@ -138,17 +141,16 @@ def main(argv=None):
     t0 = time.perf_counter()
     hand_loop(10, dt, P, C, every)                   # compile (numba) first
     t_compile = time.perf_counter() - t0
-    best = math.inf
-    for _ in range(3):
+    from engine import codegen
+    # compiled, warm (this process: compile or load once, then time the later runs); the two
+    # are timed alternately, best of --repeat each, so that the machine's drift (timings move
+    # by up to 50 % over a day on a shared VM) affects both alike
+    res = codegen.simulate_compiled(model)
+    best = warm = math.inf
+    for _ in range(args.repeat):
         t0 = time.perf_counter()
         ht, hq, hu = hand_loop(n_ticks, dt, P, C, every)
         best = min(best, time.perf_counter() - t0)
-
-    from engine import codegen
-    # compiled, warm (this process: compile or load once, then time the second run)
-    res = codegen.simulate_compiled(model)
-    warm = math.inf
-    for _ in range(3):
         t0 = time.perf_counter()
         res = codegen.simulate_compiled(model)
         warm = min(warm, time.perf_counter() - t0)

@@ -131,7 +131,7 @@ def _pd_outputs(t, x, z, u, p, y):
 
 def _pid_outputs(t, x, z, u, p, y):
     L = p[0]
-    L3 = L ** 3.0
+    L3 = L ** 3
     out = y[0]
     for i in range(out.size):
         out[i] = (bc(u[2], i) + L3 * bc(u[5], i) + 3 * L * L * (bc(u[0], i) - bc(u[3], i))

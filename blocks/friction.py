@@ -405,7 +405,7 @@ def _tissue_outputs(t, x, z, u, p, y):
     for i in range(F.size):
         w = p[4] * v[i]
         r = w / p[3]
-        f = -(p[2] * (r / (1.0 + abs(r))) - p[0] * r ** 3.0 / (1.0 + (w / p[1]) ** 4.0))
+        f = -(p[2] * (r / (1.0 + abs(r))) - p[0] * r ** 3 / (1.0 + (w / p[1]) ** 4))
         F[i] = f
         Q[i] = k * f
 
@@ -441,13 +441,13 @@ def _dahl_outputs(t, x, z, u, p, y):
 # lugre_friction: p = [sigma0, sigma1, sigma2, Fc, Fs, vs, z0, nu, S]
 def _lugre_derivatives(t, x, z, u, p, dx):
     v = p[7] * p[8] * u[0][0]
-    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2.0)
+    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2)
     dx[0] = v - p[0] * abs(v) * x[0] / g
 
 
 def _lugre_outputs(t, x, z, u, p, y):
     v = p[7] * p[8] * u[0][0]
-    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2.0)
+    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2)
     dz = v - p[0] * abs(v) * x[0] / g
     f = -(p[0] * x[0] + p[1] * dz + p[2] * v)
     y[0][0] = p[7] * p[8] * f

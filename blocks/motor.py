@@ -73,7 +73,8 @@ class DCMotor(Block):
         return np.array([x[1], qdd, dqe])
 
     def kernel(self):
-        return Kernel(outputs=_dc_motor_outputs, derivatives=_dc_motor_derivatives)
+        return Kernel(outputs=_dc_motor_outputs, derivatives=_dc_motor_derivatives,
+                      state_outputs=_dc_motor_state_outputs, derivatives_use_outputs=True)
 
 
 class Inertia(Block):
@@ -110,7 +111,8 @@ class Inertia(Block):
         return np.array([x[1], u[0][0] / p.I])
 
     def kernel(self):
-        return Kernel(outputs=_inertia_outputs, derivatives=_inertia_derivatives)
+        return Kernel(outputs=_inertia_outputs, derivatives=_inertia_derivatives,
+                      state_outputs=_inertia_state_outputs)
 
 
 # ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
@@ -123,13 +125,17 @@ def _dc_motor_outputs(t, x, z, u, p, y):
     y[3][0] = x[2]
 
 
-def _dc_motor_derivatives(t, x, z, u, p, dx):
-    q_ext = u[1][0]
-    qdd = (x[2] + q_ext - p[3] * x[1] - p[5] * p[6] * p[7] * math.sin(p[8] * x[0])) / p[2]
-    dqe = (-p[0] * x[2] - p[4] * p[4] * x[1] + p[4] * u[0][0]) / p[1]
+def _dc_motor_state_outputs(t, x, z, p, y):
+    y[0][0] = x[0]
+    y[1][0] = x[1]
+    y[3][0] = x[2]
+
+
+def _dc_motor_derivatives(t, x, z, u, p, y, dx):
+    # (derivatives_use_outputs: y[2] is qdd, computed by _dc_motor_outputs from this t, x, u)
     dx[0] = x[1]
-    dx[1] = qdd
-    dx[2] = dqe
+    dx[1] = y[2][0]
+    dx[2] = (-p[0] * x[2] - p[4] * p[4] * x[1] + p[4] * u[0][0]) / p[1]
 
 
 # inertia: p = [I, q0, qd0]
@@ -137,6 +143,11 @@ def _inertia_outputs(t, x, z, u, p, y):
     y[0][0] = x[0]
     y[1][0] = x[1]
     y[2][0] = u[0][0] / p[0]
+
+
+def _inertia_state_outputs(t, x, z, p, y):
+    y[0][0] = x[0]
+    y[1][0] = x[1]
 
 
 def _inertia_derivatives(t, x, z, u, p, dx):

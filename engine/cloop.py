@@ -11,6 +11,7 @@ tableau, the recording mode, the delay lines). Scalars of a run that survive a p
 returns to Python every so many events, for the progress bar and Ctrl-C) live in the arrays
 ``SF`` (floats) and ``SI`` (ints).
 """
+import math
 import warnings
 
 import numpy as np
@@ -22,7 +23,7 @@ from numba.core.errors import NumbaExperimentalFeatureWarning
 # prints at every compile of this module is not news for a user
 warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
 
-from .kernels import row as _row
+from .kernels import row as _row, strip as _strip
 
 _f8 = types.float64
 _a1 = types.float64[::1]
@@ -42,20 +43,29 @@ SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _a1, _a1, _a1, _a1, H_TYPE)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
                                         SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES)]
 C_TYPE = types.Tuple((_i1, _i2, _a2, _a1, _a1, _a1, _a2))
-RUN_SIG = types.Tuple((H_TYPE, _a1, _a2))(
+#: the solver's work arrays, owned by the caller so that they survive a pause:
+#: (K, ynew, tmp, fb, Q, xa, xq, g, gq, sg, zb, node1, node2)
+W_TYPE = types.Tuple((_a2, _a1, _a1, _a1, _a2, _a1, _a1, _a1, _a1, _a1, _a1, _a2, _a2))
+RUN_SIG = types.void(
     *_FT, C_TYPE, _a1, _a1, _a1, _a1, H_TYPE, _a1, _a2, _i1, _a1, _i1, _i1, _a1, _a1, _a1,
-    _a2, _i1, _i1, _a1, _a2, _a1, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _i1, _f8,
-    types.int64, types.int64)
+    _a2, _i1, _i1, _a1, _a2, _a1, W_TYPE, _i1, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _i1,
+    _f8, types.int64, types.int64)
+#: free entries a history line and the recording keep between two checks (a step appends
+#: at most one entry per line and records at most two samples outside the "every" grid,
+#: whose buffer is sized for the whole run; an event appends one and records two)
+ROOM = 8
 
 # SI slots
-_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP = range(9)
+(_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP, _RESUME,
+ _OVERFLOW) = range(11)
+N_SI = 11
 # SF slots
 _T, _HABS, _TLASTC, _TFAIL = range(4)
 # stats slots
 (_S_STEPS, _S_RHS, _S_PASSES, _S_EVENTS, _S_RESTARTS, _S_CONT, _S_ZC, _S_BREAKS,
  _S_ROOT) = range(9)
 # status codes
-OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW = 0, 1, 2, 3, 4, 5
+OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW, GROW = 0, 1, 2, 3, 4, 5, 6
 
 
 @njit(cache=True, inline='always')
@@ -65,37 +75,24 @@ def _sgn(v):
 
 @njit(cache=True, inline='always')
 def _finite(x, sig):
-    s = 0.0
+    """Whether x and sig are all finite (element tests: a sum's chain of dependent adds
+    cost 50 ns for the paper's 40 values, measured, at every event)."""
     for i in range(x.size):
-        s += x[i]
+        if not math.isfinite(x[i]):
+            return False
     for i in range(sig.size):
-        s += sig[i]
-    return s - s == 0.0
+        if not math.isfinite(sig[i]):
+            return False
+    return True
 
 
 # ---- histories -----------------------------------------------------------------------------
 @njit(cache=True)
-def _hist_slot(H, l):
+def _hist_compact(H, l):
+    """Move the live entries of line ``l`` to the front of its arrays."""
     t0, t1, vals, meta, fmeta = H
-    n = meta[l, 1]
-    cap = t0.shape[1]
-    if n < cap:
-        return H, n
     start = meta[l, 0]
-    live = n - start
-    if live > cap // 2:       # more than half live: double every line's arrays
-        ncap = cap * 2
-        nt0 = np.zeros((t0.shape[0], ncap))
-        nt1 = np.zeros((t0.shape[0], ncap))
-        nv = np.zeros((t0.shape[0], ncap, vals.shape[2]))
-        for r in range(t0.shape[0]):
-            for k in range(cap):
-                nt0[r, k] = t0[r, k]
-                nt1[r, k] = t1[r, k]
-                for j in range(vals.shape[2]):
-                    nv[r, k, j] = vals[r, k, j]
-        t0, t1, vals = nt0, nt1, nv
-    # move the live entries of line l to the front
+    live = meta[l, 1] - start
     for k in range(live):
         t0[l, k] = t0[l, start + k]
         t1[l, k] = t1[l, start + k]
@@ -105,7 +102,34 @@ def _hist_slot(H, l):
     meta[l, 2] = hint if hint > 0 else 0
     meta[l, 0] = 0
     meta[l, 1] = live
-    return (t0, t1, vals, meta, fmeta), live
+
+
+@njit(cache=True, inline='always')
+def _room(H, n_lines, SI, rec_t, rec_on):
+    """Whether every history line and the recording have ROOM free entries, compacting a
+    line whose live part is at most half its arrays; False: the caller grows them (the
+    loop allocates nothing, so its arrays carry no reference counts)."""
+    t0, t1, vals, meta, fmeta = H
+    cap = t0.shape[1]
+    for l in range(n_lines):
+        if cap - meta[l, 1] < ROOM:
+            if meta[l, 1] - meta[l, 0] > cap // 2:
+                return False
+            _hist_compact(H, l)
+    if rec_on and rec_t.size - SI[_NREC] < ROOM:
+        return False
+    return True
+
+
+@njit(cache=True, inline='always')
+def _hist_slot(H, l):
+    """The next free entry of line ``l`` (_room keeps one free)."""
+    t0, t1, vals, meta, fmeta = H
+    n = meta[l, 1]
+    if n < t0.shape[1]:
+        return n
+    _hist_compact(H, l)        # (not reached: _room ran before)
+    return meta[l, 1]
 
 
 @njit(cache=True, inline='always')
@@ -115,19 +139,17 @@ def _hist_append_value(H, l, t, sig, src, size):
     if n > 0 and t0[l, n - 1] == t:        # same instant: the later value wins
         for j in range(size):
             vals[l, n - 1, j] = sig[src + j]
-        return H
-    H, i = _hist_slot(H, l)
-    t0, t1, vals, meta, fmeta = H
+        return
+    i = _hist_slot(H, l)
     for j in range(size):
         vals[l, i, j] = sig[src + j]
     t0[l, i] = t
     meta[l, 1] = i + 1
-    return H
 
 
 @njit(cache=True)
 def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size):
-    H, i = _hist_slot(H, l)
+    i = _hist_slot(H, l)
     t0, t1, vals, meta, fmeta = H
     for j in range(size):
         vals[l, i, j] = v0[j]
@@ -137,7 +159,6 @@ def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size):
     t0[l, i] = a
     t1[l, i] = b
     meta[l, 1] = i + 1
-    return H
 
 
 @njit(cache=True, inline='always')
@@ -162,23 +183,16 @@ def _hist_prune(H, l, now):
 @njit(cache=True, inline='always')
 def _take(t, sig, rec_idx, rec_t, rec_v, SI, dec):
     SI[_RCOUNT] += 1
-    if (SI[_RCOUNT] - 1) % dec:
-        return rec_t, rec_v
+    if dec != 1 and (SI[_RCOUNT] - 1) % dec:
+        return
     n = SI[_NREC]
-    if n == rec_t.size:
-        ncap = 2 * n + 16
-        nt = np.empty(ncap)
-        nv = np.empty((ncap, rec_v.shape[1]))
-        for k in range(n):
-            nt[k] = rec_t[k]
-            for j in range(rec_v.shape[1]):
-                nv[k, j] = rec_v[k, j]
-        rec_t, rec_v = nt, nv
+    if n >= rec_t.size:         # (not reached: _room keeps ROOM free; the caller checks)
+        SI[_OVERFLOW] = 1
+        return
     rec_t[n] = t
     for j in range(rec_idx.size):
         rec_v[n, j] = sig[rec_idx[j]]
     SI[_NREC] = n + 1
-    return rec_t, rec_v
 
 
 # ---- the solver step -----------------------------------------------------------------------
@@ -451,12 +465,11 @@ def _is_grid_point(t, SI, rec_every, t0, ttol, consume):
 def _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol):
     REC_MODE = C[0][8]
     if rec_idx.size == 0:
-        return rec_t, rec_v
+        return
     if REC_MODE == 0:
-        return _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
-    if REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, True):
-        return _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
-    return rec_t, rec_v
+        _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+    elif REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, True):
+        _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
 
 
 @njit(cache=True, inline='always')
@@ -620,7 +633,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q)
             _pass_cont(tg, tmp, z, sig, P, H)
             stats[_S_PASSES] += 1
-            rec_t, rec_v = _take(tg, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+            _take(tg, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
             interior = True
     if b != b_step:
         _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q)
@@ -635,19 +648,19 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             if not LINES[l, 0]:
                 sz = LINES[l, 2]
                 src = LINES[l, 1]
-                H = _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
+                _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
                                          sig[src:src + sz], sz)
                 for j in range(sz):
                     dl_last[l, j] = sig[src + j]
     if rec_idx.size and not end_is_event:
         if REC_MODE == 0:
-            rec_t, rec_v = _take(b, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+            _take(b, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
         elif REC_MODE == 1 and _is_grid_point(b, SI, rec_every, t0, ttol, True):
-            rec_t, rec_v = _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v,
+            _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v,
                                  SI, rec_dec)
     for l in range(N_LINES):
         _hist_prune(H, l, b)
-    return H, rec_t, rec_v
+    return
 
 
 @njit(cache=True, inline='always')
@@ -673,14 +686,14 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
                 cnext[s] = np.inf
     rec_active = rec_idx.size > 0
     take_on = rec_active and REC_MODE == 2 and (M & (1 << REC_ON_SRC)) != 0
-    keeps = SI[_RCOUNT] % rec_dec == 0
+    keeps = rec_dec == 1 or SI[_RCOUNT] % rec_dec == 0
     recording = rec_active and keeps and (
         take_on or REC_MODE == 0 or
         (REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, False)))
     _event_calls(M, recording, t, x, z, sig, P, H)
     stats[_S_PASSES] += 1
     if take_on:
-        rec_t, rec_v = _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+        _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
     has_upd = _event_updates(M, t, x, z, sig, P, H)
     crit = (M & CRITICAL_MASK) != 0
     if crit and (has_upd or N_ZC):
@@ -689,10 +702,10 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
         stats[_S_PASSES] += 1
     for l in range(N_LINES):
         if LINES[l, 0] and (M & LINES[l, 3]) != 0:
-            H = _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
+            _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
             if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                 SI[_STATUS] = BREAK_OVERFLOW
-                return H, rec_t, rec_v
+                return
     while True:
         l = _earliest_break(bq, bqh, bqt)
         if l < 0 or bq[l, bqh[l] % bq.shape[1]] > t + ttol:
@@ -702,19 +715,39 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
     if not _after_point(FN, C, t, x, sig, H, dl_last):
         SI[_STATUS] = NONFINITE
         SF[_TFAIL] = t
-        return H, rec_t, rec_v
-    rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0,
+        return
+    _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0,
                                  ttol)
     SI[_COLD] = 1 if crit else 0
-    return H, rec_t, rec_v
+    return
 
 
 # ---- the run -------------------------------------------------------------------------------
 @njit(RUN_SIG, cache=True)
 def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v, SI, SF,
-               stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
+               stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign, W, dirs,
                t0, tf, ttol, h_fixed, rtol, atol, max_step, first_step,
                rec_idx, rec_every, rec_dec, max_events):
+    """Run from the state in the arguments until the end, a failure, ``max_events`` events
+    or a buffer that must grow; ``SI[_STATUS]`` says which (OK, PAUSED, GROW or a failure
+    code). Every array belongs to the caller and is used here through a view without a
+    reference count (kernels.strip): numba's reference counting is an atomic operation on
+    each array a call or a tuple passes, about 400 per controller cycle on the paper's
+    diagram, which cost more than the diagram's own arithmetic."""
+    C = (_strip(C[0]), _strip(C[1]), _strip(C[2]), _strip(C[3]), _strip(C[4]),
+         _strip(C[5]), _strip(C[6]))
+    H = (_strip(H[0]), _strip(H[1]), _strip(H[2]), _strip(H[3]), _strip(H[4]))
+    P, x, z, sig = _strip(P), _strip(x), _strip(z), _strip(sig)
+    rec_t, rec_v, SI, SF, stats = _strip(rec_t), _strip(rec_v), _strip(SI), _strip(SF), \
+        _strip(stats)
+    ck, cnext, per, off = _strip(ck), _strip(cnext), _strip(per), _strip(off)
+    bq, bqh, bqt, lb_delay = _strip(bq), _strip(bqh), _strip(bqt), _strip(lb_delay)
+    dl_last, zc_sign, dirs, rec_idx = _strip(dl_last), _strip(zc_sign), _strip(dirs), \
+        _strip(rec_idx)
+    K, ynew, tmp, fb = _strip(W[0]), _strip(W[1]), _strip(W[2]), _strip(W[3])
+    Q, xa, xq, g = _strip(W[4]), _strip(W[5]), _strip(W[6]), _strip(W[7])
+    gq, sg, zb = _strip(W[8]), _strip(W[9]), _strip(W[10])
+    node1, node2 = _strip(W[11]), _strip(W[12])
     LINES = C[1]
     FN = (f0, f1, f2, f3, f4, f5, f6, f7)
     _pass_init = FN[0]
@@ -730,23 +763,6 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
     GRID_ONLY = C[0][7]
     REC_MODE = C[0][8]
     n = x.size
-    K = np.zeros((NSTAGES + 1, n))
-    ynew = np.zeros(n)
-    tmp = np.zeros(n)
-    fb = np.zeros(n)
-    Q = np.zeros((n, 4))
-    xa = np.zeros(n)
-    xq = np.zeros(n)
-    g = np.zeros(N_ZC)
-    gq = np.zeros(N_ZC)
-    sg = np.zeros(N_ZC)
-    dirs = np.zeros(N_ZC, dtype=np.int64)
-    zb = np.zeros(z.size)
-    mx = 1
-    for l in range(N_LINES):
-        mx = max(mx, LINES[l, 2])
-    node1 = np.zeros((N_LINES, mx))
-    node2 = np.zeros((N_LINES, mx))
     rec_on = rec_idx.size > 0
     events_done = 0
     t = SF[_T]
@@ -762,35 +778,41 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         start_ev = M != 0 and t_ev <= t + ttol and t_ev < tf - ttol
         if start_ev:
-            H, rec_t, rec_v = _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
+            _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
                                      cnext, per, off, bq, bqh, bqt, lb_delay, dl_last,
                                      zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
             if SI[_STATUS] == BREAK_OVERFLOW:
-                return H, rec_t, rec_v
+                return
         for l in range(N_LINES):
             if LINES[l, 0]:
-                H = _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
+                _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
                 if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                     SI[_STATUS] = BREAK_OVERFLOW
-                    return H, rec_t, rec_v
+                    return
         if not _after_point(FN, C, t, x, sig, H, dl_last):
             SI[_STATUS] = NONFINITE
             SF[_TFAIL] = t
-            return H, rec_t, rec_v
+            return
         if not start_ev:
-            rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
                                          rec_every, t0, ttol)
         SI[_COLD] = 1
         SI[_PHASE] = 1
         SI[_FIRSTSTEP] = 1
 
     while True:
+        if SI[_RESUME] == 0 and not _room(H, N_LINES, SI, rec_t, rec_on):
+            SF[_T] = t
+            SI[_STATUS] = GROW
+            return
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         executes = t_ev < tf - ttol
         t_target = t_ev if executes else tf
         if t_target > t:
             # -- _integrate_to --
-            if SI[_COLD]:
+            if SI[_RESUME]:     # back from growing a buffer in the middle of the steps
+                SI[_RESUME] = 0
+            elif SI[_COLD]:
                 SI[_FVALID] = 0
                 if METHOD == 2 and n:
                     _rhs(t, x, z, sig, P, H, _row(K, 0))
@@ -808,6 +830,11 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
             else:
                 stats[_S_CONT] += 1
             while t < t_target:
+                if not _room(H, N_LINES, SI, rec_t, rec_on):
+                    SF[_T] = t
+                    SI[_RESUME] = 1
+                    SI[_STATUS] = GROW
+                    return
                 a = t
                 b = _step(FN, C, t, x, t_target, K, ynew, tmp, SI, SF, h_fixed, rtol, atol,
                           max_step, z, sig, P, H, stats)
@@ -815,7 +842,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                     SI[_STATUS] = STEP_UNDERFLOW
                     SF[_TFAIL] = a
                     SF[_T] = a
-                    return H, rec_t, rec_v
+                    return
                 stats[_S_STEPS] += 1
                 for i in range(n):
                     xa[i] = x[i]
@@ -825,10 +852,20 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                     SI[_STATUS] = NONFINITE
                     SF[_TFAIL] = b
                     SF[_T] = b
-                    return H, rec_t, rec_v
+                    return
                 end_is_event = b >= t_target and t_target < tf
                 dense_ready = False
-                if NEED_STEP_PASS and not (GRID_ONLY and t0 + SI[_RK] * rec_every > b + ttol):
+                if (GRID_ONLY and end_is_event
+                        and t0 + SI[_RK] * rec_every >= b - ttol):
+                    # only a grid recorder, and its next point is this step's end, which is
+                    # an event: the event records it (post-event values) and nothing needs
+                    # the outputs or the dense output before (the interpreted engine passes
+                    # the outputs at b here and records nothing: same result, one pass and
+                    # one evaluation of f fewer per grid point)
+                    for l in range(N_LINES):
+                        _hist_prune(H, l, b)
+                elif NEED_STEP_PASS and not (GRID_ONLY and
+                                             t0 + SI[_RK] * rec_every > b + ttol):
                     _pass_cont(b, ynew, z, sig, P, H)
                     stats[_S_PASSES] += 1
                     if N_ZC:
@@ -899,13 +936,13 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                           zc_sign, z, sig, P, H, stats, gq)
                             stats[_S_ZC] += 1
                             if t_c < b:
-                                H, rec_t, rec_v = _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q,
+                                _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q,
                                                             False, z, sig, P, H, dl_last,
                                                             node1, node2, rec_idx, rec_t,
                                                             rec_v, SI, rec_dec, rec_every,
                                                             t0, ttol, tmp, stats)
                             else:
-                                H, rec_t, rec_v = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
+                                _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
                                                             end_is_event, z, sig, P, H,
                                                             dl_last, node1, node2, rec_idx,
                                                             rec_t, rec_v, SI, rec_dec,
@@ -923,7 +960,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                 SI[_STATUS] = NONFINITE
                                 SF[_TFAIL] = t
                                 SF[_T] = t
-                                return H, rec_t, rec_v
+                                return
                             if t_c == SF[_TLASTC]:
                                 SI[_NSAME] += 1
                             else:
@@ -933,7 +970,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                 SI[_STATUS] = CHATTER
                                 SF[_TFAIL] = t
                                 SF[_T] = t
-                                return H, rec_t, rec_v
+                                return
                             SI[_FVALID] = 0
                             if METHOD == 2:
                                 _rhs(t, x, z, sig, P, H, _row(K, 0))
@@ -945,7 +982,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                         if not dense_ready:
                             _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
                             dense_ready = True
-                    H, rec_t, rec_v = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
+                    _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
                                                 sig, P, H, dl_last, node1, node2, rec_idx,
                                                 rec_t, rec_v, SI, rec_dec, rec_every, t0,
                                                 ttol, tmp, stats)
@@ -955,7 +992,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                         SI[_STATUS] = NONFINITE
                         SF[_TFAIL] = b
                         SF[_T] = b
-                        return H, rec_t, rec_v
+                        return
                 for i in range(n):
                     x[i] = ynew[i]
                 t = b
@@ -987,25 +1024,25 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
             if not _after_point(FN, C, t, x, sig, H, dl_last):
                 SI[_STATUS] = NONFINITE
                 SF[_TFAIL] = t
-                return H, rec_t, rec_v
-            rec_t, rec_v = _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+                return
+            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
                                          rec_every, t0, ttol)
             SI[_COLD] = 1
             continue
-        H, rec_t, rec_v = _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
+        _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
                                  cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
                                  g, ttol, t0, rec_idx, rec_every, rec_dec)
         if SI[_STATUS] != OK:
-            return H, rec_t, rec_v
+            return
         events_done += 1
         if events_done >= max_events:
             SI[_STATUS] = PAUSED
-            return H, rec_t, rec_v
+            return
     t = tf
     SF[_T] = tf
     if rec_on and REC_MODE == 0 and (SI[_NREC] == 0 or rec_t[SI[_NREC] - 1] < tf):
         _pass_cont(tf, x, z, sig, P, H)
         stats[_S_PASSES] += 1
-        rec_t, rec_v = _take(tf, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+        _take(tf, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
     SI[_PHASE] = 2
-    return H, rec_t, rec_v
+    return

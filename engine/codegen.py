@@ -50,10 +50,18 @@ from .simulate import Result, Run, Stats
 METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
+INLINE_EVENTS = True
 #: glue functions longer than this many statements are split into helpers
 CHUNK = 24
 MAX_SOURCES = 62
-_FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes")
+#: first capacity of each history line (entries) and of the recording when the number of
+#: samples is not known beforehand; both double when full (_grow)
+HIST_CAP = 256
+REC_CAP = 4096
+#: the loop returns to Python after this many events (progress bar, Ctrl-C)
+CHUNK_EVENTS = 20_000
+_FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes",
+           "state_outputs")
 
 
 class Unsupported(Exception):
@@ -114,6 +122,7 @@ class _Gen:
         self.imports: dict[tuple[str, str], str] = {}   # (module, name) -> local name
         self.sources: list[str] = []
         self.kernels: list[dict[str, str | None]] = []  # per block: field -> local name
+        self.use_y: list[bool] = []                     # per block: derivatives take y
         self.modules: set[str] = set()
         self.inlined: set[str] = set()
         P_parts, self.poff = [], []
@@ -160,6 +169,7 @@ class _Gen:
                     names[f] = self.imports[key]
                     self.modules.add(mod)
             self.kernels.append(names)
+            self.use_y.append(bool(k.derivatives_use_outputs))
         self.P = np.concatenate(P_parts) if P_parts else np.zeros(0)
         self.hist_lines: dict[int, list[int]] = {}
         for li, (dl, _) in enumerate(run.lines):
@@ -173,17 +183,35 @@ class _Gen:
         u = "".join(_sl("sig", s) + ", " for s in cb.in_src)
         u = f"({u})" if cb.in_src else "()"
         p0, p1 = self.poff[bi]
-        return f"t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {u}, P[{p0}:{p1}]"
+        return f"t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {u}, _V(P, {p0}, {p1})"
 
-    def out_call(self, bi: int, xname="x", inline=False) -> str:
+    def y(self, bi: int) -> str:
         cb = self.m.blocks[bi]
+        y = "".join(_sl("sig", s) + ", " for s in cb.out)
+        return f"({y})" if cb.out else "()"
+
+    def state_only(self, bi: int, call) -> bool:
+        """Whether ``call`` writes only outputs declared with depends_on=() and the block
+        has a ``state_outputs`` kernel for them."""
+        if call is None or self.kernels[bi]["state_outputs"] is None:
+            return False
+        outs = self.m.blocks[bi].block.outputs_
+        return all(outs[j].depends_on == () for j, _ in call[4])
+
+    def out_call(self, bi: int, xname="x", inline=False, call=None) -> str:
+        cb = self.m.blocks[bi]
+        if self.state_only(bi, call):
+            fn = self.kernels[bi]["state_outputs"]
+            fn = self.inline(fn) if inline else fn
+            p0, p1 = self.poff[bi]
+            return (f"{fn}(t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, _V(P, {p0}, {p1}), "
+                    f"{self.y(bi)})")
         fn = self.kernels[bi]["outputs"]
         if fn is None:
             return ""
         if inline:
             fn = self.inline(fn)
-        y = "".join(_sl("sig", s) + ", " for s in cb.out)
-        y = f"({y})" if cb.out else "()"
+        y = self.y(bi)
         extra = ""
         if cb.block.history_inputs:
             lines = self.hist_lines.get(bi, [])
@@ -256,7 +284,7 @@ class _Gen:
             bi = c[0]
             if fresh and bi in self.zc:
                 body.append(self.select_fresh(bi))
-            body.append(self.out_call(bi, xname, inline))
+            body.append(self.out_call(bi, xname, inline, c))
         return body
 
     def generate(self) -> str:
@@ -272,13 +300,19 @@ class _Gen:
         # faster than linearly: 99 blocks took 69 s, 300 blocks 782 s; benchmarks/scaling.py)
         inline = len(run.rhs_calls) + len(run.deriv) <= INLINE_MAX_CALLS
         body = self.calls_body(run.rhs_calls, xname="y", inline=inline)
+        full = {c[0] for c in run.rhs_calls if not self.state_only(c[0], c)}
         for bi, _, _, _, xs, _ in run.deriv:
             fn = self.kernels[bi]["derivatives"]
             if fn is None:
                 raise Unsupported(f"block '{m.blocks[bi].name}' has continuous state but no "
                                   "derivatives kernel")
             fn = self.inline(fn) if inline else fn
-            body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})")
+            if self.use_y[bi]:
+                if bi not in full:      # its outputs are not in the pass: compute them
+                    body.append(self.out_call(bi, "y", inline))
+                body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})")
+            else:
+                body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})")
         self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs in run.zc_blocks:
@@ -323,7 +357,7 @@ class _Gen:
             bi = c[0]
             cm = need_mask[bi]
             rn = bi in rec_need
-            call = self.out_call(bi)
+            call = self.out_call(bi, inline=INLINE_EVENTS, call=c)
             if not call or (not cm and not rn):
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
@@ -514,7 +548,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     # histories
     L = len(run.lines)
     width = 4 * max([dl.size for dl, _ in run.lines] or [1])
-    cap = 256
+    cap = HIST_CAP
     H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
          np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
          np.zeros((max(L, 1), 2)))
@@ -557,11 +591,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         pr = dict(((k, p) for k, p, _ in run.sources)).get(tuple(rec.on), 1.0)
         ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
     else:
-        ncap = 4096
-    ncap = max(16, ncap // max(rec.decimate, 1) + 4)
+        ncap = REC_CAP
+    # (the "every" grid and a clock's ticks fit from the start; cloop.ROOM is kept free)
+    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * cloop.ROOM)
     rec_t = np.zeros(ncap)
     rec_v = np.zeros((ncap, rec_idx.size))
-    SI = np.zeros(9, dtype=np.int64)
+    SI = np.zeros(cloop.N_SI, dtype=np.int64)
     SF = np.zeros(4)
     SF[0] = t0
     SF[2] = np.nan
@@ -574,21 +609,35 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     h_fixed = min(h_fixed, max_step)
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
+    # the solver's work arrays (cloop.W_TYPE), kept across pauses
+    n, nz = m.n_x, run.n_zc
+    mx = max([dl.size for dl, _ in run.lines] or [1])
+    W = (np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+         np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
+         np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)), np.zeros((max(L, 1), mx)))
+    dirs = np.zeros(nz, dtype=np.int64)
     status, error = "ok", None
-    chunk = 20000
+    chunk = CHUNK_EVENTS
     last_progress = _time.monotonic()
     if progress is not None:
         progress(t0, tf)
     try:
         while True:
-            H, rec_t, rec_v = cloop.run_kernel(
+            cloop.run_kernel(
                 mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-                mod._select_crossed, mod._event_calls, mod._event_updates, plan.C, P, x, z, sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh,
-                bqt, lb, dl_last, zc_sign, t0, tf, ttol, h_fixed, float(s["rtol"]),
+                mod._select_crossed, mod._event_calls, mod._event_updates, plan.C, P, x, z,
+                sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh, bqt, lb,
+                dl_last, zc_sign, W, dirs, t0, tf, ttol, h_fixed, float(s["rtol"]),
                 float(s["atol"]), max_step, first_step, rec_idx, every,
                 int(max(rec.decimate, 1)), chunk)
-            code = int(SI[7])
-            if code == 4:           # paused: report progress, then go on
+            code = int(SI[cloop._STATUS])
+            if SI[cloop._OVERFLOW]:
+                raise RuntimeError("internal: the recording buffer overflowed")
+            if code == cloop.GROW:  # a history line or the recording is full: double it
+                SI[cloop._STATUS] = 0
+                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(SI[cloop._NREC]), L)
+                continue
+            if code == cloop.PAUSED:  # report progress, then go on
                 SI[7] = 0
                 if progress is not None and _time.monotonic() - last_progress > 0.1:
                     progress(float(SF[0]), tf)
@@ -619,6 +668,25 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
                           "engine": "compiled"},
                   context=dict(m.context))
+
+
+def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
+    """Double what is short of room (cloop._room): the history arrays, keeping their
+    entries, or the recording buffers, keeping the samples taken."""
+    from . import cloop
+    t0, t1, vals, meta, fmeta = H
+    cap = t0.shape[1]
+    if n_lines and (cap - meta[:n_lines, 1]).min() < cloop.ROOM:
+        nt0, nt1 = np.zeros((t0.shape[0], 2 * cap)), np.zeros((t0.shape[0], 2 * cap))
+        nv = np.zeros((t0.shape[0], 2 * cap, vals.shape[2]))
+        nt0[:, :cap], nt1[:, :cap], nv[:, :cap] = t0, t1, vals
+        H = (nt0, nt1, nv, meta, fmeta)
+    if rec_t.size - nrec < cloop.ROOM:
+        ncap = 2 * rec_t.size + 16
+        nt, nv = np.zeros(ncap), np.zeros((ncap, rec_v.shape[1]))
+        nt[:nrec], nv[:nrec] = rec_t[:nrec], rec_v[:nrec]
+        rec_t, rec_v = nt, nv
+    return H, rec_t, rec_v
 
 
 def _failure(run: Run, code: int, t: float, x, z, sig, method: str) -> SimulationError:

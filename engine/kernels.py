@@ -20,7 +20,15 @@ flat parameter array (below):
     arguments, ``H`` (the engine's histories) and ``lines`` (a tuple of ints, one history per
     declared history input), and reads the past with :func:`history_at`.
 ``derivatives(t, x, z, u, p, dx)``
-    write dx/dt into ``dx`` (same size as ``x``).
+    write dx/dt into ``dx`` (same size as ``x``). With ``derivatives_use_outputs=True`` the
+    signature is ``derivatives(t, x, z, u, p, y, dx)``: ``y`` holds the block's outputs
+    computed from the same ``t, x, u`` (a motor's acceleration is its output and its
+    state's derivative: computed once).
+``state_outputs(t, x, z, p, y)`` (optional)
+    write only the outputs declared with ``depends_on=()``. A block in a loop that its
+    state breaks (a motor driving the friction that acts on it) is called twice per pass:
+    once for its state outputs, once for the rest when its inputs are known; the first call
+    uses this part, so the outputs that need the inputs are computed once.
 ``update(t, x, z, u, p, fired)``
     at an activation, change ``x`` and ``z`` in place (read everything you need before you
     write). ``fired`` is a tuple of booleans, one per event input (``()`` when inherited).
@@ -61,6 +69,10 @@ class Kernel:
     update: Callable | None = None
     zero_crossings: Callable | None = None
     select_modes: Callable | None = None
+    #: the outputs with ``depends_on=()`` alone, ``(t, x, z, p, y)`` (see above)
+    state_outputs: Callable | None = None
+    #: ``derivatives`` takes the block's outputs: ``(t, x, z, u, p, y, dx)``
+    derivatives_use_outputs: bool = False
     #: generated source defining the functions (for blocks whose code depends on their
     #: parameters, such as expressions): then the fields above hold the *names* (str) of
     #: functions defined in ``source``, which is compiled into the diagram's module
@@ -220,5 +232,25 @@ def row(typingctx, arr, i):
         itemsize = context.get_constant(_types.intp, 8)
         populate_array(out, data=builder.gep(a.data, [builder.mul(k, shape[1])]),
                        shape=[shape[1]], strides=[itemsize], itemsize=itemsize, meminfo=None)
+        return out._getvalue()
+    return sig, codegen
+
+
+@_intrinsic
+def strip(typingctx, arr):
+    """``arr`` itself (same data, shape and strides) without its reference to the memory's
+    owner: numba's reference counting skips it (no atomic operation when it is passed to a
+    call or put in a tuple). Only for arrays that the caller keeps alive for as long as the
+    view is used (engine/cloop.py: every array of the loop belongs to its Python caller)."""
+    from numba.np.arrayobj import make_array, populate_array
+    if not isinstance(arr, _types.Array):
+        return None
+    sig = arr(arr)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(arr)(context, builder, args[0])
+        out = make_array(arr)(context, builder)
+        populate_array(out, data=a.data, shape=a.shape, strides=a.strides,
+                       itemsize=a.itemsize, meminfo=None)
         return out._getvalue()
     return sig, codegen

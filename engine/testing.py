@@ -107,8 +107,23 @@ def kernel_derivatives(blk, x, *u, t=0.0, z=None):
     x = np.array(x, dtype=float)
     z = np.zeros(0) if z is None else np.array(z, dtype=float)
     dx = np.zeros(x.size)
-    jit_kernel(k.derivatives)(float(t), x, z, _u(u), p, dx)
+    if k.derivatives_use_outputs:       # the engine computes the outputs first
+        y = tuple(kernel_outputs(blk, *u, t=t, x=x, z=z))
+        jit_kernel(k.derivatives)(float(t), x, z, _u(u), p, y, dx)
+    else:
+        jit_kernel(k.derivatives)(float(t), x, z, _u(u), p, dx)
     return dx
+
+
+def kernel_state_outputs(blk, t=0.0, x=None, z=None):
+    """The compiled ``state_outputs``: the output arrays, NaN where it must not write (the
+    ports that depend on an input)."""
+    k, p = kernel_of(blk)
+    x = np.zeros(0) if x is None else np.array(x, dtype=float)
+    z = np.zeros(0) if z is None else np.array(z, dtype=float)
+    y = tuple(np.full(blk.sizes[o.name], np.nan) for o in blk.outputs_)
+    jit_kernel(k.state_outputs)(float(t), x, z, p, y)
+    return list(y)
 
 
 def kernel_update(blk, x, z, *u, t=0.0, fired=()):

@@ -118,6 +118,47 @@ def test_zero_crossings_delays_and_recording(method, record):
     assert rc.stats.zero_crossings >= 4            # the integrator hits both limits
 
 
+@pytest.mark.parametrize("method", ["RK4", "RK45"])
+def test_buffers_that_grow_and_pauses_give_the_same_run(method, monkeypatch):
+    """The loop allocates nothing: a full history line or recording returns to Python,
+    which doubles it and resumes (in the middle of the steps, too), and the loop pauses every
+    CHUNK_EVENTS events. Tiny buffers and a pause every 3 events must give the very same
+    run as the defaults (the same arithmetic: exact equality)."""
+    text = PLANT.replace("METHOD", method) + ("record:\n  signals: {x: integ.y, d: delay.y, "
+                                              "c: cdel.y, y: lag.y}\n")
+    m = model_of(text)
+    ref = codegen.simulate_compiled(m)
+    calls, grown = [], []
+    from engine import cloop
+    real_run, real_grow = cloop.run_kernel, codegen._grow
+
+    def counting(*a):
+        calls.append(1)
+        return real_run(*a)
+
+    def growing(H, rec_t, rec_v, nrec, n_lines):
+        out = real_grow(H, rec_t, rec_v, nrec, n_lines)
+        grown.append(("hist" if out[0][0].shape != H[0].shape else "") +
+                     ("rec" if out[1].size != rec_t.size else ""))
+        return out
+    monkeypatch.setattr(codegen, "HIST_CAP", 16)
+    monkeypatch.setattr(codegen, "REC_CAP", 16)
+    monkeypatch.setattr(codegen, "CHUNK_EVENTS", 3)
+    monkeypatch.setattr(cloop, "run_kernel", counting)
+    monkeypatch.setattr(codegen, "_grow", growing)
+    got = codegen.simulate_compiled(m)
+    assert any("hist" in g for g in grown) and sum("rec" in g for g in grown) >= 5, grown
+    assert len(calls) >= 300 // 3        # (a growth restarts the count of 3 events)
+    assert got.status == ref.status == "ok"
+    np.testing.assert_array_equal(got.t, ref.t)
+    for k in ref.keys():
+        np.testing.assert_array_equal(got[k], ref[k], err_msg=k)
+    assert got.stats.steps == ref.stats.steps
+    assert got.stats.rhs_evaluations == ref.stats.rhs_evaluations
+    assert got.stats.zero_crossings == ref.stats.zero_crossings >= 4
+    assert ref.t.size > 1000             # the recording grew from 16 several times
+
+
 def test_breakpoints_of_a_delayed_jump_feeding_the_plant():
     text = """
     blocksim: 1

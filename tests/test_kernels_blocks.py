@@ -25,7 +25,7 @@ from engine.history import History
 from engine.kernels import Kernel, history_at, history_span
 from engine.registry import classes_in
 from engine.testing import (instantiate, jit_kernel, kernel_derivatives, kernel_of,
-                            kernel_outputs, kernel_update)
+                            kernel_outputs, kernel_state_outputs, kernel_update)
 
 TOL = dict(rtol=1e-12, atol=1e-14)
 E = np.zeros(0)
@@ -51,6 +51,16 @@ def check_outputs(blk, p, *u, t=0.0, x=None, z=None):
     for g, r, o in zip(got, ref, blk.outputs_):
         r = np.broadcast_to(np.asarray(r, dtype=float).reshape(-1), (blk.sizes[o.name],))
         np.testing.assert_allclose(g, r, **TOL)
+    k, _ = kernel_of(blk)
+    if k.state_outputs is not None:     # the state ports alone, and nothing else
+        so = kernel_state_outputs(blk, t=t, x=xv, z=zv)
+        for s, r, o in zip(so, ref, blk.outputs_):
+            if o.depends_on == ():
+                r = np.broadcast_to(np.asarray(r, dtype=float).reshape(-1),
+                                    (blk.sizes[o.name],))
+                np.testing.assert_allclose(s, r, **TOL)
+            else:
+                assert np.isnan(s).all(), f"state_outputs wrote {o.name}"
     return got
 
 
