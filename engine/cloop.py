@@ -55,6 +55,25 @@ RUN_SIG = types.void(
 #: whose buffer is sized for the whole run; an event appends one and records two)
 ROOM = 8
 
+
+
+# the generated functions of a diagram without zero crossings or updates (engine/codegen.py
+# uses these instead of compiling empty ones for each diagram)
+@njit(SIG_SURF, cache=True)
+def none_surf(t, x, z, sig, P, H, g):
+    pass
+
+
+@njit(SIG_SELECT, cache=True)
+def none_select(t, x, z, sig, P, H, dirs):
+    pass
+
+
+@njit(SIG_EVENT_UPDATES, cache=True)
+def none_updates(M, t, x, z, sig, P, H):
+    return False
+
+
 # SI slots
 (_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP, _RESUME,
  _OVERFLOW) = range(11)

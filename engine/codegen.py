@@ -109,6 +109,11 @@ def _arr(a) -> str:
     return f"np.array({np.asarray(a, float).tolist()!r}, dtype=np.float64)"
 
 
+#: the empty generated functions, compiled once in engine.cloop
+_NONE = {"SIG_SURF": "none_surf", "SIG_SELECT": "none_select",
+         "SIG_EVENT_UPDATES": "none_updates"}
+
+
 def _sl(name: str, s: slice) -> str:
     """A view of a float64 array: engine.kernels.view, without reference counting."""
     return f"_V({name}, {s.start}, {s.stop})"
@@ -232,6 +237,11 @@ class _Gen:
         linearly with a function's size (benchmarks/scaling.py), so bounded pieces keep a
         large diagram's compile time proportional to its size."""
         body = [b for b in body if b]
+        name, params = header.split("(", 1)
+        none = _NONE.get(sig)
+        if none is not None and len(body) <= (1 if ret else 0):
+            self.lines += [f"{name} = {none}", "", ""]  # compiled once, in engine.cloop
+            return
         flag = ret is not None
         if flag:
             assert body and body[0] == f"{ret} = False"
@@ -242,7 +252,6 @@ class _Gen:
                 stmts[-1].append(b)
             else:
                 stmts.append([b])
-        name, params = header.split("(", 1)
         params = params.rstrip(")")
         if len(stmts) > CHUNK:
             calls = []
@@ -290,8 +299,12 @@ class _Gen:
     def generate(self) -> str:
         run, m = self.run, self.m
         sig = "(t, x, z, sig, P, H)"
-        self.fn(f"_pass_init{sig}", self.calls_body(run.init_calls, fresh=True))
-        self.fn(f"_pass_cont{sig}", self.calls_body(run.cont_calls))
+        init, cont = self.calls_body(run.init_calls, fresh=True), self.calls_body(run.cont_calls)
+        self.fn(f"_pass_cont{sig}", cont)
+        if init == cont:    # (no modes to choose, no held outputs): one function less
+            self.lines += ["_pass_init = _pass_cont", "", ""]
+        else:
+            self.fn(f"_pass_init{sig}", init)
         if run.zc_blocks:
             self.fn(f"_pass_cont_fresh{sig}", self.calls_body(run.cont_calls, fresh=True))
         else:       # no modes to choose: the same pass (one function less to compile)
@@ -452,7 +465,8 @@ def generate(model: Model, final_time: float | None = None) -> Plan:
             "import math", "import numpy as np", "from numba import njit",
             "from engine.kernels import bc, history_at, history_span, jitted, view as _V",
             "from engine.cloop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT, "
-            "SIG_EVENT_CALLS,", "                          SIG_EVENT_UPDATES)", ""]
+            "SIG_EVENT_CALLS,", "                          SIG_EVENT_UPDATES, none_surf, "
+            "none_select, none_updates)", ""]
     for (mod, name), local in g.imports.items():
         if mod == "<src>":
             continue
