@@ -87,6 +87,9 @@ def register(sub, add_set) -> None:
                        help="send the runs to this Dask scheduler")
     where.add_argument("--dask-local", type=_positive_int, metavar="N",
                        help="start a Dask LocalCluster of N workers on this machine")
+    s.add_argument("--engine", choices=("auto", "compiled", "interpreted"), default="auto",
+                   help="as blocksim run --engine (default auto); not part of the study: "
+                        "a study resumed on the other engine keeps its finished runs")
     s.add_argument("--overwrite", action="store_true",
                    help="discard the results of a different study in DIR")
     s.add_argument("--retry-failed", action="store_true",
@@ -166,7 +169,7 @@ def cmd_sweep(args) -> int:
     out = Path(args.out or study.out or Path("runs") / study.name)
     backend = make_backend(args.workers, args.scheduler, args.dask_local)
     rep = run_study(study, out, backend, overwrite=args.overwrite,
-                    retry_failed=args.retry_failed)
+                    retry_failed=args.retry_failed, engine=args.engine)
     df = rep.table
     n_ok = int((df["status"] == "ok").sum())
     n_failed = int((df["status"] == "failed").sum())

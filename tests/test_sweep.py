@@ -182,6 +182,23 @@ def test_resume_from_the_command_line_and_a_changed_study(growth, tmp_path, caps
 
 
 # -- random designs ------------------------------------------------------------------------
+def test_sweep_engine_option_runs_each_engine_with_the_same_metrics(growth, tmp_path,
+                                                                    capsys):
+    tables = {}
+    for engine in ("interpreted", "compiled"):
+        out = tmp_path / engine
+        code, _, err = run_cli(capsys, "sweep", growth, "--grid", "a=-1,0.5", "--metric",
+                               "x_end=final(x)", "--metric", "xd_end=final(xd)",
+                               "--workers", "1", "--engine", engine, "--out", out)
+        assert code == 0, err
+        tables[engine] = pd.read_csv(out / "runs.csv")
+        assert (tables[engine]["engine"] == engine).all()
+    a, b = tables["interpreted"], tables["compiled"]
+    np.testing.assert_allclose(b["x_end"], a["x_end"], rtol=1e-9)
+    np.testing.assert_allclose(b["xd_end"], a["xd_end"], rtol=1e-9)
+    np.testing.assert_allclose(a["x_end"], np.exp(np.array([-1.0, 0.5])), rtol=1e-6)
+
+
 def test_random_parameters_come_from_the_seed(growth, tmp_path):
     dists = (parse_dist("a", "normal(0.5, 0.2)"), parse_dist("x0", "uniform(1, 3)"))
     s = Study(str(growth), grid=(parse_values("T", "0.1,0.2"),), dists=dists, samples=4,

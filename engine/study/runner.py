@@ -92,7 +92,7 @@ def _hms(s: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
-def prepare(study: Study):
+def prepare(study: Study, engine: str = "auto"):
     """Check the study and compile its base diagram once; returns (model, payload)."""
     from ..compile import compile_diagram
     from .metrics import check_metrics
@@ -100,23 +100,25 @@ def prepare(study: Study):
     model = compile_diagram(study.load_diagram())
     check_metrics(study.metrics, model)
     payload = Payload(study.hash(), study.load_diagram(), tuple(study.metrics),
-                      study.keep_signals, study.every)
+                      study.keep_signals, study.every, engine)
     return model, payload
 
 
 def run_study(study: Study, out_dir, backend=None, *, overwrite: bool = False,
               retry_failed: bool = False, progress: Callable[[int, int], None] | None = None,
-              only=None, table_every: float = 2.0) -> Report:
+              only=None, table_every: float = 2.0, engine: str = "auto") -> Report:
     """Run the study's missing runs into ``out_dir`` (see the module docstring).
 
     ``backend``: from :mod:`engine.study.backends` (default: a process per local core);
     ``progress(done, failed)`` is called after each finished run (default: the TTY bar);
-    ``only``: run indices to consider (the others are left for later).
+    ``only``: run indices to consider (the others are left for later);
+    ``engine``: as ``blocksim run --engine`` (``auto``: compiled when the runs are long
+    enough, one compiled module shared by every run).
     """
     from .backends import make_backend
 
     wall0 = time.perf_counter()
-    _, payload = prepare(study)
+    _, payload = prepare(study, engine)
     backend = backend if backend is not None else make_backend()
     store = Store(out_dir, study)
     store.open(overwrite=overwrite, retry_failed=retry_failed)

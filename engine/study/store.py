@@ -113,7 +113,8 @@ class Store:
         row.update({m: _clean(float(result["metrics"][m])) for m in self.metrics})
         row.update(status=result["status"], error=result["error"],
                    wall_time=float(result["wall_time"]),
-                   compile_time=float(result["compile_time"]), t_end=_clean(result["t_end"]))
+                   compile_time=float(result["compile_time"]), t_end=_clean(result["t_end"]),
+                   engine=str(result.get("engine", "")))
         if "signals" in result:
             from ..results import write_npz
             sig_dir = self.dir / "signals"
@@ -132,7 +133,7 @@ class Store:
     def frame(self):
         import pandas as pd
         cols = ["run"] + (["sample"] if self.study.dists else []) + self.params + \
-            self.metrics + ["status", "error", "wall_time", "compile_time", "t_end"]
+            self.metrics + ["status", "error", "wall_time", "compile_time", "t_end", "engine"]
         rows = [self.rows[k] for k in sorted(self.rows)]
         df = pd.DataFrame(rows, columns=cols)
         for c in self.metrics + ["t_end"]:

@@ -29,6 +29,9 @@ class Payload:
     metrics: tuple[tuple[str, str], ...]
     keep_signals: bool
     every: float | None
+    #: the engine of every run (``blocksim run --engine``); not part of the study's hash:
+    #: both engines give the same results to their stated tolerance
+    engine: str = "auto"
 
 
 class _WorkerState:
@@ -94,7 +97,9 @@ def warm_up(payload: Packed) -> float:
 
 
 def pack(payload: Payload) -> Packed:
-    return Packed(payload.key, pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+    # (a worker keeps one state per key: the same study on the other engine is another one)
+    return Packed(f"{payload.key}:{payload.engine}",
+                  pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
 
 
 def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]:
@@ -109,15 +114,16 @@ def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]
     p = st.p
     wall0 = time.perf_counter()
     row: dict[str, Any] = {"run": index, "status": "ok", "error": None, "compile_time": 0.0,
-                           "t_end": float("nan")}
+                           "t_end": float("nan"), "engine": ""}
     metrics = {name: float("nan") for name, _ in p.metrics}
     signals = None
     try:
         model, row["compile_time"] = st.model(params)
         # auto: long runs on the compiled engine; parameters are data, so every run of the
         # study reuses one compiled module (from the disk cache in each worker process)
-        res = simulate(model, engine="auto")
+        res = simulate(model, engine=p.engine)
         row["t_end"] = float(res.t_end)
+        row["engine"] = str(res.solver.get("engine", ""))
         if res.status == "interrupted":
             row["status"] = "interrupted"
         elif res.error is not None:
