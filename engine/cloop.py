@@ -141,25 +141,31 @@ def _room(H, n_lines, SI, rec_t, rec_on):
 
 
 @njit(cache=True, inline='always')
-def _hist_slot(H, l):
-    """The next free entry of line ``l`` (_room keeps one free)."""
+def _hist_slot(H, l, SI):
+    """The next free entry of line ``l``, or -1 (and SI[_OVERFLOW] set) when there is none:
+    not reached, _room keeps ROOM free, but a write past the arrays would corrupt memory."""
     t0, t1, vals, meta, fmeta = H
     n = meta[l, 1]
     if n < t0.shape[1]:
         return n
-    _hist_compact(H, l)        # (not reached: _room ran before)
-    return meta[l, 1]
+    if meta[l, 0] > 0:
+        _hist_compact(H, l)
+        return meta[l, 1]
+    SI[_OVERFLOW] = 2
+    return -1
 
 
 @njit(cache=True, inline='always')
-def _hist_append_value(H, l, t, sig, src, size):
+def _hist_append_value(H, l, t, sig, src, size, SI):
     t0, t1, vals, meta, fmeta = H
     n = meta[l, 1]
     if n > 0 and t0[l, n - 1] == t:        # same instant: the later value wins
         for j in range(size):
             vals[l, n - 1, j] = sig[src + j]
         return
-    i = _hist_slot(H, l)
+    i = _hist_slot(H, l, SI)
+    if i < 0:
+        return
     for j in range(size):
         vals[l, i, j] = sig[src + j]
     t0[l, i] = t
@@ -167,8 +173,10 @@ def _hist_append_value(H, l, t, sig, src, size):
 
 
 @njit(cache=True)
-def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size):
-    i = _hist_slot(H, l)
+def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size, SI):
+    i = _hist_slot(H, l, SI)
+    if i < 0:
+        return
     t0, t1, vals, meta, fmeta = H
     for j in range(size):
         vals[l, i, j] = v0[j]
@@ -668,7 +676,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
                 sz = LINES[l, 2]
                 src = LINES[l, 1]
                 _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
-                                         sig[src:src + sz], sz)
+                                         sig[src:src + sz], sz, SI)
                 for j in range(sz):
                     dl_last[l, j] = sig[src + j]
     if rec_idx.size and not end_is_event:
@@ -721,7 +729,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
         stats[_S_PASSES] += 1
     for l in range(N_LINES):
         if LINES[l, 0] and (M & LINES[l, 3]) != 0:
-            _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
+            _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], SI)
             if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                 SI[_STATUS] = BREAK_OVERFLOW
                 return
@@ -804,7 +812,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                 return
         for l in range(N_LINES):
             if LINES[l, 0]:
-                _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2])
+                _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], SI)
                 if not _push_break(l, t, bq, bqh, bqt, lb_delay):
                     SI[_STATUS] = BREAK_OVERFLOW
                     return

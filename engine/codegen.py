@@ -645,8 +645,9 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                 float(s["atol"]), max_step, first_step, rec_idx, every,
                 int(max(rec.decimate, 1)), chunk)
             code = int(SI[cloop._STATUS])
-            if SI[cloop._OVERFLOW]:
-                raise RuntimeError("internal: the recording buffer overflowed")
+            if SI[cloop._OVERFLOW]:     # (never seen; run_model reruns it interpreted)
+                raise RuntimeError("internal: a " + ("recording" if SI[cloop._OVERFLOW] == 1
+                                                     else "history") + " buffer overflowed")
             if code == cloop.GROW:  # a history line or the recording is full: double it
                 SI[cloop._STATUS] = 0
                 H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(SI[cloop._NREC]), L)
