@@ -28,6 +28,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -76,8 +77,12 @@ print("JSON" + json.dumps({{"first_s": t_first, "warm_s": t_warm, "events": r.st
 
 def measure(n_blocks: int, cycles: int, decimate: int) -> dict:
     text = diagram(n_blocks, cycles * 1e-3, decimate)
-    out = subprocess.run([sys.executable, "-c", _CHILD.format(root=str(ROOT), text=text)],
-                         capture_output=True, text=True, env=dict(os.environ))
+    # an empty kernel cache of its own: the first run compiles the structure (compile_s), so
+    # what an earlier run or benchmark left in ~/.cache/blocksim does not hide that time
+    with tempfile.TemporaryDirectory() as cache:
+        out = subprocess.run([sys.executable, "-c", _CHILD.format(root=str(ROOT), text=text)],
+                             capture_output=True, text=True,
+                             env=dict(os.environ, BLOCKSIM_CACHE_DIR=cache))
     if out.returncode:
         raise SystemExit(out.stderr[-2000:])
     line = [ln for ln in out.stdout.splitlines() if ln.startswith("JSON")][-1]

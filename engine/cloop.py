@@ -9,7 +9,9 @@ updates), passed as numba first-class functions so that this module is compiled 
 cached by numba for every diagram, and the structural numbers (``C``: sizes, the solver's
 tableau, the recording mode, the delay lines). Scalars of a run that survive a pause (the loop
 returns to Python every so many events, for the progress bar and Ctrl-C) live in the arrays
-``SF`` (floats) and ``SI`` (ints).
+``SF`` (floats) and ``SI`` (ints). Every array belongs to the caller, the solver's work arrays
+too, and is used here without its reference count (``run_kernel``): the loop allocates
+nothing, and returns with status GROW when a history line or the recording needs more room.
 """
 import math
 import warnings

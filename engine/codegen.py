@@ -50,6 +50,8 @@ from .simulate import Result, Run, Stats
 METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
+#: the event's pass inlines its kernels too (the paper's diagram: 1.5 s more compile, its
+#: warm run 2.6x instead of 3.0-3.4x the hand-written loop; docs/performance.md)
 INLINE_EVENTS = True
 #: glue functions longer than this many statements are split into helpers
 CHUNK = 24
