@@ -159,6 +159,30 @@ def test_buffers_that_grow_and_pauses_give_the_same_run(method, monkeypatch):
     assert ref.t.size > 1000             # the recording grew from 16 several times
 
 
+@pytest.mark.parametrize("loop", [False, True])
+def test_a_motor_in_and_out_of_the_derivatives_cone(loop):
+    """The motor's derivatives take its outputs (derivatives_use_outputs): with the friction
+    loop its outputs are in the derivatives' pass (the first call through state_outputs);
+    driven by constants they are not, and the pass computes them for the derivatives."""
+    text = """
+    blocksim: 1
+    blocks:
+      U:      {type: constant, value: 3}
+      Q:      {type: constant, value: -0.02}
+      motor:  {type: dc_motor}
+      tissue: {type: tissue_friction}
+    links:
+      - U.y -> motor.U
+      - LINK
+      - motor.qd -> tissue.qd
+    solver: {method: RK4, step: 1e-3, final_time: 2}
+    record: {signals: {q: motor.q, qdd: motor.qdd, Q: tissue.Q}}
+    """.replace("LINK", "tissue.Q -> motor.Q_ext" if loop else "Q.y -> motor.Q_ext")
+    ri, rc = both(model_of(text))
+    assert_same(ri, rc)
+    assert np.ptp(rc["q"]) > 0.04 and np.ptp(rc["qdd"]) > 0.01     # it turns
+
+
 def test_breakpoints_of_a_delayed_jump_feeding_the_plant():
     text = """
     blocksim: 1
