@@ -42,7 +42,7 @@ sys.path.insert(0, str(ROOT))
 @njit(cache=False)
 def _derivs(t, x, U, qdd_des_unused, P):
     (A, w, LM, I, Cid, nu, S, R, L, Th, b, K, m, g, Aw, Bw, Cw, Dw) = P
-    qM, qdM, qS, qdS, Qe, eI = x[0], x[1], x[2], x[3], x[4], x[5]
+    qM, qdM, qS, qdS, Qe = x[0], x[1], x[2], x[3], x[4]     # (x[5]: e_I, integrated only)
     qN = A * math.sin(w * t)
     qdN = A * w * math.cos(w * t)
     qddN = -A * w * w * math.sin(w * t)

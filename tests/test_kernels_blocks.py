@@ -5,7 +5,6 @@ expression-based friction_expr), control and rfpt: its kernels, jitted with numb
 what the interpreted callbacks compute (to 1e-12 relative), for several parameter sets, random
 inputs and states, size-1 broadcasting, limits active and inactive, every mode and choice.
 """
-import math
 
 import numpy as np
 import pytest
@@ -562,7 +561,6 @@ def test_lugre(vals):
 
 @pytest.mark.parametrize("applied", [False, True])
 def test_karnopp(applied):
-    r = rng(int(applied))
     blk, p = instantiate(KarnoppFriction, Fc=1.0, Fs=1.5, Fv=0.3, dv=1e-2, nu=0.5, S=0.4,
                          applied_force=applied)
     for qd in (-1.0, -0.05, -0.04, 0.0, 0.01, 0.05, 2.0):

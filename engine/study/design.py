@@ -15,13 +15,12 @@ adding or removing a distribution leaves the draws of the others unchanged.
 from __future__ import annotations
 
 import hashlib
-import itertools
 import json
 import math
 import re
 import zlib
 from dataclasses import dataclass, field
-from typing import Any, Iterator, Mapping
+from typing import Any, Iterator
 
 import numpy as np
 
