@@ -117,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--clear", action="store_true", help="delete the cached code")
     c.set_defaults(func=cmd_cache)
 
-    from engine import sweep_cli      # blocksim sweep / plot-sweep (studies)
+    from blocksim.engine.study import cli as sweep_cli      # blocksim sweep / plot-sweep (studies)
     sweep_cli.register(sub, add_set)
     return p
 
@@ -129,8 +129,8 @@ def _err(msg: str) -> None:
 
 
 def _load_model(args):
-    from engine.compile import compile_diagram
-    from engine.diagram import load
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.diagram.reader import load
 
     if not Path(args.file).exists():
         raise _InputError(f"{args.file}: no such file")
@@ -184,8 +184,8 @@ class Progress:
 
 # -- commands --------------------------------------------------------------------------------
 def cmd_run(args) -> int:
-    from engine.results import update_run_info, write_results
-    from engine.simulate import simulate
+    from blocksim.engine.output.results import update_run_info, write_results
+    from blocksim.engine.simulate import simulate
 
     wall0 = time.perf_counter()
     model, overrides = _load_model(args)
@@ -201,8 +201,8 @@ def cmd_run(args) -> int:
                           wall_time=time.perf_counter() - wall0)
     written = [p.name for p in paths.values()]
     if args.plot or args.figures:
-        from engine.figures import draw_figures
-        from engine.plotting import plot_signals
+        from blocksim.engine.output.figures import draw_figures
+        from blocksim.engine.output.plotting import plot_signals
         pngs = plot_signals(result, out_dir, model)
         pngs += draw_figures(model.figures, result, model.context, out_dir)
         written += [p.name for p in pngs]
@@ -229,10 +229,11 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
     """The other runs the diagram's figures need: one per distinct figure context that this
     run does not provide, written to ``out_dir/<name=value,...>/``; their figures go into
     ``out_dir`` with the others. Returns whether one of them failed."""
-    from engine.compile import compile_diagram
-    from engine.figures import draw_figures, matches
-    from engine.results import write_results
-    from engine.simulate import simulate
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.output.figures import draw_figures
+    from blocksim.engine.diagram.figures import matches
+    from blocksim.engine.output.results import write_results
+    from blocksim.engine.simulate import simulate
 
     todo = []
     for fig in model.figures:
@@ -268,7 +269,7 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
 def cmd_cache(args) -> int:
     import shutil
 
-    from engine.codegen import cache_dir
+    from blocksim.engine.compiled.codegen import cache_dir
     d = cache_dir()
     files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
     size = sum(p.stat().st_size for p in files)
@@ -304,7 +305,7 @@ def cmd_validate(args) -> int:
 
 
 def cmd_draw(args) -> int:
-    from engine.draw import draw_diagram
+    from blocksim.engine.output.draw import draw_diagram
 
     model, _ = _load_model(args)
     out = Path(args.out) if args.out else Path("runs") / Path(args.file).stem / "diagram.png"
@@ -320,8 +321,8 @@ def cmd_draw(args) -> int:
 
 
 def cmd_blocks(args) -> int:
-    from engine.palette_doc import palette_markdown, palette_text
-    from engine.subsystems import palette_registry
+    from blocksim.engine.block.palette_doc import palette_markdown, palette_text
+    from blocksim.engine.compile.palette import palette_registry
 
     reg = palette_registry(getattr(args, "diagram", None))
     if args.type:
@@ -339,7 +340,7 @@ def cmd_blocks(args) -> int:
 
 # -- entry point -----------------------------------------------------------------------------
 def main(argv: list[str] | None = None) -> int:
-    from engine.errors import BlocksimError, DiagramError, SimulationError
+    from blocksim.engine.errors import BlocksimError, DiagramError, SimulationError
 
     argv = list(sys.argv[1:] if argv is None else argv)
     try:

@@ -123,7 +123,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     import blocksim
-    from engine.simulate import simulate
+    from blocksim.engine.simulate import simulate
 
     dt, tf = args.dt, args.final_time
     model = blocksim.compile(ROOT / "diagrams" / "mrac_master_slave.yaml",
@@ -141,7 +141,7 @@ def main(argv=None):
     t0 = time.perf_counter()
     hand_loop(10, dt, P, C, every)                   # compile (numba) first
     t_compile = time.perf_counter() - t0
-    from engine import codegen
+    from blocksim.engine.compiled import codegen
     # compiled, warm (this process: compile or load once, then time the later runs); the two
     # are timed alternately, best of --repeat each, so that the machine's drift (timings move
     # by up to 50 % over a day on a shared VM) affects both alike

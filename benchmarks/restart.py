@@ -17,7 +17,7 @@ import numpy as np
 from scipy.integrate import LSODA, RK45
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from engine.solvers import Integrator  # noqa: E402
+from blocksim.engine.run.solvers import Integrator  # noqa: E402
 
 DT, N = 1e-4, 10_000
 

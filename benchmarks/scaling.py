@@ -59,7 +59,7 @@ import json, resource, sys, time, warnings
 warnings.simplefilter("ignore")
 sys.path.insert(0, {root!r})
 import blocksim
-from engine import codegen
+from blocksim.engine.compiled import codegen
 m = blocksim.compile(blocksim.loads({text!r}))
 t0 = time.perf_counter()
 r = codegen.simulate_compiled(m)

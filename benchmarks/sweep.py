@@ -28,9 +28,8 @@ sys.path.insert(0, str(ROOT))
 
 
 def main() -> None:
-    from engine.study import (DaskBackend, ProcessBackend, SerialBackend, Study, parse_values,
-                              run_study)
-    from engine.study.backends import local_cores
+    from blocksim.engine.study import DaskBackend, ProcessBackend, SerialBackend, Study, parse_values, run_study
+    from blocksim.engine.study.backends import local_cores
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=12, help="MRAC runs per measurement")

@@ -1,10 +1,9 @@
 """blocksim's built-in palette. Each module is one palette section."""
 from __future__ import annotations
 
-from engine.registry import classes_in
+from blocksim.engine.block.registry import classes_in
 
-from . import (continuous, control, delay, discrete, friction, math_ops, motor, nonlinear, rfpt,
-               sinks, sources)
+from blocksim.blocks import continuous, control, delay, discrete, friction, math_ops, motor, nonlinear, rfpt, sinks, sources
 
 #: general-purpose sections, then the paper's domain blocks (eqs. 1-8 of the RFPT-MRAC paper)
 MODULES = (sources, math_ops, nonlinear, continuous, discrete, delay, sinks,

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param, fit
-from engine.errors import ParameterError
-from engine.kernels import Kernel, bc
+from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.errors import ParameterError
+from blocksim.engine.block.kernels import Kernel, bc
 
 FREE, HIGH, LOW = 0.0, 1.0, -1.0
 

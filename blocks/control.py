@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 
-from engine.block import Block, Param
-from engine.kernels import Kernel, bc
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.kernels import Kernel, bc
 
 
 class PDTracking(Block):

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param, fit
-from engine.kernels import Kernel, history_at, history_span
+from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.kernels import Kernel, history_at, history_span
 
 
 class TimeDelay(Block):

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.block import Block, Param
-from engine.kernels import Kernel
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.kernels import Kernel
 
 
 class Clock(Block):

@@ -19,10 +19,10 @@ import math
 import numpy as np
 from numba import njit
 
-from engine.block import Block, Param
-from engine.errors import ExpressionError, ParameterError
-from engine.expr import compile_expression
-from engine.kernels import Kernel
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.errors import ExpressionError, ParameterError
+from blocksim.engine.diagram.expr import compile_expression
+from blocksim.engine.block.kernels import Kernel
 
 
 def sigma2(x):
@@ -178,7 +178,7 @@ class FrictionExpr(_AxleFriction):
 
     # the compiled engine: the expression translated (engine.expr); p = [nu, S, context...]
     def _kernel_layout(self):
-        from engine.expr import KernelName, context_kernel_names
+        from blocksim.engine.diagram.expr import KernelName, context_kernel_names
         ctx = context_kernel_names(self.env, 2)
         if ctx is None:
             return None
@@ -188,7 +188,7 @@ class FrictionExpr(_AxleFriction):
         return names, vals
 
     def kernel(self):
-        from engine.expr import expression_kernel, translate_expression
+        from blocksim.engine.diagram.expr import expression_kernel, translate_expression
         lay = self._kernel_layout()
         tr = None if lay is None else translate_expression(self.expr, lay[0])
         if tr is None:

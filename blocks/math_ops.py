@@ -6,11 +6,10 @@ import math
 import numpy as np
 from numba import njit
 
-from engine.block import Block, Param, fit
-from engine.errors import ExpressionError, ParameterError
-from engine.expr import (KernelName, compile_expression, context_kernel_names,
-                         expression_kernel, translate_expression)
-from engine.kernels import Kernel, bc
+from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.errors import ExpressionError, ParameterError
+from blocksim.engine.diagram.expr import KernelName, compile_expression, context_kernel_names, expression_kernel, translate_expression
+from blocksim.engine.block.kernels import Kernel, bc
 
 
 # ---- kernels (engine/kernels.py) -------------------------------------------------------------

@@ -4,9 +4,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from engine.block import Block, Param, fit
-from engine.errors import ParameterError
-from engine.kernels import Kernel, bc
+from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.errors import ParameterError
+from blocksim.engine.block.kernels import Kernel, bc
 
 #: modes of a piecewise-linear block with two breakpoints (kept in ``z``, one per element)
 BELOW, LINEAR, ABOVE = -1.0, 0.0, 1.0

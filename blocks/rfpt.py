@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 
-from engine.block import Block, Param, fit
-from engine.kernels import Kernel, bc
+from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.kernels import Kernel, bc
 
 
 def sigma_sat(x):

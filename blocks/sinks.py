@@ -1,8 +1,8 @@
 """Sinks: the scope (records its input)."""
 from __future__ import annotations
 
-from engine.block import Block, Param
-from engine.kernels import Kernel
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.kernels import Kernel
 
 
 class Scope(Block):

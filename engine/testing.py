@@ -1,6 +1,6 @@
 """Helpers for testing a block on its own, without a simulator (for block authors).
 
-    from engine.testing import instantiate, call_outputs
+    from blocksim.engine.testing import instantiate, call_outputs
     blk, p = instantiate(Gain, {"u": 2, "y": 2}, gain=3)
     (y,) = call_outputs(blk, p, [1.0, 2.0])
 
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .block import Block, convert_param, make_params
+from blocksim.engine.block.api import Block, convert_param, make_params
 
 
 def instantiate(cls: type[Block], sizes: dict[str, int] | None = None, /,
@@ -76,7 +76,7 @@ def kernel_of(blk):
     if k.source:
         import math as _math
         from numba import njit
-        from . import kernels as _kernels
+        from blocksim.engine.block import kernels as _kernels
         ns = {"np": np, "math": _math, "njit": njit, "bc": _kernels.bc,
               "history_at": _kernels.history_at}
         exec(compile(k.source, f"<kernel {blk.type_name}>", "exec"), ns)

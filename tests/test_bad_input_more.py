@@ -2,8 +2,8 @@
 import pytest
 
 import blocksim
-from cli import main as cli_main
-from engine.errors import DiagramError
+from blocksim.cli import main as cli_main
+from blocksim.engine.errors import DiagramError
 
 
 def compile_text(text):

@@ -5,9 +5,9 @@ from scipy import signal
 from scipy.linalg import expm
 
 import blocksim
-from blocks.continuous import StateSpace, TransferFunction
-from engine.testing import instantiate
-from engine.errors import DiagramError, ParameterError
+from blocksim.blocks.continuous import StateSpace, TransferFunction
+from blocksim.engine.testing import instantiate
+from blocksim.engine.errors import DiagramError, ParameterError
 
 Z0 = np.zeros(0)
 

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 import blocksim
-from blocks.delay import VariableDelay
-from engine.testing import instantiate
-from engine.errors import DiagramError
+from blocksim.blocks.delay import VariableDelay
+from blocksim.engine.testing import instantiate
+from blocksim.engine.errors import DiagramError
 
 Z0 = np.zeros(0)
 

@@ -5,11 +5,11 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 import blocksim
-from blocks.control import DCMotorInverse, PDTracking, PIDTracking
-from blocks.friction import LinearDrag, TissueFriction
-from blocks.motor import DCMotor, Inertia
-from blocks.rfpt import RFPTDeformer
-from engine.testing import call_derivatives, call_outputs, instantiate
+from blocksim.blocks.control import DCMotorInverse, PDTracking, PIDTracking
+from blocksim.blocks.friction import LinearDrag, TissueFriction
+from blocksim.blocks.motor import DCMotor, Inertia
+from blocksim.blocks.rfpt import RFPTDeformer
+from blocksim.engine.testing import call_derivatives, call_outputs, instantiate
 
 PAPER = dict(R=1.0, L=0.5, Theta=0.01, b=0.1, K=0.01, m=0.01, g=9.81, S=0.05, nu=0.1)
 

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import blocksim
-from blocks.math_ops import Demux, Expression, MathFunction, Mux, Product
-from engine.testing import instantiate
-from engine.errors import DiagramError, ParameterError
+from blocksim.blocks.math_ops import Demux, Expression, MathFunction, Mux, Product
+from blocksim.engine.testing import instantiate
+from blocksim.engine.errors import DiagramError, ParameterError
 
 
 make = instantiate   # a block from parameter values, port sizes set (engine.testing)

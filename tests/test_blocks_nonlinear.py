@@ -6,9 +6,9 @@ import pytest
 from scipy.special import lambertw
 
 import blocksim
-from blocks.nonlinear import ABOVE, BELOW, LINEAR, DeadZone, Saturation, Sigma2, SigmaSat
-from engine.testing import instantiate
-from engine.errors import DiagramError, ParameterError
+from blocksim.blocks.nonlinear import ABOVE, BELOW, LINEAR, DeadZone, Saturation, Sigma2, SigmaSat
+from blocksim.engine.testing import instantiate
+from blocksim.engine.errors import DiagramError, ParameterError
 
 ROOT = Path(__file__).resolve().parents[1]
 X0 = np.zeros(0)

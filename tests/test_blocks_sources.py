@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import blocksim
-from blocks.sources import Constant, Pulse, Ramp, Signal, Sine, Step, Time
-from engine.testing import instantiate
-from engine.errors import DiagramError, ParameterError
+from blocksim.blocks.sources import Constant, Pulse, Ramp, Signal, Sine, Step, Time
+from blocksim.engine.testing import instantiate
+from blocksim.engine.errors import DiagramError, ParameterError
 
 Z0 = np.zeros(0)
 

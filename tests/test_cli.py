@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 import blocksim
-import cli
-from engine.registry import default_registry
+from blocksim import cli
+from blocksim.engine.compile.palette import default_registry
 
 ROOT = Path(__file__).resolve().parents[1]
 SKELETON = ROOT / "diagrams" / "skeleton.yaml"
@@ -392,7 +392,7 @@ def test_draw_writes_a_png(tmp_path, capsys, monkeypatch):
 
 
 def test_layout_is_left_to_right_with_feedback_removed():
-    from engine.draw import _Edge, layout
+    from blocksim.engine.output.draw import _Edge, layout
     edges = [_Edge("a", "y", "b", "u", False), _Edge("b", "y", "c", "u", False),
              _Edge("c", "y", "b", "u2", False), _Edge("k", "out", "c", "in", True)]
     pos, back = layout(["a", "b", "c", "k"], edges, frozenset({"k"}))
@@ -443,19 +443,19 @@ def _env():
 
 def test_subprocess_run_and_errors(tmp_path):
     exe = Path(sys.executable).with_name("blocksim")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "cli"]
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "blocksim.cli"]
     r = subprocess.run(cmd + ["run", str(SKELETON), "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, env=_env(), cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stderr == ""                  # no progress bar when stderr is not a terminal
     assert (tmp_path / "o" / "run.json").is_file()
     bad = write(tmp_path, "bad", BAD["algebraic_loop"][0])
-    r = subprocess.run([sys.executable, "-m", "cli", "run", str(bad)], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(bad)], capture_output=True,
                        text=True, env=_env(), cwd=tmp_path)
     assert r.returncode == 2
     assert "Traceback" not in r.stderr and f"{bad}:4: block 's': algebraic loop" in r.stderr
     blow = write(tmp_path, "blowup", BLOWUP)
-    r = subprocess.run([sys.executable, "-m", "cli", "run", str(blow)], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(blow)], capture_output=True,
                        text=True, env=_env(), cwd=tmp_path)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert (tmp_path / "runs" / "blowup" / "signals.csv").is_file()
@@ -496,7 +496,7 @@ def test_docs_blocks_md_is_the_current_palette():
     import io
     from contextlib import redirect_stdout
 
-    from cli import main as cli_main
+    from blocksim.cli import main as cli_main
 
     buf = io.StringIO()
     with redirect_stdout(buf):

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import blocksim
-from engine import codegen
-from engine.simulate import simulate
+from blocksim.engine.compiled import codegen
+from blocksim.engine.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 TOL = 1e-9
@@ -129,7 +129,7 @@ def test_buffers_that_grow_and_pauses_give_the_same_run(method, monkeypatch):
     m = model_of(text)
     ref = codegen.simulate_compiled(m)
     calls, grown = [], []
-    from engine import cloop
+    from blocksim.engine.compiled import cloop
     real_run, real_grow = cloop.run_kernel, codegen._grow
 
     def counting(*a):
@@ -244,7 +244,7 @@ def test_fallback_notice_for_a_block_without_kernel(tmp_path):
     plugin = tmp_path / "nokernel.py"
     plugin.write_text(textwrap.dedent("""
         import numpy as np
-        from engine.block import Block
+        from blocksim.engine.block import Block
         class Twice(Block):
             type_name = "twice"
             def setup(self, p):
@@ -318,8 +318,8 @@ def test_a_kernel_that_raises_reruns_interpreted(tmp_path):
     plugin = tmp_path / "raiser.py"
     plugin.write_text(textwrap.dedent("""
         import numpy as np
-        from engine.block import Block
-        from engine.kernels import Kernel
+        from blocksim.engine.block import Block
+        from blocksim.engine.block.kernels import Kernel
 
         def _out(t, x, z, u, p, y):
             if t > 0.5:

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import blocksim
-from engine.simulate import simulate
+from blocksim.engine.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 XCOS = ROOT / "tests" / "xcos"

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engine.errors import ExpressionError
-from engine.expr import compile_expression, evaluate
+from blocksim.engine.errors import ExpressionError
+from blocksim.engine.diagram.expr import compile_expression, evaluate
 
 
 def ev(text, **env):

@@ -11,9 +11,8 @@ import numpy as np
 import pytest
 from numba import njit
 
-from engine.expr import (_K_HELPERS, KernelName, compile_expression,
-                         kernel_helpers_source, translate_expression)
-from engine import kernels
+from blocksim.engine.diagram.expr import _K_HELPERS, KernelName, compile_expression, kernel_helpers_source, translate_expression
+from blocksim.engine.block import kernels
 
 RTOL, ATOL = 1e-12, 1e-14
 

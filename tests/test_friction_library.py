@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import blocksim
-from blocks.friction import KarnoppFriction, LuGreFriction, stribeck_curve
-from engine.testing import call_derivatives, call_outputs, instantiate
+from blocksim.blocks.friction import KarnoppFriction, LuGreFriction, stribeck_curve
+from blocksim.engine.testing import call_derivatives, call_outputs, instantiate
 
 ROOT = Path(__file__).resolve().parents[1]
 MRAC = ROOT / "diagrams" / "mrac_master_slave.yaml"
@@ -144,7 +144,7 @@ SOFT_SUB = """
 
 SOFT_PY = """
     import numpy as np
-    from engine.block import Block, Param
+    from blocksim.engine.block import Block, Param
 
     class SoftCoulomb(Block):
         type_name = "soft_coulomb_test"

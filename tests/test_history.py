@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from engine.history import History
+from blocksim.engine.run.history import History
 
 
 def pc(max_delay=None, **kw):

@@ -9,22 +9,20 @@ inputs and states, size-1 broadcasting, limits active and inactive, every mode a
 import numpy as np
 import pytest
 
-from blocks import continuous, control, delay, discrete, friction, motor, nonlinear, rfpt, sinks
-from blocks.continuous import Integrator, StateSpace, TransferFunction
-from blocks.control import DCMotorInverse, PDTracking, PIDTracking
-from blocks.delay import TimeDelay, VariableDelay
-from blocks.discrete import Clock, SampleHold, UnitDelay
-from blocks.friction import (DahlFriction, KarnoppFriction, LinearDrag, LuGreFriction,
-                             TissueFriction)
-from blocks.motor import DCMotor, Inertia
-from blocks.nonlinear import DeadZone, Saturation, Sigma2, SigmaSat
-from blocks.rfpt import RFPTDeformer
-from blocks.sinks import Scope
-from engine.history import History
-from engine.kernels import Kernel, history_at, history_span
-from engine.registry import classes_in
-from engine.testing import (instantiate, jit_kernel, kernel_derivatives, kernel_of,
-                            kernel_outputs, kernel_state_outputs, kernel_update)
+from blocksim.blocks import continuous, control, delay, discrete, friction, motor, nonlinear, rfpt, sinks
+from blocksim.blocks.continuous import Integrator, StateSpace, TransferFunction
+from blocksim.blocks.control import DCMotorInverse, PDTracking, PIDTracking
+from blocksim.blocks.delay import TimeDelay, VariableDelay
+from blocksim.blocks.discrete import Clock, SampleHold, UnitDelay
+from blocksim.blocks.friction import DahlFriction, KarnoppFriction, LinearDrag, LuGreFriction, TissueFriction
+from blocksim.blocks.motor import DCMotor, Inertia
+from blocksim.blocks.nonlinear import DeadZone, Saturation, Sigma2, SigmaSat
+from blocksim.blocks.rfpt import RFPTDeformer
+from blocksim.blocks.sinks import Scope
+from blocksim.engine.run.history import History
+from blocksim.engine.block.kernels import Kernel, history_at, history_span
+from blocksim.engine.block.registry import classes_in
+from blocksim.engine.testing import instantiate, jit_kernel, kernel_derivatives, kernel_of, kernel_outputs, kernel_state_outputs, kernel_update
 
 TOL = dict(rtol=1e-12, atol=1e-14)
 E = np.zeros(0)

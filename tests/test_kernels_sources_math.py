@@ -5,13 +5,13 @@ import inspect
 import numpy as np
 import pytest
 
-import blocks.math_ops as math_ops
-import blocks.sources as sources
-from blocks.friction import FrictionExpr
-from blocks.math_ops import Demux, Expression, Gain, MathFunction, Mux, Product, Sum
-from blocks.sources import Constant, Pulse, Ramp, Signal, Sine, Step, Time
-from engine.block import Block
-from engine.testing import instantiate, jit_kernel, kernel_of, kernel_outputs
+import blocksim.blocks.math_ops as math_ops
+import blocksim.blocks.sources as sources
+from blocksim.blocks.friction import FrictionExpr
+from blocksim.blocks.math_ops import Demux, Expression, Gain, MathFunction, Mux, Product, Sum
+from blocksim.blocks.sources import Constant, Pulse, Ramp, Signal, Sine, Step, Time
+from blocksim.engine.block.api import Block
+from blocksim.engine.testing import instantiate, jit_kernel, kernel_of, kernel_outputs
 
 RTOL, ATOL = 1e-12, 1e-14
 rng = np.random.default_rng(7)

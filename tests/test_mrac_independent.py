@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 import blocksim
-from engine.simulate import simulate
+from blocksim.engine.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 

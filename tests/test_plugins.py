@@ -9,16 +9,16 @@ import numpy as np
 import pytest
 
 import blocksim
-import cli
-from engine import registry as registry_mod
-from engine.errors import DiagramError, SimulationError
+from blocksim import cli
+from blocksim.engine.compile import palette as palette_mod
+from blocksim.engine.errors import DiagramError, SimulationError
 
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN = ROOT / "examples" / "plugins" / "my_friction.py"
 
 HEADER = """
     import numpy as np
-    from engine.block import Block, Param
+    from blocksim.engine.block import Block, Param
     """
 
 GOOD = HEADER + """
@@ -131,7 +131,7 @@ def test_class_that_is_not_a_block(tmp_path):
 def test_type_name_already_taken(tmp_path):
     write(tmp_path, "clash.py", GOOD.replace('"twice_test"', '"gain"'))
     p = one_problem(diagram(tmp_path, "plugins: [clash.py]", "gain", ", gain: 2"))
-    assert "declares type_name 'gain', which is already the type of blocks.math_ops.Gain" \
+    assert "declares type_name 'gain', which is already the type of blocksim.blocks.math_ops.Gain" \
         in p.message
 
 
@@ -234,7 +234,7 @@ class _FakeEP:
 
 
 def test_broken_entry_point_is_reported_not_fatal(tmp_path, monkeypatch):
-    from engine.block import Block
+    from blocksim.engine.block.api import Block
 
     class Fine(Block):
         type_name = "ep_fine"
@@ -249,15 +249,15 @@ def test_broken_entry_point_is_reported_not_fatal(tmp_path, monkeypatch):
         raise ImportError("No module named 'scipy_extra'")
 
     def real():
-        import blocks
+        from blocksim import blocks
         return blocks.palette
 
-    eps = [_FakeEP("builtin", "blocks:palette", real),
+    eps = [_FakeEP("builtin", "blocksim.blocks:palette", real),
            _FakeEP("good", "goodpkg:blocks", lambda: lambda: [Fine]),
            _FakeEP("bad", "badpkg.blocks:palette", broken)]
-    monkeypatch.setattr(registry_mod.metadata, "entry_points", lambda group: eps)
-    monkeypatch.setattr(registry_mod, "_DEFAULT", None)
-    reg = registry_mod.default_registry()
+    monkeypatch.setattr(palette_mod.metadata, "entry_points", lambda group: eps)
+    monkeypatch.setattr(palette_mod, "_DEFAULT", None)
+    reg = palette_mod.default_registry()
     assert "ep_fine" in reg and "gain" in reg
     assert len(reg.load_errors) == 1
     assert "entry point 'bad' (badpkg.blocks:palette) of group blocksim.blocks failed to " \

@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
 import blocksim
-from engine.solvers import METHODS, RK4, RK8, Integrator
+from blocksim.engine.run.solvers import METHODS, RK4, RK8, Integrator
 
 ADAPTIVE = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
 SCIPY_CLASS = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF,

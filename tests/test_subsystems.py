@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import blocksim
-import cli
-from engine.errors import DiagramError
-from engine.subsystems import builtin_library
+from blocksim import cli
+from blocksim.engine.errors import DiagramError
+from blocksim.engine.compile.subsystems import builtin_library
 
 ROOT = Path(__file__).resolve().parents[1]
 

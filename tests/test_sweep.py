@@ -15,10 +15,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import cli
-from engine.study import (DaskBackend, ProcessBackend, SerialBackend, Study, StudyError,
-                          load_study, parse_dist, parse_values, run_study)
-from engine.study.metrics import evaluate_metric
+from blocksim import cli
+from blocksim.engine.study import DaskBackend, ProcessBackend, SerialBackend, Study, StudyError, load_study, parse_dist, parse_values, run_study
+from blocksim.engine.study.metrics import evaluate_metric
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import blocksim
-from engine.block import Block
-from engine.compile import compile_diagram
-from engine.errors import DiagramError, Where
-from engine.registry import default_registry
-from engine.simulate import simulate
+from blocksim.engine.block.api import Block
+from blocksim.engine.compile.model import compile_diagram
+from blocksim.engine.errors import DiagramError, Where
+from blocksim.engine.compile.palette import default_registry
+from blocksim.engine.simulate import simulate
 
 
 def problems(text, registry=None, overrides=None):

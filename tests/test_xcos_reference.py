@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import blocksim
-from engine.registry import default_registry
+from blocksim.engine.compile.palette import default_registry
 
 XCOS = Path(__file__).resolve().parent / "xcos"
 EXACT = 1e-12

@@ -14,17 +14,17 @@ The package, one job per module:
 
 From Python::
 
-    from engine.study import Study, parse_values, run_study, ProcessBackend
+    from blocksim.engine.study import Study, parse_values, run_study, ProcessBackend
     s = Study("diagrams/skeleton.yaml", grid=(parse_values("f", "1:5:5"),),
               metrics=(("peak", "max(abs(y))"),))
     rep = run_study(s, "runs/f-sweep", ProcessBackend(2))
     rep.table            # pandas DataFrame: run, f, peak, status, error, wall_time, ...
 """
-from .backends import DaskBackend, ProcessBackend, SerialBackend, make_backend
-from .design import Axis, Dist, Study, StudyError, parse_dist, parse_values
-from .runner import Report, run_study
-from .store import read_runs
-from .studyfile import load_study
+from blocksim.engine.study.backends import DaskBackend, ProcessBackend, SerialBackend, make_backend
+from blocksim.engine.study.design import Axis, Dist, Study, StudyError, parse_dist, parse_values
+from blocksim.engine.study.runner import Report, run_study
+from blocksim.engine.study.store import read_runs
+from blocksim.engine.study.studyfile import load_study
 
 __all__ = ["Study", "Axis", "Dist", "StudyError", "parse_values", "parse_dist", "run_study",
            "Report", "SerialBackend", "ProcessBackend", "DaskBackend", "make_backend",

@@ -41,7 +41,7 @@ class SerialBackend:
         self._q.append(task)
 
     def wait(self) -> list[dict]:
-        from .worker import run_task
+        from blocksim.engine.study.worker import run_task
         return [run_task(self._q.popleft(), self._payload)]
 
     def close(self, abort: bool = False) -> None:
@@ -69,7 +69,7 @@ class ProcessBackend:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        from .worker import init_pool
+        from blocksim.engine.study.worker import init_pool
         method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
         self._ex = ProcessPoolExecutor(self.workers, mp_context=mp.get_context(method),
                                        initializer=init_pool, initargs=(payload,))
@@ -79,7 +79,7 @@ class ProcessBackend:
             f.result()
 
     def submit(self, task) -> None:
-        from .worker import run_task
+        from blocksim.engine.study.worker import run_task
         self._futs.add(self._ex.submit(run_task, task))
 
     def wait(self) -> list[dict]:
@@ -134,7 +134,7 @@ class DaskBackend:
 
         from distributed import Client, LocalCluster, as_completed
 
-        from .worker import warm_up
+        from blocksim.engine.study.worker import warm_up
         logging.getLogger("distributed").setLevel(logging.ERROR)
         if self.address:
             self._client = Client(self.address, timeout="20s")
@@ -155,7 +155,7 @@ class DaskBackend:
         self._ac = as_completed()
 
     def submit(self, task) -> None:
-        from .worker import run_task
+        from blocksim.engine.study.worker import run_task
         self._ac.add(self._client.submit(run_task, task, self._payload, pure=False))
 
     def wait(self) -> list[dict]:

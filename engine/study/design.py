@@ -24,7 +24,7 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from ..errors import BlocksimError
+from blocksim.engine.errors import BlocksimError
 
 #: columns of the runs table that a parameter or metric may not be named
 RESERVED = ("run", "sample", "status", "error", "wall_time", "compile_time", "t_end")
@@ -45,7 +45,7 @@ class Axis:
 
 
 def _number(text: str, what: str) -> float:
-    from ..expr import evaluate
+    from blocksim.engine.diagram.expr import evaluate
     try:
         v = evaluate(str(text).strip(), {})
         return float(v)
@@ -187,7 +187,7 @@ class Study:
     def load_diagram(self):
         """The base diagram with ``sets`` and ``solver`` applied (read once, then kept)."""
         if self._diagram_obj is None:
-            from ..diagram import load
+            from blocksim.engine.diagram.reader import load
             d = load(self.diagram)
             if self.sets or self.solver:
                 d = d.with_overrides(dict(self.sets), dict(self.solver))
@@ -255,7 +255,7 @@ class Study:
                 seen[n] = kind
         for n in [a.name for a in self.grid] + [x.name for x in self.dists]:
             if n not in known:
-                from ..expr import _suggest
+                from blocksim.engine.diagram.expr import _suggest
                 raise StudyError(f"'{n}' is not a context entry of {self.diagram}"
                                  f"{_suggest(n, known)}; the context has: "
                                  f"{', '.join(sorted(known)) or 'nothing'}")

@@ -32,9 +32,9 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from ..errors import BlocksimError, ExpressionError
-from ..expr import FUNCTIONS, compile_expression
-from .design import StudyError
+from blocksim.engine.errors import BlocksimError, ExpressionError
+from blocksim.engine.diagram.expr import FUNCTIONS, compile_expression
+from blocksim.engine.study.design import StudyError
 
 
 class MetricError(BlocksimError):

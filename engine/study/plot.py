@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .design import StudyError
-from .store import read_runs
+from blocksim.engine.study.design import StudyError
+from blocksim.engine.study.store import read_runs
 
 
 def _fmt(v: float) -> str:

@@ -20,9 +20,9 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable
 
-from .design import Study
-from .store import Store
-from .worker import Payload, pack
+from blocksim.engine.study.design import Study
+from blocksim.engine.study.store import Store
+from blocksim.engine.study.worker import Payload, pack
 
 
 @dataclass
@@ -94,8 +94,8 @@ def _hms(s: float) -> str:
 
 def prepare(study: Study, engine: str = "auto"):
     """Check the study and compile its base diagram once; returns (model, payload)."""
-    from ..compile import compile_diagram
-    from .metrics import check_metrics
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.study.metrics import check_metrics
     study.check()
     model = compile_diagram(study.load_diagram())
     check_metrics(study.metrics, model)
@@ -115,7 +115,7 @@ def run_study(study: Study, out_dir, backend=None, *, overwrite: bool = False,
     ``engine``: as ``blocksim run --engine`` (``auto``: compiled when the runs are long
     enough, one compiled module shared by every run).
     """
-    from .backends import make_backend
+    from blocksim.engine.study.backends import make_backend
 
     wall0 = time.perf_counter()
     _, payload = prepare(study, engine)

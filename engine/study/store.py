@@ -20,7 +20,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from .design import Study, StudyError
+from blocksim.engine.study.design import Study, StudyError
 
 FINISHED = ("ok", "failed")
 
@@ -116,7 +116,7 @@ class Store:
                    compile_time=float(result["compile_time"]), t_end=_clean(result["t_end"]),
                    engine=str(result.get("engine", "")))
         if "signals" in result:
-            from ..results import write_npz
+            from blocksim.engine.output.results import write_npz
             sig_dir = self.dir / "signals"
             sig_dir.mkdir(exist_ok=True)
             width = max(6, len(str(self.study.n_runs - 1)))

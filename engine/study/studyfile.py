@@ -24,10 +24,10 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from ..errors import DiagramError
-from ..yamlio import LMap, load_yaml     # YAML 1.2 integers: `Aw: 20:40:3` stays text
+from blocksim.engine.errors import DiagramError
+from blocksim.engine.diagram.yamlio import LMap, load_yaml     # YAML 1.2 integers: `Aw: 20:40:3` stays text
 
-from .design import Study, StudyError, parse_dist, parse_values
+from blocksim.engine.study.design import Study, StudyError, parse_dist, parse_values
 
 KEYS = ("study", "title", "description", "diagram", "set", "solver", "grid", "random",
         "metrics", "keep_signals", "out")
@@ -66,7 +66,7 @@ def load_study(path: str) -> Study:
         raise StudyError(f"{path}: a study file must be a YAML mapping (study: 1, diagram: ..)")
     for k in data:
         if k not in KEYS:
-            from ..expr import _suggest
+            from blocksim.engine.diagram.expr import _suggest
             fail(k, f"unknown study setting '{k}'{_suggest(str(k), KEYS)}; settings are: "
                     f"{', '.join(KEYS)}")
     if data.get("study") != 1:

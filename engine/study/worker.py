@@ -40,7 +40,7 @@ class _WorkerState:
         self.models: OrderedDict = OrderedDict()
 
     def model(self, params: dict[str, float]):
-        from ..compile import compile_diagram
+        from blocksim.engine.compile.model import compile_diagram
         key = tuple(sorted(params.items()))
         m = self.models.get(key)
         if m is not None:
@@ -87,7 +87,7 @@ def init_pool(payload: Packed) -> None:
 def warm_up(payload: Packed) -> float:
     """Install the study and compile its base diagram once: the imports and first-use costs
     of a fresh worker (~0.5 s) are paid at start-up, not by its first run. Returns the pid."""
-    from .. import simulate  # noqa: F401  (the scheduler and the solvers' imports)
+    from blocksim.engine.simulate import simulate  # noqa: F401
     st = _state(payload)
     try:
         st.model({})
@@ -105,9 +105,9 @@ def pack(payload: Payload) -> Packed:
 def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]:
     """Compile (or reuse), simulate, evaluate the metrics. Never raises for a bad run: the
     row says ``status: failed`` and ``error``; ``interrupted`` when Ctrl-C stopped it."""
-    from ..errors import BlocksimError, DiagramError
-    from ..simulate import simulate
-    from .metrics import MetricError, decimate, evaluate_metric
+    from blocksim.engine.errors import BlocksimError, DiagramError
+    from blocksim.engine.simulate import simulate
+    from blocksim.engine.study.metrics import MetricError, decimate, evaluate_metric
 
     index, params = task
     st = _state(payload)

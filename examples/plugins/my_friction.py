@@ -9,8 +9,8 @@ tests check that both give the same trajectory.
 """
 import numpy as np
 
-from engine.block import Block, Param
-from engine.kernels import Kernel
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.kernels import Kernel
 
 
 class CoulombViscous(Block):

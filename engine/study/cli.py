@@ -112,8 +112,8 @@ def register(sub, add_set) -> None:
 
 def build_study(args):
     """The :class:`Study` the command line describes (a study file plus the options)."""
-    from engine.study.design import Study, StudyError, parse_dist, parse_values
-    from engine.study.studyfile import is_study_file, load_study
+    from blocksim.engine.study.design import Study, StudyError, parse_dist, parse_values
+    from blocksim.engine.study.studyfile import is_study_file, load_study
 
     path = args.file
     if not Path(path).exists():
@@ -162,8 +162,8 @@ def build_study(args):
 
 
 def cmd_sweep(args) -> int:
-    from engine.study.backends import make_backend
-    from engine.study.runner import run_study
+    from blocksim.engine.study.backends import make_backend
+    from blocksim.engine.study.runner import run_study
 
     study = build_study(args)
     out = Path(args.out or study.out or Path("runs") / study.name)
@@ -192,7 +192,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_plot_sweep(args) -> int:
-    from engine.study.plot import plot_sweep
+    from blocksim.engine.study.plot import plot_sweep
 
     import json
 

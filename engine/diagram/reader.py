@@ -32,11 +32,11 @@ import hashlib
 import os
 import re
 from dataclasses import dataclass, field, replace
-from .frozen import FrozenDict as MappingProxyType
+from blocksim.engine.frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
-from .errors import DiagramError, ProblemList, Where
-from .yamlio import LMap, LSeq, load_yaml
+from blocksim.engine.errors import DiagramError, ProblemList, Where
+from blocksim.engine.diagram.yamlio import LMap, LSeq, load_yaml
 
 FORMAT_VERSION = 1
 TOP_KEYS = ("blocksim", "title", "description", "subsystem", "plugins", "library", "context",
@@ -201,7 +201,7 @@ def load(path: str | os.PathLike) -> Diagram:
 
 
 def _problem(path, line, msg):
-    from .errors import Problem
+    from blocksim.engine.errors import Problem
     return Problem(Where(path, line), msg)
 
 

@@ -30,8 +30,8 @@ from importlib import metadata
 from types import ModuleType
 from typing import Iterable
 
-from .block import Block
-from .errors import BlocksimError
+from blocksim.engine.block.api import Block
+from blocksim.engine.errors import BlocksimError
 
 ENTRY_POINT_GROUP = "blocksim.blocks"
 _TYPE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -232,51 +232,3 @@ def classes_in(obj) -> list[type[Block]]:
     if callable(obj):
         return list(obj())
     return list(obj)
-
-
-_DEFAULT: Registry | None = None
-
-
-def default_registry() -> Registry:
-    """All installed block types (built-in palette and entry-point plugins), loaded once."""
-    global _DEFAULT
-    if _DEFAULT is None:
-        reg = Registry()
-        found_builtin = False
-        try:
-            eps = metadata.entry_points(group=ENTRY_POINT_GROUP)
-        except Exception:  # pragma: no cover - broken metadata
-            eps = []
-        for ep in eps:
-            try:
-                obj = ep.load()
-                classes = classes_in(obj)
-                for c in classes:
-                    problem = class_problem(c)
-                    if problem:
-                        raise PluginError(problem)
-            except BaseException as exc:  # noqa: BLE001 - an installed package's bug
-                if isinstance(exc, KeyboardInterrupt):
-                    raise
-                dist = getattr(getattr(ep, "dist", None), "name", None)
-                reg.load_errors.append(
-                    f"entry point '{ep.name}' ({ep.value}"
-                    + (f", package {dist}" if dist else "") + ") of group "
-                    f"{ENTRY_POINT_GROUP} failed to load: {type(exc).__name__}: {exc}")
-                continue
-            for c in classes:
-                if c.type_name in reg and reg.get(c.type_name) is not c:
-                    reg.load_errors.append(
-                        f"entry point '{ep.name}': type '{c.type_name}' is already defined by "
-                        f"{reg.origin[c.type_name]}; kept that one")
-                    continue
-                reg.add(c, f"entry point {ep.name}")
-            found_builtin |= ep.name == "builtin"
-        if not found_builtin:
-            reg.add_module(importlib.import_module("blocks"), "blocks")
-        # the subsystems shipped in blocks/library are palette types too (documentation-only
-        # classes: the compile step flattens their files)
-        from .subsystems import add_library_types, builtin_library
-        add_library_types(reg, (builtin_library(),))
-        _DEFAULT = reg
-    return _DEFAULT

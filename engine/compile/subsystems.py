@@ -43,10 +43,10 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from .block import Block
-from .diagram import Diagram, PortRef, SubPort, load
-from .errors import DiagramError, ExpressionError, ProblemList, Where
-from .registry import PluginError, Registry, load_class, load_plugin_file, plugin_classes
+from blocksim.engine.block.api import Block
+from blocksim.engine.diagram.reader import Diagram, PortRef, SubPort, load
+from blocksim.engine.errors import DiagramError, ExpressionError, ProblemList, Where
+from blocksim.engine.block.registry import PluginError, Registry, load_class, load_plugin_file, plugin_classes
 
 ENV_PATH = "BLOCKSIM_PATH"
 SUBSYSTEM_EXTS = (".yaml", ".yml")
@@ -55,7 +55,7 @@ _LIB_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$")
 
 def builtin_library() -> str:
     """The folder of the subsystems shipped with blocksim (``blocks/library``)."""
-    spec = importlib.util.find_spec("blocks")     # locates the package without importing it
+    spec = importlib.util.find_spec("blocksim.blocks")     # locates the package without importing it
     if spec is not None and spec.submodule_search_locations:
         return os.path.join(list(spec.submodule_search_locations)[0], "library")
     return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -413,7 +413,7 @@ def _resolve_type(spec, d: Diagram, reg: Registry, spath, origin: Origin, probs)
 
 def _instantiate(spec, path: str, scoped: str, parent: Diagram, pscope: dict, pfailed: set,
                  reg: Registry, spath, porigin: Origin, stack, flat: Flat, probs) -> _Sub | None:
-    from .compile import _compile_value, _names_used, evaluate_entries
+    from blocksim.engine.compile.values import _compile_value, _names_used, evaluate_entries
 
     if path in stack:
         cycle = " -> ".join(show_path(p) for p in stack[stack.index(path):] + (path,))
@@ -565,84 +565,3 @@ def _resolve(table: dict, ref: PortRef, kind: str, origin: Origin, probs,
                f"'{name}' ({show_path(sub.diagram.path)}); {hint}its {what} ports are: "
                f"{', '.join(pnames) or 'none'}", name, rest[0])
     return None
-
-
-# ---- the palette with a diagram's plugins and the library -----------------------------------
-def palette_registry(diagram_path: str | None = None, registry: Registry | None = None
-                     ) -> Registry:
-    """The palette ``blocksim blocks`` shows: the installed types, the subsystems of the
-    search path (as documentation-only classes) and, with ``diagram_path``, that diagram's
-    plugins and library folders. Problems loading the diagram's plugins raise DiagramError."""
-    from .registry import default_registry
-
-    reg = (registry or default_registry()).copy()
-    spath = default_search_path()
-    if diagram_path is not None:
-        d = load(diagram_path)
-        probs = ProblemList()
-        reg = file_registry(d, reg, Origin(d.path), probs)
-        for spec in d.blocks:          # classes named directly, type: file.py:Class
-            if ":" in spec.type:
-                try:
-                    cls, where = load_class(spec.type, d.folder)
-                    reg.add_plugin(cls, show_path(where))
-                except PluginError as exc:
-                    Origin(d.path).add(probs, spec.line, f"type '{spec.type}': {exc}",
-                                       spec.name)
-        probs.raise_if_any()
-        spath = search_path(d)
-    add_library_types(reg, spath)
-    return reg
-
-
-def add_library_types(reg: Registry, spath: tuple[str, ...]) -> None:
-    """Add the subsystems of the folders ``spath`` (not already types) as palette entries."""
-    for name in library_names(spath):
-        if name in reg:
-            continue
-        path = find_in_library(name, spath)
-        try:
-            d = load_subsystem(path)
-        except DiagramError:
-            continue
-        if d.subsystem is not None:
-            reg._types[name] = subsystem_doc_class(name, d)
-            reg.origin[name] = show_path(path)
-
-
-def subsystem_doc_class(name: str, d: Diagram) -> type[Block]:
-    """A Block class describing a subsystem file (ports, parameters, doc) for the palette
-    listing only: the compile step never instantiates it (it flattens the file)."""
-    from .block import Param
-
-    sd = d.subsystem
-    params = []
-    for q in sd.parameters:
-        default = q.default
-        if isinstance(default, str):        # an expression default: shown as text
-            params.append(Param(q.name, "expr", default, q.doc, unit=q.unit))
-        elif isinstance(default, tuple):
-            params.append(Param(q.name, "vector", list(default), q.doc, unit=q.unit))
-        elif q.required:
-            from .block import REQUIRED
-            params.append(Param(q.name, "float", REQUIRED, q.doc, unit=q.unit))
-        else:
-            params.append(Param(q.name, "float", default, q.doc, unit=q.unit))
-
-    def setup(self, p):
-        for sp in sd.inputs:
-            self.add_input(sp.name, doc=sp.doc)
-        for sp in sd.outputs:
-            self.add_output(sp.name, doc=sp.doc)
-        for sp in sd.event_inputs:
-            self.add_event_input(sp.name)
-        for sp in sd.event_outputs:
-            self.add_event_output(sp.name)
-
-    doc = (sd.doc or d.title or name).strip()
-    doc += f"\n\nSubsystem file: {show_path(d.path)} (flattened by the compile step)."
-    cname = "Subsystem_" + re.sub(r"\W", "_", name)
-    return type(cname, (Block,), {
-        "type_name": name, "category": sd.category, "parameters": tuple(params),
-        "__doc__": doc, "setup": setup, "__module__": __name__,
-        "subsystem_file": os.path.abspath(d.path)})

@@ -33,7 +33,7 @@ def _unit_of(model, spec) -> str:
 def _is_held(model, spec) -> bool:
     if model is None:
         return False
-    from .compile import CONST, DISC
+    from blocksim.engine.compile.model import CONST, DISC
     return model.blocks[spec.block].rate in (CONST, DISC)
 
 

@@ -25,7 +25,7 @@ from numba.core.errors import NumbaExperimentalFeatureWarning
 # prints at every compile of this module is not news for a user
 warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
 
-from .kernels import row as _row, strip as _strip
+from blocksim.engine.compiled.views import row as _row, strip as _strip
 
 _f8 = types.float64
 _a1 = types.float64[::1]

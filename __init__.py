@@ -12,10 +12,11 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from engine.compile import Model, compile_diagram
-from engine.diagram import Diagram, load, loads
-from engine.errors import BlocksimError, DiagramError, SimulationError
-from engine.simulate import Result, simulate
+from blocksim.engine.compile.model import Model, compile_diagram
+from blocksim.engine.diagram.reader import Diagram, load, loads
+from blocksim.engine.errors import BlocksimError, DiagramError, SimulationError
+from blocksim.engine.run.result import Result
+from blocksim.engine.simulate import simulate
 
 __all__ = ["load", "loads", "compile", "run", "simulate", "Diagram", "Model", "Result",
            "BlocksimError", "DiagramError", "SimulationError"]

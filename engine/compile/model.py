@@ -22,18 +22,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from .frozen import FrozenDict as MappingProxyType
+from blocksim.engine.frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
 import networkx as nx
 import numpy as np
 
-from .block import Block, convert_param, make_params
-from .diagram import Diagram, LinkSpec, PortRef
-from .errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
-from .expr import compile_expression
-from .registry import Registry, default_registry
-from .subsystems import FRef, Origin
+from blocksim.engine.block.api import Block, convert_param, make_params
+from blocksim.engine.diagram.reader import Diagram, LinkSpec, PortRef
+from blocksim.engine.errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
+from blocksim.engine.diagram.expr import compile_expression
+from blocksim.engine.block.registry import Registry
+from blocksim.engine.compile.palette import default_registry
+from blocksim.engine.compile.subsystems import FRef, Origin
+from blocksim.engine.compile.values import _compile_value, _names_used, evaluate_entries
 
 CONST, DISC, CONT = 0, 1, 2
 RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
@@ -183,90 +185,6 @@ def evaluate_context(diagram: Diagram, probs: ProblemList,
     return evaluate_entries(raw, add, failed, label)
 
 
-def evaluate_entries(raw: Mapping[str, Any], add, failed: set[str],
-                     label=lambda k, stage="": "context") -> dict[str, Any]:
-    """Evaluate named raw values (numbers, lists, expressions of each other) in dependency
-    order. ``add(name, message)`` reports a problem; ``label(name, stage)`` names the entry
-    in messages ("context", "parameter"). Names that fail go into ``failed``."""
-    names = set(raw)
-    deps: dict[str, set[str]] = {}
-    exprs = {}
-    for k, v in raw.items():
-        try:
-            e = _compile_value(v, names)
-        except ExpressionError as exc:
-            add(k, f"{label(k, 'parse')} '{k}': {exc}")
-            failed.add(k)
-            continue
-        exprs[k] = e
-        deps[k] = e[1]
-    g = nx.DiGraph()
-    g.add_nodes_from(exprs)
-    for k, ds in deps.items():
-        for d in ds:
-            if d in exprs:
-                g.add_edge(d, k)
-    values: dict[str, Any] = {}
-    try:
-        order = list(nx.topological_sort(g))
-    except nx.NetworkXUnfeasible:
-        cyc = nx.find_cycle(g)
-        path = " -> ".join([a for a, _ in cyc] + [cyc[0][0]])
-        add(cyc[0][0], f"{label(cyc[0][0], 'cycle')} entries refer to each other in a "
-                       f"circle: {path}")
-        failed.update(raw)
-        return values
-    for k in order:
-        fn, ds = exprs[k]
-        if any(d not in values for d in ds):
-            failed.add(k)          # depends on an entry whose problem is reported
-            continue
-        try:
-            values[k] = fn(values)
-        except (ArithmeticError, ValueError, TypeError, ExpressionError) as exc:
-            add(k, f"{label(k, 'eval')} '{k}': cannot evaluate: {exc}")
-            failed.add(k)
-    failed.update(set(raw) - set(values) - set(exprs))
-    return values
-
-
-def _names_used(raw) -> set[str]:
-    """The names an unevaluated value refers to (empty if it does not parse)."""
-    if isinstance(raw, str):
-        try:
-            return set(compile_expression(raw, None).names)
-        except ExpressionError:
-            return set()
-    if isinstance(raw, (tuple, list)):
-        return set().union(*(_names_used(x) for x in raw)) if raw else set()
-    return set()
-
-
-def _compile_value(v, names):
-    """A raw YAML value -> (function of the environment, names it uses)."""
-    if isinstance(v, bool):
-        return (lambda env, v=v: v), set()
-    if isinstance(v, (int, float)):
-        fv = float(v) if isinstance(v, float) else v
-        return (lambda env, fv=fv: fv), set()
-    if isinstance(v, str):
-        e = compile_expression(v, names)
-        return (lambda env, e=e: _plain(e.evaluate(env))), set(e.names)
-    if isinstance(v, tuple):
-        parts = [_compile_value(x, names) for x in v]
-        used = set().union(*[p[1] for p in parts]) if parts else set()
-        return (lambda env, parts=parts: [p[0](env) for p in parts]), used
-    raise ExpressionError(f"{v!r} is not a number, list or expression")
-
-
-def _plain(v):
-    if isinstance(v, np.ndarray):
-        return v.tolist() if v.ndim else float(v)
-    if isinstance(v, np.floating):
-        return float(v)
-    return v
-
-
 def _eval_param(q, raw, context):
     """Evaluate a raw parameter value against the context, by the parameter's kind."""
     if q.kind in ("str", "expr", "list"):
@@ -297,7 +215,7 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
     solver = _solver_settings(diagram, context, probs)
 
     # ---- subsystems, blocks --------------------------------------------------------------
-    from .subsystems import flatten
+    from blocksim.engine.compile.subsystems import flatten
     flat = flatten(diagram, context, failed_ctx, reg, probs)
 
     instances: list[tuple[Any, Block, Any]] = []   # (flat block, block, params)
@@ -733,7 +651,7 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
                 warnings.append(f"{path}: block '{cb.name}': {span / period:.3g} ticks until "
                                 f"final_time {solver['final_time']:g}; this run will take very "
                                 "long (about 0.4 ms per tick interpreted)")
-    from .figures import parse_figures
+    from blocksim.engine.diagram.figures import parse_figures
     figures, fprobs = parse_figures(diagram.figures, diagram.figure_lines, path,
                                     {r.name for r in record} | set(context))
     probs.problems.extend(fprobs)
@@ -887,7 +805,7 @@ def load_and_compile(path, overrides: Mapping[str, Any] | None = None,
                      solver: Mapping[str, Any] | None = None,
                      registry: Registry | None = None) -> Model:
     """Convenience: read a file, apply overrides, compile."""
-    from .diagram import load
+    from blocksim.engine.diagram.reader import load
     d = load(path)
     if overrides or solver:
         d = d.with_overrides(overrides, solver)

@@ -37,7 +37,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .errors import ExpressionError
+from blocksim.engine.errors import ExpressionError
 
 CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e, "inf": math.inf}
 
@@ -872,7 +872,7 @@ def expression_kernel(tr: ExprKernel, n: int, stores: tuple[str, ...], stem: str
     ``z``, and the kernel has ``zero_crossings`` and ``select_modes`` (the interpreted
     Expression block's rules). Returns None if the value's size is neither 1 nor ``n``.
     """
-    from .kernels import Kernel
+    from blocksim.engine.block.kernels import Kernel
 
     zc = zero_crossing and tr.n_surfaces > 0
     modes = "z" if zc else None

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import yaml
 
-from .errors import DiagramError, Problem, Where
+from blocksim.engine.errors import DiagramError, Problem, Where
 
 
 class LMap(dict):

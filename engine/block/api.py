@@ -267,7 +267,7 @@ class Block:
     def kernel_params(self, p) -> np.ndarray:
         """The flat float64 parameter array the kernels read (default: the runtime
         parameters flattened in declaration order; see engine/kernels.py)."""
-        from .kernels import flatten_params
+        from blocksim.engine.block.kernels import flatten_params
         return flatten_params(self)
 
     # -- introspection --------------------------------------------------------------------

@@ -34,7 +34,7 @@ def _example_value(q):
 def block_ports(cls):
     """``(ports, exact)``: the ports of ``cls`` built with default parameters (``exact``), or
     with example values for required ones (not exact), or ``None`` when that fails."""
-    from engine.block import convert_param, make_params
+    from blocksim.engine.block.api import convert_param, make_params
 
     exact = all(not q.required for q in cls.parameters)
     try:

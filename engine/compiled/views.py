@@ -1,0 +1,66 @@
+"""Array views without reference counting, for the generated glue and the loop (numba intrinsics)."""
+# ---- views without reference counting (for the generated glue) ----------------------------
+from numba import types as _types  # noqa: E402
+from numba.extending import intrinsic as _intrinsic  # noqa: E402
+
+
+@_intrinsic
+def view(typingctx, arr, start, stop):
+    """``arr[start:stop]`` of a 1-D float64 array, without a reference to the parent (no
+    atomic reference counting per call) and without bounds clipping: only for the generated
+    glue, whose bounds are checked when it is written and whose arrays outlive the call."""
+    from numba.np.arrayobj import make_array, populate_array
+    ret = _types.Array(_types.float64, 1, "C")
+    sig = ret(arr, start, stop)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(signature.args[0])(context, builder, args[0])
+        out = make_array(ret)(context, builder)
+        lo = context.cast(builder, args[1], signature.args[1], _types.intp)
+        hi = context.cast(builder, args[2], signature.args[2], _types.intp)
+        itemsize = context.get_constant(_types.intp, 8)
+        populate_array(out, data=builder.gep(a.data, [lo]), shape=[builder.sub(hi, lo)],
+                       strides=[itemsize], itemsize=itemsize, meminfo=None)
+        return out._getvalue()
+    return sig, codegen
+
+
+@_intrinsic
+def row(typingctx, arr, i):
+    """Row ``i`` of a C-contiguous 2-D float64 array as a 1-D view without reference
+    counting (the solver's stage vectors, passed to the generated derivatives)."""
+    from numba.core import cgutils
+    from numba.np.arrayobj import make_array, populate_array
+    ret = _types.Array(_types.float64, 1, "C")
+    sig = ret(arr, i)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(signature.args[0])(context, builder, args[0])
+        out = make_array(ret)(context, builder)
+        shape = cgutils.unpack_tuple(builder, a.shape, 2)
+        k = context.cast(builder, args[1], signature.args[1], _types.intp)
+        itemsize = context.get_constant(_types.intp, 8)
+        populate_array(out, data=builder.gep(a.data, [builder.mul(k, shape[1])]),
+                       shape=[shape[1]], strides=[itemsize], itemsize=itemsize, meminfo=None)
+        return out._getvalue()
+    return sig, codegen
+
+
+@_intrinsic
+def strip(typingctx, arr):
+    """``arr`` itself (same data, shape and strides) without its reference to the memory's
+    owner: numba's reference counting skips it (no atomic operation when it is passed to a
+    call or put in a tuple). Only for arrays that the caller keeps alive for as long as the
+    view is used (engine/cloop.py: every array of the loop belongs to its Python caller)."""
+    from numba.np.arrayobj import make_array, populate_array
+    if not isinstance(arr, _types.Array):
+        return None
+    sig = arr(arr)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(arr)(context, builder, args[0])
+        out = make_array(arr)(context, builder)
+        populate_array(out, data=a.data, shape=a.shape, strides=a.strides,
+                       itemsize=a.itemsize, meminfo=None)
+        return out._getvalue()
+    return sig, codegen

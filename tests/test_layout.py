@@ -1,0 +1,115 @@
+"""The layout is the architecture: no import circles, the engine apart from the palette, and an
+installation that puts one top-level name, ``blocksim``, into site-packages."""
+from __future__ import annotations
+
+import ast
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import networkx as nx
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _modules(*folders: str) -> dict[str, Path]:
+    out = {}
+    for folder in folders:
+        for p in sorted((ROOT / folder).rglob("*.py")):
+            rel = p.relative_to(ROOT).with_suffix("")
+            parts = ("blocksim",) + rel.parts
+            if parts[-1] == "__init__":
+                parts = parts[:-1]
+            out[".".join(parts)] = p
+    return out
+
+
+def _imports(mod: str, path: Path) -> set[str]:
+    """Every module ``mod`` imports, at its top or inside a function (both count)."""
+    tree = ast.parse(path.read_text())
+    is_pkg = path.name == "__init__.py"
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = mod.split(".") if is_pkg else mod.split(".")[:-1]
+                base = base[:len(base) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            found.add(target)
+            found.update(f"{target}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+    return found
+
+
+def _graph(*folders: str) -> nx.DiGraph:
+    mods = _modules(*folders)
+    g = nx.DiGraph()
+    for m, p in mods.items():
+        g.add_node(m)
+        for t in _imports(m, p):
+            if t in mods and t != m:
+                g.add_edge(m, t)
+    return g
+
+
+def test_the_engine_modules_import_each_other_without_a_circle():
+    g = _graph("engine", "blocks")
+    cycles = list(nx.simple_cycles(g))
+    assert not cycles, "import circles: " + "; ".join(" -> ".join(c) for c in cycles[:5])
+    assert g.number_of_nodes() > 40 and g.number_of_edges() > 60   # (the walk saw them)
+
+
+def test_the_engine_does_not_import_the_concrete_palette():
+    for m, p in _modules("engine").items():
+        bad = {t for t in _imports(m, p) if t == "blocksim.blocks" or
+               t.startswith("blocksim.blocks.")}
+        assert not bad, f"{m} imports {sorted(bad)}"
+
+
+def test_blocks_never_import_the_scheduler_or_the_compiled_path():
+    for m, p in _modules("blocks").items():
+        bad = {t for t in _imports(m, p) if t.startswith(("blocksim.engine.run",
+                                                          "blocksim.engine.compiled",
+                                                          "blocksim.engine.simulate"))}
+        assert not bad, f"{m} imports {sorted(bad)}"
+
+
+def test_every_engine_folder_is_a_package_the_installation_lists():
+    text = (ROOT / "pyproject.toml").read_text()
+    for d in sorted(p.parent for p in (ROOT / "engine").rglob("__init__.py")):
+        name = "blocksim." + ".".join(d.relative_to(ROOT).parts)
+        assert f'"{name}"' in text, f"{name} is missing from pyproject.toml's packages"
+
+
+def test_an_installation_has_one_top_level_name(tmp_path):
+    """``pip install .`` (into a folder, without dependencies: they are this environment's)
+    installs ``blocksim`` and nothing else at the top: ``engine``, ``blocks`` and ``cli`` are
+    not importable outside the checkout, ``blocksim.engine`` and the palette are."""
+    target = tmp_path / "site"
+    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
+                        "--target", str(target), str(ROOT)], capture_output=True, text=True,
+                       cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    top = {p.name for p in target.iterdir()} - {"bin"}
+    top = {n for n in top if not n.endswith((".dist-info", ".egg-info"))}
+    assert top == {"blocksim"}, top
+    probe = (
+        "import importlib, sys\n"
+        "import blocksim, blocksim.engine.simulate\n"
+        f"assert blocksim.__file__.startswith({str(target)!r}), blocksim.__file__\n"
+        "from blocksim.engine.compile.palette import default_registry\n"
+        "assert 'dc_motor' in default_registry()\n"
+        "for name in ('engine', 'blocks', 'cli'):\n"
+        "    try:\n"
+        "        importlib.import_module(name)\n"
+        "    except ImportError:\n"
+        "        continue\n"
+        "    sys.exit(f'{name} is importable')\n")
+    env = {**os.environ, "PYTHONPATH": str(target)}
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                       cwd=tmp_path, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
