@@ -1,12 +1,15 @@
 """Continuous: integrator (with optional limits and reset), transfer function, state space."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.helpers import bc
 from blocksim.engine.errors import ParameterError
-from blocksim.engine.block.kernels import Kernel, bc
 
+#: the integrator's modes (in z, one per element; constants of the compiled code)
 FREE, HIGH, LOW = 0.0, 1.0, -1.0
 
 
@@ -64,65 +67,93 @@ class Integrator(Block):
     def initial_discrete_state(self, p):
         return np.zeros(self.n) if p.limits else np.zeros(0)
 
-    def outputs(self, t, x, z, u, p):
-        if p.limits:
-            return (np.where(z == HIGH, p.upper, np.where(z == LOW, p.lower, x)),)
-        return (x,)
-
-    def derivatives(self, t, x, z, u, p):
-        if p.limits:
-            return np.where(z == FREE, u[0], 0.0) * np.ones(self.n)
-        return u[0] * np.ones(self.n)
-
-    def zero_crossings(self, t, x, z, u, p):
-        du = np.broadcast_to(u[0], (self.n,))
-        g_hi = np.where(z == FREE, x - p.upper, np.where(z == HIGH, du, -1.0))
-        g_lo = np.where(z == FREE, x - p.lower, np.where(z == LOW, du, 1.0))
-        return np.concatenate([g_hi, g_lo])
-
-    def select_modes(self, t, x, z, u, p, crossed):
-        du = np.broadcast_to(u[0], (self.n,))
-        hi = np.broadcast_to(p.upper, (self.n,))
-        lo = np.broadcast_to(p.lower, (self.n,))
-        if crossed is None:
-            return np.where((x >= hi) & (du > 0), HIGH,
-                            np.where((x <= lo) & (du < 0), LOW, FREE))
-        c_hi, c_lo = crossed[: self.n], crossed[self.n:]
-        znew = z.copy()
-        for i in range(self.n):
-            if z[i] == FREE:
-                if c_hi[i] > 0:
-                    znew[i] = HIGH if du[i] > 0 else FREE
-                elif c_lo[i] < 0:
-                    znew[i] = LOW if du[i] < 0 else FREE
-            elif z[i] == HIGH and c_hi[i] < 0:
-                znew[i] = FREE
-            elif z[i] == LOW and c_lo[i] > 0:
-                znew[i] = FREE
-        return znew
-
-    def update(self, t, x, z, u, p, fired):
-        if p.reset and fired and fired[0]:
-            x = np.broadcast_to(u[1], (self.n,)).astype(float)
-            if p.limits:
-                x = np.clip(x, p.lower, p.upper)
-        return x, z
-
-    def kernel(self):
-        # the x0 input exists only with reset: the update kernel reads u[1]
-        return Kernel(outputs=_integrator_outputs, derivatives=_integrator_derivatives,
-                      update=_integrator_update if self.params.reset else None,
-                      zero_crossings=_integrator_zero_crossings if self.params.limits else None,
-                      select_modes=_integrator_select_modes if self.params.limits else None)
-
-    def kernel_params(self, p):
-        """``[upper (n), lower (n), limits, reset]`` (the limits fitted to the state size)."""
+    def derived(self, p):
+        # the limits fitted to the state size (infinite, and unused, without limits)
         n = self.n
         if p.limits:
-            hi, lo = fit(p.upper, n), fit(p.lower, n)
+            return {"upper": np.array(fit(p.upper, n)), "lower": np.array(fit(p.lower, n))}
+        return {"upper": np.full(n, np.inf), "lower": np.full(n, -np.inf)}
+
+    def functions(self):
+        # the x0 input exists only with reset, the modes only with limits
+        f = super().functions()
+        return dataclasses.replace(
+            f, update=f.update if self.params.reset else None,
+            zero_crossings=f.zero_crossings if self.params.limits else None,
+            select_modes=f.select_modes if self.params.limits else None)
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        if p.limits:
+            for i in range(x.size):
+                if z[i] == HIGH:
+                    y.y[i] = p.upper[i]
+                elif z[i] == LOW:
+                    y.y[i] = p.lower[i]
+                else:
+                    y.y[i] = x[i]
         else:
-            hi, lo = np.full(n, np.inf), np.full(n, -np.inf)
-        return np.concatenate([hi, lo, [float(bool(p.limits)), float(bool(p.reset))]])
+            for i in range(x.size):
+                y.y[i] = x[i]
+
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        if p.limits:
+            for i in range(x.size):
+                dx[i] = bc(u.u, i) if z[i] == FREE else 0.0
+        else:
+            for i in range(x.size):
+                dx[i] = bc(u.u, i)
+
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        # only with limits: g[i] for the upper limit, g[n + i] for the lower
+        n = x.size
+        for i in range(n):
+            if z[i] == FREE:
+                g[i] = x[i] - p.upper[i]
+                g[n + i] = x[i] - p.lower[i]
+            else:
+                du = bc(u.u, i)
+                g[i] = du if z[i] == HIGH else -1.0
+                g[n + i] = du if z[i] == LOW else 1.0
+
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        # only with limits; each element's new mode depends on its own old mode alone
+        n = x.size
+        for i in range(n):
+            du = bc(u.u, i)
+            if fresh:
+                if x[i] >= p.upper[i] and du > 0:
+                    z[i] = HIGH
+                elif x[i] <= p.lower[i] and du < 0:
+                    z[i] = LOW
+                else:
+                    z[i] = FREE
+            elif z[i] == FREE:
+                if crossed[i] > 0:
+                    z[i] = HIGH if du > 0 else FREE
+                elif crossed[n + i] < 0:
+                    z[i] = LOW if du < 0 else FREE
+            elif z[i] == HIGH and crossed[i] < 0:
+                z[i] = FREE
+            elif z[i] == LOW and crossed[n + i] > 0:
+                z[i] = FREE
+
+    @staticmethod
+    def update(t, x, z, u, p, fired):
+        # only with reset (the x0 input; fired[0] is the reset event)
+        if fired[0]:
+            for i in range(x.size):
+                v = bc(u.x0, i)
+                if p.limits:
+                    # np.clip(v, lower, upper): NaN stays NaN
+                    if v < p.lower[i]:
+                        v = p.lower[i]
+                    if v > p.upper[i]:
+                        v = p.upper[i]
+                x[i] = v
 
 
 def _strip_leading_zeros(v: np.ndarray) -> np.ndarray:
@@ -181,31 +212,33 @@ class TransferFunction(Block):
     def initial_continuous_state(self, p):
         return np.zeros(self.order)
 
-    def outputs(self, t, x, z, u, p):
+    def derived(self, p):
+        """``a`` (a_1..a_n), ``c`` (c_1..c_n), ``d``; ``direct``: y has the d u term."""
         a, c, d = self._coefficients(p)
-        y = c @ x if self.order else 0.0
-        if self.feedthrough or (not self.order):
-            y = y + d * u[0][0]
-        return (np.array([y]),)
+        return {"a": a, "c": c, "d": float(d), "direct": bool(self.feedthrough or not self.order)}
 
-    def derivatives(self, t, x, z, u, p):
-        a, _, _ = self._coefficients(p)
-        dx = np.empty(self.order)
-        if self.order:
-            dx[0] = u[0][0] - a @ x
-            dx[1:] = x[:-1]
-        return dx
+    def functions(self):
+        f = super().functions()
+        return f if self.order else dataclasses.replace(f, derivatives=None)   # a pure gain
 
-    def kernel(self):
-        if self.order:
-            return Kernel(outputs=_tf_outputs, derivatives=_tf_derivatives)
-        return Kernel(outputs=_tf_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        acc = 0.0
+        for k in range(x.size):
+            acc += p.c[k] * x[k]
+        if p.direct:
+            acc = acc + p.d * u.u[0]
+        y.y[0] = acc
 
-    def kernel_params(self, p):
-        """``[order, direct, d, a_1..a_n, c_1..c_n]`` (direct: y has the d u term)."""
-        a, c, d = self._coefficients(p)
-        direct = self.feedthrough or not self.order
-        return np.concatenate([[float(self.order), 1.0 if direct else 0.0, d], a, c])
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        n = x.size
+        acc = 0.0
+        for k in range(n):
+            acc += p.a[k] * x[k]
+        dx[0] = u.u[0] - acc
+        for k in range(1, n):
+            dx[k] = x[k - 1]
 
 
 class StateSpace(Block):
@@ -266,169 +299,35 @@ class StateSpace(Block):
     def initial_continuous_state(self, p):
         return np.broadcast_to(np.asarray(p.x0, dtype=float), (self.n,)).copy()
 
-    def outputs(self, t, x, z, u, p):
+    def derived(self, p):
+        """The matrices as the equations read them (B as n x m, D as p x m); ``feedthrough``."""
         A, B, C, D = self._matrices(p)
-        y = C @ x
-        if self.feedthrough:
-            y = y + D @ u[0]
-        return (y,)
+        return {"A": A, "B": B, "C": C, "D": D, "feedthrough": self.feedthrough}
 
-    def derivatives(self, t, x, z, u, p):
-        A, B, C, D = self._matrices(p)
-        return A @ x + B @ u[0]
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        n = x.size
+        m = u.u.size
+        for r in range(y.y.size):
+            acc = 0.0
+            for k in range(n):
+                acc += p.C[r, k] * x[k]
+            if p.feedthrough:
+                acc2 = 0.0
+                for k in range(m):
+                    acc2 += p.D[r, k] * u.u[k]
+                acc = acc + acc2
+            y.y[r] = acc
 
-    def kernel(self):
-        return Kernel(outputs=_ss_outputs, derivatives=_ss_derivatives)
-
-    def kernel_params(self, p):
-        """``[n, m, q, feedthrough, A, B, C, D]`` (matrices row by row, B as n x m)."""
-        A, B, C, D = self._matrices(p)
-        return np.concatenate([[float(self.n), float(self.m), float(self.p),
-                                1.0 if self.feedthrough else 0.0],
-                               A.reshape(-1), B.reshape(-1), C.reshape(-1), D.reshape(-1)])
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# integrator: p = [upper (n), lower (n), limits, reset]; modes z: FREE 0, HIGH 1, LOW -1
-def _integrator_outputs(t, x, z, u, p, y):
-    n = x.size
-    out = y[0]
-    if p[2 * n] != 0.0:
-        for i in range(n):
-            if z[i] == 1.0:
-                out[i] = p[i]
-            elif z[i] == -1.0:
-                out[i] = p[n + i]
-            else:
-                out[i] = x[i]
-    else:
-        for i in range(n):
-            out[i] = x[i]
-
-
-def _integrator_derivatives(t, x, z, u, p, dx):
-    n = x.size
-    v = u[0]
-    if p[2 * n] != 0.0:
-        for i in range(n):
-            dx[i] = bc(v, i) if z[i] == 0.0 else 0.0
-    else:
-        for i in range(n):
-            dx[i] = bc(v, i)
-
-
-def _integrator_zero_crossings(t, x, z, u, p, g):
-    n = x.size
-    if p[2 * n] == 0.0:
-        return
-    v = u[0]
-    for i in range(n):
-        du = bc(v, i)
-        if z[i] == 0.0:
-            g[i] = x[i] - p[i]
-            g[n + i] = x[i] - p[n + i]
-        else:
-            g[i] = du if z[i] == 1.0 else -1.0
-            g[n + i] = du if z[i] == -1.0 else 1.0
-
-
-def _integrator_select_modes(t, x, z, u, p, crossed, fresh):
-    n = x.size
-    if p[2 * n] == 0.0:
-        return
-    v = u[0]
-    for i in range(n):
-        du = bc(v, i)
-        if fresh:
-            if x[i] >= p[i] and du > 0:
-                z[i] = 1.0
-            elif x[i] <= p[n + i] and du < 0:
-                z[i] = -1.0
-            else:
-                z[i] = 0.0
-        elif z[i] == 0.0:
-            if crossed[i] > 0:
-                z[i] = 1.0 if du > 0 else 0.0
-            elif crossed[n + i] < 0:
-                z[i] = -1.0 if du < 0 else 0.0
-        elif z[i] == 1.0 and crossed[i] < 0:
-            z[i] = 0.0
-        elif z[i] == -1.0 and crossed[n + i] > 0:
-            z[i] = 0.0
-
-
-def _integrator_update(t, x, z, u, p, fired):
-    # only with reset (the x0 input is u[1]); fired[0] is the reset event
-    n = x.size
-    if p[2 * n + 1] == 0.0 or not fired[0]:
-        return
-    x0 = u[1]
-    limits = p[2 * n] != 0.0
-    for i in range(n):
-        v = bc(x0, i)
-        if limits:
-            # np.clip(v, lower, upper) = minimum(maximum(v, lower), upper), NaN-propagating
-            lo = p[n + i]
-            hi = p[i]
-            if v < lo:
-                v = lo
-            if v > hi:
-                v = hi
-        x[i] = v
-
-
-# transfer function: p = [order, direct, d, a_1..a_n, c_1..c_n]
-def _tf_outputs(t, x, z, u, p, y):
-    n = int(p[0])
-    acc = 0.0
-    for k in range(n):
-        acc += p[3 + n + k] * x[k]
-    if p[1] != 0.0:
-        acc = acc + p[2] * u[0][0]
-    y[0][0] = acc
-
-
-def _tf_derivatives(t, x, z, u, p, dx):
-    n = int(p[0])
-    acc = 0.0
-    for k in range(n):
-        acc += p[3 + k] * x[k]
-    dx[0] = u[0][0] - acc
-    for k in range(1, n):
-        dx[k] = x[k - 1]
-
-
-# state space: p = [n, m, q, feedthrough, A (n x n), B (n x m), C (q x n), D (q x m)]
-def _ss_outputs(t, x, z, u, p, y):
-    n = int(p[0])
-    m = int(p[1])
-    q = int(p[2])
-    ic = 4 + n * n + n * m
-    idd = ic + q * n
-    v = u[0]
-    out = y[0]
-    for r in range(q):
-        acc = 0.0
-        for k in range(n):
-            acc += p[ic + r * n + k] * x[k]
-        if p[3] != 0.0:
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        n = x.size
+        m = u.u.size
+        for r in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += p.A[r, k] * x[k]
             acc2 = 0.0
             for k in range(m):
-                acc2 += p[idd + r * m + k] * v[k]
-            acc = acc + acc2
-        out[r] = acc
-
-
-def _ss_derivatives(t, x, z, u, p, dx):
-    n = int(p[0])
-    m = int(p[1])
-    ib = 4 + n * n
-    v = u[0]
-    for r in range(n):
-        acc = 0.0
-        for k in range(n):
-            acc += p[4 + r * n + k] * x[k]
-        acc2 = 0.0
-        for k in range(m):
-            acc2 += p[ib + r * m + k] * v[k]
-        dx[r] = acc + acc2
+                acc2 += p.B[r, k] * u.u[k]
+            dx[r] = acc + acc2

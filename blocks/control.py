@@ -3,10 +3,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.kernels import Kernel, bc
+from blocksim.engine.block.helpers import bc
 
 
 class PDTracking(Block):
@@ -31,13 +29,13 @@ class PDTracking(Block):
             self.add_input(n)
         self.add_output("qdd_des", unit="rad/s²")
 
-    def outputs(self, t, x, z, u, p):
-        q_ref, qd_ref, qdd_ref, q, qd = u
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        # the inputs broadcast as numpy does (size 1 repeats)
         L = p.Lambda
-        return (qdd_ref + 2 * L * (qd_ref - qd) + L * L * (q_ref - q),)
-
-    def kernel(self):
-        return Kernel(outputs=_pd_outputs)
+        for i in range(y.qdd_des.size):
+            y.qdd_des[i] = (bc(u.qdd_ref, i) + 2 * L * (bc(u.qd_ref, i) - bc(u.qd, i))
+                            + L * L * (bc(u.q_ref, i) - bc(u.q, i)))
 
 
 class PIDTracking(Block):
@@ -62,13 +60,15 @@ class PIDTracking(Block):
             self.add_input(n)
         self.add_output("qdd_des", unit="rad/s²")
 
-    def outputs(self, t, x, z, u, p):
-        q_ref, qd_ref, qdd_ref, q, qd, e_int = u
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        # the inputs broadcast as numpy does (size 1 repeats)
         L = p.Lambda
-        return (qdd_ref + L ** 3 * e_int + 3 * L * L * (q_ref - q) + 3 * L * (qd_ref - qd),)
-
-    def kernel(self):
-        return Kernel(outputs=_pid_outputs)
+        L3 = L ** 3
+        for i in range(y.qdd_des.size):
+            y.qdd_des[i] = (bc(u.qdd_ref, i) + L3 * bc(u.e_int, i)
+                            + 3 * L * L * (bc(u.q_ref, i) - bc(u.q, i))
+                            + 3 * L * (bc(u.qd_ref, i) - bc(u.qd, i)))
 
 
 class DCMotorInverse(Block):
@@ -108,42 +108,10 @@ class DCMotorInverse(Block):
         self.add_output("U", size=1, unit="V")
         self.add_output("Qe_des", size=1, unit="N·m")
 
-    def outputs(self, t, x, z, u, p):
-        qdd, q, qd = u[0], u[1], u[2]
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        qdd, q, qd = u.qdd_req[0], u.q[0], u.qd[0]
         q_ext_model = -p.C * p.nu * p.nu * p.S * p.S * qd
-        qe_des = p.Theta * qdd + p.b * qd + p.m * p.g * p.S * np.sin(p.nu * q) - q_ext_model
-        U = (p.R / p.K) * qe_des + p.K * qd
-        return (U, qe_des)
-
-    def kernel(self):
-        return Kernel(outputs=_inverse_outputs)
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# the inputs broadcast as numpy does (size 1 repeats); p = [Lambda]
-def _pd_outputs(t, x, z, u, p, y):
-    L = p[0]
-    out = y[0]
-    for i in range(out.size):
-        out[i] = (bc(u[2], i) + 2 * L * (bc(u[1], i) - bc(u[4], i))
-                  + L * L * (bc(u[0], i) - bc(u[3], i)))
-
-
-def _pid_outputs(t, x, z, u, p, y):
-    L = p[0]
-    L3 = L ** 3
-    out = y[0]
-    for i in range(out.size):
-        out[i] = (bc(u[2], i) + L3 * bc(u[5], i) + 3 * L * L * (bc(u[0], i) - bc(u[3], i))
-                  + 3 * L * (bc(u[1], i) - bc(u[4], i)))
-
-
-# dc_motor_inverse: p = [R, K, Theta, b, m, g, S, nu, C]
-def _inverse_outputs(t, x, z, u, p, y):
-    qdd = u[0][0]
-    q = u[1][0]
-    qd = u[2][0]
-    q_ext_model = -p[8] * p[7] * p[7] * p[6] * p[6] * qd
-    qe_des = p[2] * qdd + p[3] * qd + p[4] * p[5] * p[6] * math.sin(p[7] * q) - q_ext_model
-    y[0][0] = (p[0] / p[1]) * qe_des + p[1] * qd
-    y[1][0] = qe_des
+        qe_des = p.Theta * qdd + p.b * qd + p.m * p.g * p.S * math.sin(p.nu * q) - q_ext_model
+        y.U[0] = (p.R / p.K) * qe_des + p.K * qd
+        y.Qe_des[0] = qe_des

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param, fit
-from blocksim.engine.block.kernels import Kernel, history_at, history_span
+from blocksim.engine.block.helpers import history_at, history_span
 
 
 class TimeDelay(Block):
@@ -40,18 +40,14 @@ class TimeDelay(Block):
         self.max_history = p.delay
         self.min_history = p.delay
 
-    def outputs(self, t, x, z, u, p, hist):
-        v = hist[0].at(t - p.delay)
-        if v is None:
-            return (fit(p.initial, self.sizes["y"]),)
-        return (v,)
+    def derived(self, p):
+        return {"initial": np.array(fit(p.initial, self.sizes["y"]))}
 
-    def kernel(self):
-        return Kernel(outputs=_time_delay_outputs)
-
-    def kernel_params(self, p):
-        """``[delay, initial (n)]`` (initial fitted to the output size)."""
-        return np.concatenate([[p.delay], fit(p.initial, self.sizes["y"])])
+    @staticmethod
+    def outputs(t, x, z, u, p, y, H, lines):
+        if not history_at(H, lines[0], t - p.delay, y.y):
+            for j in range(y.y.size):
+                y.y[j] = p.initial[j]
 
 
 class VariableDelay(Block):
@@ -93,63 +89,32 @@ class VariableDelay(Block):
         self.history_inputs = ["u"]
         self.max_history = p.max_delay
 
-    def outputs(self, t, x, z, u, p, hist):
-        d = min(max(float(u[1][0]), 0.0), p.max_delay)
+    def derived(self, p):
+        return {"initial": np.array(fit(p.initial, self.sizes["y"]))}
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y, H, lines):
+        # d = min(max(delay, 0.0), max_delay) as Python's builtins evaluate it (NaN stays NaN)
+        d = u.delay[0]
+        if 0.0 > d:
+            d = 0.0
+        if p.max_delay < d:
+            d = p.max_delay
         tq = t - d
-        h = hist[0]
-        t_end = h.t_end
-        if t_end is None:
+        first, last = history_span(H, lines[0])
+        if first > last:
             # nothing recorded yet: the start of the run (or inside its first solver step)
             if d > 0:
-                return (fit(p.initial, self.sizes["y"]),)
-            return (u[0],)
-        if tq >= t_end:
-            return (u[0],)
-        v = h.at(tq)
-        if v is None:
-            return (fit(p.initial, self.sizes["y"]),)
-        return (v,)
-
-    def kernel(self):
-        return Kernel(outputs=_variable_delay_outputs)
-
-    def kernel_params(self, p):
-        """``[max_delay, initial (n)]`` (initial fitted to the output size)."""
-        return np.concatenate([[p.max_delay], fit(p.initial, self.sizes["y"])])
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# p = [delay or max_delay, initial (n)]
-def _time_delay_outputs(t, x, z, u, p, y, H, lines):
-    out = y[0]
-    if not history_at(H, lines[0], t - p[0], out):
-        for j in range(out.size):
-            out[j] = p[1 + j]
-
-
-def _variable_delay_outputs(t, x, z, u, p, y, H, lines):
-    out = y[0]
-    d = u[1][0]
-    # min(max(d, 0.0), max_delay) as Python's builtins evaluate it (NaN stays NaN)
-    if 0.0 > d:
-        d = 0.0
-    if p[0] < d:
-        d = p[0]
-    tq = t - d
-    first, last = history_span(H, lines[0])
-    if first > last:
-        # nothing recorded yet: the start of the run (or inside its first solver step)
-        if d > 0:
-            for j in range(out.size):
-                out[j] = p[1 + j]
-        else:
-            for j in range(out.size):
-                out[j] = u[0][j]
-        return
-    if tq >= last:
-        for j in range(out.size):
-            out[j] = u[0][j]
-        return
-    if not history_at(H, lines[0], tq, out):
-        for j in range(out.size):
-            out[j] = p[1 + j]
+                for j in range(y.y.size):
+                    y.y[j] = p.initial[j]
+            else:
+                for j in range(y.y.size):
+                    y.y[j] = u.u[j]
+            return
+        if tq >= last:
+            for j in range(y.y.size):
+                y.y[j] = u.u[j]
+            return
+        if not history_at(H, lines[0], tq, y.y):
+            for j in range(y.y.size):
+                y.y[j] = p.initial[j]

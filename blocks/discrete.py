@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.kernels import Kernel
 
 
 class Clock(Block):
@@ -33,8 +32,7 @@ class Clock(Block):
     def schedule(self, p):
         return [(0, p.period, p.offset)]
 
-    def kernel(self):
-        return Kernel()   # nothing to compute: the engine reads schedule() when compiling
+    # nothing to compute: the engine reads schedule() when compiling
 
 
 class SampleHold(Block):
@@ -61,11 +59,10 @@ class SampleHold(Block):
     def initial_outputs(self, p):
         return [np.broadcast_to(p.initial, (self.sizes["y"],))]
 
-    def outputs(self, t, x, z, u, p):
-        return (u[0],)
-
-    def kernel(self):
-        return Kernel(outputs=_samphold_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        for i in range(y.y.size):
+            y.y[i] = u.u[i]
 
 
 class UnitDelay(Block):
@@ -94,31 +91,13 @@ class UnitDelay(Block):
     def initial_outputs(self, p):
         return [self.initial_discrete_state(p)]
 
-    def outputs(self, t, x, z, u, p):
-        return (z,)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        for i in range(y.y.size):
+            y.y[i] = z[i]
 
-    def update(self, t, x, z, u, p, fired):
-        return x, u[0]
+    @staticmethod
+    def update(t, x, z, u, p, fired):
+        for i in range(z.size):
+            z[i] = u.u[i]
 
-    def kernel(self):
-        return Kernel(outputs=_unit_delay_outputs, update=_unit_delay_update)
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# (element loops, not ``y[0][:] = u[0]``: numba compiles slice assignment slowly)
-def _samphold_outputs(t, x, z, u, p, y):
-    v, out = u[0], y[0]
-    for i in range(out.size):
-        out[i] = v[i]
-
-
-def _unit_delay_outputs(t, x, z, u, p, y):
-    out = y[0]
-    for i in range(out.size):
-        out[i] = z[i]
-
-
-def _unit_delay_update(t, x, z, u, p, fired):
-    v = u[0]
-    for i in range(z.size):
-        z[i] = v[i]

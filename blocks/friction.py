@@ -14,20 +14,15 @@ special-cased in the engine. ``docs/compose-a-block.md`` shows how to write anot
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
-from numba import njit
 
 from blocksim.engine.block.api import Block, Param
+from blocksim.engine.diagram.expr import (KernelName, compile_expression, context_kernel_names,
+                                          expression_functions, translate_expression)
 from blocksim.engine.errors import ExpressionError, ParameterError
-from blocksim.engine.diagram.expr import compile_expression
-from blocksim.engine.block.kernels import Kernel
-
-
-def sigma2(x):
-    """σ₂(x) = x / (1 + |x|)."""
-    return x / (1.0 + np.abs(x))
 
 
 class _AxleFriction(Block):
@@ -41,13 +36,6 @@ class _AxleFriction(Block):
         self.add_input("qd", doc="angular velocity at the motor axle [rad/s]")
         self.add_output("Q", size="qd", doc="torque on the motor axle", unit="N·m")
         self.add_output("F", size="qd", doc="force at the tool", unit="N")
-
-    def force(self, v, p):  # pragma: no cover - abstract
-        raise NotImplementedError
-
-    def outputs(self, t, x, z, u, p):
-        f = self.force(p.nu * p.S * u[0], p)
-        return (p.nu * p.S * f, f)
 
 
 class TissueFriction(_AxleFriction):
@@ -73,14 +61,15 @@ class TissueFriction(_AxleFriction):
         Param("Dw", "float", 0.2, "speed scale of the drag", min=0, strict=True),
     ) + _AxleFriction._common
 
-    def outputs(self, t, x, z, u, p):
-        w = p.nu * u[0]
-        r = w / p.Dw
-        f = -(p.Cw * sigma2(r) - p.Aw * r ** 3 / (1.0 + (w / p.Bw) ** 4))
-        return (p.nu * p.S * f, f)
-
-    def kernel(self):
-        return Kernel(outputs=_tissue_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        k = p.nu * p.S
+        for i in range(y.F.size):
+            w = p.nu * u.qd[i]
+            r = w / p.Dw
+            f = -(p.Cw * (r / (1.0 + abs(r))) - p.Aw * r ** 3 / (1.0 + (w / p.Bw) ** 4))
+            y.F[i] = f
+            y.Q[i] = k * f
 
 
 class LinearDrag(_AxleFriction):
@@ -95,11 +84,13 @@ class LinearDrag(_AxleFriction):
     parameters = (Param("C", "float", 1.2e4, "linear drag coefficient", unit="N·s/m"),) \
         + _AxleFriction._common
 
-    def force(self, v, p):
-        return -p.C * v
-
-    def kernel(self):
-        return Kernel(outputs=_linear_drag_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        k = p.nu * p.S
+        for i in range(y.F.size):
+            f = -p.C * (k * u.qd[i])
+            y.F[i] = f
+            y.Q[i] = k * f
 
 
 class FrictionExpr(_AxleFriction):
@@ -136,6 +127,7 @@ class FrictionExpr(_AxleFriction):
         self.zc = bool(p.zero_crossing)
         self.env = {k: _as_value(self.context[k]) for k in self.expr.names
                     if k not in ("v", "qd")}
+        self._fns = {}          # qd's size -> the generated Functions (None: not computable)
 
     @property
     def n_zero_crossings(self):
@@ -144,62 +136,51 @@ class FrictionExpr(_AxleFriction):
     def check_sizes(self):
         if self.zc and self.sizes.get("qd", 1) != 1:
             return "with zero_crossing the input qd must have size 1"
+        if self._functions() is None:
+            return f"parameter 'F': {self._cannot()}"
         return None
 
     def initial_discrete_state(self, p):
         return np.ones(self.expr.n_surfaces) if self.zc else np.zeros(0)
 
-    def _env(self, u, p):
-        env = dict(self.env)
-        env["qd"] = u[0]
-        env["v"] = p.nu * p.S * u[0]
-        return env
+    def derived(self, p):
+        # the context values the expression reads: data of the run, read as p.ctx[k]
+        lay = self._layout()
+        return {"ctx": lay[1]} if lay is not None and lay[1].size else {}
 
-    def _surfaces(self, u, z, p):
-        s = [0.0] * self.expr.n_surfaces
-        self.expr.evaluate(self._env(u, p), z, s)
-        return np.array([np.ravel(g)[0] for g in s], dtype=float)
-
-    def outputs(self, t, x, z, u, p):
-        f = self.expr.evaluate(self._env(u, p), z if self.zc else None)
-        f = np.broadcast_to(np.asarray(f, dtype=float).reshape(-1), u[0].shape)
-        return (p.nu * p.S * f, f)
-
-    def zero_crossings(self, t, x, z, u, p):
-        return self._surfaces(u, z, p)
-
-    def select_modes(self, t, x, z, u, p, crossed):
-        if not self.zc:
-            return z
-        if crossed is None:
-            s = self._surfaces(u, None, p)
-            return np.where(s < 0, -1.0, 1.0)
-        return np.where(crossed != 0, crossed, z).astype(float)
-
-    # the compiled engine: the expression translated (engine.expr); p = [nu, S, context...]
-    def _kernel_layout(self):
-        from blocksim.engine.diagram.expr import KernelName, context_kernel_names
-        ctx = context_kernel_names(self.env, 2)
+    # the one implementation: the expression translated to source (engine.diagram.expr),
+    # which both engines run; the names it reads: qd = u.qd, v = ν S qd, context = p.ctx
+    def _layout(self):
+        ctx = context_kernel_names(self.env, "ctx")
         if ctx is None:
             return None
         names, vals = ctx
-        names["qd"] = KernelName("u[0][{i}]", self.sizes["qd"])
-        names["v"] = KernelName("p[0] * p[1] * u[0][{i}]", self.sizes["qd"])
+        n = self.sizes.get("qd", 1)
+        names["qd"] = KernelName("u.qd[{i}]", n)
+        names["v"] = KernelName("p.nu * p.S * u.qd[{i}]", n)
         return names, vals
 
-    def kernel(self):
-        from blocksim.engine.diagram.expr import expression_kernel, translate_expression
-        lay = self._kernel_layout()
-        tr = None if lay is None else translate_expression(self.expr, lay[0])
-        if tr is None:
-            return None
-        return expression_kernel(tr, self.sizes["qd"], ("y[0][{i}] = p[0] * p[1] * _v",
-                                                         "y[1][{i}] = _v"),
-                                 "friction_expr", self.zc)
+    def _functions(self):
+        n = self.sizes.get("qd", 1)
+        if n not in self._fns:
+            lay = self._layout()
+            tr = None if lay is None else translate_expression(self.expr, lay[0])
+            self._fns[n] = None if tr is None else expression_functions(
+                tr, n, ("y.Q[{i}] = p.nu * p.S * _v", "y.F[{i}] = _v"), "friction_expr",
+                self.zc)
+        return self._fns[n]
 
-    def kernel_params(self, p):
-        lay = self._kernel_layout()
-        return np.concatenate([[p.nu, p.S]] + (lay[1] if lay else []))
+    def _cannot(self) -> str:
+        return (f"the expression cannot be computed for qd of size "
+                f"{self.sizes.get('qd', 1)}: its values must be numbers or flat lists of "
+                f"one size (or size 1), a list [..] must list numbers, float() takes a "
+                f"number")
+
+    def functions(self):
+        fns = self._functions()
+        if fns is None:
+            raise ParameterError("F", self._cannot())
+        return fns
 
 
 def _as_value(v):
@@ -240,19 +221,20 @@ class DahlFriction(_AxleFriction):
     def initial_continuous_state(self, p):
         return np.array([p.F0])
 
-    def derivatives(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0][0]
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        v = p.nu * p.S * u.qd[0]
         r = 1.0 - x[0] / p.Fc * np.sign(v)
         if p.alpha == 1.0:
-            return np.array([p.sigma0 * v * r])
-        return np.array([p.sigma0 * v * abs(r) ** p.alpha * np.sign(r)])
+            dx[0] = p.sigma0 * v * r
+        else:
+            dx[0] = p.sigma0 * v * abs(r) ** p.alpha * np.sign(r)
 
-    def outputs(self, t, x, z, u, p):
-        f = -x
-        return (p.nu * p.S * f, f)
-
-    def kernel(self):
-        return Kernel(outputs=_dahl_outputs, derivatives=_dahl_derivatives)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        f = -x[0]
+        y.Q[0] = p.nu * p.S * f
+        y.F[0] = f
 
 
 def stribeck_curve(v, Fc, Fs, vs, Fv=0.0):
@@ -300,21 +282,20 @@ class LuGreFriction(_AxleFriction):
     def initial_continuous_state(self, p):
         return np.array([p.z0])
 
-    def _dz(self, v, z, p):
-        g = p.Fc + (p.Fs - p.Fc) * np.exp(-(v / p.vs) ** 2)
-        return v - p.sigma0 * abs(v) * z / g
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        v = p.nu * p.S * u.qd[0]
+        g = p.Fc + (p.Fs - p.Fc) * math.exp(-(v / p.vs) ** 2)
+        dx[0] = v - p.sigma0 * abs(v) * x[0] / g
 
-    def derivatives(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0][0]
-        return np.array([self._dz(v, x[0], p)])
-
-    def outputs(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0][0]
-        f = np.array([-(p.sigma0 * x[0] + p.sigma1 * self._dz(v, x[0], p) + p.sigma2 * v)])
-        return (p.nu * p.S * f, f)
-
-    def kernel(self):
-        return Kernel(outputs=_lugre_outputs, derivatives=_lugre_derivatives)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = p.nu * p.S * u.qd[0]
+        g = p.Fc + (p.Fs - p.Fc) * math.exp(-(v / p.vs) ** 2)
+        dz = v - p.sigma0 * abs(v) * x[0] / g
+        f = -(p.sigma0 * x[0] + p.sigma1 * dz + p.sigma2 * v)
+        y.Q[0] = p.nu * p.S * f
+        y.F[0] = f
 
 
 class KarnoppFriction(_AxleFriction):
@@ -365,143 +346,56 @@ class KarnoppFriction(_AxleFriction):
     def initial_discrete_state(self, p):
         return np.ones(2)
 
-    def zero_crossings(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0][0]
-        return np.array([v - p.dv, v + p.dv])
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        v = p.nu * p.S * u.qd[0]
+        g[0] = v - p.dv
+        g[1] = v + p.dv
 
-    def select_modes(self, t, x, z, u, p, crossed):
-        if crossed is None:
-            return np.where(self.zero_crossings(t, x, z, u, p) < 0, -1.0, 1.0)
-        return np.where(crossed != 0, crossed, z).astype(float)
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if fresh:                          # the zone from the sign of each surface
+            v = p.nu * p.S * u.qd[0]
+            z[0] = -1.0 if v - p.dv < 0 else 1.0
+            z[1] = -1.0 if v + p.dv < 0 else 1.0
+        else:
+            for i in range(2):
+                if crossed[i] != 0:
+                    z[i] = float(crossed[i])
 
-    def outputs(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0][0]
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = p.nu * p.S * u.qd[0]
         if z[0] > 0:                       # above the band: slipping forward
             f = -(p.Fc + p.Fv * v)
         elif z[1] < 0:                     # below the band: slipping backward
             f = -(-p.Fc + p.Fv * v)
-        elif p.applied_force:
-            f = -min(max(u[1][0], -p.Fs), p.Fs)
-        else:
+        else:                              # in the band: a stiff damper
             f = -p.Fs * v / p.dv
-        f = np.array([f])
-        return (p.nu * p.S * f, f)
+        y.Q[0] = p.nu * p.S * f
+        y.F[0] = f
 
-    def kernel(self):
-        # the Fa input exists only with applied_force: two outputs kernels
-        return Kernel(outputs=_karnopp_outputs_fa if self.params.applied_force
-                      else _karnopp_outputs,
-                      zero_crossings=_karnopp_zero_crossings,
-                      select_modes=_karnopp_select_modes)
+    @staticmethod
+    def outputs_applied_force(t, x, z, u, p, y):
+        """``outputs`` with the input Fa (``applied_force: true``)."""
+        v = p.nu * p.S * u.qd[0]
+        if z[0] > 0:
+            f = -(p.Fc + p.Fv * v)
+        elif z[1] < 0:
+            f = -(-p.Fc + p.Fv * v)
+        else:                              # in the band: balances Fa, up to ±Fs
+            fa = u.Fa[0]                   # -min(max(Fa, -Fs), Fs), as Python's builtins
+            if -p.Fs > fa:
+                fa = -p.Fs
+            if p.Fs < fa:
+                fa = p.Fs
+            f = -fa
+        y.Q[0] = p.nu * p.S * f
+        y.F[0] = f
 
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# tissue_friction: p = [Aw, Bw, Cw, Dw, nu, S]
-def _tissue_outputs(t, x, z, u, p, y):
-    v = u[0]
-    Q = y[0]
-    F = y[1]
-    k = p[4] * p[5]
-    for i in range(F.size):
-        w = p[4] * v[i]
-        r = w / p[3]
-        f = -(p[2] * (r / (1.0 + abs(r))) - p[0] * r ** 3 / (1.0 + (w / p[1]) ** 4))
-        F[i] = f
-        Q[i] = k * f
-
-
-# linear_drag: p = [C, nu, S]
-def _linear_drag_outputs(t, x, z, u, p, y):
-    v = u[0]
-    Q = y[0]
-    F = y[1]
-    k = p[1] * p[2]
-    for i in range(F.size):
-        f = -p[0] * (k * v[i])
-        F[i] = f
-        Q[i] = k * f
-
-
-# dahl_friction: p = [sigma0, Fc, alpha, F0, nu, S]
-def _dahl_derivatives(t, x, z, u, p, dx):
-    v = p[4] * p[5] * u[0][0]
-    r = 1.0 - x[0] / p[1] * np.sign(v)
-    if p[2] == 1.0:
-        dx[0] = p[0] * v * r
-    else:
-        dx[0] = p[0] * v * abs(r) ** p[2] * np.sign(r)
-
-
-def _dahl_outputs(t, x, z, u, p, y):
-    f = -x[0]
-    y[0][0] = p[4] * p[5] * f
-    y[1][0] = f
-
-
-# lugre_friction: p = [sigma0, sigma1, sigma2, Fc, Fs, vs, z0, nu, S]
-def _lugre_derivatives(t, x, z, u, p, dx):
-    v = p[7] * p[8] * u[0][0]
-    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2)
-    dx[0] = v - p[0] * abs(v) * x[0] / g
-
-
-def _lugre_outputs(t, x, z, u, p, y):
-    v = p[7] * p[8] * u[0][0]
-    g = p[3] + (p[4] - p[3]) * math.exp(-(v / p[5]) ** 2)
-    dz = v - p[0] * abs(v) * x[0] / g
-    f = -(p[0] * x[0] + p[1] * dz + p[2] * v)
-    y[0][0] = p[7] * p[8] * f
-    y[1][0] = f
-
-
-# karnopp_friction: p = [Fc, Fs, Fv, dv, nu, S]; modes z = sign of (v - dv, v + dv)
-def _karnopp_zero_crossings(t, x, z, u, p, g):
-    v = p[4] * p[5] * u[0][0]
-    g[0] = v - p[3]
-    g[1] = v + p[3]
-
-
-def _karnopp_select_modes(t, x, z, u, p, crossed, fresh):
-    if fresh:
-        v = p[4] * p[5] * u[0][0]
-        z[0] = -1.0 if v - p[3] < 0 else 1.0
-        z[1] = -1.0 if v + p[3] < 0 else 1.0
-    else:
-        for i in range(2):
-            if crossed[i] != 0:
-                z[i] = float(crossed[i])
-
-
-@njit(cache=True)
-def _karnopp_sliding(v, z, p):
-    """(True, F) while the modes in z say the body slides (forward, backward), else
-    (False, 0): the part both Karnopp kernels share."""
-    if z[0] > 0:
-        return True, -(p[0] + p[2] * v)
-    if z[1] < 0:
-        return True, -(-p[0] + p[2] * v)
-    return False, 0.0
-
-
-def _karnopp_outputs(t, x, z, u, p, y):
-    v = p[4] * p[5] * u[0][0]
-    sliding, f = _karnopp_sliding(v, z, p)
-    if not sliding:
-        f = -p[1] * v / p[3]
-    y[0][0] = p[4] * p[5] * f
-    y[1][0] = f
-
-
-def _karnopp_outputs_fa(t, x, z, u, p, y):
-    v = p[4] * p[5] * u[0][0]
-    sliding, f = _karnopp_sliding(v, z, p)
-    if not sliding:
-        # -min(max(Fa, -Fs), Fs) as Python's builtins evaluate it
-        fa = u[1][0]
-        if -p[1] > fa:
-            fa = -p[1]
-        if p[1] < fa:
-            fa = p[1]
-        f = -fa
-    y[0][0] = p[4] * p[5] * f
-    y[1][0] = f
+    def functions(self):
+        # the input Fa exists only with applied_force: the outputs that read it
+        fns = super().functions()
+        if self.params.applied_force:
+            fns = dataclasses.replace(fns, outputs=KarnoppFriction.outputs_applied_force)
+        return fns

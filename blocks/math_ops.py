@@ -1,184 +1,21 @@
 """Math: gain, sum, product, math functions, expression, mux, demux."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
-from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.helpers import bc
+from blocksim.engine.diagram.expr import (KernelName, compile_expression, context_kernel_names,
+                                          expression_functions, translate_expression)
 from blocksim.engine.errors import ExpressionError, ParameterError
-from blocksim.engine.diagram.expr import KernelName, compile_expression, context_kernel_names, expression_kernel, translate_expression
-from blocksim.engine.block.kernels import Kernel, bc
 
 
-# ---- kernels (engine/kernels.py) -------------------------------------------------------------
 @njit(cache=True, error_model="numpy")
 def _divide(a, b):
-    """a / b with numpy's semantics (inf or nan for b = 0, as the interpreted arrays)."""
+    """a / b with numpy's semantics (inf or nan for b = 0) in both runs: compiled code's
+    default error model would raise ZeroDivisionError."""
     return a / b
-
-
-def _gain_outputs(t, x, z, u, p, y):
-    # p = the gain: one number, or one per element
-    u0 = u[0]
-    y0 = y[0]
-    for i in range(y0.size):
-        y0[i] = bc(p, i) * u0[i]
-
-
-def _gain_matrix_outputs(t, x, z, u, p, y):
-    # p = the matrix, row by row (y.size rows, u.size columns)
-    u0 = u[0]
-    y0 = y[0]
-    nc = u0.size
-    for r in range(y0.size):
-        acc = 0.0
-        for c in range(nc):
-            acc += p[r * nc + c] * u0[c]
-        y0[r] = acc
-
-
-def _sum_outputs(t, x, z, u, p, y):
-    # p = the signs, one per input
-    y0 = y[0]
-    for i in range(y0.size):
-        acc = p[0] * bc(u[0], i)
-        for j in range(1, len(u)):
-            acc = acc + p[j] * bc(u[j], i)
-        y0[i] = acc
-
-
-def _product_outputs(t, x, z, u, p, y):
-    # p = the ops, one per input (1: multiply, -1: divide)
-    y0 = y[0]
-    for i in range(y0.size):
-        v = bc(u[0], i)
-        if p[0] < 0:
-            v = _divide(1.0, v)
-        for j in range(1, len(u)):
-            if p[j] > 0:
-                v = v * bc(u[j], i)
-            else:
-                v = _divide(v, bc(u[j], i))
-        y0[i] = v
-
-
-def _product_reduce_outputs(t, x, z, u, p, y):
-    # one input: the product of its elements (or 1 / it)
-    u0 = u[0]
-    v = 1.0
-    for i in range(u0.size):
-        v = v * u0[i]
-    y[0][0] = v if p[0] > 0 else _divide(1.0, v)
-
-
-def _mathfn_outputs(t, x, z, u, p, y):
-    # p = [index of the function in _MATH_FUNCTIONS, 1 with zero crossings]
-    u0 = u[0]
-    y0 = y[0]
-    n = y0.size
-    f = int(p[0])
-    if p[1] != 0.0:               # abs / sign with the modes in z
-        if f == 13:
-            for i in range(n):
-                y0[i] = z[i] * u0[i]
-        else:
-            for i in range(n):
-                y0[i] = z[i]
-        return
-    if f == 0:
-        for i in range(n):
-            y0[i] = math.sin(u0[i])
-    elif f == 1:
-        for i in range(n):
-            y0[i] = math.cos(u0[i])
-    elif f == 2:
-        for i in range(n):
-            y0[i] = math.tan(u0[i])
-    elif f == 3:
-        for i in range(n):
-            y0[i] = math.asin(u0[i])
-    elif f == 4:
-        for i in range(n):
-            y0[i] = math.acos(u0[i])
-    elif f == 5:
-        for i in range(n):
-            y0[i] = math.atan(u0[i])
-    elif f == 6:
-        for i in range(n):
-            y0[i] = math.sinh(u0[i])
-    elif f == 7:
-        for i in range(n):
-            y0[i] = math.cosh(u0[i])
-    elif f == 8:
-        for i in range(n):
-            y0[i] = math.tanh(u0[i])
-    elif f == 9:
-        for i in range(n):
-            y0[i] = math.exp(u0[i])
-    elif f == 10:
-        for i in range(n):
-            y0[i] = math.log(u0[i])
-    elif f == 11:
-        for i in range(n):
-            y0[i] = math.log10(u0[i])
-    elif f == 12:
-        for i in range(n):
-            y0[i] = math.sqrt(u0[i])
-    elif f == 13:
-        for i in range(n):
-            y0[i] = abs(u0[i])
-    elif f == 14:
-        for i in range(n):
-            v = u0[i]
-            y0[i] = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else (0.0 if v == 0.0 else v))
-    elif f == 15:
-        for i in range(n):
-            y0[i] = u0[i] * u0[i]
-    elif f == 16:
-        for i in range(n):
-            y0[i] = np.floor(u0[i])
-    else:
-        for i in range(n):
-            y0[i] = np.ceil(u0[i])
-
-
-def _mathfn_zero_crossings(t, x, z, u, p, g):
-    u0 = u[0]
-    for i in range(g.size):
-        g[i] = u0[i]
-
-
-def _mathfn_select_modes(t, x, z, u, p, crossed, fresh):
-    u0 = u[0]
-    if fresh:
-        for i in range(z.size):
-            z[i] = -1.0 if u0[i] < 0.0 else 1.0
-    else:
-        for i in range(z.size):
-            if crossed[i] != 0:
-                z[i] = float(crossed[i])
-
-
-def _mux_outputs(t, x, z, u, p, y):
-    y0 = y[0]
-    k = 0
-    for j in range(len(u)):
-        uj = u[j]
-        for i in range(uj.size):
-            y0[k] = uj[i]
-            k += 1
-
-
-def _demux_outputs(t, x, z, u, p, y):
-    u0 = u[0]
-    k = 0
-    for j in range(len(y)):
-        yj = y[j]
-        for i in range(yj.size):
-            yj[i] = u0[k]
-            k += 1
 
 
 class Gain(Block):
@@ -210,14 +47,28 @@ class Gain(Block):
             self.add_input("u", size=k.shape[1])
             self.add_output("y", size=k.shape[0])
 
-    def outputs(self, t, x, z, u, p):
-        if self.matrix:
-            return (p.gain @ u[0],)
-        k = p.gain.reshape(-1)
-        return ((k[0] if k.size == 1 else k) * u[0],)
+    def derived(self, p):
+        # p.gain stays the (2-D) matrix: one row (element-wise) or y.size rows of u.size
+        return {"matrix": self.matrix}
 
-    def kernel(self):
-        return Kernel(outputs=_gain_matrix_outputs if self.matrix else _gain_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        k = p.gain
+        v = u.u
+        out = y.y
+        if p.matrix:
+            nc = v.size
+            for r in range(out.size):
+                acc = 0.0
+                for c in range(nc):
+                    acc += k[r, c] * v[c]
+                out[r] = acc
+        elif k.shape[1] == 1:
+            for i in range(out.size):
+                out[i] = k[0, 0] * v[i]
+        else:
+            for i in range(out.size):
+                out[i] = k[0, i] * v[i]
 
 
 class Sum(Block):
@@ -253,17 +104,17 @@ class Sum(Block):
             self.add_input(f"u{i + 1}")
         self.add_output("y")
 
-    def outputs(self, t, x, z, u, p):
-        y = self.signs[0] * u[0]
-        for s, v in zip(self.signs[1:], u[1:]):
-            y = y + s * v
-        return (fit(y, self.sizes["y"]),)
+    def derived(self, p):
+        return {"signs": self.signs}          # one per input, +1.0 or -1.0
 
-    def kernel(self):
-        return Kernel(outputs=_sum_outputs)
-
-    def kernel_params(self, p):
-        return self.signs.astype(float)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        out = y.y
+        for i in range(out.size):
+            acc = p.signs[0] * bc(u[0], i)
+            for j in range(1, len(u)):
+                acc = acc + p.signs[j] * bc(u[j], i)
+            out[i] = acc
 
 
 # ---- helpers --------------------------------------------------------------------------------
@@ -341,28 +192,36 @@ class Product(Block):
             self.add_input(f"u{i + 1}")
         self.add_output("y", size=1 if self.reduce else None)
 
-    def outputs(self, t, x, z, u, p):
-        if self.reduce:
-            v = np.prod(u[0])
-            return (np.array([v if self.ops[0] > 0 else 1.0 / v]),)
-        y = u[0] if self.ops[0] > 0 else 1.0 / u[0]
-        for s, v in zip(self.ops[1:], u[1:]):
-            y = y * v if s > 0 else y / v
-        return (fit(y, self.sizes["y"]),)
+    def derived(self, p):
+        return {"ops": self.ops}              # one per input, 1.0 multiply, -1.0 divide
 
-    def kernel(self):
-        return Kernel(outputs=_product_reduce_outputs if self.reduce else _product_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        out = y.y
+        if len(u) == 1:                       # the product of the elements of the one input
+            v0 = u[0]
+            v = 1.0
+            for i in range(v0.size):
+                v = v * v0[i]
+            out[0] = v if p.ops[0] > 0 else _divide(1.0, v)
+            return
+        for i in range(out.size):
+            v = bc(u[0], i)
+            if p.ops[0] < 0:
+                v = _divide(1.0, v)
+            for j in range(1, len(u)):
+                if p.ops[j] > 0:
+                    v = v * bc(u[j], i)
+                else:
+                    v = _divide(v, bc(u[j], i))
+            out[i] = v
 
-    def kernel_params(self, p):
-        return self.ops.astype(float)
 
-
-_MATH_FUNCTIONS = {
-    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
-    "atan": np.arctan, "sinh": np.sinh, "cosh": np.cosh, "tanh": np.tanh, "exp": np.exp,
-    "log": np.log, "log10": np.log10, "sqrt": np.sqrt, "abs": np.abs, "sign": np.sign,
-    "square": np.square, "floor": np.floor, "ceil": np.ceil,
-}
+#: the functions of ``mathfn``, in the order of their numbers (``p.function`` in the code)
+_MATH_FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "exp",
+                   "log", "log10", "sqrt", "abs", "sign", "square", "floor", "ceil")
+(_SIN, _COS, _TAN, _ASIN, _ACOS, _ATAN, _SINH, _COSH, _TANH, _EXP, _LOG, _LOG10, _SQRT, _ABS,
+ _SIGN, _SQUARE, _FLOOR, _CEIL) = range(len(_MATH_FUNCTIONS))
 #: functions whose jump (sign) or kink (abs) at u = 0 gets a zero-crossing surface
 _ZC_FUNCTIONS = ("abs", "sign")
 
@@ -393,12 +252,11 @@ class MathFunction(Block):
     category = "math"
     xcos = "TrigFun"
     parameters = (
-        Param("function", "choice", doc="the function", choices=tuple(_MATH_FUNCTIONS)),
+        Param("function", "choice", doc="the function", choices=_MATH_FUNCTIONS),
         Param("zero_crossing", "bool", True, "locate the kink of abs / the jump of sign"),
     )
 
     def setup(self, p):
-        self.fn = _MATH_FUNCTIONS[p.function]
         self.zc = bool(p.zero_crossing) and p.function in _ZC_FUNCTIONS
         self.add_input("u")
         self.add_output("y", size="u")
@@ -410,30 +268,101 @@ class MathFunction(Block):
     def initial_discrete_state(self, p):
         return np.ones(self.sizes["u"]) if self.zc else np.zeros(0)
 
-    def outputs(self, t, x, z, u, p):
-        if self.zc:
-            return ((z * u[0]) if p.function == "abs" else z.copy(),)
-        return (self.fn(u[0]),)
+    def derived(self, p):
+        # the function as its number (a constant of the compiled code); zc: abs / sign with
+        # their modes in z
+        return {"function": _MATH_FUNCTIONS.index(p.function), "zc": self.zc}
 
-    def zero_crossings(self, t, x, z, u, p):
-        return np.array(u[0], dtype=float)
+    # numpy's scalar functions, not math's: as Python, math raises where numpy gives nan or
+    # inf (log(-1), exp(1000), sin(inf)); compiled, both are the same
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = u.u
+        out = y.y
+        n = out.size
+        f = p.function
+        if p.zc:                      # abs / sign with the modes in z
+            if f == _ABS:
+                for i in range(n):
+                    out[i] = z[i] * v[i]
+            else:
+                for i in range(n):
+                    out[i] = z[i]
+            return
+        if f == _SIN:
+            for i in range(n):
+                out[i] = np.sin(v[i])
+        elif f == _COS:
+            for i in range(n):
+                out[i] = np.cos(v[i])
+        elif f == _TAN:
+            for i in range(n):
+                out[i] = np.tan(v[i])
+        elif f == _ASIN:
+            for i in range(n):
+                out[i] = np.arcsin(v[i])
+        elif f == _ACOS:
+            for i in range(n):
+                out[i] = np.arccos(v[i])
+        elif f == _ATAN:
+            for i in range(n):
+                out[i] = np.arctan(v[i])
+        elif f == _SINH:
+            for i in range(n):
+                out[i] = np.sinh(v[i])
+        elif f == _COSH:
+            for i in range(n):
+                out[i] = np.cosh(v[i])
+        elif f == _TANH:
+            for i in range(n):
+                out[i] = np.tanh(v[i])
+        elif f == _EXP:
+            for i in range(n):
+                out[i] = np.exp(v[i])
+        elif f == _LOG:
+            for i in range(n):
+                out[i] = np.log(v[i])
+        elif f == _LOG10:
+            for i in range(n):
+                out[i] = np.log10(v[i])
+        elif f == _SQRT:
+            for i in range(n):
+                out[i] = np.sqrt(v[i])
+        elif f == _ABS:
+            for i in range(n):
+                out[i] = abs(v[i])
+        elif f == _SIGN:
+            for i in range(n):
+                vi = v[i]
+                out[i] = 1.0 if vi > 0.0 else (-1.0 if vi < 0.0 else (0.0 if vi == 0.0 else vi))
+        elif f == _SQUARE:
+            for i in range(n):
+                out[i] = v[i] * v[i]
+        elif f == _FLOOR:
+            for i in range(n):
+                out[i] = np.floor(v[i])
+        else:
+            for i in range(n):
+                out[i] = np.ceil(v[i])
 
-    def select_modes(self, t, x, z, u, p, crossed):
-        if not self.zc:
-            return z
-        if crossed is None:
-            return np.where(u[0] < 0, -1.0, 1.0)
-        return np.where(crossed != 0, crossed, z).astype(float)
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        v = u.u
+        for i in range(g.size):
+            g[i] = v[i]
 
-    def kernel(self):
-        if self.zc:
-            return Kernel(outputs=_mathfn_outputs, zero_crossings=_mathfn_zero_crossings,
-                          select_modes=_mathfn_select_modes)
-        return Kernel(outputs=_mathfn_outputs)
-
-    def kernel_params(self, p):
-        return np.array([float(list(_MATH_FUNCTIONS).index(p.function)),
-                         1.0 if self.zc else 0.0])
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if not p.zc:
+            return
+        v = u.u
+        if fresh:
+            for i in range(z.size):
+                z[i] = -1.0 if v[i] < 0.0 else 1.0
+        else:
+            for i in range(z.size):
+                if crossed[i] != 0:
+                    z[i] = float(crossed[i])
 
 
 class Expression(Block):
@@ -491,15 +420,18 @@ class Expression(Block):
         return self.expr.n_surfaces if self.zc else 0
 
     def check_sizes(self):
-        # try the expression once on zeros: catches a result of the wrong size and vector
-        # surfaces before the run starts
-        u = tuple(np.zeros(self.sizes[n]) for n in self.in_names)
+        # try the parsed expression once on zeros: a result of the wrong size, an index out
+        # of range or a vector surface gets a message naming it before the run starts
+        env = dict(self.env)
+        env.update({n: np.zeros(self.sizes[n]) for n in self.in_names})
         try:
             with np.errstate(all="ignore"):
                 z = self.initial_discrete_state(self.params)
-                y = self._value(u, z)
+                y = self.expr.evaluate(env, z if self.zc else None)
                 if self.zc:
-                    for g in self._surfaces(u, z):
+                    s = [0.0] * self.expr.n_surfaces
+                    self.expr.evaluate(env, z, s)
+                    for g in s:
                         if np.size(g) != 1:
                             raise ValueError(f"a surface has {np.size(g)} values")
         except ExpressionError as exc:
@@ -513,64 +445,53 @@ class Expression(Block):
         if n not in (1, self.sizes["y"]):
             return (f"the expression gives {n} values, the output has size {self.sizes['y']} "
                     "(set the parameter 'size')")
+        built = self._build()
+        if isinstance(built, str):
+            return built
         return None
 
     def initial_discrete_state(self, p):
         return np.ones(self.expr.n_surfaces) if self.zc else np.zeros(0)
 
-    def _env(self, u):
-        env = dict(self.env)
-        for n, v in zip(self.in_names, u):
-            env[n] = v
-        return env
-
-    def _surfaces(self, u, z):
-        """The surfaces with modes ``z`` (``None``: the true switching functions)."""
-        s = [0.0] * self.expr.n_surfaces   # a list: a surface may come out as a 1-element array
-        self.expr.evaluate(self._env(u), z, s)
-        return s
-
-    def _value(self, u, z):
-        return self.expr.evaluate(self._env(u), z if self.zc else None)
-
-    def outputs(self, t, x, z, u, p):
-        return (fit(self._value(u, z), self.sizes["y"]),)
-
-    def zero_crossings(self, t, x, z, u, p):
-        return np.array([np.ravel(g)[0] for g in self._surfaces(u, z)], dtype=float)
-
-    def select_modes(self, t, x, z, u, p, crossed):
-        if not self.zc:
-            return z
-        if crossed is None:   # every branch from the true sign of its switching function
-            s = np.array([np.ravel(g)[0] for g in self._surfaces(u, None)], dtype=float)
-            return np.where(s < 0, -1.0, 1.0)
-        return np.where(crossed != 0, crossed, z).astype(float)
-
-    # the compiled engine: the expression translated; context values are data in p
-    def _kernel_layout(self):
-        env = {k: v for k, v in self.env.items() if k not in self.in_names}
-        ctx = context_kernel_names(env, 0)
+    # the compute functions: the expression translated to source (engine.diagram.expr), the
+    # inputs read as u.u1[i], the context values as data, p.ctx[k] (never literals in the
+    # source: a sweep of a context value changes numbers, not code)
+    def _build(self):
+        """``(Functions, ctx vector)`` for the resolved sizes, or a message why not."""
+        key = tuple(sorted(self.sizes.items()))
+        cached = getattr(self, "_built", None)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        ctx = context_kernel_names(self.env, "ctx")
         if ctx is None:
-            return None
-        names, vals = ctx
-        for k, n in enumerate(self.in_names):
-            names[n] = KernelName(f"u[{k}][{{i}}]", self.sizes[n])
-        return names, vals
+            bad = sorted(k for k, v in self.env.items()
+                         if context_kernel_names({k: v}, "ctx") is None)
+            built = (f"the context value '{bad[0]}' is not a number or a vector of numbers, "
+                     "which the expression block cannot use")
+        else:
+            names, vec = ctx
+            for n in self.in_names:
+                names[n] = KernelName(f"u.{n}[{{i}}]", self.sizes[n])
+            tr = translate_expression(self.expr, names)
+            fns = None if tr is None else expression_functions(
+                tr, self.sizes["y"], ("y.y[{i}] = _v",), "expression", self.zc)
+            built = ((fns, vec) if fns is not None else
+                     f"the expression '{self.expr.text}' cannot be compiled with inputs of "
+                     f"sizes {[self.sizes[n] for n in self.in_names]}")
+        self._built = (key, built)
+        return built
 
-    def kernel(self):
-        lay = self._kernel_layout()
-        if lay is None:
-            return None
-        tr = translate_expression(self.expr, lay[0])
-        if tr is None:
-            return None
-        return expression_kernel(tr, self.sizes["y"], ("y[0][{i}] = _v",), "expression",
-                                 self.zc)
+    def _built_or_raise(self):
+        built = self._build()
+        if isinstance(built, str):
+            raise ParameterError("expr", built)
+        return built
 
-    def kernel_params(self, p):
-        lay = self._kernel_layout()
-        return np.concatenate(lay[1]) if lay and lay[1] else np.zeros(0)
+    def functions(self):
+        return self._built_or_raise()[0]
+
+    def derived(self, p):
+        return {"ctx": self._built_or_raise()[1]}
 
 
 def _sizes_param(raw, name: str, context: dict) -> tuple[int | None, list[int | None]]:
@@ -623,11 +544,15 @@ class Mux(Block):
     def check_sizes(self):
         return None
 
-    def outputs(self, t, x, z, u, p):
-        return (np.concatenate(u),)
-
-    def kernel(self):
-        return Kernel(outputs=_mux_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        out = y.y
+        k = 0
+        for j in range(len(u)):
+            v = u[j]
+            for i in range(v.size):
+                out[k] = v[i]
+                k += 1
 
 
 class Demux(Block):
@@ -667,7 +592,6 @@ class Demux(Block):
             self.add_input("u", size=sum(sizes))
             for i, s in enumerate(sizes):
                 self.add_output(f"y{i + 1}", size=s)
-        self.cuts = None if self.equal else np.cumsum(sizes)[:-1]
 
     def check_sizes(self):
         if self.equal and self.sizes["u"] % self.n:
@@ -675,10 +599,12 @@ class Demux(Block):
                     f"{self.n} equal parts")
         return None
 
-    def outputs(self, t, x, z, u, p):
-        if self.equal:
-            return tuple(np.split(u[0], self.n))
-        return tuple(np.split(u[0], self.cuts))
-
-    def kernel(self):
-        return Kernel(outputs=_demux_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = u.u
+        k = 0
+        for j in range(len(y)):
+            out = y[j]
+            for i in range(out.size):
+                out[i] = v[k]
+                k += 1

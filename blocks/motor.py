@@ -6,7 +6,6 @@ import math
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.kernels import Kernel
 
 
 class DCMotor(Block):
@@ -58,23 +57,27 @@ class DCMotor(Block):
     def initial_continuous_state(self, p):
         return np.array([p.q0, p.qd0, p.Qe0])
 
+    derivatives_use_outputs = True      # q̈ is an output and a derivative: computed once
+
     @staticmethod
-    def acceleration(x, q_ext, p):
+    def outputs(t, x, z, u, p, y):
         q, qd, qe = x[0], x[1], x[2]
-        return (qe + q_ext - p.b * qd - p.m * p.g * p.S * np.sin(p.nu * q)) / p.Theta
+        y.q[0] = q
+        y.qd[0] = qd
+        y.qdd[0] = (qe + u.Q_ext[0] - p.b * qd - p.m * p.g * p.S * math.sin(p.nu * q)) / p.Theta
+        y.Qe[0] = qe
 
-    def outputs(self, t, x, z, u, p):
-        qdd = self.acceleration(x, u[1][0], p)
-        return (x[0:1], x[1:2], np.array([qdd]), x[2:3])
+    @staticmethod
+    def state_outputs(t, x, z, p, y):
+        y.q[0] = x[0]
+        y.qd[0] = x[1]
+        y.Qe[0] = x[2]
 
-    def derivatives(self, t, x, z, u, p):
-        qdd = self.acceleration(x, u[1][0], p)
-        dqe = (-p.R * x[2] - p.K * p.K * x[1] + p.K * u[0][0]) / p.L
-        return np.array([x[1], qdd, dqe])
-
-    def kernel(self):
-        return Kernel(outputs=_dc_motor_outputs, derivatives=_dc_motor_derivatives,
-                      state_outputs=_dc_motor_state_outputs, derivatives_use_outputs=True)
+    @staticmethod
+    def derivatives(t, x, z, u, p, y, dx):
+        dx[0] = x[1]
+        dx[1] = y.qdd[0]
+        dx[2] = (-p.R * x[2] - p.K * p.K * x[1] + p.K * u.U[0]) / p.L
 
 
 class Inertia(Block):
@@ -104,52 +107,18 @@ class Inertia(Block):
     def initial_continuous_state(self, p):
         return np.array([p.q0, p.qd0])
 
-    def outputs(self, t, x, z, u, p):
-        return (x[0:1], x[1:2], u[0] / p.I)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.q[0] = x[0]
+        y.qd[0] = x[1]
+        y.qdd[0] = u.T[0] / p.I
 
-    def derivatives(self, t, x, z, u, p):
-        return np.array([x[1], u[0][0] / p.I])
+    @staticmethod
+    def state_outputs(t, x, z, p, y):
+        y.q[0] = x[0]
+        y.qd[0] = x[1]
 
-    def kernel(self):
-        return Kernel(outputs=_inertia_outputs, derivatives=_inertia_derivatives,
-                      state_outputs=_inertia_state_outputs)
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# dc_motor: p = [R, L, Theta, b, K, m, g, S, nu, q0, qd0, Qe0]
-def _dc_motor_outputs(t, x, z, u, p, y):
-    q_ext = u[1][0]
-    y[0][0] = x[0]
-    y[1][0] = x[1]
-    y[2][0] = (x[2] + q_ext - p[3] * x[1] - p[5] * p[6] * p[7] * math.sin(p[8] * x[0])) / p[2]
-    y[3][0] = x[2]
-
-
-def _dc_motor_state_outputs(t, x, z, p, y):
-    y[0][0] = x[0]
-    y[1][0] = x[1]
-    y[3][0] = x[2]
-
-
-def _dc_motor_derivatives(t, x, z, u, p, y, dx):
-    # (derivatives_use_outputs: y[2] is qdd, computed by _dc_motor_outputs from this t, x, u)
-    dx[0] = x[1]
-    dx[1] = y[2][0]
-    dx[2] = (-p[0] * x[2] - p[4] * p[4] * x[1] + p[4] * u[0][0]) / p[1]
-
-
-# inertia: p = [I, q0, qd0]
-def _inertia_outputs(t, x, z, u, p, y):
-    y[0][0] = x[0]
-    y[1][0] = x[1]
-    y[2][0] = u[0][0] / p[0]
-
-
-def _inertia_state_outputs(t, x, z, p, y):
-    y[0][0] = x[0]
-    y[1][0] = x[1]
-
-
-def _inertia_derivatives(t, x, z, u, p, dx):
-    dx[0] = x[1]
-    dx[1] = u[0][0] / p[0]
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        dx[0] = x[1]
+        dx[1] = u.T[0] / p.I

@@ -2,11 +2,10 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.helpers import bc
 from blocksim.engine.errors import ParameterError
-from blocksim.engine.block.kernels import Kernel, bc
 
 #: modes of a piecewise-linear block with two breakpoints (kept in ``z``, one per element)
 BELOW, LINEAR, ABOVE = -1.0, 0.0, 1.0
@@ -17,6 +16,10 @@ class _TwoBreakpoints(Block):
     each element with breakpoints ``lower < upper`` and three pieces (modes BELOW, LINEAR,
     ABOVE). With zero crossing, the mode of each element is kept in ``z``, frozen during a
     solver step and switched at the located crossing of ``u - upper`` or ``u - lower``.
+
+    The subclasses write ``outputs``: the piece of element i is ``z[i]`` with zero crossing
+    (``p.zc``), else the one ``u`` lies on (ABOVE for u >= upper, BELOW for u <= lower);
+    ``p.upper``, ``p.lower`` are the limits fitted to the port size.
     """
 
     category = "nonlinear"
@@ -49,55 +52,46 @@ class _TwoBreakpoints(Block):
     def initial_discrete_state(self, p):
         return np.zeros(self.n) if self.zc else np.zeros(0)
 
-    def _piece(self, u, upper, lower, mode):
-        """The output for input ``u`` on the piece ``mode`` (element-wise arrays)."""
-        raise NotImplementedError
-
-    def _outputs_kernel(self):
-        """The subclass's outputs kernel (a module function below)."""
-        raise NotImplementedError
-
-    def kernel(self):
-        if self.zc:
-            return Kernel(outputs=self._outputs_kernel(),
-                          zero_crossings=_twobp_zero_crossings,
-                          select_modes=_twobp_select_modes)
-        return Kernel(outputs=self._outputs_kernel())
-
-    def kernel_params(self, p):
-        """``[upper (n), lower (n), zero_crossing]``: the limits fitted to the port size."""
+    def derived(self, p):
         upper, lower = self._limits(p)
         n = self.n
-        return np.concatenate([fit(upper, n), fit(lower, n), [1.0 if self.zc else 0.0]])
+        return {"upper": fit(upper, n), "lower": fit(lower, n), "zc": self.zc}
 
-    def _mode_of(self, u, upper, lower):
-        """The piece ``u`` lies on: ABOVE for u >= upper, BELOW for u <= lower."""
-        return np.where(u >= upper, ABOVE, np.where(u <= lower, BELOW, LINEAR))
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        n = p.upper.size
+        v = u.u
+        for i in range(min(n, g.size // 2)):     # no surfaces (g empty) without zero crossing
+            vi = bc(v, i)
+            g[i] = vi - p.upper[i]
+            g[n + i] = vi - p.lower[i]
 
-    def outputs(self, t, x, z, u, p):
-        upper, lower = self._limits(p)
-        v = np.broadcast_to(u[0], (self.n,))
-        mode = z if self.zc else self._mode_of(v, upper, lower)
-        return (self._piece(v, upper, lower, mode),)
-
-    def zero_crossings(self, t, x, z, u, p):
-        upper, lower = self._limits(p)
-        v = np.broadcast_to(u[0], (self.n,))
-        return np.concatenate([v - upper, v - lower])
-
-    def select_modes(self, t, x, z, u, p, crossed):
-        if not self.zc:
-            return z
-        upper, lower = self._limits(p)
-        v = np.broadcast_to(u[0], (self.n,))
-        if crossed is None:
-            return self._mode_of(v, upper, lower).astype(float)
-        c_hi, c_lo = crossed[: self.n], crossed[self.n:]
-        # from the crossing's direction, not from u: at the located instant u sits on (or a
-        # rounding error from) the breakpoint, where its value cannot tell the side
-        return np.where(c_lo < 0, BELOW,
-                        np.where(c_hi > 0, ABOVE,
-                                 np.where((c_hi < 0) | (c_lo > 0), LINEAR, z))).astype(float)
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if not p.zc:
+            return
+        n = p.upper.size
+        v = u.u
+        for i in range(n):
+            if fresh:
+                vi = bc(v, i)
+                if vi >= p.upper[i]:
+                    z[i] = ABOVE
+                elif vi <= p.lower[i]:
+                    z[i] = BELOW
+                else:
+                    z[i] = LINEAR
+            else:
+                # from the crossing's direction, not from u: at the located instant u sits on
+                # (or a rounding error from) the breakpoint, where its value cannot tell the side
+                c_hi = crossed[i]
+                c_lo = crossed[n + i]
+                if c_lo < 0:
+                    z[i] = BELOW
+                elif c_hi > 0:
+                    z[i] = ABOVE
+                elif c_hi < 0 or c_lo > 0:
+                    z[i] = LINEAR
 
 
 class Saturation(_TwoBreakpoints):
@@ -126,11 +120,28 @@ class Saturation(_TwoBreakpoints):
         Param("zero_crossing", "bool", True, "locate the instants u crosses the limits"),
     )
 
-    def _piece(self, u, upper, lower, mode):
-        return np.where(mode == ABOVE, upper, np.where(mode == BELOW, lower, u)) * np.ones(self.n)
-
-    def _outputs_kernel(self):
-        return _saturation_outputs
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = u.u
+        out = y.y
+        for i in range(out.size):
+            vi = bc(v, i)
+            hi = p.upper[i]
+            lo = p.lower[i]
+            if p.zc:
+                m = z[i]
+            elif vi >= hi:
+                m = ABOVE
+            elif vi <= lo:
+                m = BELOW
+            else:
+                m = LINEAR
+            if m == ABOVE:
+                out[i] = hi
+            elif m == BELOW:
+                out[i] = lo
+            else:
+                out[i] = vi
 
 
 class SigmaSat(Saturation):
@@ -173,11 +184,12 @@ class Sigma2(Block):
         self.add_input("u")
         self.add_output("y", size="u")
 
-    def outputs(self, t, x, z, u, p):
-        return (u[0] / (1.0 + np.abs(u[0])),)
-
-    def kernel(self):
-        return Kernel(outputs=_sigma2_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = u.u
+        out = y.y
+        for i in range(out.size):
+            out[i] = v[i] / (1.0 + abs(v[i]))
 
 
 class DeadZone(_TwoBreakpoints):
@@ -201,103 +213,25 @@ class DeadZone(_TwoBreakpoints):
         Param("zero_crossing", "bool", True, "locate the instants u crosses the breakpoints"),
     )
 
-    def _piece(self, u, upper, lower, mode):
-        return np.where(mode == ABOVE, u - upper,
-                        np.where(mode == BELOW, u - lower, 0.0)) * np.ones(self.n)
-
-    def _outputs_kernel(self):
-        return _deadzone_outputs
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-# p = [upper (n), lower (n), zero_crossing]; the mode of element i is z[i] with zero crossing,
-# else the piece u lies on (ABOVE for u >= upper, BELOW for u <= lower).
-@njit(cache=True)
-def _piece(vi, hi, lo, zc, zi):
-    """The piece of a two-breakpoint law element i is on: its mode with zero crossings, else
-    ABOVE (1) for u >= upper, BELOW (-1) for u <= lower, 0 between."""
-    if zc:
-        return zi
-    if vi >= hi:
-        return 1.0
-    if vi <= lo:
-        return -1.0
-    return 0.0
-
-
-def _saturation_outputs(t, x, z, u, p, y):
-    n = (p.size - 1) // 2
-    zc = p[2 * n] != 0.0
-    v = u[0]
-    out = y[0]
-    for i in range(n):
-        vi = bc(v, i)
-        hi = p[i]
-        lo = p[n + i]
-        m = _piece(vi, hi, lo, zc, z[i] if zc else 0.0)
-        if m == 1.0:
-            out[i] = hi
-        elif m == -1.0:
-            out[i] = lo
-        else:
-            out[i] = vi
-
-
-def _deadzone_outputs(t, x, z, u, p, y):
-    n = (p.size - 1) // 2
-    zc = p[2 * n] != 0.0
-    v = u[0]
-    out = y[0]
-    for i in range(n):
-        vi = bc(v, i)
-        hi = p[i]
-        lo = p[n + i]
-        m = _piece(vi, hi, lo, zc, z[i] if zc else 0.0)
-        if m == 1.0:
-            out[i] = vi - hi
-        elif m == -1.0:
-            out[i] = vi - lo
-        else:
-            out[i] = 0.0
-
-
-def _twobp_zero_crossings(t, x, z, u, p, g):
-    n = (p.size - 1) // 2
-    v = u[0]
-    for i in range(min(n, g.size // 2)):
-        vi = bc(v, i)
-        g[i] = vi - p[i]
-        g[n + i] = vi - p[n + i]
-
-
-def _twobp_select_modes(t, x, z, u, p, crossed, fresh):
-    n = (p.size - 1) // 2
-    if p[2 * n] == 0.0:
-        return
-    v = u[0]
-    for i in range(n):
-        if fresh:
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = u.u
+        out = y.y
+        for i in range(out.size):
             vi = bc(v, i)
-            if vi >= p[i]:
-                z[i] = 1.0
-            elif vi <= p[n + i]:
-                z[i] = -1.0
+            hi = p.upper[i]
+            lo = p.lower[i]
+            if p.zc:
+                m = z[i]
+            elif vi >= hi:
+                m = ABOVE
+            elif vi <= lo:
+                m = BELOW
             else:
-                z[i] = 0.0
-        else:
-            c_hi = crossed[i]
-            c_lo = crossed[n + i]
-            if c_lo < 0:
-                z[i] = -1.0
-            elif c_hi > 0:
-                z[i] = 1.0
-            elif c_hi < 0 or c_lo > 0:
-                z[i] = 0.0
-
-
-def _sigma2_outputs(t, x, z, u, p, y):
-    v = u[0]
-    out = y[0]
-    for i in range(out.size):
-        vi = bc(v, i)
-        out[i] = vi / (1.0 + abs(vi))
+                m = LINEAR
+            if m == ABOVE:
+                out[i] = vi - hi
+            elif m == BELOW:
+                out[i] = vi - lo
+            else:
+                out[i] = 0.0

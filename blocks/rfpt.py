@@ -3,23 +3,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from blocksim.engine.block.api import Block, Param, fit
-from blocksim.engine.block.kernels import Kernel, bc
-
-
-def sigma_sat(x):
-    """The paper's eq. (8): −1 for x <= −1, x in between, 1 for x >= 1."""
-    return np.clip(x, -1.0, 1.0)
-
-
-def sigma2(x):
-    """σ₂(x) = x / (1 + |x|)."""
-    return x / (1.0 + np.abs(x))
-
-
-_SIGMAS = {"sat": sigma_sat, "sigma2": sigma2, "tanh": np.tanh}
+from blocksim.engine.block.api import Block, Param
+from blocksim.engine.block.helpers import bc
 
 
 class RFPTDeformer(Block):
@@ -60,46 +45,26 @@ class RFPTDeformer(Block):
         self.add_input("response")
         self.add_input("previous")
         self.add_output("y")
-        self.sigma = _SIGMAS[p.sigma]
 
-    def outputs(self, t, x, z, u, p):
-        des, resp, prev = u
-        y = (prev + p.Kc) * (1.0 + p.Bc * self.sigma(p.Ac * (resp - des))) - p.Kc
-        if p.enabled == 0.0:
-            y = des
-        return (fit(y, self.sizes["y"]),)
+    def derived(self, p):
+        # the sigmoid as a number (a constant of the compiled code): 0 sat, 1 sigma2, 2 tanh
+        return {"sigma_kind": self.param("sigma").choices.index(p.sigma)}
 
-    def kernel(self):
-        return Kernel(outputs=_rfpt_outputs)
-
-    def kernel_params(self, p):
-        """``[Kc, Bc, Ac, enabled, sigma]`` (sigma: 0 sat, 1 sigma2, 2 tanh)."""
-        return np.array([p.Kc, p.Bc, p.Ac, p.enabled,
-                         float(self.param("sigma").choices.index(p.sigma))])
-
-
-# ---- compiled kernels (engine/kernels.py) ---------------------------------------------------
-def _rfpt_outputs(t, x, z, u, p, y):
-    Kc = p[0]
-    Bc = p[1]
-    Ac = p[2]
-    kind = p[4]
-    out = y[0]
-    des, resp, prev = u[0], u[1], u[2]
-    for i in range(out.size):
-        d = bc(des, i)
-        if p[3] == 0.0:
-            out[i] = d
-            continue
-        s = Ac * (bc(resp, i) - d)
-        if kind == 0.0:
-            # np.clip(s, -1, 1), NaN-propagating
-            if s < -1.0:
-                s = -1.0
-            elif s > 1.0:
-                s = 1.0
-        elif kind == 1.0:
-            s = s / (1.0 + abs(s))
-        else:
-            s = math.tanh(s)
-        out[i] = (bc(prev, i) + Kc) * (1.0 + Bc * s) - Kc
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        if p.enabled == 0.0:               # the non-adaptive design: 'desired' through
+            for i in range(y.y.size):
+                y.y[i] = bc(u.desired, i)
+            return
+        for i in range(y.y.size):
+            s = p.Ac * (bc(u.response, i) - bc(u.desired, i))
+            if p.sigma_kind == 0:          # eq. (8): np.clip(s, -1, 1), NaN propagated
+                if s < -1.0:
+                    s = -1.0
+                elif s > 1.0:
+                    s = 1.0
+            elif p.sigma_kind == 1:
+                s = s / (1.0 + abs(s))
+            else:
+                s = math.tanh(s)
+            y.y[i] = (bc(u.previous, i) + p.Kc) * (1.0 + p.Bc * s) - p.Kc

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.kernels import Kernel
 
 
 class Scope(Block):
@@ -25,8 +24,4 @@ class Scope(Block):
         self.add_input("u")
         self.records_as = p.name or self.name
 
-    def outputs(self, t, x, z, u, p):
-        return ()
-
-    def kernel(self):
-        return Kernel()   # nothing to compute: the engine records the input signal itself
+    # nothing to compute: the engine records the input signal itself

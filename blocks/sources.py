@@ -5,68 +5,13 @@ import math
 
 import numpy as np
 
-from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.api import Block, Functions, Param, fit
 from blocksim.engine.errors import ExpressionError, ParameterError
-from blocksim.engine.diagram.expr import KernelName, compile_expression, context_kernel_names, expression_kernel, translate_expression
-from blocksim.engine.block.kernels import Kernel
-
-
-# ---- kernels (engine/kernels.py) -------------------------------------------------------------
-def _constant_outputs(t, x, z, u, p, y):
-    y0 = y[0]
-    for i in range(y0.size):
-        y0[i] = p[i]
-
-
-def _time_outputs(t, x, z, u, p, y):
-    y[0][0] = t
-
-
-def _step_outputs(t, x, z, u, p, y):
-    # p = [time, before (n), after (n)]
-    y0 = y[0]
-    n = y0.size
-    off = 1 + n if t >= p[0] else 1
-    for i in range(n):
-        y0[i] = p[off + i]
-
-
-def _sine_outputs(t, x, z, u, p, y):
-    # p = [amplitude (n), frequency (n), phase (n), bias (n)]
-    y0 = y[0]
-    n = y0.size
-    for i in range(n):
-        y0[i] = p[i] * math.sin(p[n + i] * t + p[2 * n + i]) + p[3 * n + i]
-
-
-def _ramp_outputs(t, x, z, u, p, y):
-    # p = [slope (n), start, initial (n)]
-    y0 = y[0]
-    n = y0.size
-    start = p[n]
-    if t >= start:
-        for i in range(n):
-            y0[i] = p[n + 1 + i] + p[i] * (t - start)
-    else:
-        for i in range(n):
-            y0[i] = p[n + 1 + i]
-
+from blocksim.engine.diagram.expr import (KernelName, compile_expression, context_kernel_names,
+                                          expression_functions, translate_expression)
 
 #: a time within this many periods of a jump of a pulse counts as the jump
 _PULSE_TOL = 1e-9
-
-
-def _pulse_outputs(t, x, z, u, p, y):
-    # p = [amplitude (n), period, width, delay]
-    y0 = y[0]
-    n = y0.size
-    tau = (t - p[n + 2]) / p[n]
-    high = False
-    if not tau < -_PULSE_TOL:
-        frac = tau - np.floor(tau + _PULSE_TOL)
-        high = frac < p[n + 1] - _PULSE_TOL
-    for i in range(n):
-        y0[i] = p[i] if high else 0.0 * p[i]
 
 
 class Constant(Block):
@@ -87,11 +32,10 @@ class Constant(Block):
     def setup(self, p):
         self.add_output("y", size=int(np.size(p.value)))
 
-    def outputs(self, t, x, z, u, p):
-        return (p.value,)
-
-    def kernel(self):
-        return Kernel(outputs=_constant_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        for i in range(y.y.size):
+            y.y[i] = p.value[i]
 
 
 class Time(Block):
@@ -108,11 +52,9 @@ class Time(Block):
         self.add_output("y", size=1)
         self.time_dependent = True
 
-    def outputs(self, t, x, z, u, p):
-        return (np.array([t]),)
-
-    def kernel(self):
-        return Kernel(outputs=_time_outputs)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.y[0] = t
 
 
 class Step(Block):
@@ -148,17 +90,18 @@ class Step(Block):
     def schedule(self, p):
         return [(0, np.inf, p.time)]
 
-    def outputs(self, t, x, z, u, p):
+    def derived(self, p):
         n = self.sizes["y"]
-        v = p.after if t >= p.time else p.before
-        return (fit(v, n),)
+        return {"before": fit(p.before, n), "after": fit(p.after, n)}
 
-    def kernel(self):
-        return Kernel(outputs=_step_outputs)
-
-    def kernel_params(self, p):
-        n = self.sizes["y"]
-        return np.concatenate(([p.time], fit(p.before, n), fit(p.after, n)))
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        if t >= p.time:
+            for i in range(y.y.size):
+                y.y[i] = p.after[i]
+        else:
+            for i in range(y.y.size):
+                y.y[i] = p.before[i]
 
 
 class Sine(Block):
@@ -189,22 +132,22 @@ class Sine(Block):
         self.add_output("y", size=int(np.prod(n)) if n else 1)
         self.time_dependent = True
 
-    def outputs(self, t, x, z, u, p):
-        return (p.amplitude * np.sin(p.frequency * t + p.phase) + p.bias,)
-
-    def kernel(self):
-        return Kernel(outputs=_sine_outputs)
-
-    def kernel_params(self, p):
+    def derived(self, p):
         n = self.sizes["y"]
-        return np.concatenate([fit(np.asarray(v, dtype=float).reshape(-1), n) for v in
-                               (p.amplitude, p.frequency, p.phase, p.bias)])
+        return {k: fit(getattr(p, k), n) for k in ("amplitude", "frequency", "phase", "bias")}
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        for i in range(y.y.size):
+            y.y[i] = p.amplitude[i] * math.sin(p.frequency[i] * t + p.phase[i]) + p.bias[i]
 
 
 class Signal(Block):
     """A signal given by an expression of t (and of the diagram's context).
 
     Equation: y = expr(t), e.g. ``10*sin(0.3*t)``; the context names are available.
+    Arithmetic as numpy's: out of a function's domain the value is nan or inf (``1/t`` at
+    t = 0 is inf), never an error.
     Outputs: y (size 1, or the size of a ``[a, b]`` vector expression).
     Parameters: expr (text), size (output size, default 1).
     Xcos: GENERIC / Scilab-expression sources (blocksim parses, never evaluates text).
@@ -226,44 +169,48 @@ class Signal(Block):
         self.time_dependent = True
         # context lists become arrays: ``k * 2`` must not repeat a Python list
         self.env = {k: _as_value(self.context[k]) for k in self.expr.names if k != "t"}
+        self._gen = None
 
     def check_sizes(self):
         try:
             with np.errstate(all="ignore"):
-                n = np.size(self.expr.evaluate({**self.env, "t": 0.0}))
-        except (ExpressionError, ValueError, TypeError) as exc:
+                # t as a numpy float: arithmetic as the compute function's (1/t is inf at 0)
+                n = np.size(self.expr.evaluate({**self.env, "t": np.float64(0.0)}))
+        except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
             return f"cannot evaluate the expression at t = 0: {exc}"
         if n not in (1, self.sizes["y"]):
             return (f"the expression gives {n} values, the output has size {self.sizes['y']} "
                     "(set the parameter 'size')")
+        if self._generated()[0] is None:
+            return ("the expression cannot be compiled (a context value it uses is not a "
+                    "number or a flat list of numbers, or it combines vectors of different "
+                    "sizes)")
         return None
 
-    def outputs(self, t, x, z, u, p):
-        env = dict(self.env)
-        env["t"] = t
-        return (fit(self.expr.evaluate(env), self.sizes["y"]),)
+    # the expression translated to source (the one implementation of both runs); context
+    # values are data in ``p.ctx``, never literals of the source
+    def _generated(self) -> tuple[Functions | None, np.ndarray]:
+        if self._gen is None:
+            fns, vals = None, np.zeros(0)
+            ctx = context_kernel_names(self.env, "ctx")
+            if ctx is not None:
+                names, vals = ctx
+                names["t"] = KernelName("t", 0)
+                tr = translate_expression(self.expr, names)
+                if tr is not None:
+                    fns = expression_functions(tr, self.params.size, ("y.y[{i}] = _v",),
+                                               "signal", False)
+            self._gen = (fns, vals)
+        return self._gen
 
-    # the compiled engine: the expression translated; context values are data in p
-    def _kernel_layout(self):
-        ctx = context_kernel_names(self.env, 0)
-        if ctx is None:
-            return None
-        names, vals = ctx
-        names["t"] = KernelName("t", 0)
-        return names, vals
+    def derived(self, p):
+        return {"ctx": self._generated()[1]}
 
-    def kernel(self):
-        lay = self._kernel_layout()
-        if lay is None:
-            return None
-        tr = translate_expression(self.expr, lay[0])
-        if tr is None:
-            return None
-        return expression_kernel(tr, self.sizes["y"], ("y[0][{i}] = _v",), "signal", False)
-
-    def kernel_params(self, p):
-        lay = self._kernel_layout()
-        return np.concatenate(lay[1]) if lay and lay[1] else np.zeros(0)
+    def functions(self):
+        fns = self._generated()[0]
+        if fns is None:
+            raise ParameterError("expr", self.check_sizes() or "cannot be compiled")
+        return fns
 
 
 def _as_value(v):
@@ -305,17 +252,18 @@ class Ramp(Block):
     def schedule(self, p):
         return [(0, np.inf, p.start)]
 
-    def outputs(self, t, x, z, u, p):
+    def derived(self, p):
         n = self.sizes["y"]
-        v = p.initial + p.slope * (t - p.start) if t >= p.start else p.initial
-        return (fit(v, n),)
+        return {"slope": fit(p.slope, n), "initial": fit(p.initial, n)}
 
-    def kernel(self):
-        return Kernel(outputs=_ramp_outputs)
-
-    def kernel_params(self, p):
-        n = self.sizes["y"]
-        return np.concatenate((fit(p.slope, n), [p.start], fit(p.initial, n)))
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        if t >= p.start:
+            for i in range(y.y.size):
+                y.y[i] = p.initial[i] + p.slope[i] * (t - p.start)
+        else:
+            for i in range(y.y.size):
+                y.y[i] = p.initial[i]
 
 
 class Pulse(Block):
@@ -361,20 +309,13 @@ class Pulse(Block):
     def schedule(self, p):
         return [(0, p.period, p.delay), (1, p.period, p.delay + p.width * p.period)]
 
-    def high(self, t, p) -> bool:
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
         tau = (t - p.delay) / p.period
-        if tau < -self.TOL:
-            return False
-        frac = tau - np.floor(tau + self.TOL)
-        return frac < p.width - self.TOL
-
-    def outputs(self, t, x, z, u, p):
-        n = self.sizes["y"]
-        return (fit(p.amplitude if self.high(t, p) else 0.0 * p.amplitude, n),)
-
-    def kernel(self):
-        return Kernel(outputs=_pulse_outputs)
-
-    def kernel_params(self, p):
-        return np.concatenate((fit(p.amplitude, self.sizes["y"]),
-                               [p.period, p.width, p.delay]))
+        high = False
+        if not tau < -_PULSE_TOL:
+            frac = tau - np.floor(tau + _PULSE_TOL)
+            high = frac < p.width - _PULSE_TOL
+        for i in range(y.y.size):
+            # 0 * amplitude, not 0: a negative amplitude's low level is -0.0
+            y.y[i] = p.amplitude[i] if high else 0.0 * p.amplitude[i]

@@ -77,12 +77,29 @@ def run_model(model: Model, final_time: float | None = None,
         return run_interpreted(model, final_time, progress)
     try:
         return simulate_compiled(model, final_time, progress, plan=plan)
-    except Exception as exc:  # a kernel raised (numba's errors carry no block): the
-        # interpreted engine reruns the diagram and names the block, never a wrong answer
+    except Exception as exc:  # a block raised, or numba cannot compile its code (numba's
+        # errors carry no block): the interpreted engine reruns the diagram from the same
+        # functions and names the block, never a wrong answer
         if notice is not None:
-            notice(f"the compiled run stopped ({type(exc).__name__}: {exc}); running "
-                   "interpreted")
+            notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
         return run_interpreted(model, final_time, progress)
+
+
+def _short(exc: BaseException) -> str:
+    """One line for a notice: the exception's first line, and for numba's compile errors the
+    file and line of the code it could not compile (a block's own file)."""
+    import re
+    text = str(exc).strip()
+    first = text.splitlines()[0] if text else ""
+    if type(exc).__module__.startswith("numba"):
+        places = re.findall(r'File "([^"]+)", line (\d+)', text)
+        users = [f"{f}:{n}" for f, n in places if "blocksim generated" not in f
+                 and "/engine/" not in f and "bsk_" not in f]
+        first = re.sub(r"\x1b\[[0-9;]*m", "", first)
+        if users:
+            return f"{type(exc).__name__} in {users[-1]}: {first[:200]}"
+        return f"{type(exc).__name__}: {first[:200]}"
+    return f"{type(exc).__name__}: {first[:300]}"
 
 
 def _long(model, final_time) -> bool:

@@ -1,18 +1,26 @@
-"""Helpers for testing a block on its own, without a simulator (for block authors).
+"""Test a block on its own, without a simulator (for block authors).
 
     from blocksim.engine.testing import instantiate, call_outputs
     blk, p = instantiate(Gain, {"u": 2, "y": 2}, gain=3)
-    (y,) = call_outputs(blk, p, [1.0, 2.0])
+    (y,) = call_outputs(blk, p, [1.0, 2.0])                  # the Python run
+    (y,) = call_outputs(blk, p, [1.0, 2.0], compiled=True)   # the same function, numba
 
 ``instantiate`` converts and checks parameter values as a diagram would (defaults filled in),
 builds the block, and sets the port sizes the compile step would have resolved: the fixed
-sizes the block declares, and those given in ``sizes`` for inherited ports.
+sizes the block declares, and those given in ``sizes`` for inherited ports. The ``call_*``
+helpers build ``u``, ``y`` and ``p`` as the engines do (named tuples; ``p`` from
+:meth:`Block.derived` too), call the block's one compute function, and return what it wrote.
+With ``compiled=True`` the function is compiled by numba with bounds checking, as the
+compiled engine compiles a plugin's: a block that runs compiled here runs compiled in a
+diagram.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from blocksim.engine.block.api import Block, convert_param, make_params
+from blocksim.engine.block.helpers import resolved
+from blocksim.engine.block.records import layout, python_record, record
 
 
 def instantiate(cls: type[Block], sizes: dict[str, int] | None = None, /,
@@ -36,100 +44,108 @@ def instantiate(cls: type[Block], sizes: dict[str, int] | None = None, /,
     return blk, p
 
 
-def _u(u):
-    return tuple(np.atleast_1d(np.asarray(v, dtype=float)) for v in u)
-
-
-def call_outputs(blk, p, *u, t=0.0, x=None, z=None):
-    x = np.zeros(0) if x is None else np.asarray(x, dtype=float)
-    z = np.zeros(0) if z is None else np.asarray(z, dtype=float)
-    return blk.outputs(t, x, z, _u(u), p)
-
-
-def call_derivatives(blk, p, x, *u, t=0.0, z=None):
-    z = np.zeros(0) if z is None else np.asarray(z, dtype=float)
-    return blk.derivatives(t, np.asarray(x, dtype=float), z, _u(u), p)
-
-
-# ---- the compiled kernels (engine/kernels.py) -------------------------------------------
 _JIT: dict = {}
 
 
-def jit_kernel(fn):
-    """A kernel function compiled with numba (memoised), or ``fn`` itself if it already is."""
-    if hasattr(fn, "py_func"):
-        return fn
-    j = _JIT.get(fn)
+def function(blk, name: str, compiled: bool = False):
+    """The block's compute function ``name`` (None if it has none), as Python or compiled
+    (numba, bounds checked; memoised per function)."""
+    fns = blk.functions()
+    if not compiled:
+        return getattr(resolved(fns), name)
+    fn = getattr(fns, name)
+    if fn is None:
+        return None
+    key = (fns.source, fn) if fns.source else fn
+    j = _JIT.get(key)
     if j is None:
         from numba import njit
-        j = _JIT[fn] = njit(fn)
+        if fns.source:      # generated source: compiled as the compiled engine does
+            import math
+            from blocksim.engine.block.helpers import bc, history_at, history_span
+            ns = {"np": np, "math": math, "njit": njit, "bc": bc, "history_at": history_at,
+                  "history_span": history_span}
+            exec(compile(fns.source, "<blocksim generated source>", "exec"), ns)
+            fn = ns[fn]
+        j = _JIT[key] = njit(boundscheck=True)(fn)
     return j
 
 
-def kernel_of(blk):
-    """``(kernel, p)``: the block's Kernel (with its string-named functions resolved from its
-    generated source) and its flat parameter array."""
-    k = blk.kernel()
-    if k is None:
-        raise AssertionError(f"{blk.type_name} has no kernel")
-    p = k.params if k.params is not None else blk.kernel_params(blk.params)
-    if k.source:
-        import math as _math
-        from numba import njit
-        from blocksim.engine.block import kernels as _kernels
-        ns = {"np": np, "math": _math, "njit": njit, "bc": _kernels.bc,
-              "history_at": _kernels.history_at}
-        exec(compile(k.source, f"<kernel {blk.type_name}>", "exec"), ns)
-        import dataclasses
-        k = dataclasses.replace(k, **{f: ns[getattr(k, f)] for f in
-                                      ("outputs", "derivatives", "update", "zero_crossings",
-                                       "select_modes") if isinstance(getattr(k, f), str)})
-    return k, np.ascontiguousarray(p, dtype=float)
+def numbers(blk):
+    """``p`` as the block's compute functions receive it."""
+    fields, P = layout(blk)
+    return python_record(fields, P)
 
 
-def kernel_outputs(blk, *u, t=0.0, x=None, z=None, H=None, lines=None):
-    """Call the block's compiled ``outputs`` kernel like :func:`call_outputs` would call the
-    Python one; returns the list of output arrays."""
-    k, p = kernel_of(blk)
-    x = np.zeros(0) if x is None else np.array(x, dtype=float)
-    z = np.zeros(0) if z is None else np.array(z, dtype=float)
-    y = tuple(np.zeros(blk.sizes[o.name]) for o in blk.outputs_)
-    fn = jit_kernel(k.outputs)
-    if blk.history_inputs:
-        fn(float(t), x, z, _u(u), p, y, H, lines)
-    else:
-        fn(float(t), x, z, _u(u), p, y)
-    return list(y)
+def inputs(blk, *u):
+    vals = [np.atleast_1d(np.array(v, dtype=float)).reshape(-1) for v in u]
+    names = [i.name for i in blk.inputs][:len(vals)]
+    return record(names)(*vals)
 
 
-def kernel_derivatives(blk, x, *u, t=0.0, z=None):
-    k, p = kernel_of(blk)
-    x = np.array(x, dtype=float)
-    z = np.zeros(0) if z is None else np.array(z, dtype=float)
+def _outputs_tuple(blk, fill=0.0):
+    return record(o.name for o in blk.outputs_)(
+        *[np.full(blk.sizes.get(o.name, 1), fill) for o in blk.outputs_])
+
+
+def _state(v):
+    return np.zeros(0) if v is None else np.atleast_1d(np.array(v, dtype=float))
+
+
+def call_outputs(blk, p=None, *u, t=0.0, x=None, z=None, H=None, lines=None,
+                 compiled=False):
+    """The outputs (a tuple of arrays, one per port) at ``(t, x, z, u)``."""
+    y = _outputs_tuple(blk)
+    fn = function(blk, "outputs", compiled)
+    if fn is not None:
+        args = (float(t), _state(x), _state(z), inputs(blk, *u), numbers(blk), y)
+        fn(*(args + ((H, lines) if blk.history_inputs else ())))
+    return tuple(y)
+
+
+def call_state_outputs(blk, p=None, t=0.0, x=None, z=None, compiled=False):
+    """What ``state_outputs`` writes: the outputs, NaN where it must not write (the ports
+    that depend on an input)."""
+    y = _outputs_tuple(blk, np.nan)
+    function(blk, "state_outputs", compiled)(float(t), _state(x), _state(z), numbers(blk), y)
+    return tuple(y)
+
+
+def call_derivatives(blk, p, x, *u, t=0.0, z=None, compiled=False):
+    """dx/dt at ``(t, x, z, u)`` (the outputs first, for ``derivatives_use_outputs``)."""
+    x = _state(x)
     dx = np.zeros(x.size)
-    if k.derivatives_use_outputs:       # the engine computes the outputs first
-        y = tuple(kernel_outputs(blk, *u, t=t, x=x, z=z))
-        jit_kernel(k.derivatives)(float(t), x, z, _u(u), p, y, dx)
+    fn = function(blk, "derivatives", compiled)
+    uu = inputs(blk, *u)
+    if blk.functions().derivatives_use_outputs:
+        y = call_outputs(blk, p, *u, t=t, x=x, z=z, compiled=compiled)
+        fn(float(t), x, _state(z), uu, numbers(blk), record(o.name for o in blk.outputs_)(*y),
+           dx)
     else:
-        jit_kernel(k.derivatives)(float(t), x, z, _u(u), p, dx)
+        fn(float(t), x, _state(z), uu, numbers(blk), dx)
     return dx
 
 
-def kernel_state_outputs(blk, t=0.0, x=None, z=None):
-    """The compiled ``state_outputs``: the output arrays, NaN where it must not write (the
-    ports that depend on an input)."""
-    k, p = kernel_of(blk)
-    x = np.zeros(0) if x is None else np.array(x, dtype=float)
-    z = np.zeros(0) if z is None else np.array(z, dtype=float)
-    y = tuple(np.full(blk.sizes[o.name], np.nan) for o in blk.outputs_)
-    jit_kernel(k.state_outputs)(float(t), x, z, p, y)
-    return list(y)
-
-
-def kernel_update(blk, x, z, *u, t=0.0, fired=()):
-    """The compiled ``update``: returns the new ``(x, z)`` (copies of the inputs, changed)."""
-    k, p = kernel_of(blk)
-    x = np.array(x, dtype=float)
-    z = np.array(z, dtype=float)
-    jit_kernel(k.update)(float(t), x, z, _u(u), p, tuple(bool(f) for f in fired))
+def call_update(blk, p, x, z, *u, t=0.0, fired=(), compiled=False):
+    """The new ``(x, z)`` after an activation (copies of the given states, changed)."""
+    x, z = _state(x), _state(z)
+    function(blk, "update", compiled)(float(t), x, z, inputs(blk, *u), numbers(blk),
+                                      tuple(bool(f) for f in fired))
     return x, z
+
+
+def call_zero_crossings(blk, p, x, z, *u, t=0.0, compiled=False):
+    g = np.zeros(blk.n_zero_crossings)
+    function(blk, "zero_crossings", compiled)(float(t), _state(x), _state(z),
+                                              inputs(blk, *u), numbers(blk), g)
+    return g
+
+
+def call_select_modes(blk, p, x, z, *u, t=0.0, crossed=None, compiled=False):
+    """The modes chosen (a copy of ``z``, changed); ``crossed=None``: fresh (at the start)."""
+    z = _state(z)
+    n = blk.n_zero_crossings
+    c = np.zeros(n, dtype=np.int64) if crossed is None else np.asarray(crossed, np.int64)
+    function(blk, "select_modes", compiled)(float(t), _state(x), z, inputs(blk, *u),
+                                            numbers(blk), c, crossed is None)
+    return z

@@ -1,40 +1,131 @@
-"""variable_delay (unit against a fake history, and end to end)."""
+"""time_delay, variable_delay: unit against hand-made histories (engine.run.history.History, in
+the Python run; the same histories in the compiled engine's arrays for the compiled run), and
+end to end."""
 import numpy as np
 import pytest
 
 import blocksim
-from blocksim.blocks.delay import VariableDelay
-from blocksim.engine.testing import instantiate
+from blocksim.blocks.delay import TimeDelay, VariableDelay
 from blocksim.engine.errors import DiagramError
-
-Z0 = np.zeros(0)
-
+from blocksim.engine.run.history import History
+from blocksim.engine.testing import call_outputs, instantiate
 
 make = instantiate   # a block from parameter values, port sizes set (engine.testing)
+RUNS = pytest.mark.parametrize("compiled", [False, True], ids=["python", "compiled"])
 
 
-class FakeHistory:
-    """A recorded past u(s) = 10 s on [t_start, t_end]; remembers the queries."""
+def to_H(hists):
+    """The compiled engine's history arrays (engine.block.helpers) of History objects."""
+    L = len(hists)
+    K = max([len(h.t0) for h in hists] + [1])
+    W = max((1 if h.pc else 4) * h.size for h in hists)
+    t0, t1 = np.zeros((L, K)), np.zeros((L, K))
+    vals = np.zeros((L, K, W))
+    meta = np.zeros((L, 5), dtype=np.int64)
+    fmeta = np.zeros((L, 2))
+    for i, h in enumerate(hists):
+        n = len(h.t0)
+        nodes = 1 if h.pc else 4
+        t0[i, :n] = h.t0
+        if not h.pc:
+            t1[i, :n] = h.t1
+        vals[i, :n, :nodes * h.size] = h.vals[:n].reshape(n, nodes * h.size)
+        meta[i] = (h.start, n, h._hint, h.size, 1 if h.pc else 0)
+        fmeta[i] = (np.inf if h.max_delay is None else h.max_delay, h.ttol)
+    return (t0, t1, vals, meta, fmeta)
 
-    def __init__(self, t_start, t_end):
-        self.t_start_, self.t_end_ = t_start, t_end
-        self.queries = []
 
-    @property
-    def t_end(self):
-        return self.t_end_
-
-    def at(self, tq):
-        self.queries.append(tq)
-        if self.t_start_ is None or tq < self.t_start_:
-            return None
-        return np.array([10.0 * tq, -10.0 * tq])
+def y(blk, t, *u, hists, line=0, compiled=False):
+    """The block's output at ``t`` reading history ``line`` of ``hists``."""
+    H = to_H(hists) if compiled else tuple(hists)
+    return call_outputs(blk, None, *u, t=t, H=H, lines=(line,), compiled=compiled)[0]
 
 
-def y(blk, p, t, u, d, h):
-    return blk.outputs(t, Z0, Z0, (np.asarray(u, float), np.array([float(d)])), p, (h,))[0]
+def add_segment(h, f, a, b):
+    h.append_segment(a, b, *(np.atleast_1d(f(a + s * (b - a))) for s in (0, 1 / 3, 2 / 3, 1)))
 
 
+def f_sig(t):
+    return np.array([np.sin(3 * t) + 2.0, t * t - 1.0, np.cos(t) * 4.0])
+
+
+def ramp_history(t_start, t_end):
+    """A recorded past u(s) = (10 s, -10 s) on [t_start, t_end] (one continuous segment: its
+    cubic reproduces the ramp)."""
+    h = History(2, False, None)
+    add_segment(h, lambda s: np.array([10.0 * s, -10.0 * s]), t_start, t_end)
+    return h
+
+
+# ---- time_delay ------------------------------------------------------------------------------
+def test_time_delay_declarations():
+    blk, p = make(TimeDelay, delay=0.25)
+    assert [i.name for i in blk.inputs] == ["u"]
+    assert blk.outputs_[0].depends_on == ()            # not direct feedthrough
+    assert blk.history_inputs == ["u"] and blk.time_dependent
+    assert blk.max_history == blk.min_history == 0.25
+
+
+@RUNS
+@pytest.mark.parametrize("initial", [[-1.0, -2.0, -3.0], -3.0])
+def test_time_delay_of_a_piecewise_constant_history(initial, compiled):
+    blk, p = make(TimeDelay, {"u": 3, "y": 3}, delay=0.15, initial=initial)
+    h = History(3, True, None)
+    for t, v in ((0.0, [1, 2, 3]), (0.3, [4, 5, 6]), (1.0, [7, 8, 9])):
+        h.append_value(t, np.array(v, float))
+    u = [1e3, 2e3, 3e3]                                 # the current input is never read
+    want_initial = np.broadcast_to(initial, (3,)).tolist()
+    for t, want in ((0.0, want_initial), (0.1499, want_initial), (0.15, [1, 2, 3]),
+                    (0.4, [1, 2, 3]), (0.45, [4, 5, 6]), (0.45 - 1e-11, [4, 5, 6]),
+                    (0.45 - 1e-9, [1, 2, 3]), (1.15, [7, 8, 9]), (50.0, [7, 8, 9])):
+        assert y(blk, t, u, hists=[h], compiled=compiled).tolist() == want, t
+
+
+@RUNS
+def test_time_delay_of_a_continuous_history(compiled):
+    blk, p = make(TimeDelay, {"u": 3, "y": 3}, delay=0.15, initial=[7.0, 8.0, 9.0])
+    h = History(3, False, None, capacity=4)
+    edges = [0.0, 0.05, 0.2, 0.2, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7]   # one zero-length segment
+    for a, b in zip(edges[:-1], edges[1:]):
+        add_segment(h, f_sig, a, b)
+    u = np.zeros(3)
+    assert y(blk, 0.1, u, hists=[h], compiled=compiled).tolist() == [7.0, 8.0, 9.0]
+    for tq in np.linspace(0.0, 0.7, 57):
+        got = y(blk, tq + 0.15, u, hists=[h], compiled=compiled)
+        # the cubic through four nodes of each step (at most 0.25 long)
+        assert np.allclose(got, f_sig(tq), rtol=0, atol=3e-4), tq
+        if not compiled:
+            continue
+        np.testing.assert_allclose(got, y(blk, tq + 0.15, u, hists=[h]), rtol=1e-13,
+                                   atol=1e-14)
+
+
+@RUNS
+def test_time_delay_reads_a_pruned_history(compiled):
+    """Entries dropped from the front (start > 0, the arrays compacted): reads still find the
+    kept ones."""
+    blk, p = make(TimeDelay, {"u": 3, "y": 3}, delay=0.15)
+    h = History(3, False, 0.3, capacity=4)
+    for k in range(40):
+        add_segment(h, f_sig, 0.05 * k, 0.05 * (k + 1))
+        h.prune(0.05 * (k + 1))
+    assert h.start > 0 and h.dropped > 0 and h.t_start > 1.6
+    for tq in np.linspace(h.t_start, 2.0, 15):
+        got = y(blk, tq + 0.15, np.zeros(3), hists=[h], compiled=compiled)
+        assert np.allclose(got, f_sig(tq), rtol=0, atol=1e-6), tq
+
+
+@RUNS
+def test_time_delay_reads_its_own_line(compiled):
+    blk, p = make(TimeDelay, {"u": 1, "y": 1}, delay=1.0)
+    hs = [History(1, True, None) for _ in range(3)]
+    for k, h in enumerate(hs):
+        h.append_value(0.0, np.array([10.0 * k]))
+    for k in range(3):
+        assert y(blk, 2.0, [0.0], hists=hs, line=k, compiled=compiled).tolist() == [10.0 * k]
+
+
+# ---- variable_delay --------------------------------------------------------------------------
 def test_variable_delay_declarations():
     blk, p = make(VariableDelay, max_delay=2.0)
     assert [i.name for i in blk.inputs] == ["u", "delay"]
@@ -44,26 +135,47 @@ def test_variable_delay_declarations():
     assert blk.min_history is None and blk.time_dependent
 
 
-def test_variable_delay_reads_the_past_at_t_minus_clamped_delay():
+@RUNS
+def test_variable_delay_reads_the_past_at_t_minus_clamped_delay(compiled):
     blk, p = make(VariableDelay, {"u": 2, "delay": 1, "y": 2}, max_delay=2.0, initial=[7, 8])
-    h = FakeHistory(0.0, 3.0)
-    assert y(blk, p, 3.0, [0, 0], 0.5, h).tolist() == [25.0, -25.0]
-    assert y(blk, p, 3.0, [0, 0], 5.0, h).tolist() == [10.0, -10.0]     # clamped to 2
-    assert h.queries == [2.5, 1.0]
+    h = [ramp_history(0.0, 3.0)]
+    assert y(blk, 3.0, [0, 0], 0.5, hists=h, compiled=compiled) == pytest.approx(
+        [25.0, -25.0], rel=1e-14)
+    assert y(blk, 3.0, [0, 0], 5.0, hists=h, compiled=compiled) == pytest.approx(
+        [10.0, -10.0], rel=1e-14)                                      # clamped to 2
     # negative delay: clamped to 0, t - 0 >= t_end: the current input
-    assert y(blk, p, 3.0, [4, 5], -1.0, h).tolist() == [4.0, 5.0]
+    assert y(blk, 3.0, [4, 5], -1.0, hists=h, compiled=compiled).tolist() == [4.0, 5.0]
     # t - d inside the step being taken (after the recorded end): the current input
-    assert y(blk, p, 3.5, [4, 5], 0.25, h).tolist() == [4.0, 5.0]
+    assert y(blk, 3.5, [4, 5], 0.25, hists=h, compiled=compiled).tolist() == [4.0, 5.0]
+    assert y(blk, 3.5, [4, 5], 0.5, hists=h, compiled=compiled).tolist() == [4.0, 5.0]
+    # ... and just before the end, the recorded past
+    assert y(blk, 3.5, [4, 5], 0.51, hists=h, compiled=compiled) == pytest.approx(
+        [29.9, -29.9], rel=1e-13)
     # before the history starts: initial
-    h = FakeHistory(1.5, 3.0)
-    assert y(blk, p, 3.0, [4, 5], 2.0, h).tolist() == [7.0, 8.0]
+    h = [ramp_history(1.5, 3.0)]
+    assert y(blk, 3.0, [4, 5], 2.0, hists=h, compiled=compiled).tolist() == [7.0, 8.0]
 
 
-def test_variable_delay_before_anything_is_recorded():
+@RUNS
+def test_variable_delay_before_anything_is_recorded(compiled):
     blk, p = make(VariableDelay, {"u": 1, "delay": 1, "y": 1}, max_delay=1.0, initial=-3)
-    h = FakeHistory(None, None)
-    assert y(blk, p, 0.0, [4], 0.5, h).tolist() == [-3.0]
-    assert y(blk, p, 0.0, [4], 0.0, h).tolist() == [4.0]
+    h = [History(1, True, 1.0)]
+    assert y(blk, 0.0, [4], 0.5, hists=h, compiled=compiled).tolist() == [-3.0]
+    assert y(blk, 0.0, [4], 0.0, hists=h, compiled=compiled).tolist() == [4.0]
+    assert y(blk, 0.0, [4], -2.0, hists=h, compiled=compiled).tolist() == [4.0]
+
+
+@RUNS
+def test_variable_delay_of_a_piecewise_constant_history(compiled):
+    blk, p = make(VariableDelay, {"u": 3, "delay": 1, "y": 3}, max_delay=0.6, initial=-1.0)
+    h = History(3, True, None)
+    v = [f_sig(0.3 * k) for k in range(6)]              # entries at 0, 0.3, ..., 1.5
+    for k in range(6):
+        h.append_value(0.3 * k, v[k])
+    u = np.array([100.0, 200.0, 300.0])
+    for t, d, want in ((0.2, 0.3, [-1.0] * 3), (1.0, 0.1, v[3]), (1.0, 0.2, v[2]),
+                       (1.0, 3.0, v[1]), (1.5, 0.0, u), (1.6, 0.05, u), (1.6, 0.2, v[4])):
+        assert y(blk, t, u, d, hists=[h], compiled=compiled).tolist() == list(want), (t, d)
 
 
 def test_variable_delay_needs_a_positive_max_delay():

@@ -7,14 +7,31 @@ from scipy.special import lambertw
 
 import blocksim
 from blocksim.blocks.nonlinear import ABOVE, BELOW, LINEAR, DeadZone, Saturation, Sigma2, SigmaSat
-from blocksim.engine.testing import instantiate
+from blocksim.engine.testing import (call_outputs, call_select_modes, call_zero_crossings,
+                                     instantiate)
 from blocksim.engine.errors import DiagramError, ParameterError
 
 ROOT = Path(__file__).resolve().parents[1]
-X0 = np.zeros(0)
 
 
 make = instantiate   # a block from parameter values, port sizes set (engine.testing)
+#: the block's one implementation both ways: as Python (the interpreted engine) and compiled
+#: by numba with bounds checks (the compiled engine)
+BOTH = pytest.mark.parametrize("compiled", [False, True], ids=["python", "compiled"])
+
+
+def out(blk, p, u, z=None, compiled=False):
+    (y,) = call_outputs(blk, p, u, z=z, compiled=compiled)
+    return y.tolist()
+
+
+def modes(blk, p, u, z=None, crossed=None, compiled=False):
+    z = blk.initial_discrete_state(p) if z is None else z
+    return call_select_modes(blk, p, None, z, u, crossed=crossed, compiled=compiled).tolist()
+
+
+def surfaces(blk, p, u, z, compiled=False):
+    return call_zero_crossings(blk, p, None, z, u, compiled=compiled).tolist()
 
 
 def sat_exact(t):
@@ -44,32 +61,76 @@ record: {{every: 0.01, signals: {{y: n.y, i: i.y}}}}
 
 
 # ---- saturation ----------------------------------------------------------------------------
-def test_saturation_without_zero_crossing_clips():
+@BOTH
+def test_saturation_without_zero_crossing_clips(compiled):
     blk, p = make(Saturation, {"u": 5, "y": 5}, upper=1, lower=-0.5, zero_crossing=False)
     assert blk.n_zero_crossings == 0 and blk.initial_discrete_state(p).size == 0
-    (y,) = blk.outputs(0, X0, X0, (np.array([-2, -0.5, 0.3, 1, 4.0]),), p)
-    assert y.tolist() == [-0.5, -0.5, 0.3, 1, 1]
+    assert out(blk, p, [-2, -0.5, 0.3, 1, 4.0], compiled=compiled) == [-0.5, -0.5, 0.3, 1, 1]
+    blk, p = make(Saturation, {"u": 3, "y": 3}, upper=[1.0, 2.0, np.inf], lower=-0.25,
+                  zero_crossing=False)
+    assert out(blk, p, [1.5, 1.5, 1e300], compiled=compiled) == [1.0, 1.5, 1e300]
+    assert out(blk, p, [-3.0, 0.0, -3.0], compiled=compiled) == [-0.25, 0.0, -0.25]
 
 
-def test_saturation_modes_surfaces_and_switching():
+@BOTH
+def test_saturation_modes_surfaces_and_switching(compiled):
     blk, p = make(Saturation, {"u": 3, "y": 3}, upper=[1, 2, 3], lower=-1)
     assert blk.n_zero_crossings == 6
-    u = (np.array([1.5, 0.0, -1.0]),)
-    z = blk.select_modes(0, X0, blk.initial_discrete_state(p), u, p, None)
-    assert z.tolist() == [ABOVE, LINEAR, BELOW]             # u <= lower is below
-    g = blk.zero_crossings(0, X0, z, u, p)
-    assert g.tolist() == [0.5, -2.0, -4.0, 2.5, 1.0, 0.0]   # u - upper, then u - lower
+    u = [1.5, 0.0, -1.0]
+    z = modes(blk, p, u, compiled=compiled)
+    assert z == [ABOVE, LINEAR, BELOW]                      # u <= lower is below
+    assert modes(blk, p, [1.0, 2.0, -0.5], compiled=compiled) == [ABOVE, ABOVE, LINEAR]
+    g = surfaces(blk, p, u, np.array(z), compiled=compiled)
+    assert g == [0.5, -2.0, -4.0, 2.5, 1.0, 0.0]            # u - upper, then u - lower
     # the mode is frozen: the output follows the piece, even past the limit
-    (y,) = blk.outputs(0, X0, np.array([LINEAR, LINEAR, ABOVE]), (np.array([1.2, 2.5, 0.0]),), p)
-    assert y.tolist() == [1.2, 2.5, 3.0]
+    y = out(blk, p, [1.2, 2.5, 0.0], z=[LINEAR, LINEAR, ABOVE], compiled=compiled)
+    assert y == [1.2, 2.5, 3.0]
+    assert out(blk, p, [1.2, 2.5, 0.0], z=[BELOW, LINEAR, BELOW], compiled=compiled) == \
+        [-1.0, 2.5, -1.0]
     # at a located crossing the direction decides, not u (which sits on the limit)
-    z = np.array([LINEAR, ABOVE, LINEAR])
-    crossed = np.array([1, -1, 0, 0, 0, -1])
-    un = (np.array([1.0, 2.0, -1.0]),)
-    assert blk.select_modes(0, X0, z, un, p, crossed).tolist() == [ABOVE, LINEAR, BELOW]
-    crossed = np.array([0, 0, 0, 0, 0, 1])
-    z = np.array([LINEAR, ABOVE, BELOW])
-    assert blk.select_modes(0, X0, z, un, p, crossed).tolist() == [LINEAR, ABOVE, LINEAR]
+    z = [LINEAR, ABOVE, LINEAR]
+    crossed = [1, -1, 0, 0, 0, -1]
+    un = [1.0, 2.0, -1.0]
+    assert modes(blk, p, un, z, crossed, compiled) == [ABOVE, LINEAR, BELOW]
+    crossed = [0, 0, 0, 0, 0, 1]
+    z = [LINEAR, ABOVE, BELOW]
+    assert modes(blk, p, un, z, crossed, compiled) == [LINEAR, ABOVE, LINEAR]
+
+
+@BOTH
+def test_two_breakpoint_select_modes_every_crossing_combination(compiled):
+    # element i sees the crossings (c_hi, c_lo) of u - upper and u - lower: falling through
+    # lower wins, then rising through upper, then any move into the band; none keeps the mode
+    combos = [(a, b) for a in (-1, 0, 1) for b in (-1, 0, 1)]
+    n = len(combos)
+    crossed = [a for a, _ in combos] + [b for _, b in combos]
+    for cls in (Saturation, DeadZone):
+        blk, p = make(cls, {"u": n, "y": n}, upper=2.0, lower=-1.0)
+        for z0 in (BELOW, LINEAR, ABOVE):
+            expected = [BELOW if c_lo < 0 else ABOVE if c_hi > 0 else
+                        LINEAR if (c_hi < 0 or c_lo > 0) else z0 for c_hi, c_lo in combos]
+            got = modes(blk, p, np.linspace(-3, 3, n), np.full(n, z0), crossed, compiled)
+            assert got == expected
+
+
+@BOTH
+@pytest.mark.parametrize("cls", [Saturation, DeadZone])
+def test_scalar_input_broadcast_to_vector_limits(cls, compiled):
+    upper, lower = np.array([1.0, 2.0, 0.5]), np.array([-1.0, 0.0, -3.0])
+    # the port has the limits' size; a 1-element input is broadcast (as the old interpreted
+    # block broadcast it)
+    blk, p = make(cls, {"y": 3}, upper=upper, lower=lower, zero_crossing=False)
+    assert blk.sizes["u"] == 3
+    law = (lambda v: np.clip(v, lower, upper)) if cls is Saturation else \
+        (lambda v: v - np.clip(v, lower, upper))
+    for u1 in (-5.0, 0.3, 1.5, 5.0):
+        assert out(blk, p, [u1], compiled=compiled) == law(u1).tolist()
+    blk, p = make(cls, {"y": 3}, upper=upper, lower=lower)
+    assert modes(blk, p, [0.3], compiled=compiled) == [LINEAR, LINEAR, LINEAR]
+    assert modes(blk, p, [0.75], compiled=compiled) == [LINEAR, LINEAR, ABOVE]
+    assert modes(blk, p, [-2.0], compiled=compiled) == [BELOW, BELOW, LINEAR]
+    assert surfaces(blk, p, [0.5], np.zeros(3), compiled=compiled) == \
+        [-0.5, -1.5, 0.0, 1.5, 0.5, 3.5]
 
 
 def test_saturation_bad_limits():
@@ -113,18 +174,18 @@ def test_saturation_zero_crossing_beats_stepping_over_the_kinks():
 
 
 # ---- sigma_sat -----------------------------------------------------------------------------
-def test_sigma_sat_is_the_unit_saturation():
+@BOTH
+def test_sigma_sat_is_the_unit_saturation(compiled):
     blk, p = make(SigmaSat, {"u": 6, "y": 6}, zero_crossing=False)
-    x = np.array([-3.0, -1.0, -0.999, 0.25, 1.0, 7.0])
-    (y,) = blk.outputs(0, X0, X0, (x,), p)
-    assert y.tolist() == [-1.0, -1.0, -0.999, 0.25, 1.0, 1.0]
+    x = [-3.0, -1.0, -0.999, 0.25, 1.0, 7.0]
+    assert out(blk, p, x, compiled=compiled) == [-1.0, -1.0, -0.999, 0.25, 1.0, 1.0]
     blk, p = make(SigmaSat, {"u": 2, "y": 2})
     assert blk.n_zero_crossings == 4
-    z = blk.select_modes(0, X0, blk.initial_discrete_state(p), (np.array([1.0, -1.0]),), p,
-                         None)
-    assert z.tolist() == [ABOVE, BELOW]
-    assert blk.zero_crossings(0, X0, z, (np.array([0.5, -2.0]),), p).tolist() == \
+    z = modes(blk, p, [1.0, -1.0], compiled=compiled)
+    assert z == [ABOVE, BELOW]
+    assert surfaces(blk, p, [0.5, -2.0], np.array(z), compiled=compiled) == \
         [-0.5, -3.0, 1.5, -1.0]
+    assert out(blk, p, [0.5, -2.0], z=z, compiled=compiled) == [1.0, -1.0]   # frozen
 
 
 def test_sigma_sat_integrated():
@@ -134,11 +195,13 @@ def test_sigma_sat_integrated():
 
 
 # ---- sigma2 --------------------------------------------------------------------------------
-def test_sigma2_formula():
+@BOTH
+def test_sigma2_formula(compiled):
     blk, p = make(Sigma2, {"u": 5, "y": 5})
-    x = np.array([-3.0, -0.5, 0.0, 0.5, 9.0])
-    (y,) = blk.outputs(0, X0, X0, (x,), p)
-    assert y.tolist() == [-0.75, -1 / 3, 0.0, 1 / 3, 0.9]
+    x = [-3.0, -0.5, 0.0, 0.5, 9.0]
+    assert out(blk, p, x, compiled=compiled) == [-0.75, -1 / 3, 0.0, 1 / 3, 0.9]
+    blk, p = make(Sigma2, {"u": 1, "y": 1})
+    assert out(blk, p, [-1.0], compiled=compiled) == [-0.5]
 
 
 def test_sigma2_feedback_matches_lambert_w():
@@ -159,16 +222,19 @@ record: {every: 0.25, signals: {x: i.y}}
 
 
 # ---- deadzone ------------------------------------------------------------------------------
-def test_deadzone_pieces_and_modes():
+@BOTH
+def test_deadzone_pieces_and_modes(compiled):
     blk, p = make(DeadZone, {"u": 5, "y": 5}, zero_crossing=False)
-    (y,) = blk.outputs(0, X0, X0, (np.array([-2, -0.5, 0.2, 0.5, 3.0]),), p)
-    assert y.tolist() == [-1.5, 0.0, 0.0, 0.0, 2.5]
+    assert out(blk, p, [-2, -0.5, 0.2, 0.5, 3.0], compiled=compiled) == \
+        [-1.5, 0.0, 0.0, 0.0, 2.5]
     blk, p = make(DeadZone, {"u": 1, "y": 1}, upper=1, lower=-2)
     assert blk.n_zero_crossings == 2
-    (y,) = blk.outputs(0, X0, np.array([LINEAR]), (np.array([1.5]),), p)   # frozen: still 0
-    assert y.tolist() == [0.0]
-    (y,) = blk.outputs(0, X0, np.array([BELOW]), (np.array([-1.5]),), p)
-    assert y.tolist() == [0.5]
+    assert out(blk, p, [1.5], z=[LINEAR], compiled=compiled) == [0.0]    # frozen: still 0
+    assert out(blk, p, [-1.5], z=[BELOW], compiled=compiled) == [0.5]
+    assert out(blk, p, [0.5], z=[ABOVE], compiled=compiled) == [-0.5]
+    assert modes(blk, p, [1.0], compiled=compiled) == [ABOVE]
+    assert modes(blk, p, [-2.0], compiled=compiled) == [BELOW]
+    assert surfaces(blk, p, [0.25], np.array([LINEAR]), compiled=compiled) == [-0.75, 2.25]
 
 
 def test_deadzone_integrated():

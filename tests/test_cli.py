@@ -177,7 +177,7 @@ def test_failed_run_exits_1_and_keeps_the_partial_results(tmp_path, capsys):
     info = json.loads((out / "run.json").read_text())
     assert info["status"] == "failed"
     assert info["error_block"] == "s" and info["error_time"] == pytest.approx(1.0)
-    assert "ZeroDivisionError" in info["error"]
+    assert "step size underflowed" in info["error"]     # 1/(1-t): inf at the pole
     assert info["t_end"] <= 1.0
     assert (out / "signals.npz").is_file() and (out / "signals.png").is_file()
 

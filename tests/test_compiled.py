@@ -240,34 +240,38 @@ def test_fallback_notice_for_a_solver_not_compiled():
     assert len(notes) == 1 and "LSODA" in notes[0] and "interpreted" in notes[0]
 
 
-def test_fallback_notice_for_a_block_without_kernel(tmp_path):
-    plugin = tmp_path / "nokernel.py"
+def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
+    plugin = tmp_path / "pyonly.py"
     plugin.write_text(textwrap.dedent("""
-        import numpy as np
+        import json
         from blocksim.engine.block import Block
         class Twice(Block):
             type_name = "twice"
             def setup(self, p):
                 self.add_input("u")
                 self.add_output("y", size="u")
-            def outputs(self, t, x, z, u, p):
-                return (2 * u[0],)
+            @staticmethod
+            def outputs(t, x, z, u, p, y):
+                k = float(json.loads("2"))      # Python only: numba has no json
+                for i in range(y.y.size):
+                    y.y[i] = k * u.u[i]
     """))
     d = tmp_path / "d.yaml"
     d.write_text(textwrap.dedent("""
         blocksim: 1
-        plugins: [nokernel.py]
+        plugins: [pyonly.py]
         blocks:
           s: {type: sine}
-          k: {type: "nokernel.py:Twice"}
+          k: {type: "pyonly.py:Twice"}
         links: [s.y -> k.u]
         solver: {method: RK4, step: 0.01, final_time: 1}
-        record: {signals: {y: k.y}}
+        record: {signals: {y: k.y, s: s.y}}
     """))
     notes = []
     res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
     assert res.ok and res.solver["engine"] == "interpreted"
-    assert len(notes) == 1 and "'k'" in notes[0] and "no compiled kernel" in notes[0]
+    assert len(notes) == 1 and "interpreted" in notes[0] and "pyonly.py" in notes[0], notes
+    np.testing.assert_allclose(res["y"], 2 * res["s"], rtol=0, atol=1e-15)
 
 
 def test_cache_is_keyed_by_structure_only(tmp_path, monkeypatch):
@@ -290,7 +294,7 @@ def test_cache_is_keyed_by_structure_only(tmp_path, monkeypatch):
 @pytest.mark.parametrize("way", ["expression", "subsystem", "python"])
 def test_friction_three_ways_both_engines(tmp_path, way):
     """The friction bench of test_friction_library (zero crossings of a Coulomb law written as
-    an expression, a YAML subsystem, and the user plugin with its own kernels)."""
+    an expression, a YAML subsystem, and the user plugin, written once)."""
     from test_friction_library import BENCH, THREE_WAYS
     plugins, law = THREE_WAYS[way]
     text = textwrap.dedent(BENCH.format(plugins=plugins, law=law))
@@ -312,31 +316,23 @@ def test_peers_benchmark_diagram_both_ways():
     assert_same(*both(m))
 
 
-def test_a_kernel_that_raises_reruns_interpreted(tmp_path):
+def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
     """numba's exceptions name no block: the engine says so in one line and reruns the
     diagram on the interpreted engine, which names it."""
     plugin = tmp_path / "raiser.py"
     plugin.write_text(textwrap.dedent("""
-        import numpy as np
         from blocksim.engine.block import Block
-        from blocksim.engine.block.kernels import Kernel
-
-        def _out(t, x, z, u, p, y):
-            if t > 0.5:
-                raise ValueError("kernel refuses")
-            y[0][0] = u[0][0]
 
         class Raiser(Block):
             type_name = "raiser"
             def setup(self, p):
                 self.add_input("u", size=1)
                 self.add_output("y", size=1)
-            def outputs(self, t, x, z, u, p):
+            @staticmethod
+            def outputs(t, x, z, u, p, y):
                 if t > 0.5:
                     raise ValueError("refuses")
-                return (u[0],)
-            def kernel(self):
-                return Kernel(outputs=_out)
+                y.y[0] = u.u[0]
     """))
     d = tmp_path / "d.yaml"
     d.write_text(textwrap.dedent("""
@@ -352,6 +348,6 @@ def test_a_kernel_that_raises_reruns_interpreted(tmp_path):
     """))
     notes = []
     res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
-    assert len(notes) == 1 and "kernel refuses" in notes[0] and "interpreted" in notes[0]
+    assert len(notes) == 1 and "refuses" in notes[0] and "interpreted" in notes[0]
     assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
     assert res.t.size > 40 and res.t[-1] <= 0.51

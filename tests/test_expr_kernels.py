@@ -12,7 +12,7 @@ import pytest
 from numba import njit
 
 from blocksim.engine.diagram.expr import _K_HELPERS, KernelName, compile_expression, kernel_helpers_source, translate_expression
-from blocksim.engine.block import kernels
+from blocksim.engine.block import helpers
 
 RTOL, ATOL = 1e-12, 1e-14
 
@@ -98,7 +98,7 @@ def size_of(tr):
 
 
 #: every helper, compiled once for the whole module (generated functions share them)
-_NS = {"np": np, "math": math, "njit": njit, "bc": kernels.bc}
+_NS = {"np": np, "math": math, "njit": njit, "bc": helpers.bc}
 exec(kernel_helpers_source(set(_K_HELPERS)), _NS)
 CHUNK = 10
 

@@ -5,7 +5,6 @@ Dahl's force at constant velocity has a closed form)."""
 from __future__ import annotations
 
 import math
-import shutil
 import textwrap
 from pathlib import Path
 
@@ -13,8 +12,11 @@ import numpy as np
 import pytest
 
 import blocksim
-from blocksim.blocks.friction import KarnoppFriction, LuGreFriction, stribeck_curve
-from blocksim.engine.testing import call_derivatives, call_outputs, instantiate
+from blocksim.blocks.friction import (DahlFriction, FrictionExpr, KarnoppFriction, LuGreFriction,
+                                     stribeck_curve)
+from blocksim.engine.errors import ParameterError
+from blocksim.engine.testing import (call_derivatives, call_outputs, call_select_modes,
+                                     call_zero_crossings, instantiate)
 
 ROOT = Path(__file__).resolve().parents[1]
 MRAC = ROOT / "diagrams" / "mrac_master_slave.yaml"
@@ -108,6 +110,26 @@ THREE_WAYS = {
 }
 
 
+@pytest.mark.parametrize("compiled", [False, True])
+def test_the_users_plugin_on_its_own(compiled):
+    """examples/plugins/my_friction.py, as its author would test it: by hand, both runs."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("my_friction_test", PLUGIN)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    blk, p = instantiate(mod.CoulombViscous, Fc=2.0, Fv=30.0, nu=0.5, S=0.2)
+    kw = dict(compiled=compiled)
+    for qd, zf in ((3.0, 1.0), (-3.0, -1.0), (0.0, 1.0)):
+        v = 0.1 * qd
+        assert list(call_zero_crossings(blk, p, [], [1.0], [qd], **kw)) == [v]
+        assert list(call_select_modes(blk, p, [], [-zf], [qd], **kw)) == [zf]
+        Q, F = call_outputs(blk, p, [qd], z=[zf], **kw)
+        assert F[0] == pytest.approx(-(2.0 * zf + 30.0 * v), rel=1e-15)
+        assert Q[0] == pytest.approx(0.1 * F[0], rel=1e-15)
+    assert list(call_select_modes(blk, p, [], [1.0], [3.0], crossed=[-1], **kw)) == [-1.0]
+    assert list(call_select_modes(blk, p, [], [-1.0], [3.0], crossed=[0], **kw)) == [-1.0]
+
+
 def test_same_law_three_ways_same_trajectory(tmp_path):
     res = {}
     for way, (plugins, law) in THREE_WAYS.items():
@@ -143,7 +165,8 @@ SOFT_SUB = """
     """
 
 SOFT_PY = """
-    import numpy as np
+    import math
+
     from blocksim.engine.block import Block, Param
 
     class SoftCoulomb(Block):
@@ -157,10 +180,13 @@ SOFT_PY = """
             self.add_output("Q", size="qd")
             self.add_output("F", size="qd")
 
-        def outputs(self, t, x, z, u, p):
-            v = p.nu * p.S * u[0]
-            f = -(p.Fc * np.tanh(v / p.vc) + p.Fv * v)
-            return (p.nu * p.S * f, f)
+        @staticmethod
+        def outputs(t, x, z, u, p, y):
+            for i in range(y.F.size):
+                v = p.nu * p.S * u.qd[i]
+                f = -(p.Fc * math.tanh(v / p.vc) + p.Fv * v)
+                y.Q[i] = p.nu * p.S * f
+                y.F[i] = f
     """
 
 
@@ -222,17 +248,37 @@ def test_lugre_steady_state_is_its_stribeck_curve(tmp_path, w):
     assert r["lugre"][-1] == pytest.approx(expected, rel=1e-7)
 
 
-def test_lugre_block_on_its_own():
+@pytest.mark.parametrize("compiled", [False, True])
+def test_lugre_block_on_its_own(compiled):
     """Against a hand-made state (no simulator): z at its steady value gives dz/dt = 0."""
     blk, p = instantiate(LuGreFriction, {"qd": 1, "Q": 1, "F": 1}, nu=1.0, S=1.0)
     v = 0.002
     g = 1 + 0.5 * math.exp(-(v / 1e-3) ** 2)
     zss = g / 1e5
-    (dz,) = call_derivatives(blk, p, [zss], [v])
+    (dz,) = call_derivatives(blk, p, [zss], [v], compiled=compiled)
     assert abs(dz) < 1e-15
-    Q, F = call_outputs(blk, p, [v], x=[zss])
+    Q, F = call_outputs(blk, p, [v], x=[zss], compiled=compiled)
     assert F[0] == pytest.approx(-(g + 0.4 * v), rel=1e-12)
     assert Q[0] == F[0]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_lugre_away_from_steady_state_by_hand(compiled):
+    """Off its steady state, with ν S ≠ 1 and both signs of v: dz/dt and F = −(σ₀ z + σ₁ ż +
+    σ₂ v) computed by hand."""
+    s0, s1, s2, Fc, Fs, vs, nu, S = 1e3, 5.0, 0.3, 0.5, 2.0, 0.1, 0.5, 0.4
+    blk, p = instantiate(LuGreFriction, sigma0=s0, sigma1=s1, sigma2=s2, Fc=Fc, Fs=Fs, vs=vs,
+                         nu=nu, S=S)
+    for qd, z in ((0.3, 1e-4), (-2.0, 3e-4), (0.0, -2e-4), (1.7, -5e-4)):
+        v = nu * S * qd
+        g = Fc + (Fs - Fc) * math.exp(-(v / vs) ** 2)
+        dz = v - s0 * abs(v) * z / g
+        assert call_derivatives(blk, p, [z], [qd], compiled=compiled)[0] == \
+            pytest.approx(dz, rel=1e-13, abs=1e-18)
+        Q, F = call_outputs(blk, p, [qd], x=[z], compiled=compiled)
+        f = -(s0 * z + s1 * dz + s2 * v)
+        assert F[0] == pytest.approx(f, rel=1e-13)
+        assert Q[0] == pytest.approx(nu * S * f, rel=1e-13)
 
 
 # ---- Dahl ----------------------------------------------------------------------------------
@@ -254,26 +300,81 @@ def test_dahl_against_its_closed_form(tmp_path):
     assert r["F"][-1] == pytest.approx(-Fc, rel=1e-4)      # saturates at the Coulomb level
 
 
+@pytest.mark.parametrize("compiled", [False, True])
+@pytest.mark.parametrize("alpha", [1.0, 0.5, 2.5])
+def test_dahl_block_on_its_own(compiled, alpha):
+    """dφ/dt = σ₀ v |r|^α sgn r with r = 1 − (φ/Fc) sgn v, and F = −φ, by hand (ν S ≠ 1,
+    both signs of v and of r, v = 0)."""
+    s0, Fc, nu, S = 1e3, 2.0, 0.5, 0.4
+    blk, p = instantiate(DahlFriction, sigma0=s0, Fc=Fc, alpha=alpha, nu=nu, S=S)
+    for qd in (-3.0, -0.01, 0.0, 0.02, 5.0):
+        v = nu * S * qd
+        sv = math.copysign(1.0, v) if v else 0.0
+        for phi in (-3.0, -2.0, -0.5, 0.0, 1.0, 2.0, 4.0):
+            r = 1.0 - phi / Fc * sv
+            sr = math.copysign(1.0, r) if r else 0.0
+            (dphi,) = call_derivatives(blk, p, [phi], [qd], compiled=compiled)
+            assert dphi == pytest.approx(s0 * v * abs(r) ** alpha * sr, rel=1e-14, abs=0)
+            Q, F = call_outputs(blk, p, [qd], x=[phi], compiled=compiled)
+            assert F[0] == -phi and Q[0] == pytest.approx(-nu * S * phi, rel=1e-15)
+
+
 # ---- Karnopp --------------------------------------------------------------------------------
-def test_karnopp_zones_on_a_hand_made_state():
+@pytest.mark.parametrize("compiled", [False, True])
+def test_karnopp_zones_on_a_hand_made_state(compiled):
     blk, p = instantiate(KarnoppFriction, {"qd": 1, "Q": 1, "F": 1}, nu=1.0, S=1.0, Fc=1.0,
                          Fs=2.0, Fv=0.5, dv=0.01)
-    z = blk.select_modes(0, [], np.ones(2), (np.array([0.005]),), p, None)
+    kw = dict(compiled=compiled)
+    z = call_select_modes(blk, p, [], np.ones(2), [0.005], **kw)
     assert list(z) == [-1.0, 1.0]                          # inside the band: sticking
-    _, F = call_outputs(blk, p, [0.005], z=z)
-    assert F[0] == pytest.approx(-2.0 * 0.005 / 0.01)
-    z = blk.select_modes(0, [], z, (np.array([0.3]),), p, None)
-    _, F = call_outputs(blk, p, [0.3], z=z)
-    assert F[0] == pytest.approx(-(1.0 + 0.5 * 0.3))
-    z = blk.select_modes(0, [], z, (np.array([-0.3]),), p, None)
-    _, F = call_outputs(blk, p, [-0.3], z=z)
-    assert F[0] == pytest.approx(1.0 + 0.5 * 0.3)
+    _, F = call_outputs(blk, p, [0.005], z=z, **kw)
+    assert F[0] == pytest.approx(-2.0 * 0.005 / 0.01, rel=1e-14)
+    z = call_select_modes(blk, p, [], z, [0.3], **kw)
+    assert list(z) == [1.0, 1.0]
+    _, F = call_outputs(blk, p, [0.3], z=z, **kw)
+    assert F[0] == pytest.approx(-(1.0 + 0.5 * 0.3), rel=1e-14)
+    z = call_select_modes(blk, p, [], z, [-0.3], **kw)
+    assert list(z) == [-1.0, -1.0]
+    _, F = call_outputs(blk, p, [-0.3], z=z, **kw)
+    assert F[0] == pytest.approx(1.0 + 0.5 * 0.3, rel=1e-14)
     blk, p = instantiate(KarnoppFriction, {"qd": 1, "Fa": 1, "Q": 1, "F": 1}, nu=1.0, S=1.0,
                          Fs=2.0, dv=0.01, applied_force=True)
-    _, F = call_outputs(blk, p, [0.0], [1.2], z=[-1.0, 1.0])
+    _, F = call_outputs(blk, p, [0.0], [1.2], z=[-1.0, 1.0], **kw)
     assert F[0] == -1.2                                     # balances the applied force
-    _, F = call_outputs(blk, p, [0.0], [5.0], z=[-1.0, 1.0])
+    _, F = call_outputs(blk, p, [0.0], [5.0], z=[-1.0, 1.0], **kw)
     assert F[0] == -2.0                                     # up to the stiction force
+    _, F = call_outputs(blk, p, [0.0], [-5.0], z=[-1.0, 1.0], **kw)
+    assert F[0] == 2.0
+    _, F = call_outputs(blk, p, [0.5], [-5.0], z=[1.0, 1.0], **kw)
+    assert F[0] == -1.0                                     # sliding: Fa plays no part
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+@pytest.mark.parametrize("applied", [False, True])
+def test_karnopp_surfaces_and_modes_by_hand(compiled, applied):
+    """ν S ≠ 1: the surfaces are v ∓ Δv with v = ν S q̇; the modes follow the surfaces' signs
+    when fresh, the crossings otherwise; the force is read from the modes alone (a frozen
+    mode, even one the velocity contradicts, is what the solver step integrates)."""
+    nu, S, Fc, Fs, Fv, dv = 0.5, 0.4, 1.0, 1.5, 0.3, 1e-2
+    blk, p = instantiate(KarnoppFriction, Fc=Fc, Fs=Fs, Fv=Fv, dv=dv, nu=nu, S=S,
+                         applied_force=applied)
+    kw = dict(compiled=compiled)
+    for qd in (-1.0, -0.05, -0.04, 0.0, 0.01, 0.05, 2.0):
+        v = nu * S * qd
+        u = [[qd], [0.7]] if applied else [[qd]]
+        g = call_zero_crossings(blk, p, [], [1.0, 1.0], *u, **kw)
+        np.testing.assert_allclose(g, [v - dv, v + dv], rtol=1e-15, atol=0)
+        zf = call_select_modes(blk, p, [], [1.0, -1.0], *u, **kw)
+        assert list(zf) == [-1.0 if v - dv < 0 else 1.0, -1.0 if v + dv < 0 else 1.0]
+        for crossed in ((1, 0), (-1, 1), (0, -1), (0, 0)):
+            z = call_select_modes(blk, p, [], [-1.0, 1.0], *u, crossed=crossed, **kw)
+            assert list(z) == [float(c) if c else m for c, m in zip(crossed, (-1.0, 1.0))]
+        for z, f in (((1.0, 1.0), -(Fc + Fv * v)), ((1.0, -1.0), -(Fc + Fv * v)),
+                     ((-1.0, -1.0), -(-Fc + Fv * v)),
+                     ((-1.0, 1.0), -0.7 if applied else -Fs * v / dv)):
+            Q, F = call_outputs(blk, p, *u, z=z, **kw)
+            assert F[0] == pytest.approx(f, rel=1e-14, abs=1e-300), (qd, z)
+            assert Q[0] == pytest.approx(nu * S * f, rel=1e-14, abs=1e-300)
 
 
 KARNOPP_PUSH = """
@@ -298,6 +399,77 @@ def test_karnopp_sticks_below_the_stiction_force_and_slips_above(tmp_path):
     # then slides: I dv/dt = 2.5 - 1 - 0.5 v
     assert r["qd"][-1] > 1.0
     assert r["F"][-1] == pytest.approx(-(1 + 0.5 * r["qd"][-1]), rel=1e-9)
+
+
+FR_CTX = {"Fc": 1.5, "Fv": 0.25, "k": 3.0, "w": [2.0, -1.0]}
+NU, S_ARM = 0.3, 0.07
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_friction_expr_on_its_own(compiled):
+    """The generated functions, by hand: context values (a number, a list), v = ν S q̇ and
+    qd, a vector input; with zero crossings the surfaces and the branches from the modes."""
+    kw = dict(compiled=compiled)
+    blk, p = instantiate(FrictionExpr, {"qd": 2, "Q": 2, "F": 2}, context=FR_CTX,
+                         F="-(Fc*v + Fv*v*abs(v)) + w*qd", nu=NU, S=S_ARM)
+    assert blk.n_zero_crossings == 0
+    qd = np.array([4.0, -10.0])
+    v = NU * S_ARM * qd
+    Q, F = call_outputs(blk, p, qd, **kw)
+    f = -(1.5 * v + 0.25 * v * np.abs(v)) + np.array([2.0, -1.0]) * qd
+    np.testing.assert_allclose(F, f, rtol=1e-15)
+    np.testing.assert_allclose(Q, NU * S_ARM * f, rtol=1e-15)
+    # zero crossings: surfaces v (abs), |v| - 1 (<), v (abs); branches from the modes
+    blk, p = instantiate(FrictionExpr, {"qd": 1, "Q": 1, "F": 1}, context=FR_CTX,
+                         F="-(Fc*v + Fv*v) if abs(v) < 1 else -Fc*v*abs(v)",
+                         zero_crossing=True, nu=NU, S=S_ARM)
+    n = blk.n_zero_crossings
+    assert n == 3 and list(blk.initial_discrete_state(p)) == [1.0] * 3
+    for qd in (20.0, -60.0):                               # v = 0.42, then -1.26
+        v = NU * S_ARM * qd
+        zf = call_select_modes(blk, p, [], np.ones(n), [qd], **kw)
+        assert list(zf) == [np.sign(v), np.sign(abs(v) - 1), np.sign(v)]
+        g = call_zero_crossings(blk, p, [], zf, [qd], **kw)
+        np.testing.assert_allclose(g, [v, abs(v) - 1, v], rtol=1e-15)
+        _, F = call_outputs(blk, p, [qd], z=zf, **kw)
+        f = -(1.5 * v + 0.25 * v) if abs(v) < 1 else -1.5 * v * abs(v)
+        assert F[0] == pytest.approx(f, rel=1e-15)
+    # frozen modes win over the signals: |v| < 1 read as false, abs(v) as -v
+    _, F = call_outputs(blk, p, [20.0], z=[1.0, 1.0, -1.0], **kw)
+    assert F[0] == pytest.approx(-1.5 * 0.42 * -0.42, rel=1e-14)
+    z = call_select_modes(blk, p, [], [1.0, -1.0, 1.0], [20.0], crossed=[0, 1, -1], **kw)
+    assert list(z) == [1.0, 1.0, -1.0]
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_friction_expr_with_helper_functions(compiled):
+    """sign, sat and a division by a context name go through the translator's helpers."""
+    kw = dict(compiled=compiled)
+    blk, p = instantiate(FrictionExpr, {"qd": 3, "Q": 3, "F": 3}, context=FR_CTX,
+                         F="-k*v*abs(qd)/Fc if v > 0 else -sat(qd*100)", nu=NU, S=S_ARM)
+    Q, F = call_outputs(blk, p, [2.0, -0.004, -1.0], **kw)
+    np.testing.assert_allclose(F, [-3.0 * NU * S_ARM * 2.0 * 2.0 / 1.5, 0.4, 1.0], rtol=1e-15)
+    np.testing.assert_allclose(Q, NU * S_ARM * F, rtol=1e-15)
+    blk, p = instantiate(FrictionExpr, {"qd": 1, "Q": 1, "F": 1}, context=FR_CTX,
+                         F="-(Fc*sign(v) + Fv*v)", zero_crossing=True, nu=NU, S=S_ARM)
+    zf = call_select_modes(blk, p, [], [1.0], [-3.0], **kw)
+    assert list(zf) == [-1.0]
+    _, F = call_outputs(blk, p, [-3.0], z=zf, **kw)
+    assert F[0] == pytest.approx(1.5 - 0.25 * NU * S_ARM * -3.0, rel=1e-15)
+    _, F = call_outputs(blk, p, [-3.0], z=[1.0], **kw)    # the frozen mode: sign = +1
+    assert F[0] == pytest.approx(-1.5 - 0.25 * NU * S_ARM * -3.0, rel=1e-15)
+
+
+def test_friction_expr_that_cannot_be_computed_is_reported():
+    """A value of the wrong size is refused when the sizes are known (check_sizes)."""
+    blk, p = instantiate(FrictionExpr, {"qd": 2, "Q": 2, "F": 2}, context={"w": [1.0, 2.0, 3.0]},
+                         F="-w*v")
+    assert "cannot be computed for qd of size 2" in blk.check_sizes()
+    with pytest.raises(ParameterError):
+        blk.functions()
+    blk, p = instantiate(FrictionExpr, {"qd": 3, "Q": 3, "F": 3}, context={"w": [1.0, 2.0, 3.0]},
+                         F="-w*v")
+    assert blk.check_sizes() is None
 
 
 def test_friction_expr_reports_a_bad_expression(tmp_path):

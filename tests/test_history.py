@@ -178,3 +178,105 @@ def test_continuous_pruning():
     assert h.vals.shape[0] <= 256
     with pytest.raises(LookupError):
         h.at(200.0 - 1.0)
+
+
+# ---- the compiled engine's history arrays read as History does (engine.block.helpers) -----
+from blocksim.engine.block.helpers import _history_at_arrays, _history_span_arrays  # noqa: E402
+from numba import njit  # noqa: E402
+
+TOL = dict(rtol=1e-12, atol=1e-14)
+history_at = njit(_history_at_arrays)
+history_span = njit(_history_span_arrays)
+
+
+def rng(seed=0):
+    return np.random.default_rng(seed)
+
+
+def to_H(hists):
+    """The engine's history layout (engine/kernels.py) of a list of History objects."""
+    L = len(hists)
+    K = max([len(h.t0) for h in hists] + [1])
+    W = max((1 if h.pc else 4) * h.size for h in hists)
+    t0, t1 = np.zeros((L, K)), np.zeros((L, K))
+    vals = np.zeros((L, K, W))
+    meta = np.zeros((L, 5), dtype=np.int64)
+    fmeta = np.zeros((L, 2))
+    for i, h in enumerate(hists):
+        n = len(h.t0)
+        nodes = 1 if h.pc else 4
+        t0[i, :n] = h.t0
+        if not h.pc:
+            t1[i, :n] = h.t1
+        vals[i, :n, :nodes * h.size] = h.vals[:n].reshape(n, nodes * h.size)
+        meta[i] = (h.start, n, h._hint, h.size, 1 if h.pc else 0)
+        fmeta[i] = (np.inf if h.max_delay is None else h.max_delay, h.ttol)
+    return (t0, t1, vals, meta, fmeta)
+
+
+def f_sig(t):
+    return np.array([np.sin(3 * t) + 2.0, t * t - 1.0, np.cos(t) * 4.0])
+
+
+def make_histories():
+    """[piecewise constant (size 2), continuous (size 3), empty pc (size 2), continuous
+    pruned (size 3, start > 0, compacted), pc size 3]"""
+    a = History(2, True, None, capacity=4)
+    for k, t in enumerate([0.0, 0.1, 0.25, 0.25, 0.4, 0.7, 0.7000000000001, 1.0, 1.3]):
+        a.append_value(t, np.array([k + 1.0, -2.0 * k]))
+    b = History(3, False, None, capacity=4)
+    edges = [0.0, 0.05, 0.2, 0.2, 0.45, 0.5, 0.8, 1.1, 1.2]    # one zero-length segment
+    for t0, t1 in zip(edges[:-1], edges[1:]):
+        b.append_segment(t0, t1, *(f_sig(t0 + s * (t1 - t0)) for s in (0, 1 / 3, 2 / 3, 1)))
+    c = History(2, True, 0.5)
+    d = History(3, False, 0.3, capacity=4)
+    for k in range(40):
+        t0, t1 = 0.05 * k, 0.05 * (k + 1)
+        d.append_segment(t0, t1, *(f_sig(t0 + s * (t1 - t0)) for s in (0, 1 / 3, 2 / 3, 1)))
+        d.prune(t1)
+    assert d.start > 0
+    e = History(3, True, None)
+    for k in range(6):
+        e.append_value(0.3 * k, f_sig(0.3 * k))
+    return [a, b, c, d, e]
+
+
+def query_times(h):
+    ts = [-1.0, -1e-11, 0.0, 5e-11, 2e-10, 1e9]
+    for k in range(h.start, len(h.t0)):
+        t = h.t0[k]
+        ts += [t, t - 0.5e-10, t - 2e-10, t + 1e-13, t + 1e-3]
+        if not h.pc:
+            ts += [h.t1[k], h.t1[k] + 0.02]
+    if len(h):
+        ts += list(np.linspace(h.t_start, h.t_end + 0.1, 37))
+    return ts
+
+
+def test_history_at_and_span_mirror_history():
+    hists = make_histories()
+    H = to_H(hists)
+    for line, h in enumerate(hists):
+        first, last = history_span(H, line)
+        if len(h):
+            assert (first, last) == (h.t_start, h.t_end)
+        else:
+            assert first == np.inf and last == -np.inf
+        nonempty = 0
+        for tq in query_times(h) + list(rng(line).uniform(-0.1, 2.5, 40)):
+            out = np.full(h.size, np.nan)
+            try:
+                ref = h.at(tq)
+            except LookupError:
+                # older than the kept window: the interpreted engine raises; the kernel
+                # reads "before the start" (documented in the report)
+                assert not history_at(H, line, tq, out)
+                continue
+            ok = history_at(H, line, tq, out)
+            assert ok == (ref is not None), (line, tq)
+            if ref is None:
+                assert np.all(np.isnan(out))        # nothing written
+            else:
+                nonempty += 1
+                np.testing.assert_allclose(out, ref, **TOL)
+        assert nonempty or not len(h)

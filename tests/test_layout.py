@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -89,9 +90,13 @@ def test_an_installation_has_one_top_level_name(tmp_path):
     """``pip install .`` (into a folder, without dependencies: they are this environment's)
     installs ``blocksim`` and nothing else at the top: ``engine``, ``blocks`` and ``cli`` are
     not importable outside the checkout, ``blocksim.engine`` and the palette are."""
+    # (from a copy: setuptools leaves a build/ folder in the tree it builds)
+    src = tmp_path / "src"
+    shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns(
+        ".git", ".venv", "build", "runs", "*.egg-info", "__pycache__", ".peers-venv"))
     target = tmp_path / "site"
     r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
-                        "--target", str(target), str(ROOT)], capture_output=True, text=True,
+                        "--target", str(target), str(src)], capture_output=True, text=True,
                        cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
     top = {p.name for p in target.iterdir()} - {"bin"}

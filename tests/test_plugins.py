@@ -31,8 +31,10 @@ GOOD = HEADER + """
             self.add_input("u")
             self.add_output("y", size="u")
 
-        def outputs(self, t, x, z, u, p):
-            return (p.k * u[0],)
+        @staticmethod
+        def outputs(t, x, z, u, p, y):
+            for i in range(y.y.size):
+                y.y[i] = p.k * u.u[i]
     """
 
 
@@ -146,48 +148,60 @@ def test_setup_raising_is_a_diagram_error(tmp_path):
 
 def test_state_without_derivatives_is_caught_at_compile_time(tmp_path):
     write(tmp_path, "nostate.py", GOOD.replace(
-        "    def outputs(", "    def initial_continuous_state(self, p):\n"
-                           "            return np.zeros(2)\n\n        def outputs("))
+        "    @staticmethod", "    def initial_continuous_state(self, p):\n"
+                            "            return np.zeros(2)\n\n        @staticmethod"))
     p = one_problem(diagram(tmp_path, "plugins: [nostate.py]"))
     assert "has a continuous state of size 2 but does not define derivatives" in p.message
 
 
-@pytest.mark.parametrize("body, expected, port", [
-    ("return (p.k * u[0], u[0])",
-     "outputs() must return a sequence of 1 array(s), one per output port (y)", None),
-    ("return p.k * u[0][0]",
-     "outputs() must return a sequence of 1 array(s)", None),
-    ("return (np.zeros(3),)",
-     "outputs() returned size 3 for output 'y', which is declared with size 1", "y"),
+@pytest.mark.parametrize("engine", ["interpreted", "compiled"])
+@pytest.mark.parametrize("body, expected", [
+    ("y.y[1] = 1.0", "IndexError"),                          # past the port
+    ("y.y[:] = np.zeros(3)", "ValueError"),                  # a wrong shape
+    ("y.y[0] = p.nothing", "AttributeError"),                # not a parameter
 ])
-def test_wrong_output_shape_names_the_block(tmp_path, body, expected, port):
-    write(tmp_path, "wrong.py", GOOD.replace("return (p.k * u[0],)", body))
-    with pytest.raises(SimulationError) as exc:
-        blocksim.run(str(diagram(tmp_path, "plugins: [wrong.py]")), final_time=1)
-    assert exc.value.block == "b" and exc.value.port == port
-    assert expected in str(exc.value)
-    assert exc.value.time == 0.0
-
-
-def test_wrong_derivative_size_names_the_block(tmp_path):
-    write(tmp_path, "deriv.py", GOOD.replace(
-        "    def outputs(", "    def initial_continuous_state(self, p):\n"
-                           "            return np.zeros(2)\n\n"
-                           "        def derivatives(self, t, x, z, u, p):\n"
-                           "            return np.zeros(3)\n\n        def outputs("))
-    with pytest.raises(SimulationError) as exc:
-        blocksim.run(str(diagram(tmp_path, "plugins: [deriv.py]")), final_time=1)
+def test_a_wrong_write_names_the_block_file_and_line(tmp_path, body, expected, engine):
+    text = GOOD.replace("y.y[i] = p.k * u.u[i]", "y.y[i] = p.k * u.u[i]\n            " + body)
+    f = write(tmp_path, "wrong.py", text)
+    line = f.read_text().splitlines().index("        " + body) + 1
+    with pytest.warns(UserWarning) if engine == "compiled" else _nothing():
+        with pytest.raises(SimulationError) as exc:
+            blocksim.run(str(diagram(tmp_path, "plugins: [wrong.py]")), final_time=1,
+                         engine=engine)
     assert exc.value.block == "b" and exc.value.time == 0.0
-    assert "derivatives() returned size 3" in str(exc.value)
-    assert "continuous state has size 2" in str(exc.value)
+    assert expected in str(exc.value) and f"wrong.py:{line}" in str(exc.value)
 
 
-def test_wrong_update_size_names_the_block(tmp_path):
+class _nothing:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *a):
+        return False
+
+
+def test_a_write_past_the_state_names_the_block(tmp_path):
+    write(tmp_path, "deriv.py", GOOD.replace(
+        "    @staticmethod", "    def initial_continuous_state(self, p):\n"
+                            "            return np.zeros(2)\n\n"
+                            "        @staticmethod\n"
+                            "        def derivatives(t, x, z, u, p, dx):\n"
+                            "            for i in range(3):\n"
+                            "                dx[i] = 0.0\n\n        @staticmethod", 1))
+    with pytest.raises(SimulationError) as exc:
+        blocksim.run(str(diagram(tmp_path, "plugins: [deriv.py]")), final_time=1,
+                     engine="interpreted")
+    assert exc.value.block == "b" and exc.value.time == 0.0
+    assert "derivatives() raised IndexError" in str(exc.value) and "deriv.py:" in str(exc.value)
+
+
+def test_an_update_past_the_discrete_state_names_the_block(tmp_path):
     write(tmp_path, "upd.py", GOOD.replace(
-        "    def outputs(", "    def initial_discrete_state(self, p):\n"
-                           "            return np.zeros(1)\n\n"
-                           "        def update(self, t, x, z, u, p, fired):\n"
-                           "            return x, np.zeros(4)\n\n        def outputs(").replace(
+        "    @staticmethod", "    def initial_discrete_state(self, p):\n"
+                            "            return np.zeros(1)\n\n"
+                            "        @staticmethod\n"
+                            "        def update(t, x, z, u, p, fired):\n"
+                            "            z[3] = 1.0\n\n        @staticmethod", 1).replace(
         'self.add_input("u")', 'self.add_input("u"); self.add_event_input("in")'))
     d = write(tmp_path, "d.yaml", """
         blocksim: 1
@@ -200,9 +214,9 @@ def test_wrong_update_size_names_the_block(tmp_path):
         events: [clk -> b]
         """)
     with pytest.raises(SimulationError) as exc:
-        blocksim.run(str(d), final_time=1)
+        blocksim.run(str(d), final_time=1, engine="interpreted")
     assert exc.value.block == "b"
-    assert "update() returned z of size 4, the block declares 1" in str(exc.value)
+    assert "update() raised IndexError" in str(exc.value) and "upd.py:" in str(exc.value)
 
 
 def test_user_plugin_file_from_examples(tmp_path):

@@ -365,8 +365,10 @@ class TwoOutputs(Block):
         self.add_output("y_nodep", size=1, depends_on=())
         self.time_dependent = True
 
-    def outputs(self, t, x, z, u, p):
-        return (2 * u[0], np.array([t + 1.0]))
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.y_dep[0] = 2 * u.u[0]
+        y.y_nodep[0] = t + 1.0
 
 
 def registry_with(cls):

@@ -1,47 +1,65 @@
-"""The block API: what a block declares and what it computes.
+"""The block API: what a block declares and what it computes, written once.
 
 A block is a class. Its instance is made once, when a diagram is compiled, from the block's
 validated parameter values; in :meth:`Block.setup` it *declares* its ports (with sizes and, per
 output, the inputs it depends on directly), event ports, and whether it depends on time. After
 the compile step has resolved every port size (``self.sizes``), the engine asks it for its
-initial continuous and discrete state and its number of zero-crossing surfaces.
+initial continuous and discrete state, its number of zero-crossing surfaces, and the numbers
+its compute functions read (:meth:`Block.derived`).
 
-Everything a block computes is a **pure function** of ``(t, x, z, u, p)``:
+What a block computes it writes **once**, as static methods in numba's nopython subset
+(plain Python on numbers and 1-D arrays, ``math`` and the numpy functions numba supports):
+the compiled engine compiles them with numba and fuses them into one kernel, the interpreted
+engine calls the very same functions as Python (a traceback points into the block's own
+code, and pdb works there). Each one computes **into** its last arguments, as Drake's
+``DoCalc...`` do, and reads nothing else:
 
-- ``t``: time (float);
-- ``x``: this block's continuous state (1-D float array, possibly empty), ``z``: its discrete
-  state (1-D float array, possibly empty; modes of zero crossings live here too);
-- ``u``: a tuple with one 1-D float array per input port, in declaration order;
-- ``p``: the block's parameters, a named tuple (``p.gain``); numeric parameters are runtime
-  values, so a sweep can change them without recompiling.
+``outputs(t, x, z, u, p, y)``
+    write every output port: ``y.q[0] = x[0]``; ``y.y[i] = ...`` for ``i in
+    range(y.y.size)``. With ``history_inputs`` two more arguments come last, ``H`` and
+    ``lines``: the block reads the past with ``history_at(H, lines[k], t_query, out)``.
+``state_outputs(t, x, z, p, y)`` (optional)
+    write only the outputs declared with ``depends_on=()``: a block in a loop its state
+    breaks (a motor driving the friction that acts on it) is called twice per pass, first for
+    these, then for the rest once its inputs are known.
+``derivatives(t, x, z, u, p, dx)``
+    write dx/dt. With ``derivatives_use_outputs = True`` it is
+    ``derivatives(t, x, z, u, p, y, dx)``: ``y`` holds the outputs just computed from the same
+    ``t, x, u`` (a motor's acceleration is an output and a derivative: computed once).
+``update(t, x, z, u, p, fired)``
+    at an activation, change ``x`` and ``z`` in place (read what you need before you write).
+    ``fired``: a tuple of booleans, one per event input (``()`` when inherited). A change of
+    ``x`` is a state jump (an integrator reset).
+``zero_crossings(t, x, z, u, p, g)``
+    write the block's ``n_zero_crossings`` surfaces into ``g``; the engine locates their roots.
+``select_modes(t, x, z, u, p, crossed, fresh)``
+    choose the modes (stored in ``z``, in place). ``fresh`` is True at the start and after
+    events (choose from the signals alone); otherwise ``crossed`` holds +1 (rising), -1
+    (falling) or 0 per surface.
 
-A block keeps no run state: no clock, buffer, solver, file or plot. The engine keeps time,
-states, delay histories and clock counters in a separate run state, so one compiled diagram
-can be run many times, and in parallel.
+The arguments:
 
-Callbacks (override those that apply; all are pure):
+- ``t``: time (float); ``x``, ``z``: this block's continuous and discrete state (1-D float
+  arrays, possibly empty; modes of zero crossings live in ``z``);
+- ``u``: the inputs, a named tuple of 1-D arrays by port name (``u.Q_ext[0]``; ``u[k]`` by
+  position, ``len(u)`` for a variable number of ports); ``y``: the outputs, the same way;
+- ``p``: the block's numbers, a named tuple: every ``float`` parameter (a float), ``vector``
+  (a 1-D array), ``matrix`` (a 2-D array), ``int`` and ``bool`` parameter, then what
+  :meth:`Block.derived` adds or replaces (limits fitted to a port's size, coefficients, a
+  choice as a number). Texts (``str``, ``choice``, ``expr``, ``list``) are not in it: they fix
+  the block's structure, read them in ``setup``. Floats and arrays are data of the run (a sweep
+  or ``--set`` changes them without compiling again); ints and bools are constants of the
+  compiled code.
 
-``outputs(t, x, z, u, p) -> sequence of arrays``
-    One array per output port, each of the port's size.
-``derivatives(t, x, z, u, p) -> array``
-    dx/dt, same size as ``x``. Only for blocks with continuous state.
-``update(t, x, z, u, p, fired) -> (x, z)``
-    At an activation: the new states. ``fired`` is a tuple of booleans, one per event input
-    (empty when the block inherits its activation). A change of ``x`` is a state jump (an
-    integrator reset).
-``zero_crossings(t, x, z, u, p) -> array``
-    The block's ``n_zero_crossings`` surfaces; the engine locates their roots.
-``select_modes(t, x, z, u, p, crossed) -> z``
-    Choose the modes (stored in ``z``) from the current signals. ``crossed`` is ``None`` at the
-    start and after events, otherwise an int array (+1 rising, -1 falling, 0 none) per surface.
-``outputs`` of a block with ``history_inputs`` gets one more argument, ``hist``: a tuple of
-    history readers (``hist[0].at(t_query)``), one per declared history input.
+Only the functions a block defines are called. A block keeps no run state: no clock, buffer,
+solver, file or plot; the engine keeps time, states, delay histories and clock counters apart,
+so one compiled diagram runs many times, and in parallel. Blocks whose code depends on their
+parameters (an expression) return generated source from :meth:`Block.functions`.
 
 Event sources declare ``schedule(p) -> list of (event output index, period, offset)``: the
 engine fires output ``i`` at ``offset + k * period`` for integer ``k >= 0``.
 
-For the compiled engine a block also returns, from ``kernel()``, numba kernels of the same
-callbacks on flat arrays (the protocol is in :mod:`engine.kernels`).
+``engine.testing`` calls the functions of one block without a simulator (both ways).
 """
 from __future__ import annotations
 
@@ -152,11 +170,23 @@ class OutputPort:
     unit: str = ""
 
 
-@dataclass(frozen=True)
-class HistoryReader:  # pragma: no cover - protocol documentation only
-    """What a block with ``history_inputs`` receives: ``at(t_query) -> array``."""
+FUNCTION_NAMES = ("outputs", "state_outputs", "derivatives", "update", "zero_crossings",
+                  "select_modes")
 
-    def at(self, t_query: float) -> np.ndarray: ...
+
+@dataclass(frozen=True)
+class Functions:
+    """A block instance's compute functions (None: the block has no such part). With
+    ``source`` (generated code), the fields hold the *names* of functions defined in it."""
+
+    outputs: Callable | str | None = None
+    state_outputs: Callable | str | None = None
+    derivatives: Callable | str | None = None
+    update: Callable | str | None = None
+    zero_crossings: Callable | str | None = None
+    select_modes: Callable | str | None = None
+    derivatives_use_outputs: bool = False
+    source: str = ""
 
 
 class Block:
@@ -239,41 +269,57 @@ class Block:
     def n_zero_crossings(self) -> int:
         return 0
 
-    # -- pure computations ----------------------------------------------------------------
-    def outputs(self, t, x, z, u, p):
-        return ()
+    # -- the compute functions (static, numba's subset; see the module docstring) -----------
+    #: ``derivatives`` takes the block's outputs: ``derivatives(t, x, z, u, p, y, dx)``
+    derivatives_use_outputs: ClassVar[bool] = False
 
-    def derivatives(self, t, x, z, u, p):
-        return np.zeros(0)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        pass
 
-    def update(self, t, x, z, u, p, fired):
-        return x, z
+    @staticmethod
+    def state_outputs(t, x, z, p, y):
+        pass
 
-    def zero_crossings(self, t, x, z, u, p):
-        return np.zeros(0)
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        pass
 
-    def select_modes(self, t, x, z, u, p, crossed):
-        return z
+    @staticmethod
+    def update(t, x, z, u, p, fired):
+        pass
+
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        pass
+
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        pass
 
     def schedule(self, p) -> list[tuple[int, float, float]]:
         return []
 
-    # -- the compiled engine (engine/kernels.py) -------------------------------------------
-    def kernel(self):
-        """This block's compiled kernels (:class:`engine.kernels.Kernel`), or None: then a
-        diagram holding it runs on the interpreted engine. Called after sizes are resolved."""
-        return None
+    def derived(self, p) -> dict[str, Any]:
+        """Numbers the compute functions read besides the declared parameters, by name, from
+        the parameter values and the resolved sizes (``self.sizes``): a float, an array of
+        floats, an int or a bool. An entry with a parameter's name replaces it (``upper``
+        fitted to the port size). Called once per run, in Python."""
+        return {}
 
-    def kernel_params(self, p) -> np.ndarray:
-        """The flat float64 parameter array the kernels read (default: the runtime
-        parameters flattened in declaration order; see engine/kernels.py)."""
-        from blocksim.engine.block.kernels import flatten_params
-        return flatten_params(self)
+    def functions(self) -> "Functions":
+        """The compute functions of this instance: by default the class's static methods
+        that it overrides. A block whose code depends on its parameters returns generated
+        source instead (``Functions(source=..., outputs="name", ...)``)."""
+        cls = type(self)
+        return Functions(**{f: (getattr(cls, f) if getattr(cls, f) is not getattr(Block, f)
+                                else None) for f in FUNCTION_NAMES},
+                         derivatives_use_outputs=cls.derivatives_use_outputs)
 
     # -- introspection --------------------------------------------------------------------
     @property
     def has_update(self) -> bool:
-        return type(self).update is not Block.update
+        return self.functions().update is not None
 
     def out_index(self, name: str) -> int:
         for i, o in enumerate(self.outputs_):

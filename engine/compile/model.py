@@ -677,37 +677,89 @@ def _plain_links(links):
                        tuple(PortRef(d.block, d.port, d.line) for d in link.dsts), link.line)
 
 
-def _overrides(cls, name: str) -> bool:
-    return getattr(cls, name) is not getattr(Block, name)
+#: the compute functions' arguments (engine/block/api.py)
+_SIGNATURES = {"outputs": "t, x, z, u, p, y", "state_outputs": "t, x, z, p, y",
+               "derivatives": "t, x, z, u, p, dx", "update": "t, x, z, u, p, fired",
+               "zero_crossings": "t, x, z, u, p, g",
+               "select_modes": "t, x, z, u, p, crossed, fresh"}
+
+
+def _signature_problem(blk: Block, fns) -> str | None:
+    """A compute function that is not a static method, or takes other arguments than the
+    API's (a block written for the API before blocksim 0.2 returned arrays)."""
+    import inspect
+    cls = type(blk)
+    for name, args in _SIGNATURES.items():
+        fn = getattr(fns, name)
+        if fn is None or isinstance(fn, str):
+            continue
+        if name in cls.__dict__ or any(name in c.__dict__ for c in cls.__mro__[1:-1]
+                                       if c is not Block):
+            raw = inspect.getattr_static(cls, name)
+            if not isinstance(raw, staticmethod):
+                return (f"{name}() must be a @staticmethod {name}({args}) computing into its "
+                        "last argument (engine/block/api.py; docs/compose-a-block.md)")
+        want = args
+        if name == "outputs" and blk.history_inputs:
+            want += ", H, lines"
+        if name == "derivatives" and fns.derivatives_use_outputs:
+            want = "t, x, z, u, p, y, dx"
+        try:
+            n = len(inspect.signature(fn).parameters)
+        except (TypeError, ValueError):
+            continue
+        if n != len(want.split(", ")):
+            return (f"{name}() takes {n} argument(s); the API's is {name}({want}), computing "
+                    "into its last argument (engine/block/api.py)")
+    return None
 
 
 def _api_problem(blk: Block, cls) -> str | None:
     """Cheap checks of a block class against the API, before anything runs."""
-    if blk.outputs_ and not _overrides(cls, "outputs"):
+    from blocksim.engine.block.records import field_problem
+    for kind, ports in (("input", blk.inputs), ("output", blk.outputs_)):
+        for port in ports:
+            bad = field_problem(port.name)
+            if bad:
+                return f"{kind} port {bad}: port names are the fields of u and y"
+    if type(blk).functions is not Block.functions:
+        return None      # generated functions (they depend on the sizes): checked later
+    fns = blk.functions()
+    if blk.outputs_ and fns.outputs is None:
         return (f"declares output ports ({', '.join(o.name for o in blk.outputs_)}) but does "
-                "not define outputs(t, x, z, u, p)")
+                "not define outputs(t, x, z, u, p, y)")
     for o in blk.outputs_:
         if o.depends_on:
             bad = [n for n in o.depends_on if n not in {i.name for i in blk.inputs}]
             if bad:
                 return (f"output '{o.name}' depends_on names no input port: "
                         f"{', '.join(bad)}")
-    return None
+    return _signature_problem(blk, fns)
 
 
 def _state_problem(blk: Block, x0, z0) -> str | None:
-    """After sizes are known: the declared states and surfaces have their callbacks."""
-    cls = type(blk)
-    if x0.size and not _overrides(cls, "derivatives"):
+    """After sizes are known: the declared states and surfaces have their functions."""
+    from blocksim.engine.block.records import layout
+    try:
+        fns = blk.functions()
+        layout(blk)             # derived() and the numbers' kinds
+    except Exception as exc:  # noqa: BLE001 - a plugin's bug
+        return f"cannot build its compute functions: {type(exc).__name__}: {exc}"
+    if type(blk).functions is not Block.functions:
+        msg = _signature_problem(blk, fns)
+        if msg:
+            return msg
+    if x0.size and fns.derivatives is None:
         return (f"has a continuous state of size {x0.size} but does not define "
-                "derivatives(t, x, z, u, p)")
+                "derivatives(t, x, z, u, p, dx)")
     try:
         nzc = int(blk.n_zero_crossings)
     except Exception as exc:  # noqa: BLE001
         return f"n_zero_crossings raised {type(exc).__name__}: {exc}"
-    if nzc and not _overrides(cls, "zero_crossings"):
+    if nzc and (fns.zero_crossings is None or fns.select_modes is None):
         return (f"declares {nzc} zero-crossing surface(s) but does not define "
-                "zero_crossings(t, x, z, u, p)")
+                "zero_crossings(t, x, z, u, p, g) and select_modes(t, x, z, u, p, crossed, "
+                "fresh)")
     return None
 
 

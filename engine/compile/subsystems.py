@@ -295,11 +295,9 @@ class ZeroInput(Block):
     def setup(self, p):
         self.add_output("y", size=1)
 
-    def outputs(self, t, x, z, u, p):
-        return (_ZERO,)
-
-
-_ZERO = __import__("numpy").zeros(1)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.y[0] = 0.0
 
 
 def _expand(d: Diagram, prefix: str, scope: dict, failed: set, parent_reg: Registry,

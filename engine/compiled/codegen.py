@@ -44,6 +44,7 @@ from typing import Any, Callable
 import numpy as np
 
 from blocksim.engine.compile.model import CONT, DISC, Model, continuous_upstream
+from blocksim.engine.block.records import _encode, glue_record, layout
 from blocksim.engine.errors import SimulationError
 from blocksim.engine.run.result import Result, Stats
 from blocksim.engine.run.interpreted import Run
@@ -134,17 +135,21 @@ class _Gen:
         self.modules: set[str] = set()
         self.inlined: set[str] = set()
         P_parts, self.poff = [], []
+        self.rec_p: list[str] = []      # per block: the source building its p
+        self.rec_u: list[str] = []      # per block: the name of its u / y record class
+        self.rec_y: list[str] = []
+        self.records: dict[str, str] = {}   # record class name -> local alias
+        self.checked: set[str] = set()      # locals compiled with bounds checking
         off = 0
         for cb in model.blocks:
             blk = cb.block
-            k = blk.kernel()
-            if k is None:
-                raise Unsupported(f"block '{cb.name}' ({blk.type_name}) has no compiled "
-                                  "kernel")
-            p = k.params if k.params is not None else blk.kernel_params(cb.params)
-            p = np.ascontiguousarray(p, dtype=float).reshape(-1)
+            k = blk.functions()
+            fields, p = layout(blk)
             P_parts.append(p)
             self.poff.append((off, off + p.size))
+            self.rec_p.append(glue_record(fields, off, self.record([f.name for f in fields])))
+            self.rec_u.append(self.record([i.name for i in blk.inputs]))
+            self.rec_y.append(self.record([o.name for o in blk.outputs_]))
             off += p.size
             names = {}
             src_names = {}
@@ -156,7 +161,7 @@ class _Gen:
                     names[f] = None
                 elif isinstance(fn, str):
                     if not k.source:
-                        raise Unsupported(f"block '{cb.name}': kernel {f} names {fn!r} but "
+                        raise Unsupported(f"block '{cb.name}': function {f} names {fn!r} but "
                                           "gives no source")
                     key = ("<src>", fn)
                     if key not in self.imports:
@@ -164,16 +169,18 @@ class _Gen:
                         src_names[key] = fn
                     names[f] = self.imports[key]
                 else:
+                    fn = getattr(fn, "py_func", fn)
                     mod = getattr(fn, "__module__", None)
                     qn = getattr(fn, "__qualname__", "")
-                    if hasattr(fn, "py_func"):
-                        mod, qn = fn.py_func.__module__, fn.py_func.__qualname__
-                    if not mod or "<" in qn or "." in qn:
-                        raise Unsupported(f"block '{cb.name}': kernel {f} must be a "
-                                          f"module-level function (got {qn or fn!r})")
+                    if not mod or "<" in qn or qn.count(".") > 1:
+                        raise Unsupported(f"block '{cb.name}': {f} must be a static method of "
+                                          f"a module-level class or a module-level function "
+                                          f"(got {qn or fn!r})")
                     key = (mod, qn)
                     if key not in self.imports:
                         self.imports[key] = f"_k{len(self.imports)}"
+                        if not mod.startswith("blocksim."):     # a plugin: checked
+                            self.checked.add(self.imports[key])
                     names[f] = self.imports[key]
                     self.modules.add(mod)
             self.kernels.append(names)
@@ -183,20 +190,25 @@ class _Gen:
         for li, (dl, _) in enumerate(run.lines):
             self.hist_lines.setdefault(dl.block, []).append(li)
         # zero-crossing offsets per block
-        self.zc = {bi: gs for bi, _, _, _, _, _, gs in run.zc_blocks}
+        self.zc = {bi: gs for bi, _, _, _, _, _, gs, _ in run.zc_blocks}
+
+    def record(self, fields) -> str:
+        """The local alias of the record class with these fields (engine.block.records)."""
+        name = _encode(tuple(fields))
+        if name not in self.records:
+            self.records[name] = f"_R{len(self.records)}"
+        return self.records[name]
 
     # -- call text ---------------------------------------------------------------------------
     def args(self, bi: int, xname="x") -> str:
         cb = self.m.blocks[bi]
-        u = "".join(_sl("sig", s) + ", " for s in cb.in_src)
-        u = f"({u})" if cb.in_src else "()"
-        p0, p1 = self.poff[bi]
-        return f"t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {u}, _V(P, {p0}, {p1})"
+        u = ", ".join(_sl("sig", s) for s in cb.in_src)
+        return (f"t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {self.rec_u[bi]}({u}), "
+                f"{self.rec_p[bi]}")
 
     def y(self, bi: int) -> str:
         cb = self.m.blocks[bi]
-        y = "".join(_sl("sig", s) + ", " for s in cb.out)
-        return f"({y})" if cb.out else "()"
+        return f"{self.rec_y[bi]}({', '.join(_sl('sig', s) for s in cb.out)})"
 
     def state_only(self, bi: int, call) -> bool:
         """Whether ``call`` writes only outputs declared with depends_on=() and the block
@@ -211,8 +223,7 @@ class _Gen:
         if self.state_only(bi, call):
             fn = self.kernels[bi]["state_outputs"]
             fn = self.inline(fn) if inline else fn
-            p0, p1 = self.poff[bi]
-            return (f"{fn}(t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, _V(P, {p0}, {p1}), "
+            return (f"{fn}(t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {self.rec_p[bi]}, "
                     f"{self.y(bi)})")
         fn = self.kernels[bi]["outputs"]
         if fn is None:
@@ -317,7 +328,7 @@ class _Gen:
         inline = len(run.rhs_calls) + len(run.deriv) <= INLINE_MAX_CALLS
         body = self.calls_body(run.rhs_calls, xname="y", inline=inline)
         full = {c[0] for c in run.rhs_calls if not self.state_only(c[0], c)}
-        for bi, _, _, _, xs, _ in run.deriv:
+        for bi, _, _, _, xs, *_ in run.deriv:
             fn = self.kernels[bi]["derivatives"]
             if fn is None:
                 raise Unsupported(f"block '{m.blocks[bi].name}' has continuous state but no "
@@ -331,7 +342,7 @@ class _Gen:
                 body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})")
         self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
-        for bi, _, _, _, _, _, gs in run.zc_blocks:
+        for bi, _, _, _, _, _, gs, _ in run.zc_blocks:
             fz = self.kernels[bi]["zero_crossings"]
             fs = self.kernels[bi]["select_modes"]
             if fz is None or fs is None:
@@ -388,7 +399,7 @@ class _Gen:
             if not cb.block.has_update:
                 continue
             fn = self.kernels[cb.index]["update"]
-            if fn is None:      # (Kernel: a part left None has nothing to compute)
+            if fn is None:      # (a block without update: nothing to compute)
                 continue
             flags = []
             for ev in cb.event_in:
@@ -449,6 +460,12 @@ def _module_hash(mod: str) -> str:
 _FILE_HASHES: dict[tuple, str] = {}
 
 
+def _check_all() -> bool:
+    """``BLOCKSIM_BOUNDSCHECK=1``: the built-in blocks' functions bounds-checked too (it is in
+    the generated text, so in the cache key)."""
+    return os.environ.get("BLOCKSIM_BOUNDSCHECK") == "1"
+
+
 def generate(model: Model, final_time: float | None = None) -> Plan:
     """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be."""
     s = model.solver
@@ -466,16 +483,21 @@ def generate(model: Model, final_time: float | None = None) -> Plan:
     head = ["# generated by blocksim (engine/codegen.py) for one diagram structure; the loop",
             "# that calls these functions is engine/cloop.py",
             "import math", "import numpy as np", "from numba import njit",
-            "from blocksim.engine.block.kernels import bc, history_at, history_span, jitted",
-            "from blocksim.engine.compiled.views import view as _V",
+            "from blocksim.engine.block.helpers import bc, history_at, history_span",
+            "from blocksim.engine.compiled.jit import jitted",
+            "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
             "from blocksim.engine.compiled.cloop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT, "
             "SIG_EVENT_CALLS,", "                          SIG_EVENT_UPDATES, none_surf, "
             "none_select, none_updates)", ""]
     for (mod, name), local in g.imports.items():
         if mod == "<src>":
             continue
-        head.append(f"from {mod} import {name} as _raw{local}")
-        head.append(f"{local} = jitted(_raw{local})")
+        top, _, attr = name.partition(".")
+        head.append(f"from {mod} import {top} as _raw{local}")
+        if attr:
+            head.append(f"_raw{local} = _raw{local}.{attr}")
+        check = ", boundscheck=True" if local in g.checked or _check_all() else ""
+        head.append(f"{local} = jitted(_raw{local}{check})")
     head.append("")
     for src in dict.fromkeys(g.sources):
         head.append(src)
@@ -486,14 +508,19 @@ def generate(model: Model, final_time: float | None = None) -> Plan:
     for (mod, name), local in g.imports.items():
         if local in g.inlined:
             raw = name if mod == "<src>" else f"_raw{local}"
-            head.append(f"{local}i = njit(inline='always')({raw})")
+            check = ", boundscheck=True" if local in g.checked or _check_all() else ""
+            head.append(f"{local}i = njit(inline='always'{check})({raw})")
+    for rname, alias in g.records.items():
+        head.append(f"from blocksim.engine.block.records import {rname} as {alias}")
     head.append(f"_ZI = np.zeros({max(run.n_zc, 1)}, dtype=np.int64)")
     head.append("")
     text = "\n".join(head) + "\n\n" + body
     import numba
     h = hashlib.sha256()
     h.update(text.encode())
-    for mod in sorted(g.modules | {"blocksim.engine.block.kernels", "blocksim.engine.compiled.views",
+    for mod in sorted(g.modules | {"blocksim.engine.block.helpers", "blocksim.engine.compiled.views",
+                                     "blocksim.engine.block.records",
+                                     "blocksim.engine.compiled.jit",
                                      "blocksim.engine.compiled.cloop"}):
         h.update(_module_hash(mod).encode())
     h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())

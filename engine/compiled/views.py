@@ -64,3 +64,25 @@ def strip(typingctx, arr):
                        itemsize=a.itemsize, meminfo=None)
         return out._getvalue()
     return sig, codegen
+
+
+@_intrinsic
+def view2(typingctx, arr, start, rows, cols):
+    """``arr[start:start + rows*cols].reshape(rows, cols)`` of a 1-D float64 array, C order,
+    without a reference to the parent (a block's matrix parameter in the glue)."""
+    from numba.np.arrayobj import make_array, populate_array
+    ret = _types.Array(_types.float64, 2, "C")
+    sig = ret(arr, start, rows, cols)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(signature.args[0])(context, builder, args[0])
+        out = make_array(ret)(context, builder)
+        lo = context.cast(builder, args[1], signature.args[1], _types.intp)
+        r = context.cast(builder, args[2], signature.args[2], _types.intp)
+        c = context.cast(builder, args[3], signature.args[3], _types.intp)
+        itemsize = context.get_constant(_types.intp, 8)
+        populate_array(out, data=builder.gep(a.data, [lo]), shape=[r, c],
+                       strides=[builder.mul(c, itemsize), itemsize], itemsize=itemsize,
+                       meminfo=None)
+        return out._getvalue()
+    return sig, codegen

@@ -23,7 +23,7 @@ switching points are not one function's zeros); a solver steps over their jumps.
 
 The compiled engine. :func:`translate_expression` turns a compiled expression into numba
 source, element by element, with the same values (and, in zero-crossing mode, the same
-surfaces and branches from the modes); :func:`expression_kernel` builds the kernel of a block
+surfaces and branches from the modes); :func:`expression_functions` builds the compute functions of a block
 whose outputs are one expression (``signal``, ``expression``, ``friction_expr``). Names are
 read from snippets the block gives (``p[3]``, ``u[0][i]``): context values are data in ``p``,
 never literals in the source.
@@ -862,9 +862,10 @@ def unique_source(source: str) -> str:
     return source.replace(KERNEL_ID, source_digest(source))
 
 
-def expression_kernel(tr: ExprKernel, n: int, stores: tuple[str, ...], stem: str,
-                      zero_crossing: bool):
-    """The :class:`engine.kernels.Kernel` of a block whose output(s) are one expression.
+def expression_functions(tr: ExprKernel, n: int, stores: tuple[str, ...], stem: str,
+                         zero_crossing: bool):
+    """The compute functions (:class:`engine.block.api.Functions`, as generated source) of a
+    block whose output(s) are one expression: the one implementation both engines run.
 
     ``n``: the size the value is broadcast to (``fit``); ``stores``: the statements that
     write element ``{i}`` of the outputs from ``_v`` (element i of the value), e.g.
@@ -872,7 +873,7 @@ def expression_kernel(tr: ExprKernel, n: int, stores: tuple[str, ...], stem: str
     ``z``, and the kernel has ``zero_crossings`` and ``select_modes`` (the interpreted
     Expression block's rules). Returns None if the value's size is neither 1 nor ``n``.
     """
-    from blocksim.engine.block.kernels import Kernel
+    from blocksim.engine.block.api import Functions
 
     zc = zero_crossing and tr.n_surfaces > 0
     modes = "z" if zc else None
@@ -916,18 +917,18 @@ def expression_kernel(tr: ExprKernel, n: int, stores: tuple[str, ...], stem: str
         fields["select_modes"] = f"{name}_select_modes"
     source = tr.helpers_source() + "\n\n" + "\n".join(lines) + "\n"
     digest = source_digest(source)
-    return Kernel(source=source.replace(KERNEL_ID, digest),
-                  **{k: v.replace(KERNEL_ID, digest) for k, v in fields.items()})
+    return Functions(source=source.replace(KERNEL_ID, digest),
+                     **{k: v.replace(KERNEL_ID, digest) for k, v in fields.items()})
 
 
-def context_kernel_names(env: Mapping[str, Any], offset: int
-                         ) -> tuple[dict[str, KernelName], list[np.ndarray]] | None:
-    """Context values as kernel parameters: names read from ``p[offset + ...]`` (sorted by
-    name) and the values to append to ``p``; None for a value that is not numeric, 0-d or
-    1-D."""
+def context_kernel_names(env: Mapping[str, Any], field: str = "ctx"
+                         ) -> tuple[dict[str, KernelName], np.ndarray] | None:
+    """Context values as numbers of the block: names read from ``p.<field>[k]`` (sorted by
+    name) and the vector to put in ``p`` under ``field`` (from ``Block.derived``); None for a
+    value that is not numeric, 0-d or 1-D."""
     names: dict[str, KernelName] = {}
     vals: list[np.ndarray] = []
-    k = offset
+    k = 0
     for name in sorted(env):
         v = env[name]
         try:
@@ -935,12 +936,12 @@ def context_kernel_names(env: Mapping[str, Any], offset: int
         except (TypeError, ValueError):
             return None
         if a.ndim == 0:
-            names[name] = KernelName(f"p[{k}]", 0)
+            names[name] = KernelName(f"p.{field}[{k}]", 0)
             k += 1
         elif a.ndim == 1 and a.size >= 1:
-            names[name] = KernelName(f"p[{k} + {{i}}]", a.size)
+            names[name] = KernelName(f"p.{field}[{k} + {{i}}]", a.size)
             k += a.size
         else:
             return None
         vals.append(a.reshape(-1))
-    return names, vals
+    return names, (np.concatenate(vals) if vals else np.zeros(0))

@@ -36,13 +36,15 @@ from __future__ import annotations
 import heapq
 import math
 import time as _time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
 
 from blocksim.engine.compile.model import CONST, CONT, DISC, Model, continuous_upstream
 from blocksim.engine.errors import SimulationError
+from blocksim.engine.block.helpers import resolved
+from blocksim.engine.block.records import layout, python_record, record
 from blocksim.engine.run.history import History
 from blocksim.engine.run.recording import Recorder
 from blocksim.engine.run.result import Result, Stats
@@ -93,11 +95,28 @@ class Run:
         self.cont_lines = [(dl, h) for dl, h in self.lines if not dl.piecewise_constant]
         self.dl_last = [None] * len(self.lines)
 
+        # each block's one set of compute functions (engine/block/api.py), called here as
+        # Python: p is its numbers, u and y named tuples of views into the signal vector
+        # (made once: the signal vector lives as long as the run)
+        self.fns = [resolved(cb.block.functions()) for cb in blocks]
+        self.p = [python_record(*layout(cb.block)) for cb in blocks]
+        self.u = [record(i.name for i in cb.block.inputs)(*[self.sig[sl] for sl in cb.in_src])
+                  for cb in blocks]
+        self.y = [record(o.name for o in cb.block.outputs_)(*[self.sig[sl] for sl in cb.out])
+                  for cb in blocks]
+
         def call_tuple(c):
             cb = blocks[c.block]
-            return (c.block, cb.block.outputs, cb.params, tuple(cb.in_src),
+            fns = self.fns[c.block]
+            fn = fns.outputs
+            hist = self.hist.get(c.block)
+            if fns.state_outputs is not None and all(
+                    cb.block.outputs_[j].depends_on == () for j in c.ports):
+                fn = fns.state_outputs       # the first of a block's two calls in a loop
+                hist = False
+            return (c.block, fn, self.p[c.block], tuple(cb.in_src),
                     tuple((j, cb.out[j]) for j in c.ports), _or_none(cb.x), _or_none(cb.z),
-                    self.hist.get(c.block))
+                    hist, self.u[c.block], self.y[c.block])
 
         self.all_calls = [call_tuple(c) for c in m.calls]
         rate = [cb.rate for cb in blocks]
@@ -105,15 +124,28 @@ class Run:
         self.init_calls = [ct for ct in self.all_calls if rate[ct[0]] in (CONST, CONT)
                            or blocks[ct[0]].block.holds_output]
         self.rhs_calls = [ct for ct in self.cont_calls if ct[0] in m.rhs_blocks]
-        self.deriv = [(cb.index, cb.block.derivatives, cb.params, tuple(cb.in_src), cb.x, cb.z)
-                      for cb in blocks if cb.x.stop > cb.x.start]
+        full = {c[0] for c in self.rhs_calls if c[1] is self.fns[c[0]].outputs}
+        self.deriv = []
+        for cb in blocks:
+            if cb.x.stop > cb.x.start:
+                f = self.fns[cb.index]
+                if f.derivatives is None:
+                    raise SimulationError("the block has a continuous state but no "
+                                          "derivatives()", None, cb.name)
+                # with derivatives_use_outputs the derivatives read the block's outputs:
+                # computed here when the pass has not (a block with a state_outputs call)
+                pre = f.outputs if f.derivatives_use_outputs and cb.index not in full else None
+                self.deriv.append((cb.index, f.derivatives, self.p[cb.index],
+                                   tuple(cb.in_src), cb.x, cb.z, self.u[cb.index],
+                                   self.y[cb.index] if f.derivatives_use_outputs else None, pre))
         self.zc_blocks = []
         nzc = 0
         for cb in blocks:
             n = cb.block.n_zero_crossings
             if n:
-                self.zc_blocks.append((cb.index, cb.block, cb.params, tuple(cb.in_src), cb.x,
-                                       cb.z, slice(nzc, nzc + n)))
+                self.zc_blocks.append((cb.index, self.fns[cb.index], self.p[cb.index],
+                                       tuple(cb.in_src), cb.x, cb.z, slice(nzc, nzc + n),
+                                       self.u[cb.index]))
                 nzc += n
         self.n_zc = nzc
         self.zc_sign = np.zeros(nzc)
@@ -175,63 +207,34 @@ class Run:
         c = None
         try:
             for c in calls:
-                _, fn, p, ins, outs, xs, zs, hist = c
-                u = tuple([sig[s] for s in ins])
+                _, fn, p, ins, outs, xs, zs, hist, u, y = c
                 xv = _EMPTY if xs is None else x[xs]   # (most blocks have no state: no view)
                 zv = _EMPTY if zs is None else z[zs]
-                if hist is None:
-                    ys = fn(t, xv, zv, u, p)
+                if hist is False:
+                    fn(t, xv, zv, p, y)
+                elif hist is None:
+                    fn(t, xv, zv, u, p, y)
                 else:
-                    ys = fn(t, xv, zv, u, p, hist)
-                for j, sl in outs:
-                    sig[sl] = ys[j]
+                    fn(t, xv, zv, u, p, y, hist, _LINES[len(hist)])
         except SimulationError:
             raise
         except Exception as exc:
             raise self._block_error(c[0] if c else None, "outputs", exc, t) from exc
 
     def _checked_pass(self, calls, t, x, select_modes=False):
-        """Like :meth:`_pass`, checking what each block returns (first use of each call)."""
-        sig, z = self.sig, self.z
+        """:meth:`_pass` at the start, choosing the modes first (``select_modes``)."""
         for c in calls:
-            bi, fn, p, ins, outs, xs, zs, hist = c
-            cb = self.m.blocks[bi]
-            u = tuple([sig[s] for s in ins])
-            try:
-                if select_modes and bi in self.zc_set:
-                    self._select(bi, t, x, None)
-                xv = _EMPTY if xs is None else x[xs]
-                zv = _EMPTY if zs is None else z[zs]
-                ys = fn(t, xv, zv, u, p) if hist is None else fn(t, xv, zv, u, p, hist)
-            except SimulationError:
-                raise
-            except Exception as exc:
-                raise self._block_error(bi, "outputs", exc, t) from exc
-            nout = len(cb.block.outputs_)
-            try:
-                ny = len(ys)
-            except TypeError:
-                ny = -1
-            if ny != nout:
-                raise SimulationError(
-                    f"outputs() must return a sequence of {nout} array(s), one per output "
-                    f"port ({', '.join(o.name for o in cb.block.outputs_)}), got {ys!r:.80}",
-                    t, cb.name)
-            for j, sl in outs:
-                yj = np.asarray(ys[j], dtype=float)
-                if yj.size != sl.stop - sl.start:
-                    raise SimulationError(
-                        f"outputs() returned size {yj.size} for output "
-                        f"'{cb.block.outputs_[j].name}', which is declared with size "
-                        f"{sl.stop - sl.start}", t, cb.name, cb.block.outputs_[j].name)
-                sig[sl] = yj.reshape(-1)
+            if select_modes and c[0] in self.zc_set:
+                self._select(c[0], t, x, None)
+            self._pass((c,), t, x)
 
     def _block_error(self, bi, what, exc, t):
         if bi is None:
             return SimulationError(f"{what}: {type(exc).__name__}: {exc}", t)
         cb = self.m.blocks[bi]
+        where = _user_frame(exc)
         return SimulationError(f"{cb.block.type_name}.{what}() raised "
-                               f"{type(exc).__name__}: {exc}", t, cb.name)
+                               f"{type(exc).__name__}: {exc}{where}", t, cb.name)
 
     def _rhs(self, t, y):
         self.stats.rhs_evaluations += 1
@@ -240,8 +243,13 @@ class Run:
         dx = np.empty(y.size)
         bi = None
         try:
-            for bi, fn, p, ins, xs, zs in self.deriv:
-                dx[xs] = fn(t, y[xs], z[zs], tuple([sig[s] for s in ins]), p)
+            for bi, fn, p, ins, xs, zs, u, yb, pre in self.deriv:
+                if yb is None:
+                    fn(t, y[xs], z[zs], u, p, dx[xs])
+                else:
+                    if pre is not None:
+                        pre(t, y[xs], z[zs], u, p, yb)
+                    fn(t, y[xs], z[zs], u, p, yb, dx[xs])
         except Exception as exc:
             raise self._block_error(bi, "derivatives", exc, t) from exc
         return dx
@@ -251,18 +259,20 @@ class Run:
         sig, z = self.sig, self.z
         bi = None
         try:
-            for bi, blk, p, ins, xs, zs, gs in self.zc_blocks:
-                g[gs] = blk.zero_crossings(t, x[xs], z[zs], tuple([sig[s] for s in ins]), p)
+            for bi, fns, p, ins, xs, zs, gs, u in self.zc_blocks:
+                fns.zero_crossings(t, x[xs], z[zs], u, p, g[gs])
         except Exception as exc:
             raise self._block_error(bi, "zero_crossings", exc, t) from exc
         return g
 
     def _select(self, bi, t, x, crossed):
         cb = self.m.blocks[bi]
-        u = tuple([self.sig[s] for s in cb.in_src])
+        fresh = crossed is None
+        if fresh:
+            crossed = np.zeros(cb.block.n_zero_crossings, dtype=np.int64)
         try:
-            zn = cb.block.select_modes(t, x[cb.x], self.z[cb.z], u, cb.params, crossed)
-            self.z[cb.z] = zn
+            self.fns[bi].select_modes(t, x[cb.x], self.z[cb.z], self.u[bi], self.p[bi],
+                                      np.asarray(crossed, dtype=np.int64), fresh)
         except Exception as exc:
             raise self._block_error(bi, "select_modes", exc, t) from exc
 
@@ -270,17 +280,10 @@ class Run:
         """Choose every mode afresh from the current signals (start, after critical events)."""
         if not self.n_zc:
             return
-        sig, z = self.sig, self.z
         for c in self.cont_calls:
-            bi, fn, p, ins, outs, xs, zs, hist = c
-            if bi in self.zc_set:
-                self._select(bi, t, x, None)
-            u = tuple([sig[s] for s in ins])
-            xv = _EMPTY if xs is None else x[xs]
-            zv = _EMPTY if zs is None else z[zs]
-            ys = fn(t, xv, zv, u, p) if hist is None else fn(t, xv, zv, u, p, hist)
-            for j, sl in outs:
-                sig[sl] = ys[j]
+            if c[0] in self.zc_set:
+                self._select(c[0], t, x, None)
+            self._pass((c,), t, x)
         g = self._surfaces(t, x)
         self.zc_sign = np.sign(g)
 
@@ -344,8 +347,8 @@ class Run:
         for cb in sorted((blocks[i] for i in act), key=lambda cb: order.get(cb.index, 1 << 30)):
             if cb.block.has_update:
                 flags = tuple(any(src in fired for src in srcs) for srcs in cb.event_in)
-                upd.append((cb.index, cb.block.update, cb.params, tuple(cb.in_src), cb.x, cb.z,
-                            flags))
+                upd.append((cb.index, self.fns[cb.index].update, self.p[cb.index],
+                            self.u[cb.index], cb.x, cb.z, flags))
         critical = any(i in self.relevant for i in act) or \
             any(src[0] in self.relevant for src in fired)
         if not critical:
@@ -419,15 +422,11 @@ class Run:
             rec.take(t, self.sig)
         if plan.updates:
             sig, z = self.sig, self.z
-            for bi, fn, p, ins, xs, zs, flags in plan.updates:
+            for bi, fn, p, u, xs, zs, flags in plan.updates:
                 try:
-                    xn, zn = fn(t, x[xs], z[zs], tuple([sig[s] for s in ins]), p, flags)
+                    fn(t, x[xs], z[zs], u, p, flags)      # in place
                 except Exception as exc:
                     raise self._block_error(bi, "update", exc, t) from exc
-                if first:
-                    _check_update(self.m.blocks[bi], xn, zn, t)
-                x[xs] = xn
-                z[zs] = zn
         if plan.critical and (plan.updates or self.n_zc):
             self._reselect_all(t, x)
             self._pass(self.cont_calls, t, x)
@@ -641,7 +640,7 @@ class Run:
         re-evaluate the continuous outputs if a mode changed. Returns whether one did."""
         self._pass(self.cont_calls, t, x)
         z_before = self.z.copy()
-        for bi, _, _, _, _, _, gs in self.zc_blocks:
+        for bi, _, _, _, _, _, gs, _ in self.zc_blocks:
             d = dirs[gs]
             if d.any():
                 self._select(bi, t, x, d)
@@ -651,7 +650,7 @@ class Run:
         return changed
 
     def _zc_owner(self, dirs):
-        for bi, _, _, _, _, _, gs in self.zc_blocks:
+        for bi, _, _, _, _, _, gs, _ in self.zc_blocks:
             if np.any(dirs[gs]):
                 return self.m.blocks[bi].name
         return None
@@ -714,7 +713,6 @@ class Run:
         self._checked_pass(self.init_calls, t, self.x, select_modes=True)
         if self.n_zc:
             self.zc_sign = np.sign(self._surfaces(t, self.x))
-        self._check_deriv(t)
         t_ev, fired = self._next_event()
         if fired and t_ev <= t + self.ttol and t_ev < self.tf - self.ttol:
             self._event(t, fired, first=True)
@@ -759,21 +757,6 @@ class Run:
         if self.progress is not None:
             self.progress(self.tf, self.tf)
 
-    def _check_deriv(self, t):
-        if not self.deriv:
-            return
-        for bi, fn, p, ins, xs, zs in self.deriv:
-            try:
-                got = np.asarray(fn(t, self.x[xs], self.z[zs],
-                                    tuple([self.sig[s] for s in ins]), p), dtype=float)
-            except Exception as exc:
-                raise self._block_error(bi, "derivatives", exc, t) from exc
-            n = xs.stop - xs.start
-            if got.size != n:
-                cb = self.m.blocks[bi]
-                raise SimulationError(f"derivatives() returned size {got.size}, the block's "
-                                      f"continuous state has size {n}", t, cb.name)
-
 
 _EMPTY = np.zeros(0)
 _EMPTY.flags.writeable = False
@@ -789,12 +772,23 @@ def _tick(k: int, period: float, offset: float) -> float:
     return offset if k == 0 else offset + k * period
 
 
-def _check_update(cb, xn, zn, t):
-    for what, v, sl in (("x", xn, cb.x), ("z", zn, cb.z)):
-        n = sl.stop - sl.start
-        if np.size(v) != n:
-            raise SimulationError(f"update() returned {what} of size {np.size(v)}, the block "
-                                  f"declares {n}", t, cb.name)
+#: the ``lines`` argument of a block with histories: its own, numbered from 0
+_LINES = tuple(tuple(range(n)) for n in range(17))
+
+
+def _user_frame(exc: BaseException) -> str:
+    """`` (at file:line)`` of the innermost frame of ``exc``'s traceback outside blocksim's
+    engine: where in a block's own code it was raised ('' if none)."""
+    import os
+    engine_dir = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    where = ""
+    tb = exc.__traceback__
+    while tb is not None:
+        f = os.path.abspath(tb.tb_frame.f_code.co_filename)
+        if not f.startswith(engine_dir + os.sep):
+            where = f" (at {f}:{tb.tb_lineno})"
+        tb = tb.tb_next
+    return where
 
 
 def _fmt(v) -> str:

@@ -4,13 +4,13 @@ Use it from a diagram with ``plugins: [path/to/my_friction.py]`` (relative to th
 and ``type: my_coulomb_viscous``, or directly with ``type: path/to/my_friction.py:CoulombViscous``.
 
 It is the Coulomb + viscous law of the built-in library (``blocks/library/coulomb_viscous.yaml``,
-a YAML subsystem), written as a Python class with the block API of ``engine/block.py``; the
-tests check that both give the same trajectory.
+a YAML subsystem), written as a Python class with the block API of ``engine/block/api.py``:
+what it computes is written once, as static methods that both engines run (the compiled one
+compiles them with numba); the tests check that the three ways give the same trajectory.
 """
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.kernels import Kernel
 
 
 class CoulombViscous(Block):
@@ -44,38 +44,21 @@ class CoulombViscous(Block):
     def initial_discrete_state(self, p):
         return np.ones(1)          # the mode: +1 (v > 0) or -1
 
-    def zero_crossings(self, t, x, z, u, p):
-        return np.array([p.nu * p.S * u[0][0]])
+    # -- what it computes: written into the last argument (u, y, p by name) --------------
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        g[0] = p.nu * p.S * u.qd[0]                 # the surface: v
 
-    def select_modes(self, t, x, z, u, p, crossed):
-        if crossed is None:        # at the start and after events: from the sign of v
-            return np.where(self.zero_crossings(t, x, z, u, p) < 0, -1.0, 1.0)
-        return np.where(crossed != 0, crossed, z).astype(float)
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if fresh:                  # at the start and after events: from the sign of v
+            z[0] = -1.0 if p.nu * p.S * u.qd[0] < 0 else 1.0
+        elif crossed[0] != 0:      # v crossed zero during the step: the side it went to
+            z[0] = float(crossed[0])
 
-    def outputs(self, t, x, z, u, p):
-        v = p.nu * p.S * u[0]
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        v = p.nu * p.S * u.qd[0]
         f = -(p.Fc * z[0] + p.Fv * v)
-        return (p.nu * p.S * f, f)
-
-    # -- for the compiled engine (engine/kernels.py): the same three functions on flat
-    # arrays, written in place; p is [Fc, Fv, nu, S] (the parameters in declaration order)
-    def kernel(self):
-        return Kernel(outputs=_outputs, zero_crossings=_surfaces, select_modes=_modes)
-
-
-def _outputs(t, x, z, u, p, y):
-    v = p[2] * p[3] * u[0][0]
-    f = -(p[0] * z[0] + p[1] * v)
-    y[0][0] = p[2] * p[3] * f
-    y[1][0] = f
-
-
-def _surfaces(t, x, z, u, p, g):
-    g[0] = p[2] * p[3] * u[0][0]
-
-
-def _modes(t, x, z, u, p, crossed, fresh):
-    if fresh:
-        z[0] = -1.0 if p[2] * p[3] * u[0][0] < 0 else 1.0
-    elif crossed[0] != 0:
-        z[0] = float(crossed[0])
+        y.Q[0] = p.nu * p.S * f
+        y.F[0] = f

@@ -1,0 +1,71 @@
+"""Discrete blocks (clock, sample-and-hold, unit delay) and the scope, unit tests: each
+block's one compute function run as Python and compiled by numba (``engine.testing``)."""
+
+import numpy as np
+import pytest
+
+from blocksim.blocks.discrete import Clock, SampleHold, UnitDelay
+from blocksim.blocks.sinks import Scope
+from blocksim.engine.block.api import FUNCTION_NAMES
+from blocksim.engine.testing import call_outputs, call_update, instantiate
+
+BOTH = pytest.mark.parametrize("compiled", [False, True], ids=["python", "compiled"])
+
+
+def test_clock_and_scope_compute_nothing():
+    for blk, _ in (instantiate(Clock, period=0.1), instantiate(Clock, period=2, offset=1),
+                   instantiate(Scope, {"u": 3}), instantiate(Scope, {"u": 1}, name="s")):
+        fns = blk.functions()
+        assert all(getattr(fns, f) is None for f in FUNCTION_NAMES), blk.type_name
+        assert not fns.source and not blk.has_update
+
+
+def test_clock_schedule():
+    blk, p = instantiate(Clock, period=0.25)
+    assert blk.event_outputs == ["out"] and blk.schedule(p) == [(0, 0.25, 0.0)]
+    blk, p = instantiate(Clock, period=2, offset=1)
+    assert blk.schedule(p) == [(0, 2.0, 1.0)]
+    with pytest.raises(ValueError, match="period"):
+        instantiate(Clock, period=0)
+
+
+def test_scope_records_under_its_name():
+    blk, _ = instantiate(Scope, {"u": 2})
+    assert blk.records_as == "b" and [i.name for i in blk.inputs] == ["u"]
+    assert blk.outputs_ == []
+    blk, _ = instantiate(Scope, {"u": 2}, name="speed")
+    assert blk.records_as == "speed"
+
+
+@BOTH
+@pytest.mark.parametrize("n, initial", [(1, 0.0), (3, [1.0, 2.0, 3.0]), (4, 2.5)])
+def test_samphold_outputs_its_input(n, initial, compiled):
+    blk, p = instantiate(SampleHold, {"u": n, "y": n}, initial=initial)
+    assert blk.event_inputs == ["in"] and not blk.has_update
+    (y0,) = blk.initial_outputs(p)
+    assert y0.tolist() == np.broadcast_to(initial, (n,)).tolist()
+    r = np.random.default_rng(n)
+    for _ in range(4):
+        u = r.standard_normal(n)
+        (y,) = call_outputs(blk, p, u, compiled=compiled)
+        assert y.tolist() == u.tolist()
+
+
+@BOTH
+@pytest.mark.parametrize("n, initial", [(1, 0.0), (3, [1.0, 2.0, 3.0]), (4, 2.5)])
+def test_unit_delay_outputs_its_state_then_stores_its_input(n, initial, compiled):
+    blk, p = instantiate(UnitDelay, {"u": n, "y": n}, initial=initial)
+    assert blk.outputs_[0].depends_on == () and blk.has_update
+    z0 = blk.initial_discrete_state(p)
+    assert z0.tolist() == np.broadcast_to(initial, (n,)).tolist()
+    assert blk.initial_outputs(p)[0].tolist() == z0.tolist()
+    r = np.random.default_rng(10 + n)
+    z = z0
+    for k in range(4):
+        u = r.standard_normal(n)
+        (y,) = call_outputs(blk, p, u, z=z, compiled=compiled)
+        assert y.tolist() == z.tolist()          # y_k = the value stored at k-1
+        for fired in ((True,), ()):
+            x2, z2 = call_update(blk, p, None, z, u, fired=fired, compiled=compiled)
+            assert x2.size == 0 and z2.tolist() == u.tolist()
+        z = z2
