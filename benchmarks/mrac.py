@@ -141,18 +141,18 @@ def main(argv=None):
     t0 = time.perf_counter()
     hand_loop(10, dt, P, C, every)                   # compile (numba) first
     t_compile = time.perf_counter() - t0
-    from blocksim.engine.compiled import codegen
+    from blocksim.engine.simulate import simulate_compiled
     # compiled, warm (this process: compile or load once, then time the later runs); the two
     # are timed alternately, best of --repeat each, so that the machine's drift (timings move
     # by up to 50 % over a day on a shared VM) affects both alike
-    res = codegen.simulate_compiled(model)
+    res = simulate_compiled(model)
     best = warm = math.inf
     for _ in range(args.repeat):
         t0 = time.perf_counter()
         ht, hq, hu = hand_loop(n_ticks, dt, P, C, every)
         best = min(best, time.perf_counter() - t0)
         t0 = time.perf_counter()
-        res = codegen.simulate_compiled(model)
+        res = simulate_compiled(model)
         warm = min(warm, time.perf_counter() - t0)
     bt, bq, bu = res.t[:-1], res["qS"][:-1], res["U"][:-1]   # (blocksim also records tf)
     n = min(bt.size, ht.size)

@@ -59,13 +59,13 @@ import json, resource, sys, time, warnings
 warnings.simplefilter("ignore")
 sys.path.insert(0, {root!r})
 import blocksim
-from blocksim.engine.compiled import codegen
+from blocksim.engine.simulate import simulate_compiled
 m = blocksim.compile(blocksim.loads({text!r}))
 t0 = time.perf_counter()
-r = codegen.simulate_compiled(m)
+r = simulate_compiled(m)
 t_first = time.perf_counter() - t0
 t0 = time.perf_counter()
-r = codegen.simulate_compiled(m)
+r = simulate_compiled(m)
 t_warm = time.perf_counter() - t0
 assert r.ok, r.error
 print("JSON" + json.dumps({{"first_s": t_first, "warm_s": t_warm, "events": r.stats.events,

@@ -5,12 +5,19 @@ from __future__ import annotations
 import math
 from typing import Callable
 
-from blocksim.engine.compile.model import Model
+import time as _time
+
+import numpy as np
+
+from blocksim.engine.compile.model import DISC, Model
+from blocksim.engine.compiled import codegen
 from blocksim.engine.compiled.codegen import (Plan, Unsupported, generate, is_cached,
-                                              simulate_compiled)
+                                              load_module, load_python, python_path)
 from blocksim.engine.errors import SimulationError
-from blocksim.engine.run.interpreted import Run
-from blocksim.engine.run.result import Result
+from blocksim.engine.run import pymode
+from blocksim.engine.run.result import Result, Stats
+from blocksim.engine.run.schedule import Schedule
+from blocksim.engine.run.solvers import Integrator, SolverFailure
 
 
 def simulate(model: Model, final_time: float | None = None,
@@ -29,9 +36,8 @@ def simulate(model: Model, final_time: float | None = None,
 
 def run_interpreted(model: Model, final_time: float | None = None,
                     progress: Callable[[float, float], None] | None = None) -> Result:
-    res = Run(model, final_time, progress).run()
-    res.solver["engine"] = "interpreted"
-    return res
+    """The plain-Python run: the one loop and the diagram's glue as Python."""
+    return simulate_compiled(model, final_time, progress, python=True)
 
 
 ENGINES = ("auto", "compiled", "interpreted")
@@ -104,9 +110,309 @@ def _short(exc: BaseException) -> str:
 
 def _long(model, final_time) -> bool:
     try:
-        run = Run(model, final_time)
+        run = Schedule(model, final_time)
     except SimulationError:
         return False
     span = run.tf - run.t0
     ticks = sum(span / p for _, p, _ in run.sources if math.isfinite(p) and p > 0)
     return len(run.all_calls) * ticks >= AUTO_WORK
+
+
+_STATS = ("steps", "rhs_evaluations", "output_passes", "events", "restarts", "continuations",
+          "zero_crossings", "breakpoints", "root_find_evaluations")
+
+
+def simulate_compiled(model: Model, final_time: float | None = None,
+                      progress: Callable[[float, float], None] | None = None,
+                      plan: Plan | None = None, python: bool = False) -> Result:
+    """Run ``model`` in the one event loop (engine/run/loop.py): compiled by numba (raises
+    :class:`Unsupported` before running if it cannot), or, with ``python``, the same loop and
+    the same glue as plain Python (the interpreted engine: every solver method)."""
+    wall0 = _time.perf_counter()
+    if plan is None:
+        plan = generate(model, final_time, python=python)
+    if python:
+        mod = load_python(plan)
+        cloop = pymode.loop()
+    else:
+        mod = load_module(plan)
+        from blocksim.engine.run import loop as cloop
+    run = plan.run
+    m = model
+    s = m.solver
+    t0, tf, ttol = run.t0, run.tf, run.ttol
+    x = m.x0.astype(float).copy()
+    z = m.z0.astype(float).copy()
+    sig = np.zeros(max(m.n_sig, 0))
+    for cb in m.blocks:
+        if cb.rate == DISC:
+            init = cb.block.initial_outputs(cb.params)
+            if init is not None:
+                for j, v in enumerate(init):
+                    sig[cb.out[j]] = np.asarray(v, dtype=float).reshape(-1)
+    # histories
+    L = len(run.lines)
+    width = 4 * max([dl.size for dl, _ in run.lines] or [1])
+    cap = codegen.HIST_CAP
+    H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
+         np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
+         np.zeros((max(L, 1), 2)))
+    for li, (dl, _) in enumerate(run.lines):
+        H[3][li, 3] = dl.size
+        H[3][li, 4] = int(dl.piecewise_constant)
+        H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
+        H[4][li, 1] = ttol
+    dl_last = np.zeros((max(L, 1), width // 4))
+    # clocks
+    S = len(run.sources)
+    ck = np.zeros(max(S, 1), dtype=np.int64)
+    cnext = np.full(max(S, 1), np.inf)
+    per = np.full(max(S, 1), np.inf)
+    off = np.zeros(max(S, 1))
+    finite_periods = []
+    for i, (key, period, offset) in enumerate(run.sources):
+        per[i], off[i] = period, offset
+        if key in run.k:
+            ck[i] = run.k[key]
+            cnext[i] = run.next_t[key]
+        if math.isfinite(period):
+            finite_periods.append(period)
+    lb = np.full(max(L, 1), np.nan)
+    bcap = 16
+    for li, d in run.line_break.items():
+        lb[li] = d
+        bcap = max(bcap, 16 + 2 * S + (int(math.ceil(d / min(finite_periods))) * 2
+                                       if finite_periods else 0))
+    bq = np.zeros((max(L, 1), bcap))
+    bqh = np.zeros(max(L, 1), dtype=np.int64)
+    bqt = np.zeros(max(L, 1), dtype=np.int64)
+    # recording
+    rec = run.rec
+    rec_idx = rec.index.astype(np.int64) if rec.active else np.zeros(0, dtype=np.int64)
+    every = float(rec.every) if rec.mode == "every" else 0.0
+    if rec.mode == "every":
+        ncap = int((tf - t0) / every) + 4
+    elif rec.mode == "on":
+        pr = dict(((k, p) for k, p, _ in run.sources)).get(tuple(rec.on), 1.0)
+        ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
+    else:
+        ncap = codegen.REC_CAP
+    # (the "every" grid and a clock's ticks fit from the start; cloop.ROOM is kept free)
+    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * cloop.ROOM)
+    rec_t = np.zeros(ncap)
+    rec_v = np.zeros((ncap, rec_idx.size))
+    SI = np.zeros(cloop.N_SI, dtype=np.int64)
+    SF = np.zeros(4)
+    SF[0] = t0
+    SF[2] = np.nan
+    stats = np.zeros(9, dtype=np.int64)
+    zc_sign = np.zeros(max(run.n_zc, 1))
+    max_step = float(run.max_step)
+    step = s.get("step")
+    h_fixed = float(step) if step is not None else (max_step if math.isfinite(max_step)
+                                                    else 1e-3)
+    h_fixed = min(h_fixed, max_step)
+    first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
+    P = np.ascontiguousarray(plan.P)
+    # the solver's work arrays (cloop.W_TYPE), kept across pauses
+    n, nz = m.n_x, run.n_zc
+    mx = max([dl.size for dl, _ in run.lines] or [1])
+    W = (np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+         np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
+         np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)), np.zeros((max(L, 1), mx)))
+    dirs = np.zeros(nz, dtype=np.int64)
+    holder = [H]          # the history arrays the external solver's f reads (they may grow)
+    ext = _external(plan, m, z, sig, P, holder, stats, h_fixed) if python else cloop.none_ext
+    status, error = "ok", None
+    chunk = codegen.CHUNK_EVENTS
+    last_progress = _time.monotonic()
+    if progress is not None:
+        progress(t0, tf)
+    quiet = np.errstate(all="ignore")   # (nan and inf are checked for, as in numba)
+    quiet.__enter__()
+    try:
+        while True:
+            cloop.run_kernel(
+                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
+                mod._select_crossed, mod._event_calls, mod._event_updates, ext, plan.C, P, x, z,
+                sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh, bqt, lb,
+                dl_last, zc_sign, W, dirs, t0, tf, ttol, h_fixed, float(s["rtol"]),
+                float(s["atol"]), max_step, first_step, rec_idx, every,
+                int(max(rec.decimate, 1)), chunk)
+            code = int(SI[cloop._STATUS])
+            if SI[cloop._OVERFLOW]:     # (never seen; run_model reruns it interpreted)
+                raise RuntimeError("internal: a " + ("recording" if SI[cloop._OVERFLOW] == 1
+                                                     else "history") + " buffer overflowed")
+            if code == cloop.GROW:  # a history line or the recording is full: double it
+                SI[cloop._STATUS] = 0
+                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(SI[cloop._NREC]), L)
+                holder[0] = H
+                continue
+            if code == cloop.PAUSED:  # report progress, then go on
+                SI[7] = 0
+                if progress is not None and _time.monotonic() - last_progress > 0.1:
+                    progress(float(SF[0]), tf)
+                    last_progress = _time.monotonic()
+                continue
+            if code != 0:
+                run.H = H
+                error = _failure(run, code, float(SF[3]), x, z, sig, plan.method, dirs,
+                                 getattr(ext, "failure", None))
+                status = "failed"
+            break
+    except KeyboardInterrupt:
+        status = "interrupted"
+        error = SimulationError("interrupted", float(SF[0]))
+    except SimulationError as exc:        # (the external solver's f, blamed by the run)
+        status, error = "failed", exc
+    except Exception as exc:
+        if not python:
+            raise                          # (the caller reruns it as Python, naming the block)
+        status, error = "failed", _block_failure(plan, exc)
+    finally:
+        quiet.__exit__(None, None, None)
+    st = Stats(**{k: int(v) for k, v in zip(_STATS, stats)})
+    n = int(SI[3])
+    t = rec_t[:n].copy()
+    data = rec_v[:n]
+    out, col = {}, 0
+    for spec in rec.specs:
+        blk = data[:, col:col + spec.size]
+        out[spec.name] = blk[:, 0].copy() if spec.size == 1 else blk.copy()
+        col += spec.size
+    st.recorded_samples = n
+    st.wall_time = _time.perf_counter() - wall0
+    if progress is not None and status == "ok":
+        progress(tf, tf)
+    return Result(t=t, signals=out, stats=st, status=status, error=error,
+                  t_end=float(SF[0]) if status != "ok" else tf,
+                  solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
+                          "engine": "interpreted" if python else "compiled"},
+                  context=dict(m.context))
+
+
+def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
+    """Double what is short of room (cloop._room): the history arrays, keeping their
+    entries, or the recording buffers, keeping the samples taken."""
+    from blocksim.engine.run.loop import ROOM
+    t0, t1, vals, meta, fmeta = H
+    cap = t0.shape[1]
+    if n_lines and (cap - meta[:n_lines, 1]).min() < ROOM:
+        nt0, nt1 = np.zeros((t0.shape[0], 2 * cap)), np.zeros((t0.shape[0], 2 * cap))
+        nv = np.zeros((t0.shape[0], 2 * cap, vals.shape[2]))
+        nt0[:, :cap], nt1[:, :cap], nv[:, :cap] = t0, t1, vals
+        H = (nt0, nt1, nv, meta, fmeta)
+    if rec_t.size - nrec < ROOM:
+        ncap = 2 * rec_t.size + 16
+        nt, nv = np.zeros(ncap), np.zeros((ncap, rec_v.shape[1]))
+        nt[:nrec], nv[:nrec] = rec_t[:nrec], rec_v[:nrec]
+        rec_t, rec_v = nt, nv
+    return H, rec_t, rec_v
+
+
+def _failure(run: Schedule, code: int, t: float, x, z, sig, method: str, dirs,
+             solver_message: str | None) -> SimulationError:
+    """The error for the loop's failure ``code``, blamed on a block (engine.run.schedule)."""
+    run.sig[:] = sig
+    run.z[:] = z
+    if code == 1:
+        try:
+            with np.errstate(all="ignore"):
+                x = np.asarray(x, dtype=float)
+                if not np.all(np.isfinite(x)):
+                    # the outputs at the failed state itself: a block that makes nan or inf
+                    # from finite inputs is to blame, else the state that diverged
+                    try:
+                        run._pass(run.cont_calls, t, x)
+                    except SimulationError:
+                        pass
+                run._check_finite(t, x)
+        except SimulationError as exc:
+            return exc
+        return SimulationError("a value became non-finite", t)
+    if code == 2:
+        why = solver_message or (f"the step size underflowed at t = {t!r} (the state grows "
+                                 "without bound or the derivative is singular)")
+        return SimulationError(f"solver {method} failed: {why}", t, run._stiffest_block(t, x))
+    if code == 3:
+        return SimulationError("zero crossings chatter: more than 50 at the same instant "
+                               "(modes keep switching)", t, run._zc_owner(dirs))
+    return SimulationError("a breakpoint queue overflowed (internal limit)", t)
+
+
+class _External:
+    """The loop's external-solver seam (engine/run/loop.py, ``FN[8]``) over scipy's solvers
+    (engine/run/solvers.py's Integrator), for the plain-Python run: the loop says when to
+    restart, extend, step and read the dense output; f is the diagram's generated ``_rhs``."""
+
+    def __init__(self, plan, model, z, sig, P, holder, stats, h_fixed):
+        s = model.solver
+        self.failure = None         # the solver's message when a step failed
+        self._stats = stats
+        self._z, self._sig, self._P, self._holder = z, sig, P, holder
+        self._dx = np.zeros(model.n_x)
+        self.integ = Integrator(plan.method, self._f, model.n_x, s["rtol"], s["atol"],
+                                plan.run.max_step, s.get("first_step"),
+                                s.get("step") or h_fixed)
+        self._dense = None
+        lp = pymode.loop()
+        self._ops = (lp.EXT_RESTART, lp.EXT_EXTEND, lp.EXT_STEP)
+
+    def _f(self, t, y):
+        self._stats[1] += 1
+        self._rhs(t, np.asarray(y, dtype=float), self._z, self._sig, self._P, self._holder[0],
+                  self._dx)
+        return self._dx.copy()
+
+    def __call__(self, op, t, y, t_bound, out):
+        restart, extend, step = self._ops
+        integ = self.integ
+        if op == restart:
+            integ.restart(t, np.array(y, dtype=float), t_bound)
+            self._dense = None
+            return 0.0
+        if op == extend:
+            integ.extend(t_bound)
+            return 0.0
+        if op == step:
+            try:
+                integ.step()
+            except SolverFailure as exc:
+                self.failure = str(exc)
+                return np.nan
+            self._dense = None
+            out[:] = integ.y
+            return float(integ.t)
+        if self._dense is None:
+            self._dense = integ.dense()
+        out[:] = self._dense(t)
+        return 0.0
+
+
+def _external(plan, model, z, sig, P, holder, stats, h_fixed):
+    if plan.C[0][1] != 3 or model.n_x == 0:
+        return pymode.loop().none_ext
+    ext = _External(plan, model, z, sig, P, holder, stats, h_fixed)
+    ext._rhs = load_python(plan)._rhs
+    return ext
+
+
+def _block_failure(plan: Plan, exc: BaseException) -> SimulationError:
+    """A block's code raised in the plain-Python run: the error names the block (the glue's
+    line says which: ``# b<index>``), the function, the time and where in its own code."""
+    import linecache
+    import re
+    path = python_path(plan)
+    bi, t, what = None, None, None
+    tb = exc.__traceback__
+    while tb is not None:
+        f = tb.tb_frame
+        if f.f_code.co_filename == path:
+            m = re.search(r"# b(\d+)\s*$", linecache.getline(path, tb.tb_lineno))
+            if m:
+                bi, t = int(m.group(1)), f.f_locals.get("t")
+        elif bi is not None and what is None:
+            what = f.f_code.co_name
+        tb = tb.tb_next
+    err = plan.run._block_error(bi, what or "outputs", exc, t)
+    return err

@@ -16,8 +16,9 @@ import numpy as np
 import pytest
 
 import blocksim
+from blocksim.engine import simulate as simulate_mod
 from blocksim.engine.compiled import codegen
-from blocksim.engine.simulate import simulate
+from blocksim.engine.simulate import simulate, simulate_compiled
 
 ROOT = Path(__file__).resolve().parents[1]
 TOL = 1e-9
@@ -25,7 +26,7 @@ TOL = 1e-9
 
 def both(model, final_time=None):
     ri = simulate(model, final_time)
-    rc = codegen.simulate_compiled(model, final_time)
+    rc = simulate_compiled(model, final_time)
     assert rc.solver["engine"] == "compiled"
     return ri, rc
 
@@ -127,10 +128,10 @@ def test_buffers_that_grow_and_pauses_give_the_same_run(method, monkeypatch):
     text = PLANT.replace("METHOD", method) + ("record:\n  signals: {x: integ.y, d: delay.y, "
                                               "c: cdel.y, y: lag.y}\n")
     m = model_of(text)
-    ref = codegen.simulate_compiled(m)
+    ref = simulate_compiled(m)
     calls, grown = [], []
-    from blocksim.engine.compiled import cloop
-    real_run, real_grow = cloop.run_kernel, codegen._grow
+    from blocksim.engine.run import loop as cloop
+    real_run, real_grow = cloop.run_kernel, simulate_mod._grow
 
     def counting(*a):
         calls.append(1)
@@ -145,8 +146,8 @@ def test_buffers_that_grow_and_pauses_give_the_same_run(method, monkeypatch):
     monkeypatch.setattr(codegen, "REC_CAP", 16)
     monkeypatch.setattr(codegen, "CHUNK_EVENTS", 3)
     monkeypatch.setattr(cloop, "run_kernel", counting)
-    monkeypatch.setattr(codegen, "_grow", growing)
-    got = codegen.simulate_compiled(m)
+    monkeypatch.setattr(simulate_mod, "_grow", growing)
+    got = simulate_compiled(m)
     assert any("hist" in g for g in grown) and sum("rec" in g for g in grown) >= 5, grown
     assert len(calls) >= 300 // 3        # (a growth restarts the count of 3 events)
     assert got.status == ref.status == "ok"
@@ -286,7 +287,7 @@ def test_cache_is_keyed_by_structure_only(tmp_path, monkeypatch):
     plan = codegen.generate(m1)
     codegen._LOADED.pop(plan.key, None)
     assert not codegen.is_cached(plan)
-    r = codegen.simulate_compiled(m1, plan=plan)
+    r = simulate_compiled(m1, plan=plan)
     assert r.ok and (tmp_path / "kernels" / f"bsk_{plan.key}.py").exists()
     assert codegen.is_cached(plan)
 

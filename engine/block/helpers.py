@@ -60,6 +60,8 @@ def _hist_find(t0, meta, line, ts):
 
 def history_at(H, line, tq, out):
     """Write the delayed signal at ``tq`` into ``out``; False before the history starts."""
+    if type(H[0]) is np.ndarray:          # the loop's arrays (the plain-Python run)
+        return _history_at_arrays(H, line, tq, out)
     v = H[line].at(tq)
     if v is None:
         return False
@@ -69,6 +71,8 @@ def history_at(H, line, tq, out):
 
 def history_span(H, line):
     """``(first, last)`` time the history of ``line`` holds, ``(inf, -inf)`` when empty."""
+    if type(H[0]) is np.ndarray:
+        return _history_span_arrays(H, line)
     h = H[line]
     first, last = h.t_start, h.t_end
     return (np.inf, -np.inf) if first is None else (first, last)

@@ -47,8 +47,10 @@ from blocksim.engine.compile.model import CONT, DISC, Model, continuous_upstream
 from blocksim.engine.block.records import _encode, glue_record, layout
 from blocksim.engine.errors import SimulationError
 from blocksim.engine.run.result import Result, Stats
-from blocksim.engine.run.interpreted import Run
+from blocksim.engine.run.schedule import Schedule
 
+#: the methods the loop has itself (engine/run/loop.py); any other runs through its
+#: external-solver seam, in the plain-Python run only (METHOD 3)
 METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
@@ -85,12 +87,13 @@ def cache_dir() -> Path:
 class Plan:
     """Everything a compiled run needs besides the module: built per run (cheap)."""
 
-    run: Run                       # the interpreted run state, for structure and blame
+    run: Schedule                  # the structural decisions, and blame after a failure
     source: str
     key: str
     P: np.ndarray
     method: str
-    C: tuple = ()                  # the structural numbers of engine.cloop (runtime arrays)
+    C: tuple = ()                  # the structural numbers of engine.run.loop (runtime arrays)
+    python_source: str = ""        # the same functions for the plain-Python run
 
 
 def _tableau(method: str):
@@ -124,7 +127,7 @@ def _sl(name: str, s: slice) -> str:
 
 
 class _Gen:
-    def __init__(self, model: Model, run: Run):
+    def __init__(self, model: Model, run: Schedule):
         self.m = model
         self.run = run
         self.lines: list[str] = []
@@ -224,7 +227,7 @@ class _Gen:
             fn = self.kernels[bi]["state_outputs"]
             fn = self.inline(fn) if inline else fn
             return (f"{fn}(t, {_sl(xname, cb.x)}, {_sl('z', cb.z)}, {self.rec_p[bi]}, "
-                    f"{self.y(bi)})")
+                    f"{self.y(bi)})  # b{bi}")
         fn = self.kernels[bi]["outputs"]
         if fn is None:
             return ""
@@ -235,14 +238,14 @@ class _Gen:
         if cb.block.history_inputs:
             lines = self.hist_lines.get(bi, [])
             extra = ", H, (" + "".join(f"{li}, " for li in lines) + ")"
-        return f"{fn}({self.args(bi, xname)}, {y}{extra})"
+        return f"{fn}({self.args(bi, xname)}, {y}{extra})  # b{bi}"
 
     def select_fresh(self, bi: int) -> str:
         fn = self.kernels[bi]["select_modes"]
         if fn is None:
             return ""
         gs = self.zc[bi]
-        return f"{fn}({self.args(bi)}, _ZI[{gs.start}:{gs.stop}], True)"
+        return f"{fn}({self.args(bi)}, _ZI[{gs.start}:{gs.stop}], True)  # b{bi}"
 
     # -- functions ---------------------------------------------------------------------------
     def fn(self, header: str, body: list[str], ret: str | None = None, sig="SIG_PASS"):
@@ -337,9 +340,9 @@ class _Gen:
             if self.use_y[bi]:
                 if bi not in full:      # its outputs are not in the pass: compute them
                     body.append(self.out_call(bi, "y", inline))
-                body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})")
+                body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})  # b{bi}")
             else:
-                body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})")
+                body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})  # b{bi}")
         self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs, _ in run.zc_blocks:
@@ -348,9 +351,9 @@ class _Gen:
             if fz is None or fs is None:
                 raise Unsupported(f"block '{m.blocks[bi].name}' has zero crossings but no "
                                   "zero_crossings/select_modes kernel")
-            body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})")
+            body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})  # b{bi}")
             body2.append(f"if np.any(dirs[{gs.start}:{gs.stop}] != 0):")
-            body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)")
+            body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)  # b{bi}")
         self.fn("_surf(t, x, z, sig, P, H, g)", body, sig="SIG_SURF")
         self.fn("_select_crossed(t, x, z, sig, P, H, dirs)", body2, sig="SIG_SELECT")
         self._events()
@@ -409,7 +412,7 @@ class _Gen:
                 flags.append(f"(M & {em}) != 0, ")
             fl = "(" + "".join(flags) + ")" if flags else "()"
             body += [f"if (M & {act_mask[cb.index]}) != 0:",
-                     f"    {fn}({self.args(cb.index)}, {fl})", "    has = True"]
+                     f"    {fn}({self.args(cb.index)}, {fl})  # b{cb.index}", "    has = True"]
         self.fn("_event_updates(M, t, x, z, sig, P, H)", body, ret="has",
                 sig="SIG_EVENT_UPDATES")
         self.crit = crit
@@ -428,7 +431,7 @@ class _Gen:
         if rec.mode == "on":
             keys = [key for key, _, _ in run.sources]
             on_src = keys.index(tuple(rec.on)) if tuple(rec.on) in keys else 0
-        cfg = np.array([run.n_zc, METHODS[method], ns, len(run.sources), len(run.lines),
+        cfg = np.array([run.n_zc, METHODS.get(method, 3), ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit], dtype=np.int64)
         lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
@@ -466,29 +469,44 @@ def _check_all() -> bool:
     return os.environ.get("BLOCKSIM_BOUNDSCHECK") == "1"
 
 
-def generate(model: Model, final_time: float | None = None) -> Plan:
-    """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be."""
+_HEAD_COMPILED = [
+    "import math", "import numpy as np", "from numba import njit",
+    "from blocksim.engine.block.helpers import bc, history_at, history_span",
+    "from blocksim.engine.compiled.jit import jitted",
+    "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
+    "from blocksim.engine.run.loop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
+    "                                      SIG_EVENT_CALLS, SIG_EVENT_UPDATES, none_surf,",
+    "                                      none_select, none_updates)", ""]
+#: the same text as plain Python (engine/run/pymode.py): the generated expression code's
+#: ``math`` has numpy's semantics there, as numba's has compiled
+_HEAD_PYTHON = [
+    "import numpy as np",
+    "from blocksim.engine.block.helpers import _NUMPY_MATH as math",
+    "from blocksim.engine.block.helpers import bc, history_at, history_span",
+    "from blocksim.engine.run.pymode import jitted, njit, view as _V, view2 as _V2",
+    "from blocksim.engine.run.pymode import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
+    "                                        SIG_EVENT_CALLS, SIG_EVENT_UPDATES, loop as _loop)",
+    "none_surf, none_select, none_updates = (_loop().none_surf, _loop().none_select,",
+    "                                        _loop().none_updates)", ""]
+
+
+def generate(model: Model, final_time: float | None = None, python: bool = False) -> Plan:
+    """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be
+    (``python``: for the plain-Python run, which takes every solver method)."""
     s = model.solver
-    run = Run(model, final_time)
+    run = Schedule(model, final_time)
     method = s["method"]
     if model.n_x == 0:
         method = "RK4" if method not in METHODS else method
-    if method not in METHODS:
+    if method not in METHODS and not python:
         raise Unsupported(f"solver {method} is not in the compiled engine (it has "
                           f"{', '.join(METHODS)})")
     if len(run.sources) > MAX_SOURCES:
         raise Unsupported(f"more than {MAX_SOURCES} event sources")
     g = _Gen(model, run)
     body = g.generate()
-    head = ["# generated by blocksim (engine/codegen.py) for one diagram structure; the loop",
-            "# that calls these functions is engine/cloop.py",
-            "import math", "import numpy as np", "from numba import njit",
-            "from blocksim.engine.block.helpers import bc, history_at, history_span",
-            "from blocksim.engine.compiled.jit import jitted",
-            "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
-            "from blocksim.engine.compiled.cloop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT, "
-            "SIG_EVENT_CALLS,", "                          SIG_EVENT_UPDATES, none_surf, "
-            "none_select, none_updates)", ""]
+    head = ["# generated by blocksim (engine/compiled/codegen.py) for one diagram structure;",
+            "# the loop that calls these functions is engine/run/loop.py"]
     for (mod, name), local in g.imports.items():
         if mod == "<src>":
             continue
@@ -514,18 +532,19 @@ def generate(model: Model, final_time: float | None = None) -> Plan:
         head.append(f"from blocksim.engine.block.records import {rname} as {alias}")
     head.append(f"_ZI = np.zeros({max(run.n_zc, 1)}, dtype=np.int64)")
     head.append("")
-    text = "\n".join(head) + "\n\n" + body
+    text = "\n".join(head[:2] + _HEAD_COMPILED + head[2:]) + "\n\n" + body
+    python_text = "\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n" + body
     import numba
     h = hashlib.sha256()
     h.update(text.encode())
     for mod in sorted(g.modules | {"blocksim.engine.block.helpers", "blocksim.engine.compiled.views",
                                      "blocksim.engine.block.records",
                                      "blocksim.engine.compiled.jit",
-                                     "blocksim.engine.compiled.cloop"}):
+                                     "blocksim.engine.run.loop"}):
         h.update(_module_hash(mod).encode())
     h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
     return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
-                C=g.constants(method))
+                C=g.constants(method), python_source=python_text)
 
 
 _LOADED: dict[str, Any] = {}
@@ -553,6 +572,23 @@ def load_module(plan: Plan):
     return mod
 
 
+def python_path(plan: Plan) -> str:
+    """Where the plain-Python text of ``plan``'s glue is written (tracebacks show its lines)."""
+    return str(cache_dir() / "kernels" / f"bsk_{plan.key}_py.py")
+
+
+def load_python(plan: Plan):
+    """The glue of ``plan`` as a plain-Python module (engine/run/pymode.py)."""
+    from blocksim.engine.run.pymode import python_module
+    path = Path(python_path(plan))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != plan.python_source:
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(plan.python_source)
+        os.replace(tmp, path)
+    return python_module(str(path), f"bsk_{plan.key}_py", plan.python_source)
+
+
 def is_cached(plan: Plan) -> bool:
     """Whether the module's machine code is on disk already (a warm start)."""
     if plan.key in _LOADED:
@@ -560,197 +596,3 @@ def is_cached(plan: Plan) -> bool:
     d = cache_dir() / "kernels" / "__pycache__"
     return d.is_dir() and any(p.name.startswith(f"bsk_{plan.key}") and p.suffix == ".nbi"
                               for p in d.iterdir())
-
-
-# ---------------------------------------------------------------------------------------
-_STATS = ("steps", "rhs_evaluations", "output_passes", "events", "restarts", "continuations",
-          "zero_crossings", "breakpoints", "root_find_evaluations")
-
-
-def simulate_compiled(model: Model, final_time: float | None = None,
-                      progress: Callable[[float, float], None] | None = None,
-                      plan: Plan | None = None) -> Result:
-    """Run ``model`` on the compiled engine (raises :class:`Unsupported` before running if it
-    cannot). Same result as :func:`engine.simulate.simulate`, to the tolerance the tests
-    state (docs/performance.md)."""
-    wall0 = _time.perf_counter()
-    if plan is None:
-        plan = generate(model, final_time)
-    mod = load_module(plan)
-    from blocksim.engine.compiled import cloop
-    run = plan.run
-    m = model
-    s = m.solver
-    t0, tf, ttol = run.t0, run.tf, run.ttol
-    x = m.x0.astype(float).copy()
-    z = m.z0.astype(float).copy()
-    sig = np.zeros(max(m.n_sig, 0))
-    for cb in m.blocks:
-        if cb.rate == DISC:
-            init = cb.block.initial_outputs(cb.params)
-            if init is not None:
-                for j, v in enumerate(init):
-                    sig[cb.out[j]] = np.asarray(v, dtype=float).reshape(-1)
-    # histories
-    L = len(run.lines)
-    width = 4 * max([dl.size for dl, _ in run.lines] or [1])
-    cap = HIST_CAP
-    H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
-         np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
-         np.zeros((max(L, 1), 2)))
-    for li, (dl, _) in enumerate(run.lines):
-        H[3][li, 3] = dl.size
-        H[3][li, 4] = int(dl.piecewise_constant)
-        H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
-        H[4][li, 1] = ttol
-    dl_last = np.zeros((max(L, 1), width // 4))
-    # clocks
-    S = len(run.sources)
-    ck = np.zeros(max(S, 1), dtype=np.int64)
-    cnext = np.full(max(S, 1), np.inf)
-    per = np.full(max(S, 1), np.inf)
-    off = np.zeros(max(S, 1))
-    finite_periods = []
-    for i, (key, period, offset) in enumerate(run.sources):
-        per[i], off[i] = period, offset
-        if key in run.k:
-            ck[i] = run.k[key]
-            cnext[i] = run.next_t[key]
-        if math.isfinite(period):
-            finite_periods.append(period)
-    lb = np.full(max(L, 1), np.nan)
-    bcap = 16
-    for li, d in run.line_break.items():
-        lb[li] = d
-        bcap = max(bcap, 16 + 2 * S + (int(math.ceil(d / min(finite_periods))) * 2
-                                       if finite_periods else 0))
-    bq = np.zeros((max(L, 1), bcap))
-    bqh = np.zeros(max(L, 1), dtype=np.int64)
-    bqt = np.zeros(max(L, 1), dtype=np.int64)
-    # recording
-    rec = run.rec
-    rec_idx = rec.index.astype(np.int64) if rec.active else np.zeros(0, dtype=np.int64)
-    every = float(rec.every) if rec.mode == "every" else 0.0
-    if rec.mode == "every":
-        ncap = int((tf - t0) / every) + 4
-    elif rec.mode == "on":
-        pr = dict(((k, p) for k, p, _ in run.sources)).get(tuple(rec.on), 1.0)
-        ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
-    else:
-        ncap = REC_CAP
-    # (the "every" grid and a clock's ticks fit from the start; cloop.ROOM is kept free)
-    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * cloop.ROOM)
-    rec_t = np.zeros(ncap)
-    rec_v = np.zeros((ncap, rec_idx.size))
-    SI = np.zeros(cloop.N_SI, dtype=np.int64)
-    SF = np.zeros(4)
-    SF[0] = t0
-    SF[2] = np.nan
-    stats = np.zeros(9, dtype=np.int64)
-    zc_sign = np.zeros(max(run.n_zc, 1))
-    max_step = float(run.max_step)
-    step = s.get("step")
-    h_fixed = float(step) if step is not None else (max_step if math.isfinite(max_step)
-                                                    else 1e-3)
-    h_fixed = min(h_fixed, max_step)
-    first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
-    P = np.ascontiguousarray(plan.P)
-    # the solver's work arrays (cloop.W_TYPE), kept across pauses
-    n, nz = m.n_x, run.n_zc
-    mx = max([dl.size for dl, _ in run.lines] or [1])
-    W = (np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-         np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
-         np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)), np.zeros((max(L, 1), mx)))
-    dirs = np.zeros(nz, dtype=np.int64)
-    status, error = "ok", None
-    chunk = CHUNK_EVENTS
-    last_progress = _time.monotonic()
-    if progress is not None:
-        progress(t0, tf)
-    try:
-        while True:
-            cloop.run_kernel(
-                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-                mod._select_crossed, mod._event_calls, mod._event_updates, plan.C, P, x, z,
-                sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh, bqt, lb,
-                dl_last, zc_sign, W, dirs, t0, tf, ttol, h_fixed, float(s["rtol"]),
-                float(s["atol"]), max_step, first_step, rec_idx, every,
-                int(max(rec.decimate, 1)), chunk)
-            code = int(SI[cloop._STATUS])
-            if SI[cloop._OVERFLOW]:     # (never seen; run_model reruns it interpreted)
-                raise RuntimeError("internal: a " + ("recording" if SI[cloop._OVERFLOW] == 1
-                                                     else "history") + " buffer overflowed")
-            if code == cloop.GROW:  # a history line or the recording is full: double it
-                SI[cloop._STATUS] = 0
-                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(SI[cloop._NREC]), L)
-                continue
-            if code == cloop.PAUSED:  # report progress, then go on
-                SI[7] = 0
-                if progress is not None and _time.monotonic() - last_progress > 0.1:
-                    progress(float(SF[0]), tf)
-                    last_progress = _time.monotonic()
-                continue
-            if code != 0:
-                error = _failure(run, code, float(SF[3]), x, z, sig, plan.method)
-                status = "failed"
-            break
-    except KeyboardInterrupt:
-        status = "interrupted"
-        error = SimulationError("interrupted", float(SF[0]))
-    st = Stats(**{k: int(v) for k, v in zip(_STATS, stats)})
-    n = int(SI[3])
-    t = rec_t[:n].copy()
-    data = rec_v[:n]
-    out, col = {}, 0
-    for spec in rec.specs:
-        blk = data[:, col:col + spec.size]
-        out[spec.name] = blk[:, 0].copy() if spec.size == 1 else blk.copy()
-        col += spec.size
-    st.recorded_samples = n
-    st.wall_time = _time.perf_counter() - wall0
-    if progress is not None and status == "ok":
-        progress(tf, tf)
-    return Result(t=t, signals=out, stats=st, status=status, error=error,
-                  t_end=float(SF[0]) if status != "ok" else tf,
-                  solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
-                          "engine": "compiled"},
-                  context=dict(m.context))
-
-
-def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
-    """Double what is short of room (cloop._room): the history arrays, keeping their
-    entries, or the recording buffers, keeping the samples taken."""
-    from blocksim.engine.compiled import cloop
-    t0, t1, vals, meta, fmeta = H
-    cap = t0.shape[1]
-    if n_lines and (cap - meta[:n_lines, 1]).min() < cloop.ROOM:
-        nt0, nt1 = np.zeros((t0.shape[0], 2 * cap)), np.zeros((t0.shape[0], 2 * cap))
-        nv = np.zeros((t0.shape[0], 2 * cap, vals.shape[2]))
-        nt0[:, :cap], nt1[:, :cap], nv[:, :cap] = t0, t1, vals
-        H = (nt0, nt1, nv, meta, fmeta)
-    if rec_t.size - nrec < cloop.ROOM:
-        ncap = 2 * rec_t.size + 16
-        nt, nv = np.zeros(ncap), np.zeros((ncap, rec_v.shape[1]))
-        nt[:nrec], nv[:nrec] = rec_t[:nrec], rec_v[:nrec]
-        rec_t, rec_v = nt, nv
-    return H, rec_t, rec_v
-
-
-def _failure(run: Run, code: int, t: float, x, z, sig, method: str) -> SimulationError:
-    run.sig[:] = sig
-    run.z[:] = z
-    if code == 1:
-        try:
-            with np.errstate(all="ignore"):
-                run._check_finite(t, np.asarray(x, dtype=float))
-        except SimulationError as exc:
-            return exc
-        return SimulationError("a value became non-finite", t)
-    if code == 2:
-        return SimulationError(f"solver {method} failed: the step size underflowed at t = "
-                               f"{t!r} (the state grows without bound or the derivative is "
-                               "singular)", t, run._stiffest_block(t, x))
-    if code == 3:
-        return SimulationError("zero crossings chatter: more than 50 at the same instant "
-                               "(modes keep switching)", t)
-    return SimulationError("a breakpoint queue overflowed (internal limit)", t)

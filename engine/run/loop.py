@@ -1,31 +1,49 @@
-"""The compiled engine's event loop (one module for every diagram, compiled once).
+"""The event loop: the one implementation of the step semantics (docs/semantics.md).
 
-The loop mirrors :mod:`engine.simulate`, which is the reference and documents every rule
-(docs/semantics.md); the steps have the same names (``_per_step``, ``_locate``, ``_switch``,
-``_event``, ``_after_point``, ``_sample_point``). What belongs to one diagram comes in as
-arguments: the eight functions :mod:`engine.codegen` generates for it (``FN``: the output
-passes, the derivatives, the zero-crossing surfaces and mode choice, the event's calls and
-updates), passed as numba first-class functions so that this module is compiled once and
-cached by numba for every diagram, and the structural numbers (``C``: sizes, the solver's
-tableau, the recording mode, the delay lines). Scalars of a run that survive a pause (the loop
-returns to Python every so many events, for the progress bar and Ctrl-C) live in the arrays
-``SF`` (floats) and ``SI`` (ints). Every array belongs to the caller, the solver's work arrays
-too, and is used here without its reference count (``run_kernel``): the loop allocates
-nothing, and returns with status GROW when a history line or the recording needs more room.
+The same code runs two ways. Compiled, it is numba machine code, compiled once per
+installation and cached by numba next to this file; as plain Python
+(:func:`engine.run.pymode.python_module` executes this file again with ``njit`` doing
+nothing), it is the interpreted engine: a Python traceback into a block's own code, pdb
+works, and scipy's solvers are reachable. What belongs to one diagram comes in as arguments:
+the functions :mod:`engine.compiled.codegen` generates for it (``FN``: the output passes,
+the derivatives, the zero-crossing surfaces and mode choice, the event's calls and updates,
+and ``FN[8]``, the seam to an external solver), passed as numba first-class functions when
+compiled, and the structural numbers (``C``: sizes, the solver's tableau, the recording mode,
+the delay lines). Scalars of a run that survive a pause (the loop returns to its caller every
+so many events, for the progress bar and Ctrl-C) live in the arrays ``SF`` (floats) and
+``SI`` (ints), named by the slot constants below; the status codes are :class:`Status`.
+Every array belongs to the caller, the solver's work arrays too, and is used here without
+its reference count (``run_kernel``): the loop allocates nothing, and returns with status
+GROW when a history line or the recording needs more room.
+
+Solvers. RK4, RK8 (DOP853's 8th-order tableau, fixed step) and RK45 (scipy's Dormand-Prince
+with its step control and dense output) are written here and run both ways. Any other
+method (LSODA, DOP853, Radau, BDF) is scipy's, reached through ``FN[8]``, the *external
+solver* seam (``EXT_*`` operations: restart, extend, step, dense output); only the plain
+Python run has one (engine/simulate.py), the compiled run refuses those methods beforehand.
 """
+import enum
 import math
 import warnings
 
 import numpy as np
-from numba import njit, types
+from numba import types
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
 # first-class function types are "experimental" in numba 0.68; the loop relies on them by
-# design (tests/test_compiled.py holds it to the interpreted engine), so the warning numba
-# prints at every compile of this module is not news for a user
+# design (tests/test_compiled.py holds both runs to each other), so the warning numba prints
+# at every compile of this module is not news for a user
 warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
 
-from blocksim.engine.compiled.views import row as _row, strip as _strip
+try:
+    PYTHON = __blocksim_python__        # noqa: F821  (set by engine.run.pymode)
+except NameError:
+    PYTHON = False
+if PYTHON:
+    from blocksim.engine.run.pymode import njit, row as _row, strip as _strip
+else:
+    from numba import njit
+    from blocksim.engine.compiled.views import row as _row, strip as _strip
 
 _f8 = types.float64
 _a1 = types.float64[::1]
@@ -33,17 +51,20 @@ _i1 = types.int64[::1]
 _a2 = types.float64[:, ::1]
 _a3 = types.float64[:, :, ::1]
 _i2 = types.int64[:, ::1]
-#: the histories: (t0, t1, vals, meta, fmeta), see engine/kernels.py
+#: the histories: (t0, t1, vals, meta, fmeta), see engine/block/helpers.py
 H_TYPE = types.Tuple((_a2, _a2, _a3, _i2, _a2))
-#: signatures of the generated functions (engine/codegen.py)
+#: signatures of the generated functions (engine/compiled/codegen.py)
 SIG_PASS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE)
 SIG_RHS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
 SIG_SURF = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
 SIG_SELECT = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _i1)
 SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _a1, _a1, _a1, _a1, H_TYPE)
 SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _a1, _a1, _a1, _a1, H_TYPE)
+#: the external solver: ``ext(op, t, y, t_bound, out) -> float`` (EXT_* below)
+SIG_EXT = types.float64(types.int64, _f8, _a1, _f8, _a1)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
-                                        SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES)]
+                                        SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES,
+                                        SIG_EXT)]
 C_TYPE = types.Tuple((_i1, _i2, _a2, _a1, _a1, _a1, _a2))
 #: the solver's work arrays, owned by the caller so that they survive a pause:
 #: (K, ynew, tmp, fb, Q, xa, xq, g, gq, sg, zb, node1, node2)
@@ -59,7 +80,7 @@ ROOM = 8
 
 
 
-# the generated functions of a diagram without zero crossings or updates (engine/codegen.py
+# the generated functions of a diagram without zero crossings or updates (engine/compiled/codegen.py
 # uses these instead of compiling empty ones for each diagram)
 @njit(SIG_SURF, cache=True)
 def none_surf(t, x, z, sig, P, H, g):
@@ -76,6 +97,20 @@ def none_updates(M, t, x, z, sig, P, H):
     return False
 
 
+@njit(SIG_EXT, cache=True)
+def none_ext(op, t, y, t_bound, out):
+    """No external solver (the compiled run: its methods are the loop's own)."""
+    return np.nan
+
+
+#: the external solver's operations: restart cold at (t, y) with the bound t_bound; extend
+#: the bound; take one step (the new state into ``out``, returns the new time, NaN if the
+#: solver failed); write the last step's dense output at ``t`` into ``out``
+EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
+#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]
+RK4, RK8, RK45, EXTERNAL = 0, 1, 2, 3
+
+
 # SI slots
 (_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP, _RESUME,
  _OVERFLOW) = range(11)
@@ -85,8 +120,20 @@ _T, _HABS, _TLASTC, _TFAIL = range(4)
 # stats slots
 (_S_STEPS, _S_RHS, _S_PASSES, _S_EVENTS, _S_RESTARTS, _S_CONT, _S_ZC, _S_BREAKS,
  _S_ROOT) = range(9)
-# status codes
+# status codes (SI[_STATUS]; Status names them for Python)
 OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW, GROW = 0, 1, 2, 3, 4, 5, 6
+
+
+class Status(enum.IntEnum):
+    """Why the loop returned: done, a failure, a pause, or a buffer to grow."""
+
+    OK = OK
+    NONFINITE = NONFINITE
+    STEP_UNDERFLOW = STEP_UNDERFLOW
+    CHATTER = CHATTER
+    PAUSED = PAUSED
+    BREAK_OVERFLOW = BREAK_OVERFLOW
+    GROW = GROW
 
 
 @njit(cache=True, inline='always')
@@ -281,6 +328,9 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
         if hh > max_step * (1 + 1e-9):
             return t + max_step
         return t_bound
+    if METHOD == EXTERNAL:
+        t_new = FN[8](EXT_STEP, t, y, t_bound, ynew)
+        return t_new if t_new == t_new else t       # NaN: the solver failed
     if SI[_FVALID] == 0:
         _rhs(t, y, z, sig, P, H, _row(K, 0))
         stats[_S_RHS] += 1
@@ -386,6 +436,9 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
     h = b - a
     if n == 0:
         return
+    if METHOD == EXTERNAL:
+        FN[8](EXT_DENSE, tq, ya, b, out)
+        return
     if METHOD == 2:
         x = (tq - a) / h
         for i in range(n):
@@ -417,7 +470,7 @@ def _prepare_dense(FN, C, b, yb, K, fb, Q, SI, z, sig, P, H, stats):
     NSTAGES = C[0][2]
     RK_P = C[6]
     """Make the last step's dense output available (f at its end, or RK45's Q)."""
-    if yb.size == 0:
+    if yb.size == 0 or METHOD == EXTERNAL:
         return
     if METHOD == 2:
         for i in range(yb.size):
@@ -753,7 +806,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
 
 # ---- the run -------------------------------------------------------------------------------
 @njit(RUN_SIG, cache=True)
-def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v, SI, SF,
+def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, rec_v, SI, SF,
                stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign, W, dirs,
                t0, tf, ttol, h_fixed, rtol, atol, max_step, first_step,
                rec_idx, rec_every, rec_dec, max_events):
@@ -778,7 +831,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
     gq, sg, zb = _strip(W[8]), _strip(W[9]), _strip(W[10])
     node1, node2 = _strip(W[11]), _strip(W[12])
     LINES = C[1]
-    FN = (f0, f1, f2, f3, f4, f5, f6, f7)
+    FN = (f0, f1, f2, f3, f4, f5, f6, f7, f8)
     _pass_init = FN[0]
     _pass_cont = FN[1]
     _rhs = FN[3]
@@ -843,6 +896,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                 SI[_RESUME] = 0
             elif SI[_COLD]:
                 SI[_FVALID] = 0
+                if METHOD == EXTERNAL and n:
+                    FN[8](EXT_RESTART, t, x, t_target, x)
                 if METHOD == 2 and n:
                     _rhs(t, x, z, sig, P, H, _row(K, 0))
                     stats[_S_RHS] += 1
@@ -858,6 +913,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                 SI[_FIRSTSTEP] = 0
             else:
                 stats[_S_CONT] += 1
+                if METHOD == EXTERNAL and n:
+                    FN[8](EXT_EXTEND, t, x, t_target, x)
             while t < t_target:
                 if not _room(H, N_LINES, SI, rec_t, rec_on):
                     SF[_T] = t
@@ -925,6 +982,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                     zc_sign[i] = sg[i]
                             if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, stats):
                                 SI[_FVALID] = 0
+                                if METHOD == EXTERNAL:
+                                    FN[8](EXT_RESTART, a, x, t_target, x)
                                 if METHOD == 2:
                                     _rhs(a, x, z, sig, P, H, _row(K, 0))
                                     stats[_S_RHS] += 1
@@ -1001,6 +1060,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, C, P, x, z, sig, H, rec_t, rec_v,
                                 SF[_T] = t
                                 return
                             SI[_FVALID] = 0
+                            if METHOD == EXTERNAL:
+                                FN[8](EXT_RESTART, t, x, t_target, x)
                             if METHOD == 2:
                                 _rhs(t, x, z, sig, P, H, _row(K, 0))
                                 stats[_S_RHS] += 1
