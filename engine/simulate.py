@@ -118,9 +118,6 @@ def _long(model, final_time) -> bool:
     return len(run.all_calls) * ticks >= AUTO_WORK
 
 
-_STATS = ("steps", "rhs_evaluations", "output_passes", "events", "restarts", "continuations",
-          "zero_crossings", "breakpoints", "root_find_evaluations")
-
 
 def simulate_compiled(model: Model, final_time: float | None = None,
                       progress: Callable[[float, float], None] | None = None,
@@ -201,11 +198,11 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * cloop.ROOM)
     rec_t = np.zeros(ncap)
     rec_v = np.zeros((ncap, rec_idx.size))
-    SI = np.zeros(cloop.N_SI, dtype=np.int64)
-    SF = np.zeros(4)
-    SF[0] = t0
-    SF[2] = np.nan
-    stats = np.zeros(9, dtype=np.int64)
+    # the state carried across the loop's returns (its progress, flags, counters): a record
+    S = np.zeros(1, cloop.STATE_DTYPE)
+    state = S.view(np.recarray)[0]          # (the same memory, read by name here)
+    state.t = t0
+    state.t_last_crossing = np.nan
     zc_sign = np.zeros(max(run.n_zc, 1))
     max_step = float(run.max_step)
     step = s.get("step")
@@ -217,14 +214,26 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     # the solver's work arrays (cloop.W_TYPE), kept across pauses
     n, nz = m.n_x, run.n_zc
     mx = max([dl.size for dl, _ in run.lines] or [1])
-    W = (np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-         np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
-         np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)), np.zeros((max(L, 1), mx)))
+    work = cloop.Work(np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+                      np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
+                      np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
+                      np.zeros((max(L, 1), mx)))
+    cfg = np.zeros(1, cloop.STRUCTURE_DTYPE)
+    for name, v in zip(cloop.STRUCTURE_DTYPE.names, plan.C[0]):
+        cfg[name] = v
+    structure = cloop.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
     dirs = np.zeros(nz, dtype=np.int64)
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
-    ext = _external(plan, m, z, sig, P, holder, stats, h_fixed) if python else cloop.none_ext
+    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else cloop.none_ext
+    arrays = cloop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
+    clocks = cloop.Clocks(ck, cnext, per, off)
+    breaks = cloop.Breaks(bq, bqh, bqt, lb)
+    settings = cloop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
+                              max_step, first_step, every, int(max(rec.decimate, 1)),
+                              codegen.CHUNK_EVENTS)
+    # (the plain-Python loop reads the state by name through the record view)
+    S_loop = S.view(np.recarray) if python else S
     status, error = "ok", None
-    chunk = codegen.CHUNK_EVENTS
     last_progress = _time.monotonic()
     if progress is not None:
         progress(t0, tf)
@@ -234,35 +243,33 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         while True:
             cloop.run_kernel(
                 mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-                mod._select_crossed, mod._event_calls, mod._event_updates, ext, plan.C, P, x, z,
-                sig, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh, bqt, lb,
-                dl_last, zc_sign, W, dirs, t0, tf, ttol, h_fixed, float(s["rtol"]),
-                float(s["atol"]), max_step, first_step, rec_idx, every,
-                int(max(rec.decimate, 1)), chunk)
-            code = int(SI[cloop._STATUS])
-            if SI[cloop._OVERFLOW]:     # (never seen; run_model reruns it interpreted)
-                raise RuntimeError("internal: a " + ("recording" if SI[cloop._OVERFLOW] == 1
+                mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
+                arrays, H, cloop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
+                settings, S_loop)
+            code = int(state.status)
+            if state.overflow:     # (never seen; run_model reruns it interpreted)
+                raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
                                                      else "history") + " buffer overflowed")
             if code == cloop.GROW:  # a history line or the recording is full: double it
-                SI[cloop._STATUS] = 0
-                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(SI[cloop._NREC]), L)
+                state.status = cloop.OK
+                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
                 holder[0] = H
                 continue
             if code == cloop.PAUSED:  # report progress, then go on
-                SI[7] = 0
+                state.status = cloop.OK
                 if progress is not None and _time.monotonic() - last_progress > 0.1:
-                    progress(float(SF[0]), tf)
+                    progress(float(state.t), tf)
                     last_progress = _time.monotonic()
                 continue
             if code != 0:
                 run.H = H
-                error = _failure(run, code, float(SF[3]), x, z, sig, plan.method, dirs,
+                error = _failure(run, code, float(state.t_fail), x, z, sig, plan.method, dirs,
                                  getattr(ext, "failure", None))
                 status = "failed"
             break
     except KeyboardInterrupt:
         status = "interrupted"
-        error = SimulationError("interrupted", float(SF[0]))
+        error = SimulationError("interrupted", float(state.t))
     except SimulationError as exc:        # (the external solver's f, blamed by the run)
         status, error = "failed", exc
     except Exception as exc:
@@ -271,8 +278,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         status, error = "failed", _block_failure(plan, exc)
     finally:
         quiet.__exit__(None, None, None)
-    st = Stats(**{k: int(v) for k, v in zip(_STATS, stats)})
-    n = int(SI[3])
+    st = Stats(**{k: int(getattr(state, k)) for k in cloop.COUNTERS})
+    n = int(state.n_rec)
     t = rec_t[:n].copy()
     data = rec_v[:n]
     out, col = {}, 0
@@ -285,7 +292,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     if progress is not None and status == "ok":
         progress(tf, tf)
     return Result(t=t, signals=out, stats=st, status=status, error=error,
-                  t_end=float(SF[0]) if status != "ok" else tf,
+                  t_end=float(state.t) if status != "ok" else tf,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
                           "engine": "interpreted" if python else "compiled"},
                   context=dict(m.context))
@@ -345,10 +352,10 @@ class _External:
     (engine/run/solvers.py's Integrator), for the plain-Python run: the loop says when to
     restart, extend, step and read the dense output; f is the diagram's generated ``_rhs``."""
 
-    def __init__(self, plan, model, z, sig, P, holder, stats, h_fixed):
+    def __init__(self, plan, model, z, sig, P, holder, state, h_fixed):
         s = model.solver
         self.failure = None         # the solver's message when a step failed
-        self._stats = stats
+        self._state = state
         self._z, self._sig, self._P, self._holder = z, sig, P, holder
         self._dx = np.zeros(model.n_x)
         self.integ = Integrator(plan.method, self._f, model.n_x, s["rtol"], s["atol"],
@@ -359,7 +366,7 @@ class _External:
         self._ops = (lp.EXT_RESTART, lp.EXT_EXTEND, lp.EXT_STEP)
 
     def _f(self, t, y):
-        self._stats[1] += 1
+        self._state.rhs_evaluations += 1
         self._rhs(t, np.asarray(y, dtype=float), self._z, self._sig, self._P, self._holder[0],
                   self._dx)
         return self._dx.copy()
@@ -389,10 +396,10 @@ class _External:
         return 0.0
 
 
-def _external(plan, model, z, sig, P, holder, stats, h_fixed):
+def _external(plan, model, z, sig, P, holder, state, h_fixed):
     if plan.C[0][1] != 3 or model.n_x == 0:
         return pymode.loop().none_ext
-    ext = _External(plan, model, z, sig, P, holder, stats, h_fixed)
+    ext = _External(plan, model, z, sig, P, holder, state, h_fixed)
     ext._rhs = load_python(plan)._rhs
     return ext
 

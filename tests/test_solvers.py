@@ -8,11 +8,11 @@ import pytest
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
 import blocksim
-from blocksim.engine.run.solvers import METHODS, RK4, RK8, Integrator
+from blocksim.engine.compile.model import SOLVER_METHODS
+from blocksim.engine.run.solvers import METHODS, Integrator
 
 ADAPTIVE = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
-SCIPY_CLASS = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF,
-               "RK4": RK4, "RK8": RK8}
+SCIPY_CLASS = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF}
 
 
 def load(text):
@@ -21,6 +21,8 @@ def load(text):
 
 def test_every_method_is_tested():
     assert set(METHODS) == set(SCIPY_CLASS)
+    # a diagram's methods: scipy's behind the seam, and the loop's own
+    assert set(SOLVER_METHODS) == set(METHODS) | {"RK4", "RK8"}
 
 
 # ---- accuracy in a diagram -------------------------------------------------------------
@@ -91,14 +93,14 @@ RAMP = load("""
     """)
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("method", SOLVER_METHODS)
 def test_integrator_of_a_constant_is_exact(method):
     r = blocksim.run(RAMP, solver={"method": method, "step": 0.01})
     assert r.t[-1] == 7.0
     assert np.abs(r["y"] - (1 + 2.5 * r.t)).max() <= 1e-12 * 18.5
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("method", SOLVER_METHODS)
 def test_max_step_is_honoured(method):
     # default record mode: a sample after every accepted step, so the sample spacing is the
     # step size
@@ -149,8 +151,6 @@ def f_osc(t, y):
 
 
 def make(method, rtol=1e-8, atol=1e-10, **kw):
-    if method == "RK4":
-        kw.setdefault("step", 1e-2)
     return Integrator(method, f_osc, 2, rtol, atol, **kw)
 
 
@@ -224,7 +224,7 @@ def test_restart_starts_from_the_new_point(method):
     # exact: rotate y1 by 1 rad
     c, s = math.cos(1.0), math.sin(1.0)
     exact = np.array([c * y1[0] + s * y1[1], -s * y1[0] + c * y1[1]])
-    assert np.abs(a.y - exact).max() < (1e-9 if method == "RK4" else 1e-6)
+    assert np.abs(a.y - exact).max() < 1e-6
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -260,7 +260,7 @@ def test_extend_continues_without_restart(method):
         a.step()
     assert a.t == 2.0 and a.nsteps > n_before
     exact = np.array([np.cos(2.0), -np.sin(2.0)])
-    assert np.abs(a.y - exact).max() < (1e-9 if method == "RK4" else 1e-6)
+    assert np.abs(a.y - exact).max() < 1e-6
     if method in ADAPTIVE:
         # continuing: the step after extend() is not a cold start's first, tiny step
         c = make(method)
@@ -291,10 +291,3 @@ def test_integrator_rtol_is_used(method):
             a.step()
         errs.append(np.abs(a.y - [np.cos(5.0), -np.sin(5.0)]).max())
     assert errs[1] < errs[0] / 30
-
-
-def test_system_without_state_steps_to_the_bound():
-    a = Integrator("LSODA", None, 0, 1e-6, 1e-6, max_step=0.25)
-    a.restart(0.0, np.zeros(0), 1.0)
-    ts = [t for t, _ in steps(a, 4)]
-    assert ts == [0.25, 0.5, 0.75, 1.0]

@@ -8,10 +8,12 @@ works, and scipy's solvers are reachable. What belongs to one diagram comes in a
 the functions :mod:`engine.compiled.codegen` generates for it (``FN``: the output passes,
 the derivatives, the zero-crossing surfaces and mode choice, the event's calls and updates,
 and ``FN[8]``, the seam to an external solver), passed as numba first-class functions when
-compiled, and the structural numbers (``C``: sizes, the solver's tableau, the recording mode,
-the delay lines). Scalars of a run that survive a pause (the loop returns to its caller every
-so many events, for the progress bar and Ctrl-C) live in the arrays ``SF`` (floats) and
-``SI`` (ints), named by the slot constants below; the status codes are :class:`Status`.
+compiled. Everything else comes in by name (the records below): the diagram's structure
+(``Structure``: a record of sizes and modes, the delay lines, the solver's tableau), the
+run's arrays (``Arrays``, ``Recording``, ``Clocks``, ``Breaks``, ``Work``), its numbers
+(``Settings``) and its *state* (``STATE_DTYPE``: time, step size, flags and counters, one
+record that survives a pause; the loop returns to its caller every so many events, for the
+progress bar and Ctrl-C). The status codes are :class:`Status`.
 Every array belongs to the caller, the solver's work arrays too, and is used here without
 its reference count (``run_kernel``): the loop allocates nothing, and returns with status
 GROW when a history line or the recording needs more room.
@@ -22,10 +24,12 @@ method (LSODA, DOP853, Radau, BDF) is scipy's, reached through ``FN[8]``, the *e
 solver* seam (``EXT_*`` operations: restart, extend, step, dense output); only the plain
 Python run has one (engine/simulate.py), the compiled run refuses those methods beforehand.
 """
+import collections
 import enum
 import math
 import warnings
 
+import numba
 import numpy as np
 from numba import types
 from numba.core.errors import NumbaExperimentalFeatureWarning
@@ -65,14 +69,55 @@ SIG_EXT = types.float64(types.int64, _f8, _a1, _f8, _a1)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
                                         SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES,
                                         SIG_EXT)]
-C_TYPE = types.Tuple((_i1, _i2, _a2, _a1, _a1, _a1, _a2))
-#: the solver's work arrays, owned by the caller so that they survive a pause:
-#: (K, ynew, tmp, fb, Q, xa, xq, g, gq, sg, zb, node1, node2)
-W_TYPE = types.Tuple((_a2, _a1, _a1, _a1, _a2, _a1, _a1, _a1, _a1, _a1, _a1, _a2, _a2))
+# ---- the loop's arguments, by name ---------------------------------------------------------
+#: the structure of a diagram's run, one record (engine/compiled/codegen.py fills it)
+STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
+    "n_zc", "method", "n_stages", "n_sources", "n_lines", "n_cont_lines", "need_step_pass",
+    "grid_only", "rec_mode", "rec_on_source", "critical_mask")], align=True)
+#: what a run carries from one call of the loop to the next (a pause, a buffer grown): its
+#: progress, flags and counters, one record (field names of the counters are Stats's)
+STATE_DTYPE = np.dtype(
+    [(n, np.int64) for n in ("phase", "cold", "f_valid", "n_rec", "rec_count", "rec_k",
+                             "n_same", "status", "fresh_start", "resume", "overflow")]
+    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail")]
+    + [(n, np.int64) for n in ("steps", "rhs_evaluations", "output_passes", "events",
+                               "restarts", "continuations", "zero_crossings", "breakpoints",
+                               "root_find_evaluations")], align=True)
+COUNTERS = STATE_DTYPE.names[-9:]
+#: the diagram's generated functions (FN); the loop receives them one by one (numba passes
+#: first-class functions as arguments, not inside a tuple) and names them here
+Glue = collections.namedtuple("Glue", "pass_init pass_cont pass_cont_fresh rhs surf "
+                                      "select_crossed event_calls event_updates external")
+#: the structure: its record, the delay lines (piecewise constant, source, size, clocks'
+#: mask), the Runge-Kutta tableau (A, B, C, E, and P, RK45's dense output)
+Structure = collections.namedtuple("Structure", "cfg lines rk_a rk_b rk_c rk_e rk_p")
+#: the arrays of the run: parameters, states, signals, delay lines' last values,
+#: zero-crossing signs and directions
+Arrays = collections.namedtuple("Arrays", "P x z sig dl_last zc_sign dirs")
+#: the recording: times, values (one column per recorded signal entry), signal indices
+Recording = collections.namedtuple("Recording", "t values index")
+#: the clocks: tick counters, next tick times, periods, offsets
+Clocks = collections.namedtuple("Clocks", "count next period offset")
+#: the breakpoint queues of delay lines: times, heads, tails, each line's delay (NaN: none)
+Breaks = collections.namedtuple("Breaks", "queue head tail delay")
+#: the solver's work arrays, owned by the caller so that they survive a pause
+Work = collections.namedtuple("Work", "K ynew tmp fb Q xa xq g gq sg zb node1 node2")
+#: the numbers of a run
+Settings = collections.namedtuple("Settings", "t0 tf ttol h_fixed rtol atol max_step "
+                                              "first_step rec_every rec_decimate max_events")
+_rec = types.Array(numba.from_dtype(STRUCTURE_DTYPE), 1, "C")
+_state = types.Array(numba.from_dtype(STATE_DTYPE), 1, "C")
 RUN_SIG = types.void(
-    *_FT, C_TYPE, _a1, _a1, _a1, _a1, H_TYPE, _a1, _a2, _i1, _a1, _i1, _i1, _a1, _a1, _a1,
-    _a2, _i1, _i1, _a1, _a2, _a1, W_TYPE, _i1, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _f8, _i1,
-    _f8, types.int64, types.int64)
+    *_FT,
+    types.NamedTuple((_rec, _i2, _a2, _a1, _a1, _a1, _a2), Structure),
+    types.NamedTuple((_a1, _a1, _a1, _a1, _a2, _a1, _i1), Arrays),
+    H_TYPE,
+    types.NamedTuple((_a1, _a2, _i1), Recording),
+    types.NamedTuple((_i1, _a1, _a1, _a1), Clocks),
+    types.NamedTuple((_a2, _i1, _i1, _a1), Breaks),
+    types.NamedTuple((_a2, _a1, _a1, _a1, _a2, _a1, _a1, _a1, _a1, _a1, _a1, _a2, _a2), Work),
+    types.NamedTuple((_f8,) * 9 + (types.int64, types.int64), Settings),
+    _state)
 #: free entries a history line and the recording keep between two checks (a step appends
 #: at most one entry per line and records at most two samples outside the "every" grid,
 #: whose buffer is sized for the whole run; an event appends one and records two)
@@ -111,16 +156,7 @@ EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
 RK4, RK8, RK45, EXTERNAL = 0, 1, 2, 3
 
 
-# SI slots
-(_PHASE, _COLD, _FVALID, _NREC, _RCOUNT, _RK, _NSAME, _STATUS, _FIRSTSTEP, _RESUME,
- _OVERFLOW) = range(11)
-N_SI = 11
-# SF slots
-_T, _HABS, _TLASTC, _TFAIL = range(4)
-# stats slots
-(_S_STEPS, _S_RHS, _S_PASSES, _S_EVENTS, _S_RESTARTS, _S_CONT, _S_ZC, _S_BREAKS,
- _S_ROOT) = range(9)
-# status codes (SI[_STATUS]; Status names them for Python)
+# status codes (the state's ``status``; Status names them for Python)
 OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW, GROW = 0, 1, 2, 3, 4, 5, 6
 
 
@@ -173,7 +209,7 @@ def _hist_compact(H, l):
 
 
 @njit(cache=True, inline='always')
-def _room(H, n_lines, SI, rec_t, rec_on):
+def _room(H, n_lines, st, rec_t, rec_on):
     """Whether every history line and the recording have ROOM free entries, compacting a
     line whose live part is at most half its arrays; False: the caller grows them (the
     loop allocates nothing, so its arrays carry no reference counts)."""
@@ -184,14 +220,14 @@ def _room(H, n_lines, SI, rec_t, rec_on):
             if meta[l, 1] - meta[l, 0] > cap // 2:
                 return False
             _hist_compact(H, l)
-    if rec_on and rec_t.size - SI[_NREC] < ROOM:
+    if rec_on and rec_t.size - st.n_rec < ROOM:
         return False
     return True
 
 
 @njit(cache=True, inline='always')
-def _hist_slot(H, l, SI):
-    """The next free entry of line ``l``, or -1 (and SI[_OVERFLOW] set) when there is none:
+def _hist_slot(H, l, st):
+    """The next free entry of line ``l``, or -1 (and st.overflow set) when there is none:
     not reached, _room keeps ROOM free, but a write past the arrays would corrupt memory."""
     t0, t1, vals, meta, fmeta = H
     n = meta[l, 1]
@@ -200,19 +236,19 @@ def _hist_slot(H, l, SI):
     if meta[l, 0] > 0:
         _hist_compact(H, l)
         return meta[l, 1]
-    SI[_OVERFLOW] = 2
+    st.overflow = 2
     return -1
 
 
 @njit(cache=True, inline='always')
-def _hist_append_value(H, l, t, sig, src, size, SI):
+def _hist_append_value(H, l, t, sig, src, size, st):
     t0, t1, vals, meta, fmeta = H
     n = meta[l, 1]
     if n > 0 and t0[l, n - 1] == t:        # same instant: the later value wins
         for j in range(size):
             vals[l, n - 1, j] = sig[src + j]
         return
-    i = _hist_slot(H, l, SI)
+    i = _hist_slot(H, l, st)
     if i < 0:
         return
     for j in range(size):
@@ -222,8 +258,8 @@ def _hist_append_value(H, l, t, sig, src, size, SI):
 
 
 @njit(cache=True)
-def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size, SI):
-    i = _hist_slot(H, l, SI)
+def _hist_append_segment(H, l, a, b, v0, v1, v2, v3, size, st):
+    i = _hist_slot(H, l, st)
     if i < 0:
         return
     t0, t1, vals, meta, fmeta = H
@@ -257,18 +293,18 @@ def _hist_prune(H, l, now):
 
 # ---- recording -----------------------------------------------------------------------------
 @njit(cache=True, inline='always')
-def _take(t, sig, rec_idx, rec_t, rec_v, SI, dec):
-    SI[_RCOUNT] += 1
-    if dec != 1 and (SI[_RCOUNT] - 1) % dec:
+def _take(t, sig, rec_idx, rec_t, rec_v, st, dec):
+    st.rec_count += 1
+    if dec != 1 and (st.rec_count - 1) % dec:
         return
-    n = SI[_NREC]
+    n = st.n_rec
     if n >= rec_t.size:         # (not reached: _room keeps ROOM free; the caller checks)
-        SI[_OVERFLOW] = 1
+        st.overflow = 1
         return
     rec_t[n] = t
     for j in range(rec_idx.size):
         rec_v[n, j] = sig[rec_idx[j]]
-    SI[_NREC] = n + 1
+    st.n_rec = n + 1
 
 
 # ---- the solver step -----------------------------------------------------------------------
@@ -281,8 +317,8 @@ def _rms(v):
 
 
 @njit(cache=True)
-def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H, stats, tmp, f1):
-    _rhs = FN[3]
+def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H, st, tmp, f1):
+    _rhs = FN.rhs
     # scipy.integrate._ivp.common.select_initial_step, order 4 (RK45)
     if y0.size == 0:
         return np.inf
@@ -300,7 +336,7 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     for i in range(y0.size):
         tmp[i] = y0[i] + h0 * f0[i]
     _rhs(t0 + h0, tmp, z, sig, P, H, f1)
-    stats[_S_RHS] += 1
+    st.rhs_evaluations += 1
     d2 = _rms((f1 - f0) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -310,16 +346,15 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
 
 
 @njit(cache=True, inline='always')
-def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_step,
-          z, sig, P, H, stats):
-    _rhs = FN[3]
-    METHOD = C[0][1]
-    NSTAGES = C[0][2]
-    RK_A = C[2]
-    RK_B = C[3]
-    RK_C = C[4]
-    RK_E = C[5]
-    """One step from (t, y) towards t_bound. K[0] holds f(t, y) when SI[_FVALID]; on return
+def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step, z, sig, P, H):
+    _rhs = FN.rhs
+    METHOD = C.cfg[0].method
+    NSTAGES = C.cfg[0].n_stages
+    RK_A = C.rk_a
+    RK_B = C.rk_b
+    RK_C = C.rk_c
+    RK_E = C.rk_e
+    """One step from (t, y) towards t_bound. K[0] holds f(t, y) when st.f_valid; on return
     ynew holds the new state, K the stages (K[-1] = f(t_new, ynew) for RK45) and the
     returned t_new > t, or t_new = t for a failed step (step size underflow)."""
     n = y.size
@@ -329,12 +364,12 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
             return t + max_step
         return t_bound
     if METHOD == EXTERNAL:
-        t_new = FN[8](EXT_STEP, t, y, t_bound, ynew)
+        t_new = FN.external(EXT_STEP, t, y, t_bound, ynew)
         return t_new if t_new == t_new else t       # NaN: the solver failed
-    if SI[_FVALID] == 0:
+    if st.f_valid == 0:
         _rhs(t, y, z, sig, P, H, _row(K, 0))
-        stats[_S_RHS] += 1
-        SI[_FVALID] = 1
+        st.rhs_evaluations += 1
+        st.f_valid = 1
     if METHOD == 0 or METHOD == 1:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th order)
         h = h_fixed
         remaining = t_bound - t
@@ -354,7 +389,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
             for i in range(n):
                 tmp[i] = y[i] + h * K[2, i]
             _rhs(t_new, tmp, z, sig, P, H, _row(K, 3))
-            stats[_S_RHS] += 3
+            st.rhs_evaluations += 3
             for i in range(n):
                 ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
         else:
@@ -365,17 +400,17 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
                         acc += RK_A[s, j] * K[j, i]
                     tmp[i] = y[i] + h * acc
                 _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
-            stats[_S_RHS] += NSTAGES - 1
+            st.rhs_evaluations += NSTAGES - 1
             for i in range(n):
                 acc = 0.0
                 for j in range(NSTAGES):
                     acc += RK_B[j] * K[j, i]
                 ynew[i] = y[i] + h * acc
-        SI[_FVALID] = 0       # f(t_new) is computed when something needs it
+        st.f_valid = 0       # f(t_new) is computed when something needs it
         return t_new
     # RK45: scipy's RungeKutta._step_impl with the Dormand-Prince pair
     min_step = 10 * abs(np.nextafter(t, np.inf) - t)
-    h_abs = SF[_HABS]
+    h_abs = st.h_abs
     if h_abs > max_step:
         h_abs = max_step
     elif h_abs < min_step:
@@ -402,7 +437,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
                 acc += K[j, i] * RK_B[j]
             ynew[i] = y[i] + h * acc
         _rhs(t + h, ynew, z, sig, P, H, _row(K, NSTAGES))
-        stats[_S_RHS] += NSTAGES
+        st.rhs_evaluations += NSTAGES
         err = 0.0
         for i in range(n):
             acc = 0.0
@@ -423,13 +458,13 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, SI, SF, h_fixed, rtol, atol, max_s
             break
         h_abs *= max(0.2, 0.9 * err ** (-1 / 5))
         rejected = True
-    SF[_HABS] = h_abs
+    st.h_abs = h_abs
     return t_new
 
 
 @njit(cache=True)
 def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
-    METHOD = C[0][1]
+    METHOD = C.cfg[0].method
     """The last step's dense output at tq: cubic Hermite (fixed step; fb = f(b)) or
     scipy's RK45 quartic interpolant (Q = K.T @ P, filled by _prepare_dense)."""
     n = ya.size
@@ -437,7 +472,7 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
     if n == 0:
         return
     if METHOD == EXTERNAL:
-        FN[8](EXT_DENSE, tq, ya, b, out)
+        FN.external(EXT_DENSE, tq, ya, b, out)
         return
     if METHOD == 2:
         x = (tq - a) / h
@@ -464,11 +499,11 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
 
 
 @njit(cache=True)
-def _prepare_dense(FN, C, b, yb, K, fb, Q, SI, z, sig, P, H, stats):
-    _rhs = FN[3]
-    METHOD = C[0][1]
-    NSTAGES = C[0][2]
-    RK_P = C[6]
+def _prepare_dense(FN, C, b, yb, K, fb, Q, st, z, sig, P, H):
+    _rhs = FN.rhs
+    METHOD = C.cfg[0].method
+    NSTAGES = C.cfg[0].n_stages
+    RK_P = C.rk_p
     """Make the last step's dense output available (f at its end, or RK45's Q)."""
     if yb.size == 0 or METHOD == EXTERNAL:
         return
@@ -480,10 +515,10 @@ def _prepare_dense(FN, C, b, yb, K, fb, Q, SI, z, sig, P, H, stats):
                     acc += K[s, i] * RK_P[s, j]
                 Q[i, j] = acc
         return
-    if SI[_FVALID] == 0:
+    if st.f_valid == 0:
         _rhs(b, yb, z, sig, P, H, fb)
-        stats[_S_RHS] += 1
-        SI[_FVALID] = 2      # fb is f(b): the next step takes it as its first stage
+        st.rhs_evaluations += 1
+        st.f_valid = 2      # fb is f(b): the next step takes it as its first stage
 
 
 @njit(cache=True, inline='always')
@@ -515,7 +550,7 @@ def _push_break(l, t, bq, bqh, bqt, lb_delay):
 
 @njit(cache=True, inline='always')
 def _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol):
-    N_SRC = C[0][3]
+    N_SRC = C.cfg[0].n_sources
     tmin = np.inf
     for s in range(N_SRC):
         if cnext[s] < tmin:
@@ -534,30 +569,30 @@ def _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol):
 
 
 @njit(cache=True, inline='always')
-def _is_grid_point(t, SI, rec_every, t0, ttol, consume):
-    tg = t0 + SI[_RK] * rec_every
+def _is_grid_point(t, st, rec_every, t0, ttol, consume):
+    tg = t0 + st.rec_k * rec_every
     if abs(tg - t) <= ttol:
         if consume:
-            SI[_RK] += 1
+            st.rec_k += 1
         return True
     return False
 
 
 @njit(cache=True, inline='always')
-def _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol):
-    REC_MODE = C[0][8]
+def _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol):
+    REC_MODE = C.cfg[0].rec_mode
     if rec_idx.size == 0:
         return
     if REC_MODE == 0:
-        _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
-    elif REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, True):
-        _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+        _take(t, sig, rec_idx, rec_t, rec_v, st, rec_dec)
+    elif REC_MODE == 1 and _is_grid_point(t, st, rec_every, t0, ttol, True):
+        _take(t0 + (st.rec_k - 1) * rec_every, sig, rec_idx, rec_t, rec_v, st, rec_dec)
 
 
 @njit(cache=True, inline='always')
 def _after_point(FN, C, t, x, sig, H, dl_last):
-    LINES = C[1]
-    N_LINES = C[0][4]
+    LINES = C.lines
+    N_LINES = C.cfg[0].n_lines
     for l in range(N_LINES):
         if not LINES[l, 0]:
             for j in range(LINES[l, 2]):
@@ -567,25 +602,25 @@ def _after_point(FN, C, t, x, sig, H, dl_last):
 
 
 @njit(cache=True)
-def _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats):
-    _pass_cont_fresh = FN[2]
-    _surf = FN[4]
-    N_ZC = C[0][0]
+def _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st):
+    _pass_cont_fresh = FN.pass_cont_fresh
+    _surf = FN.surf
+    N_ZC = C.cfg[0].n_zc
     if N_ZC == 0:
         return
     _pass_cont_fresh(t, x, z, sig, P, H)
-    stats[_S_PASSES] += 1
+    st.output_passes += 1
     _surf(t, x, z, sig, P, H, g)
     for i in range(N_ZC):
         zc_sign[i] = _sgn(g[i])
 
 
 @njit(cache=True)
-def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, stats):
-    _pass_cont = FN[1]
-    _select_crossed = FN[5]
+def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, st):
+    _pass_cont = FN.pass_cont
+    _select_crossed = FN.select_crossed
     _pass_cont(t, x, z, sig, P, H)
-    stats[_S_PASSES] += 1
+    st.output_passes += 1
     for i in range(z.size):
         zb[i] = z[i]
     _select_crossed(t, x, z, sig, P, H, dirs)
@@ -595,27 +630,27 @@ def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, stats):
             changed = True
     if changed:
         _pass_cont(t, x, z, sig, P, H)
-        stats[_S_PASSES] += 1
+        st.output_passes += 1
     return changed
 
 
 @njit(cache=True)
-def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, stats, gq):
-    _pass_cont = FN[1]
-    _surf = FN[4]
-    stats[_S_ROOT] += 1
+def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq):
+    _pass_cont = FN.pass_cont
+    _surf = FN.surf
+    st.root_find_evaluations += 1
     _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q)
     _pass_cont(tq, xq, z, sig, P, H)
-    stats[_S_PASSES] += 1
+    st.output_passes += 1
     _surf(tq, xq, z, sig, P, H, gq)
 
 
 @njit(cache=True)
 def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z, sig, P, H,
-            stats, gq):
-    _pass_cont = FN[1]
-    _surf = FN[4]
-    N_ZC = C[0][0]
+            st, gq):
+    _pass_cont = FN.pass_cont
+    _surf = FN.surf
+    N_ZC = C.cfg[0].n_zc
     """Earliest crossing in (a, b_loc]: Illinois on the dense output (Run._locate). Fills
     dirs; returns t_c just past the root."""
     t_c = b_loc
@@ -625,12 +660,12 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             continue
         lo, hi = a, t_c
         if hi < b_loc:
-            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
             if _sgn(gq[i]) == s_lo:
                 continue
-        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
         f_lo = gq[i]
-        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
         f_hi = gq[i]
         if _sgn(f_lo) != s_lo:
             t_c = lo
@@ -643,7 +678,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             tm = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
             if not (lo < tm < hi):
                 tm = 0.5 * (lo + hi)
-            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, stats, gq)
+            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
             fm = gq[i]
             if _sgn(fm) == s_lo:
                 lo, f_lo = tm, fm
@@ -658,7 +693,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
         t_c = hi
     _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q)
     _pass_cont(t_c, xq, z, sig, P, H)
-    stats[_S_PASSES] += 1
+    st.output_passes += 1
     _surf(t_c, xq, z, sig, P, H, gq)
     for i in range(N_ZC):
         dirs[i] = 0
@@ -668,14 +703,13 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
 
 
 @njit(cache=True)
-def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last,
-              node1, node2, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0, ttol, tmp,
-              stats):
-    LINES = C[1]
-    _pass_cont = FN[1]
-    N_LINES = C[0][4]
-    N_CONT_LINES = C[0][5]
-    REC_MODE = C[0][8]
+def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last, node1,
+              node2, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol, tmp):
+    LINES = C.lines
+    _pass_cont = FN.pass_cont
+    N_LINES = C.cfg[0].n_lines
+    N_CONT_LINES = C.cfg[0].n_cont_lines
+    REC_MODE = C.cfg[0].rec_mode
     """Work on an accepted step [a, b] (b <= b_step, the solver's step end)."""
     interior = False
     if N_CONT_LINES and b > a:
@@ -684,7 +718,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             tm = a + (1 / 3 if which == 0 else 2 / 3) * h
             _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q)
             _pass_cont(tm, tmp, z, sig, P, H)
-            stats[_S_PASSES] += 1
+            st.output_passes += 1
             for l in range(N_LINES):
                 if not LINES[l, 0]:
                     for j in range(LINES[l, 2]):
@@ -695,8 +729,8 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         interior = True
     if rec_idx.size and REC_MODE == 1:
         # Recorder.grid_between(a, b, include_end=False): consecutive grid indices
-        k = SI[_RK]
-        nrec = SI[_NREC]
+        k = st.rec_k
+        nrec = st.n_rec
         while True:
             tg = t0 + k * rec_every
             if tg < a - ttol:
@@ -709,13 +743,13 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         k_first = k
         while t0 + k * rec_every < b - ttol:
             k += 1
-        SI[_RK] = k
+        st.rec_k = k
         for kk in range(k_first, k):
             tg = min(max(t0 + kk * rec_every, a), b)
             _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q)
             _pass_cont(tg, tmp, z, sig, P, H)
-            stats[_S_PASSES] += 1
-            _take(tg, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+            st.output_passes += 1
+            _take(tg, sig, rec_idx, rec_t, rec_v, st, rec_dec)
             interior = True
     if b != b_step:
         _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q)
@@ -724,41 +758,41 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             tmp[i] = yb[i]
     if interior:
         _pass_cont(b, tmp, z, sig, P, H)
-        stats[_S_PASSES] += 1
+        st.output_passes += 1
     if N_CONT_LINES and b > a:
         for l in range(N_LINES):
             if not LINES[l, 0]:
                 sz = LINES[l, 2]
                 src = LINES[l, 1]
                 _hist_append_segment(H, l, a, b, dl_last[l], node1[l], node2[l],
-                                         sig[src:src + sz], sz, SI)
+                                         sig[src:src + sz], sz, st)
                 for j in range(sz):
                     dl_last[l, j] = sig[src + j]
     if rec_idx.size and not end_is_event:
         if REC_MODE == 0:
-            _take(b, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
-        elif REC_MODE == 1 and _is_grid_point(b, SI, rec_every, t0, ttol, True):
-            _take(t0 + (SI[_RK] - 1) * rec_every, sig, rec_idx, rec_t, rec_v,
-                                 SI, rec_dec)
+            _take(b, sig, rec_idx, rec_t, rec_v, st, rec_dec)
+        elif REC_MODE == 1 and _is_grid_point(b, st, rec_every, t0, ttol, True):
+            _take(t0 + (st.rec_k - 1) * rec_every, sig, rec_idx, rec_t, rec_v,
+                                 st, rec_dec)
     for l in range(N_LINES):
         _hist_prune(H, l, b)
     return
 
 
 @njit(cache=True, inline='always')
-def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext, per, off, bq, bqh,
-           bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec):
-    LINES = C[1]
-    _pass_cont = FN[1]
-    _event_calls = FN[6]
-    _event_updates = FN[7]
-    N_ZC = C[0][0]
-    N_SRC = C[0][3]
-    N_LINES = C[0][4]
-    REC_MODE = C[0][8]
-    REC_ON_SRC = C[0][9]
-    CRITICAL_MASK = C[0][10]
-    stats[_S_EVENTS] += 1
+def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh, bqt,
+           lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec):
+    LINES = C.lines
+    _pass_cont = FN.pass_cont
+    _event_calls = FN.event_calls
+    _event_updates = FN.event_updates
+    N_ZC = C.cfg[0].n_zc
+    N_SRC = C.cfg[0].n_sources
+    N_LINES = C.cfg[0].n_lines
+    REC_MODE = C.cfg[0].rec_mode
+    REC_ON_SRC = C.cfg[0].rec_on_source
+    CRITICAL_MASK = C.cfg[0].critical_mask
+    st.events += 1
     for s in range(N_SRC):
         if M & (1 << s):
             ck[s] += 1
@@ -768,25 +802,25 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
                 cnext[s] = np.inf
     rec_active = rec_idx.size > 0
     take_on = rec_active and REC_MODE == 2 and (M & (1 << REC_ON_SRC)) != 0
-    keeps = rec_dec == 1 or SI[_RCOUNT] % rec_dec == 0
+    keeps = rec_dec == 1 or st.rec_count % rec_dec == 0
     recording = rec_active and keeps and (
         take_on or REC_MODE == 0 or
-        (REC_MODE == 1 and _is_grid_point(t, SI, rec_every, t0, ttol, False)))
+        (REC_MODE == 1 and _is_grid_point(t, st, rec_every, t0, ttol, False)))
     _event_calls(M, recording, t, x, z, sig, P, H)
-    stats[_S_PASSES] += 1
+    st.output_passes += 1
     if take_on:
-        _take(t, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
+        _take(t, sig, rec_idx, rec_t, rec_v, st, rec_dec)
     has_upd = _event_updates(M, t, x, z, sig, P, H)
     crit = (M & CRITICAL_MASK) != 0
     if crit and (has_upd or N_ZC):
-        _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats)
+        _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st)
         _pass_cont(t, x, z, sig, P, H)
-        stats[_S_PASSES] += 1
+        st.output_passes += 1
     for l in range(N_LINES):
         if LINES[l, 0] and (M & LINES[l, 3]) != 0:
-            _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], SI)
+            _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], st)
             if not _push_break(l, t, bq, bqh, bqt, lb_delay):
-                SI[_STATUS] = BREAK_OVERFLOW
+                st.status = BREAK_OVERFLOW
                 return
     while True:
         l = _earliest_break(bq, bqh, bqt)
@@ -795,64 +829,71 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck, cnext,
         bqh[l] += 1
         crit = True
     if not _after_point(FN, C, t, x, sig, H, dl_last):
-        SI[_STATUS] = NONFINITE
-        SF[_TFAIL] = t
+        st.status = NONFINITE
+        st.t_fail = t
         return
-    _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec, rec_every, t0,
+    _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0,
                                  ttol)
-    SI[_COLD] = 1 if crit else 0
+    st.cold = 1 if crit else 0
     return
 
 
 # ---- the run -------------------------------------------------------------------------------
 @njit(RUN_SIG, cache=True)
-def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, rec_v, SI, SF,
-               stats, ck, cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign, W, dirs,
-               t0, tf, ttol, h_fixed, rtol, atol, max_step, first_step,
-               rec_idx, rec_every, rec_dec, max_events):
+def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, breaks, work,
+               settings, S):
     """Run from the state in the arguments until the end, a failure, ``max_events`` events
-    or a buffer that must grow; ``SI[_STATUS]`` says which (OK, PAUSED, GROW or a failure
-    code). Every array belongs to the caller and is used here through a view without a
-    reference count (kernels.strip): numba's reference counting is an atomic operation on
-    each array a call or a tuple passes, about 400 per controller cycle on the paper's
-    diagram, which cost more than the diagram's own arithmetic."""
-    C = (_strip(C[0]), _strip(C[1]), _strip(C[2]), _strip(C[3]), _strip(C[4]),
-         _strip(C[5]), _strip(C[6]))
+    or a buffer that must grow; the state's ``status`` says which (OK, PAUSED, GROW or a
+    failure code). The arguments: the glue functions (f0..f8, see Glue), then the records
+    above. Every array belongs to the caller and is used here through a view without a
+    reference count (views.strip): numba's reference counting is an atomic operation on each
+    array a call or a tuple passes, about 400 per controller cycle on the paper's diagram,
+    which cost more than the diagram's own arithmetic."""
+    C = Structure(_strip(C.cfg), _strip(C.lines), _strip(C.rk_a), _strip(C.rk_b),
+                  _strip(C.rk_c), _strip(C.rk_e), _strip(C.rk_p))
     H = (_strip(H[0]), _strip(H[1]), _strip(H[2]), _strip(H[3]), _strip(H[4]))
-    P, x, z, sig = _strip(P), _strip(x), _strip(z), _strip(sig)
-    rec_t, rec_v, SI, SF, stats = _strip(rec_t), _strip(rec_v), _strip(SI), _strip(SF), \
-        _strip(stats)
-    ck, cnext, per, off = _strip(ck), _strip(cnext), _strip(per), _strip(off)
-    bq, bqh, bqt, lb_delay = _strip(bq), _strip(bqh), _strip(bqt), _strip(lb_delay)
-    dl_last, zc_sign, dirs, rec_idx = _strip(dl_last), _strip(zc_sign), _strip(dirs), \
-        _strip(rec_idx)
-    K, ynew, tmp, fb = _strip(W[0]), _strip(W[1]), _strip(W[2]), _strip(W[3])
-    Q, xa, xq, g = _strip(W[4]), _strip(W[5]), _strip(W[6]), _strip(W[7])
-    gq, sg, zb = _strip(W[8]), _strip(W[9]), _strip(W[10])
-    node1, node2 = _strip(W[11]), _strip(W[12])
-    LINES = C[1]
-    FN = (f0, f1, f2, f3, f4, f5, f6, f7, f8)
-    _pass_init = FN[0]
-    _pass_cont = FN[1]
-    _rhs = FN[3]
-    _surf = FN[4]
-    N_ZC = C[0][0]
-    METHOD = C[0][1]
-    NSTAGES = C[0][2]
-    N_LINES = C[0][4]
-    N_CONT_LINES = C[0][5]
-    NEED_STEP_PASS = C[0][6]
-    GRID_ONLY = C[0][7]
-    REC_MODE = C[0][8]
+    P, x, z, sig = _strip(arrays.P), _strip(arrays.x), _strip(arrays.z), _strip(arrays.sig)
+    dl_last, zc_sign = _strip(arrays.dl_last), _strip(arrays.zc_sign)
+    dirs = _strip(arrays.dirs)
+    rec_t, rec_v, rec_idx = _strip(rec.t), _strip(rec.values), _strip(rec.index)
+    ck, cnext = _strip(clocks.count), _strip(clocks.next)
+    per, off = _strip(clocks.period), _strip(clocks.offset)
+    bq, bqh = _strip(breaks.queue), _strip(breaks.head)
+    bqt, lb_delay = _strip(breaks.tail), _strip(breaks.delay)
+    K, ynew, tmp, fb = _strip(work.K), _strip(work.ynew), _strip(work.tmp), _strip(work.fb)
+    Q, xa, xq, g = _strip(work.Q), _strip(work.xa), _strip(work.xq), _strip(work.g)
+    gq, sg, zb = _strip(work.gq), _strip(work.sg), _strip(work.zb)
+    node1, node2 = _strip(work.node1), _strip(work.node2)
+    t0, tf, ttol = settings.t0, settings.tf, settings.ttol
+    h_fixed, rtol, atol = settings.h_fixed, settings.rtol, settings.atol
+    max_step, first_step = settings.max_step, settings.first_step
+    rec_every, rec_dec, max_events = (settings.rec_every, settings.rec_decimate,
+                                      settings.max_events)
+    S = _strip(S)
+    st = S[0]
+    LINES = C.lines
+    FN = Glue(f0, f1, f2, f3, f4, f5, f6, f7, f8)
+    _pass_init = FN.pass_init
+    _pass_cont = FN.pass_cont
+    _rhs = FN.rhs
+    _surf = FN.surf
+    N_ZC = C.cfg[0].n_zc
+    METHOD = C.cfg[0].method
+    NSTAGES = C.cfg[0].n_stages
+    N_LINES = C.cfg[0].n_lines
+    N_CONT_LINES = C.cfg[0].n_cont_lines
+    NEED_STEP_PASS = C.cfg[0].need_step_pass
+    GRID_ONLY = C.cfg[0].grid_only
+    REC_MODE = C.cfg[0].rec_mode
     n = x.size
     rec_on = rec_idx.size > 0
     events_done = 0
-    t = SF[_T]
+    t = st.t
 
-    if SI[_PHASE] == 0:
+    if st.phase == 0:
         # -- the start (Run._run before its loop) --
         _pass_init(t, x, z, sig, P, H)
-        stats[_S_PASSES] += 1
+        st.output_passes += 1
         if N_ZC:
             _surf(t, x, z, sig, P, H, g)
             for i in range(N_ZC):
@@ -860,89 +901,89 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         start_ev = M != 0 and t_ev <= t + ttol and t_ev < tf - ttol
         if start_ev:
-            _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
-                                     cnext, per, off, bq, bqh, bqt, lb_delay, dl_last,
-                                     zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
-            if SI[_STATUS] == BREAK_OVERFLOW:
+            _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
+                   bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
+            if st.status == BREAK_OVERFLOW:
                 return
         for l in range(N_LINES):
             if LINES[l, 0]:
-                _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], SI)
+                _hist_append_value(H, l, t, sig, LINES[l, 1], LINES[l, 2], st)
                 if not _push_break(l, t, bq, bqh, bqt, lb_delay):
-                    SI[_STATUS] = BREAK_OVERFLOW
+                    st.status = BREAK_OVERFLOW
                     return
         if not _after_point(FN, C, t, x, sig, H, dl_last):
-            SI[_STATUS] = NONFINITE
-            SF[_TFAIL] = t
+            st.status = NONFINITE
+            st.t_fail = t
             return
         if not start_ev:
-            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec,
                                          rec_every, t0, ttol)
-        SI[_COLD] = 1
-        SI[_PHASE] = 1
-        SI[_FIRSTSTEP] = 1
+        st.cold = 1
+        st.phase = 1
+        st.fresh_start = 1
 
     while True:
-        if SI[_RESUME] == 0 and not _room(H, N_LINES, SI, rec_t, rec_on):
-            SF[_T] = t
-            SI[_STATUS] = GROW
+        if st.resume == 0 and not _room(H, N_LINES, st, rec_t, rec_on):
+            st.t = t
+            st.status = GROW
             return
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         executes = t_ev < tf - ttol
         t_target = t_ev if executes else tf
         if t_target > t:
             # -- _integrate_to --
-            if SI[_RESUME]:     # back from growing a buffer in the middle of the steps
-                SI[_RESUME] = 0
-            elif SI[_COLD]:
-                SI[_FVALID] = 0
+            if st.resume:     # back from growing a buffer in the middle of the steps
+                st.resume = 0
+            elif st.cold:
+                st.f_valid = 0
                 if METHOD == EXTERNAL and n:
-                    FN[8](EXT_RESTART, t, x, t_target, x)
+                    FN.external(EXT_RESTART, t, x, t_target, x)
                 if METHOD == 2 and n:
                     _rhs(t, x, z, sig, P, H, _row(K, 0))
-                    stats[_S_RHS] += 1
-                    SI[_FVALID] = 1
-                    if SI[_FIRSTSTEP]:
+                    st.rhs_evaluations += 1
+                    st.f_valid = 1
+                    if st.fresh_start:
                         if first_step > 0:
-                            SF[_HABS] = min(first_step, t_target - t)
+                            st.h_abs = min(first_step, t_target - t)
                         else:
-                            SF[_HABS] = _initial_step(FN, C, t, x, t_target, max_step, _row(K, 0), rtol,
-                                                      atol, z, sig, P, H, stats, tmp, fb)
-                if not SI[_FIRSTSTEP]:
-                    stats[_S_RESTARTS] += 1
-                SI[_FIRSTSTEP] = 0
+                            st.h_abs = _initial_step(FN, C, t, x, t_target, max_step,
+                                                     _row(K, 0), rtol, 
+                                                      atol, z, sig, P, H, st, tmp, fb)
+                if not st.fresh_start:
+                    st.restarts += 1
+                st.fresh_start = 0
             else:
-                stats[_S_CONT] += 1
+                st.continuations += 1
                 if METHOD == EXTERNAL and n:
-                    FN[8](EXT_EXTEND, t, x, t_target, x)
+                    FN.external(EXT_EXTEND, t, x, t_target, x)
             while t < t_target:
-                if not _room(H, N_LINES, SI, rec_t, rec_on):
-                    SF[_T] = t
-                    SI[_RESUME] = 1
-                    SI[_STATUS] = GROW
+                if not _room(H, N_LINES, st, rec_t, rec_on):
+                    st.t = t
+                    st.resume = 1
+                    st.status = GROW
                     return
                 a = t
-                b = _step(FN, C, t, x, t_target, K, ynew, tmp, SI, SF, h_fixed, rtol, atol,
-                          max_step, z, sig, P, H, stats)
+                b = _step(FN, C, t, x, t_target, K, ynew, tmp, st, h_fixed, rtol, atol,
+                          max_step, z, sig, P, H)
                 if not b > a:
-                    SI[_STATUS] = STEP_UNDERFLOW
-                    SF[_TFAIL] = a
-                    SF[_T] = a
+                    st.status = STEP_UNDERFLOW
+                    st.t_fail = a
+                    st.t = a
                     return
-                stats[_S_STEPS] += 1
+                st.steps += 1
                 for i in range(n):
                     xa[i] = x[i]
                 if not _finite(ynew, sig[:0]):
                     for i in range(n):
                         x[i] = ynew[i]
-                    SI[_STATUS] = NONFINITE
-                    SF[_TFAIL] = b
-                    SF[_T] = b
+                    st.status = NONFINITE
+                    st.t_fail = b
+                    st.t = b
                     return
                 end_is_event = b >= t_target and t_target < tf
                 dense_ready = False
                 if (GRID_ONLY and end_is_event
-                        and t0 + SI[_RK] * rec_every >= b - ttol):
+                        and t0 + st.rec_k * rec_every >= b - ttol):
                     # only a grid recorder, and its next point is this step's end, which is
                     # an event: the event records it (post-event values) and nothing needs
                     # the outputs or the dense output before (the interpreted engine passes
@@ -951,9 +992,9 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                     for l in range(N_LINES):
                         _hist_prune(H, l, b)
                 elif NEED_STEP_PASS and not (GRID_ONLY and
-                                             t0 + SI[_RK] * rec_every > b + ttol):
+                                             t0 + st.rec_k * rec_every > b + ttol):
                     _pass_cont(b, ynew, z, sig, P, H)
-                    stats[_S_PASSES] += 1
+                    st.output_passes += 1
                     if N_ZC:
                         _surf(b, ynew, z, sig, P, H, g)
                         any_left = False
@@ -962,36 +1003,36 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                             if zc_sign[i] == 0 and sg[i] != 0:
                                 any_left = True
                         if any_left:
-                            _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                            _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
                             dense_ready = True
                             if b > a:
                                 tq = a + 1e-3 * (b - a)
                                 _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q)
                                 _pass_cont(tq, xq, z, sig, P, H)
                                 _surf(tq, xq, z, sig, P, H, gq)
-                                stats[_S_PASSES] += 1
+                                st.output_passes += 1
                                 for i in range(N_ZC):
                                     if zc_sign[i] == 0 and _sgn(g[i]) != 0 and _sgn(gq[i]) != 0:
                                         sg[i] = _sgn(gq[i])
                                 _pass_cont(b, ynew, z, sig, P, H)
-                                stats[_S_PASSES] += 1
+                                st.output_passes += 1
                             for i in range(N_ZC):
                                 left = zc_sign[i] == 0 and _sgn(g[i]) != 0
                                 dirs[i] = int(sg[i]) if left else 0
                                 if left:
                                     zc_sign[i] = sg[i]
-                            if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, stats):
-                                SI[_FVALID] = 0
+                            if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, st):
+                                st.f_valid = 0
                                 if METHOD == EXTERNAL:
-                                    FN[8](EXT_RESTART, a, x, t_target, x)
+                                    FN.external(EXT_RESTART, a, x, t_target, x)
                                 if METHOD == 2:
                                     _rhs(a, x, z, sig, P, H, _row(K, 0))
-                                    stats[_S_RHS] += 1
-                                    SI[_FVALID] = 1
-                                stats[_S_RESTARTS] += 1
+                                    st.rhs_evaluations += 1
+                                    st.f_valid = 1
+                                st.restarts += 1
                                 continue
                             _pass_cont(b, ynew, z, sig, P, H)
-                            stats[_S_PASSES] += 1
+                            st.output_passes += 1
                         crossed = False
                         for i in range(N_ZC):
                             if zc_sign[i] != 0 and sg[i] != zc_sign[i]:
@@ -999,13 +1040,13 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                         b_loc = b
                         if not crossed and b > a:
                             if not dense_ready:
-                                _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                                _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
                                 dense_ready = True
                             tm = 0.5 * (a + b)
                             _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q)
                             _pass_cont(tm, xq, z, sig, P, H)
                             _surf(tm, xq, z, sig, P, H, gq)
-                            stats[_S_PASSES] += 1
+                            st.output_passes += 1
                             for i in range(N_ZC):
                                 if zc_sign[i] != 0 and _sgn(gq[i]) != zc_sign[i]:
                                     crossed = True
@@ -1015,29 +1056,25 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                                     g[i] = gq[i]
                             else:
                                 _pass_cont(b, ynew, z, sig, P, H)
-                                stats[_S_PASSES] += 1
+                                st.output_passes += 1
                         if crossed:
                             if not dense_ready:
-                                _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                                _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
                                 dense_ready = True
                             t_c = _locate(FN, C, a, b_loc, g, dirs, xq, xa, ynew, K, fb, Q, b,
-                                          zc_sign, z, sig, P, H, stats, gq)
-                            stats[_S_ZC] += 1
+                                          zc_sign, z, sig, P, H, st, gq)
+                            st.zero_crossings += 1
                             if t_c < b:
-                                _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q,
-                                                            False, z, sig, P, H, dl_last,
-                                                            node1, node2, rec_idx, rec_t,
-                                                            rec_v, SI, rec_dec, rec_every,
-                                                            t0, ttol, tmp, stats)
+                                _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q, False, z, sig,
+                                          P, H, dl_last, node1, node2, rec_idx, rec_t, rec_v,
+                                          st, rec_dec, rec_every, t0, ttol, tmp)
                             else:
-                                _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
-                                                            end_is_event, z, sig, P, H,
-                                                            dl_last, node1, node2, rec_idx,
-                                                            rec_t, rec_v, SI, rec_dec,
-                                                            rec_every, t0, ttol, tmp, stats)
+                                _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
+                                          sig, P, H, dl_last, node1, node2, rec_idx, rec_t,
+                                          rec_v, st, rec_dec, rec_every, t0, ttol, tmp)
                             # x_c: the state at t_c (the interpreted engine's dense(t_c))
                             _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q)
-                            _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, stats)
+                            _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, st)
                             _surf(t_c, xq, z, sig, P, H, g)
                             for i in range(N_ZC):
                                 zc_sign[i] = _sgn(g[i])
@@ -1045,43 +1082,42 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                                 x[i] = xq[i]
                             t = t_c
                             if not _after_point(FN, C, t, x, sig, H, dl_last):
-                                SI[_STATUS] = NONFINITE
-                                SF[_TFAIL] = t
-                                SF[_T] = t
+                                st.status = NONFINITE
+                                st.t_fail = t
+                                st.t = t
                                 return
-                            if t_c == SF[_TLASTC]:
-                                SI[_NSAME] += 1
+                            if t_c == st.t_last_crossing:
+                                st.n_same += 1
                             else:
-                                SI[_NSAME] = 0
-                            SF[_TLASTC] = t_c
-                            if SI[_NSAME] > 50:
-                                SI[_STATUS] = CHATTER
-                                SF[_TFAIL] = t
-                                SF[_T] = t
+                                st.n_same = 0
+                            st.t_last_crossing = t_c
+                            if st.n_same > 50:
+                                st.status = CHATTER
+                                st.t_fail = t
+                                st.t = t
                                 return
-                            SI[_FVALID] = 0
+                            st.f_valid = 0
                             if METHOD == EXTERNAL:
-                                FN[8](EXT_RESTART, t, x, t_target, x)
+                                FN.external(EXT_RESTART, t, x, t_target, x)
                             if METHOD == 2:
                                 _rhs(t, x, z, sig, P, H, _row(K, 0))
-                                stats[_S_RHS] += 1
-                                SI[_FVALID] = 1
-                            stats[_S_RESTARTS] += 1
+                                st.rhs_evaluations += 1
+                                st.f_valid = 1
+                            st.restarts += 1
                             continue
                     if N_CONT_LINES or REC_MODE == 1:
                         if not dense_ready:
-                            _prepare_dense(FN, C, b, ynew, K, fb, Q, SI, z, sig, P, H, stats)
+                            _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
                             dense_ready = True
-                    _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
-                                                sig, P, H, dl_last, node1, node2, rec_idx,
-                                                rec_t, rec_v, SI, rec_dec, rec_every, t0,
-                                                ttol, tmp, stats)
+                    _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z, sig, P, H,
+                              dl_last, node1, node2, rec_idx, rec_t, rec_v, st, rec_dec,
+                              rec_every, t0, ttol, tmp)
                     if not _finite(ynew, sig):
                         for i in range(n):
                             x[i] = ynew[i]
-                        SI[_STATUS] = NONFINITE
-                        SF[_TFAIL] = b
-                        SF[_T] = b
+                        st.status = NONFINITE
+                        st.t_fail = b
+                        st.t = b
                         return
                 for i in range(n):
                     x[i] = ynew[i]
@@ -1091,15 +1127,15 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                 if METHOD == 2:
                     for i in range(n):
                         K[0, i] = K[NSTAGES, i]
-                elif SI[_FVALID] == 2:
+                elif st.f_valid == 2:
                     for i in range(n):
                         K[0, i] = fb[i]
-                    SI[_FVALID] = 1
+                    st.f_valid = 1
             t = t_target
         if not executes:
             break
         t = t_ev
-        SF[_T] = t
+        st.t = t
         if M == 0:
             # -- _breakpoint --
             while True:
@@ -1107,32 +1143,31 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, P, x, z, sig, H, rec_t, re
                 if l < 0 or bq[l, bqh[l] % bq.shape[1]] > t + ttol:
                     break
                 bqh[l] += 1
-            stats[_S_BREAKS] += 1
-            _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, stats)
+            st.breakpoints += 1
+            _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st)
             _pass_cont(t, x, z, sig, P, H)
-            stats[_S_PASSES] += 1
+            st.output_passes += 1
             if not _after_point(FN, C, t, x, sig, H, dl_last):
-                SI[_STATUS] = NONFINITE
-                SF[_TFAIL] = t
+                st.status = NONFINITE
+                st.t_fail = t
                 return
-            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, SI, rec_dec,
+            _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec,
                                          rec_every, t0, ttol)
-            SI[_COLD] = 1
+            st.cold = 1
             continue
-        _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, SI, SF, stats, ck,
-                                 cnext, per, off, bq, bqh, bqt, lb_delay, dl_last, zc_sign,
-                                 g, ttol, t0, rec_idx, rec_every, rec_dec)
-        if SI[_STATUS] != OK:
+        _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
+               bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
+        if st.status != OK:
             return
         events_done += 1
         if events_done >= max_events:
-            SI[_STATUS] = PAUSED
+            st.status = PAUSED
             return
     t = tf
-    SF[_T] = tf
-    if rec_on and REC_MODE == 0 and (SI[_NREC] == 0 or rec_t[SI[_NREC] - 1] < tf):
+    st.t = tf
+    if rec_on and REC_MODE == 0 and (st.n_rec == 0 or rec_t[st.n_rec - 1] < tf):
         _pass_cont(tf, x, z, sig, P, H)
-        stats[_S_PASSES] += 1
-        _take(tf, sig, rec_idx, rec_t, rec_v, SI, rec_dec)
-    SI[_PHASE] = 2
+        st.output_passes += 1
+        _take(tf, sig, rec_idx, rec_t, rec_v, st, rec_dec)
+    st.phase = 2
     return
