@@ -4,11 +4,24 @@ from __future__ import annotations
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param, fit
-from blocksim.engine.block.helpers import bc
+from blocksim.engine.block.helpers import bc, helper
 from blocksim.engine.errors import ParameterError
 
 #: modes of a piecewise-linear block with two breakpoints (kept in ``z``, one per element)
 BELOW, LINEAR, ABOVE = -1.0, 0.0, 1.0
+
+
+@helper
+def piece(v, hi, lo, zc, z, i):
+    """The piece of element ``i`` (the saturation's and the dead zone's): its mode while zero
+    crossings hold it (``zc``), else where ``v`` lies (ABOVE for v >= hi, BELOW for v <= lo)."""
+    if zc:
+        return z[i]
+    if v >= hi:
+        return ABOVE
+    if v <= lo:
+        return BELOW
+    return LINEAR
 
 
 class _TwoBreakpoints(Block):
@@ -128,14 +141,7 @@ class Saturation(_TwoBreakpoints):
             vi = bc(v, i)
             hi = p.upper[i]
             lo = p.lower[i]
-            if p.zc:
-                m = z[i]
-            elif vi >= hi:
-                m = ABOVE
-            elif vi <= lo:
-                m = BELOW
-            else:
-                m = LINEAR
+            m = piece(vi, hi, lo, p.zc, z, i)
             if m == ABOVE:
                 out[i] = hi
             elif m == BELOW:
@@ -221,14 +227,7 @@ class DeadZone(_TwoBreakpoints):
             vi = bc(v, i)
             hi = p.upper[i]
             lo = p.lower[i]
-            if p.zc:
-                m = z[i]
-            elif vi >= hi:
-                m = ABOVE
-            elif vi <= lo:
-                m = BELOW
-            else:
-                m = LINEAR
+            m = piece(vi, hi, lo, p.zc, z, i)
             if m == ABOVE:
                 out[i] = vi - hi
             elif m == BELOW:

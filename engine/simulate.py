@@ -130,10 +130,10 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         plan = generate(model, final_time, python=python)
     if python:
         mod = load_python(plan)
-        cloop = pymode.loop()
+        loop = pymode.loop()
     else:
         mod = load_module(plan)
-        from blocksim.engine.run import loop as cloop
+        from blocksim.engine.run import loop as loop
     run = plan.run
     m = model
     s = m.solver
@@ -194,12 +194,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
     else:
         ncap = codegen.REC_CAP
-    # (the "every" grid and a clock's ticks fit from the start; cloop.ROOM is kept free)
-    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * cloop.ROOM)
+    # (the "every" grid and a clock's ticks fit from the start; loop.ROOM is kept free)
+    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * loop.ROOM)
     rec_t = np.zeros(ncap)
     rec_v = np.zeros((ncap, rec_idx.size))
     # the state carried across the loop's returns (its progress, flags, counters): a record
-    S = np.zeros(1, cloop.STATE_DTYPE)
+    S = np.zeros(1, loop.STATE_DTYPE)
     state = S.view(np.recarray)[0]          # (the same memory, read by name here)
     state.t = t0
     state.t_last_crossing = np.nan
@@ -211,24 +211,24 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     h_fixed = min(h_fixed, max_step)
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
-    # the solver's work arrays (cloop.W_TYPE), kept across pauses
+    # the solver's work arrays (loop.Work), kept across pauses
     n, nz = m.n_x, run.n_zc
     mx = max([dl.size for dl, _ in run.lines] or [1])
-    work = cloop.Work(np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+    work = loop.Work(np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
                       np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
                       np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
                       np.zeros((max(L, 1), mx)))
-    cfg = np.zeros(1, cloop.STRUCTURE_DTYPE)
-    for name, v in zip(cloop.STRUCTURE_DTYPE.names, plan.C[0]):
+    cfg = np.zeros(1, loop.STRUCTURE_DTYPE)
+    for name, v in zip(loop.STRUCTURE_DTYPE.names, plan.C[0]):
         cfg[name] = v
-    structure = cloop.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
+    structure = loop.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
     dirs = np.zeros(nz, dtype=np.int64)
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
-    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else cloop.none_ext
-    arrays = cloop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
-    clocks = cloop.Clocks(ck, cnext, per, off)
-    breaks = cloop.Breaks(bq, bqh, bqt, lb)
-    settings = cloop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
+    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else loop.none_ext
+    arrays = loop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
+    clocks = loop.Clocks(ck, cnext, per, off)
+    breaks = loop.Breaks(bq, bqh, bqt, lb)
+    settings = loop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
                               max_step, first_step, every, int(max(rec.decimate, 1)),
                               codegen.CHUNK_EVENTS)
     # (the plain-Python loop reads the state by name through the record view)
@@ -241,22 +241,22 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     quiet.__enter__()
     try:
         while True:
-            cloop.run_kernel(
+            loop.run_kernel(
                 mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
                 mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
-                arrays, H, cloop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
+                arrays, H, loop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
                 settings, S_loop)
             code = int(state.status)
             if state.overflow:     # (never seen; run_model reruns it interpreted)
                 raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
                                                      else "history") + " buffer overflowed")
-            if code == cloop.GROW:  # a history line or the recording is full: double it
-                state.status = cloop.OK
+            if code == loop.GROW:  # a history line or the recording is full: double it
+                state.status = loop.OK
                 H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
                 holder[0] = H
                 continue
-            if code == cloop.PAUSED:  # report progress, then go on
-                state.status = cloop.OK
+            if code == loop.PAUSED:  # report progress, then go on
+                state.status = loop.OK
                 if progress is not None and _time.monotonic() - last_progress > 0.1:
                     progress(float(state.t), tf)
                     last_progress = _time.monotonic()
@@ -278,7 +278,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         status, error = "failed", _block_failure(plan, exc)
     finally:
         quiet.__exit__(None, None, None)
-    st = Stats(**{k: int(getattr(state, k)) for k in cloop.COUNTERS})
+    st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
     n = int(state.n_rec)
     t = rec_t[:n].copy()
     data = rec_v[:n]
@@ -299,7 +299,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
 
 
 def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
-    """Double what is short of room (cloop._room): the history arrays, keeping their
+    """Double what is short of room (loop._room): the history arrays, keeping their
     entries, or the recording buffers, keeping the samples taken."""
     from blocksim.engine.run.loop import ROOM
     t0, t1, vals, meta, fmeta = H

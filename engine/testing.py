@@ -149,3 +149,26 @@ def call_select_modes(blk, p, x, z, *u, t=0.0, crossed=None, compiled=False):
     function(blk, "select_modes", compiled)(float(t), _state(x), z, inputs(blk, *u),
                                             numbers(blk), c, crossed is None)
     return z
+
+
+def history_arrays(hists):
+    """The loop's history arrays (engine/block/helpers.py) holding the entries of these
+    :class:`engine.run.history.History` objects: the ``H`` to pass to a delay block's
+    ``outputs`` with ``compiled=True`` (as Python, the History objects themselves do)."""
+    L = len(hists)
+    K = max([len(h.t0) for h in hists] + [1])
+    W = max((1 if h.pc else 4) * h.size for h in hists)
+    t0, t1 = np.zeros((L, K)), np.zeros((L, K))
+    vals = np.zeros((L, K, W))
+    meta = np.zeros((L, 5), dtype=np.int64)
+    fmeta = np.zeros((L, 2))
+    for i, h in enumerate(hists):
+        n = len(h.t0)
+        nodes = 1 if h.pc else 4
+        t0[i, :n] = h.t0
+        if not h.pc:
+            t1[i, :n] = h.t1
+        vals[i, :n, :nodes * h.size] = h.vals[:n].reshape(n, nodes * h.size)
+        meta[i] = (h.start, n, h._hint, h.size, 1 if h.pc else 0)
+        fmeta[i] = (np.inf if h.max_delay is None else h.max_delay, h.ttol)
+    return (t0, t1, vals, meta, fmeta)

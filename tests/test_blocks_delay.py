@@ -8,36 +8,15 @@ import blocksim
 from blocksim.blocks.delay import TimeDelay, VariableDelay
 from blocksim.engine.errors import DiagramError
 from blocksim.engine.run.history import History
-from blocksim.engine.testing import call_outputs, instantiate
+from blocksim.engine.testing import call_outputs, instantiate, history_arrays
 
 make = instantiate   # a block from parameter values, port sizes set (engine.testing)
 RUNS = pytest.mark.parametrize("compiled", [False, True], ids=["python", "compiled"])
 
 
-def to_H(hists):
-    """The compiled engine's history arrays (engine.block.helpers) of History objects."""
-    L = len(hists)
-    K = max([len(h.t0) for h in hists] + [1])
-    W = max((1 if h.pc else 4) * h.size for h in hists)
-    t0, t1 = np.zeros((L, K)), np.zeros((L, K))
-    vals = np.zeros((L, K, W))
-    meta = np.zeros((L, 5), dtype=np.int64)
-    fmeta = np.zeros((L, 2))
-    for i, h in enumerate(hists):
-        n = len(h.t0)
-        nodes = 1 if h.pc else 4
-        t0[i, :n] = h.t0
-        if not h.pc:
-            t1[i, :n] = h.t1
-        vals[i, :n, :nodes * h.size] = h.vals[:n].reshape(n, nodes * h.size)
-        meta[i] = (h.start, n, h._hint, h.size, 1 if h.pc else 0)
-        fmeta[i] = (np.inf if h.max_delay is None else h.max_delay, h.ttol)
-    return (t0, t1, vals, meta, fmeta)
-
-
 def y(blk, t, *u, hists, line=0, compiled=False):
     """The block's output at ``t`` reading history ``line`` of ``hists``."""
-    H = to_H(hists) if compiled else tuple(hists)
+    H = history_arrays(hists) if compiled else tuple(hists)
     return call_outputs(blk, None, *u, t=t, H=H, lines=(line,), compiled=compiled)[0]
 
 

@@ -184,6 +184,8 @@ def test_continuous_pruning():
 from blocksim.engine.block.helpers import _history_at_arrays, _history_span_arrays  # noqa: E402
 from numba import njit  # noqa: E402
 
+from blocksim.engine.testing import history_arrays  # noqa: E402
+
 TOL = dict(rtol=1e-12, atol=1e-14)
 history_at = njit(_history_at_arrays)
 history_span = njit(_history_span_arrays)
@@ -191,27 +193,6 @@ history_span = njit(_history_span_arrays)
 
 def rng(seed=0):
     return np.random.default_rng(seed)
-
-
-def to_H(hists):
-    """The engine's history layout (engine/kernels.py) of a list of History objects."""
-    L = len(hists)
-    K = max([len(h.t0) for h in hists] + [1])
-    W = max((1 if h.pc else 4) * h.size for h in hists)
-    t0, t1 = np.zeros((L, K)), np.zeros((L, K))
-    vals = np.zeros((L, K, W))
-    meta = np.zeros((L, 5), dtype=np.int64)
-    fmeta = np.zeros((L, 2))
-    for i, h in enumerate(hists):
-        n = len(h.t0)
-        nodes = 1 if h.pc else 4
-        t0[i, :n] = h.t0
-        if not h.pc:
-            t1[i, :n] = h.t1
-        vals[i, :n, :nodes * h.size] = h.vals[:n].reshape(n, nodes * h.size)
-        meta[i] = (h.start, n, h._hint, h.size, 1 if h.pc else 0)
-        fmeta[i] = (np.inf if h.max_delay is None else h.max_delay, h.ttol)
-    return (t0, t1, vals, meta, fmeta)
 
 
 def f_sig(t):
@@ -255,7 +236,7 @@ def query_times(h):
 
 def test_history_at_and_span_mirror_history():
     hists = make_histories()
-    H = to_H(hists)
+    H = history_arrays(hists)
     for line, h in enumerate(hists):
         first, last = history_span(H, line)
         if len(h):

@@ -64,8 +64,7 @@ engine fires output ``i`` at ``offset + k * period`` for integer ``k >= 0``.
 from __future__ import annotations
 
 import collections
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, ClassVar, Sequence
 
 import numpy as np

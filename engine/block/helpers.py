@@ -2,7 +2,8 @@
 
 Each is a plain Python function (what the interpreted engine calls) with a numba
 implementation registered for the compiled engine (``numba.extending.overload``, the way numba
-itself lets a library give one name two implementations):
+itself lets a library give one name two implementations; :func:`helper` does it for a
+function of your own that several blocks share):
 
 - ``bc(a, i)``: element ``i`` of ``a``, broadcasting a size-1 array;
 - ``history_at(H, line, t_query, out)``: the delayed signal of history ``line`` at
@@ -20,14 +21,26 @@ from numba.extending import overload
 
 
 # ---- the compiled engine's histories ------------------------------------------------------
+def helper(fn):
+    """Make ``fn`` a helper block code may call: the plain Python function in the Python run
+    (pdb steps into it), and compiled by numba where a compiled block function calls it (an
+    ``overload`` whose implementation is ``fn`` itself). Use it for code two blocks share::
+
+        @helper
+        def piece(v, hi, lo): ...
+    """
+    import inspect
+    names = ", ".join(inspect.signature(fn).parameters)
+    ns = {"_impl": fn}       # (numba wants the typing function's arguments by name)
+    exec(f"def _typing({names}):\n    return _impl\n", ns)
+    overload(fn)(ns["_typing"])
+    return fn
+
+
+@helper
 def bc(a, i):
     """Element ``i`` of ``a``, broadcasting a size-1 array (the interpreted ``fit``)."""
     return a[0] if a.size == 1 else a[i]
-
-
-@overload(bc)
-def _bc_numba(a, i):
-    return bc
 
 
 # Histories. ``H = (t0, t1, vals, meta, fmeta)``, one row per history line:

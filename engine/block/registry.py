@@ -26,7 +26,6 @@ import os
 import re
 import sys
 import traceback
-from importlib import metadata
 from types import ModuleType
 from typing import Iterable
 

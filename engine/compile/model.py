@@ -31,7 +31,6 @@ import numpy as np
 from blocksim.engine.block.api import Block, convert_param, make_params
 from blocksim.engine.diagram.reader import Diagram, LinkSpec, PortRef
 from blocksim.engine.errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
-from blocksim.engine.diagram.expr import compile_expression
 from blocksim.engine.block.registry import Registry
 from blocksim.engine.compile.palette import default_registry
 from blocksim.engine.compile.subsystems import FRef, Origin

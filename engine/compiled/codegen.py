@@ -1,20 +1,25 @@
-"""The compiled engine: a diagram becomes one numba module (``--engine compiled``).
+"""A diagram's glue: the functions the event loop (engine/run/loop.py) calls, as source.
 
-What is generated. From a compiled :class:`~engine.compile.Model` and the interpreted
-:class:`~engine.simulate.Run` built for it (which already holds every structural decision:
-call lists, the continuous cone of the derivatives, which clocks are critical, delay lines,
+What is generated. From a compiled :class:`~engine.compile.model.Model` and its
+:class:`~engine.run.schedule.Schedule` (which holds every structural decision: call lists,
+the continuous cone of the derivatives, which clocks are critical, delay lines,
 breakpoints), this module writes the source of a Python module:
 
-- imports of the blocks' kernels (:mod:`engine.kernels`), each wrapped by ``numba.njit``;
+- imports of the blocks' compute functions (the static methods of their classes; generated
+  source for expression blocks), each compiled by :func:`engine.compiled.jit.jitted`;
 - one function per call list: ``_pass_init`` (the start), ``_pass_cont`` (every continuous
   output), ``_pass_cont_fresh`` (the same, choosing modes afresh), ``_rhs`` (the derivatives'
   cone, then the derivatives), ``_surf`` and ``_select_crossed`` (zero crossings),
   ``_event_calls`` and ``_event_updates`` (what an event computes, for any set of simultaneous
   clocks given as a bit mask: each call is guarded by the mask of the clocks that need it,
-  which is exactly the interpreted engine's per-event plan, since a plan is a union over the
-  clocks that fire);
-- the structural constants (sizes, method, recording mode, masks);
-- the event loop, :mod:`engine.cloop`, pasted as text.
+  which is exactly the schedule's per-event plan, since a plan is a union over the clocks
+  that fire);
+- the structural constants (sizes, method, recording mode, masks).
+
+The same body is written twice with two headers: compiled (numba, the views of
+engine/compiled/views.py) and plain Python (engine/run/pymode.py), so both runs execute the
+same calls in the same order. Each call line ends with ``# b<index>``: the block it calls,
+for the Python run's error messages.
 
 Every call passes views of three flat arrays (signals, states, parameters); slice bounds are
 literals, so the generated text is the diagram's structure and nothing else. Parameter values,
@@ -33,20 +38,16 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
-import math
 import os
 import sys
-import time as _time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
-from blocksim.engine.compile.model import CONT, DISC, Model, continuous_upstream
+from blocksim.engine.compile.model import CONT, Model, continuous_upstream
 from blocksim.engine.block.records import _encode, glue_record, layout
-from blocksim.engine.errors import SimulationError
-from blocksim.engine.run.result import Result, Stats
 from blocksim.engine.run.schedule import Schedule
 
 #: the methods the loop has itself (engine/run/loop.py); any other runs through its
@@ -105,7 +106,7 @@ def _tableau(method: str):
         from scipy.integrate._ivp import dop853_coefficients as dc
         ns = dc.N_STAGES
         return dc.A[:ns, :ns], dc.B, dc.C[:ns], np.zeros(ns + 1), np.zeros((ns + 1, 4)), ns
-    # RK4 is written out in cloop._step; the arrays only give the shapes
+    # RK4 is written out in the loop's _step; the arrays only give the shapes
     return np.zeros((4, 4)), np.zeros(4), np.zeros(4), np.zeros(5), np.zeros((5, 4)), 4
 
 
@@ -116,13 +117,13 @@ def _arr(a) -> str:
     return f"np.array({np.asarray(a, float).tolist()!r}, dtype=np.float64)"
 
 
-#: the empty generated functions, compiled once in engine.cloop
+#: the empty generated functions, compiled once in engine.run.loop
 _NONE = {"SIG_SURF": "none_surf", "SIG_SELECT": "none_select",
          "SIG_EVENT_UPDATES": "none_updates"}
 
 
 def _sl(name: str, s: slice) -> str:
-    """A view of a float64 array: engine.kernels.view, without reference counting."""
+    """A view of a float64 array: engine.compiled.views.view, without reference counting."""
     return f"_V({name}, {s.start}, {s.stop})"
 
 
@@ -257,7 +258,7 @@ class _Gen:
         name, params = header.split("(", 1)
         none = _NONE.get(sig)
         if none is not None and len(body) <= (1 if ret else 0):
-            self.lines += [f"{name} = {none}", "", ""]  # compiled once, in engine.cloop
+            self.lines += [f"{name} = {none}", "", ""]  # compiled once, in engine.run.loop
             return
         flag = ret is not None
         if flag:

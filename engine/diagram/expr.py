@@ -371,7 +371,7 @@ def evaluate(text: str, env: Env | None = None) -> Any:
     return compile_expression(text, set(env)).evaluate(env)
 
 
-# ---- translation to numba source (the compiled engine, engine/kernels.py) -------------------
+# ---- translation to source (the expression blocks' compute functions) ------------------------
 #
 # An expression is translated *element-wise*: for an element index (a source snippet, "i" or
 # a constant "2"), every node gives a scalar Python expression in numba's nopython subset,

@@ -29,10 +29,8 @@ from __future__ import annotations
 
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Mapping
 
-import numpy as np
 
 from blocksim.engine.errors import ExpressionError, Problem, Where
 from blocksim.engine.diagram.expr import compile_expression
