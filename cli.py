@@ -68,8 +68,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="solver method: LSODA, RK45, DOP853, Radau, BDF, RK4 or RK8")
     r.add_argument("--engine", choices=("auto", "compiled", "interpreted"), default="auto",
                    help="compiled: fuse the diagram into one numba kernel (cached on disk); "
-                        "interpreted: the reference engine; auto (default): compiled when "
-                        "the run is long enough to pay for compiling, or already cached")
+                        "interpreted: the same loop and block code as plain Python (the run "
+                        "to debug in); auto (default): compiled when the run is long enough "
+                        "to pay for compiling, or already cached")
+    r.add_argument("--traceback", action="store_true",
+                   help="when a block's own code raised, also print the Python traceback "
+                        "into it (with --engine interpreted; pdb's breakpoint() works there)")
     r.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
     r.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
     r.add_argument("--max-step", type=_positive, metavar="X", help="largest solver step")
@@ -221,6 +225,10 @@ def cmd_run(args) -> int:
         return EXIT_INTERRUPTED
     if result.error is not None:
         _err(result.error)
+        cause = getattr(result.error, "__cause__", None)
+        if args.traceback and cause is not None:
+            import traceback
+            traceback.print_exception(cause, file=sys.stderr)
         return EXIT_FAILED
     return EXIT_OK
 

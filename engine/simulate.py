@@ -276,6 +276,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         if not python:
             raise                          # (the caller reruns it as Python, naming the block)
         status, error = "failed", _block_failure(plan, exc)
+        if error.time is not None:
+            state.t = error.time           # (the state's time moves at the loop's returns)
     finally:
         quiet.__exit__(None, None, None)
     st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
@@ -422,4 +424,5 @@ def _block_failure(plan: Plan, exc: BaseException) -> SimulationError:
             what = f.f_code.co_name
         tb = tb.tb_next
     err = plan.run._block_error(bi, what or "outputs", exc, t)
+    err.__cause__ = exc                    # (raise err: the traceback into the block's code)
     return err

@@ -147,3 +147,15 @@ def test_an_old_style_callback_is_refused_before_anything_runs(tmp_path):
     with pytest.raises(blocksim.DiagramError) as e:
         blocksim.load(str(tmp_path / "d.yaml")) and blocksim.compile(str(tmp_path / "d.yaml"))
     assert "outputs() must be a @staticmethod outputs(t, x, z, u, p, y)" in str(e.value)
+
+
+def test_the_python_run_shows_the_traceback_into_the_blocks_code(tmp_path, capsys):
+    from blocksim import cli
+    path = _write(tmp_path, write_past="y.m[1] = 999.0")
+    code = cli.main(["run", path, "--engine", "interpreted", "--traceback",
+                     "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert err.startswith("error: ") and "block 'r'" in err
+    assert "Traceback (most recent call last)" in err
+    assert "relay.py" in err and "y.m[1] = 999.0" in err and "IndexError" in err
