@@ -237,6 +237,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     last_progress = _time.monotonic()
     if progress is not None:
         progress(t0, tf)
+    if python:
+        mod._bind(z, sig, P)                # (engine/compiled/codegen.py: _bound)
     quiet = np.errstate(all="ignore")   # (nan and inf are checked for, as in numba)
     quiet.__enter__()
     try:
@@ -280,6 +282,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
             state.t = error.time           # (the state's time moves at the loop's returns)
     finally:
         quiet.__exit__(None, None, None)
+        if python:
+            mod._unbind(sig)
     st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
     n = int(state.n_rec)
     t = rec_t[:n].copy()

@@ -534,7 +534,8 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
     head.append(f"_ZI = np.zeros({max(run.n_zc, 1)}, dtype=np.int64)")
     head.append("")
     text = "\n".join(head[:2] + _HEAD_COMPILED + head[2:]) + "\n\n" + body
-    python_text = "\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n" + body
+    python_text = ("\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n"
+                   + _bound(body))
     import numba
     h = hashlib.sha256()
     h.update(text.encode())
@@ -571,6 +572,61 @@ def load_module(plan: Plan):
     spec.loader.exec_module(mod)
     _LOADED[plan.key] = mod
     return mod
+
+
+def _scan(text: str, i: int) -> int:
+    """The index just past the parenthesis that closes the one opened at ``text[i]``."""
+    depth = 0
+    for k in range(i, len(text)):
+        if text[k] == "(":
+            depth += 1
+        elif text[k] == ")":
+            depth -= 1
+            if depth == 0:
+                return k + 1
+    raise ValueError("unbalanced glue text")
+
+
+def _bound(body: str) -> str:
+    """The glue's body for the plain-Python run, with every argument that depends only on the
+    run's lasting arrays (the signal vector, the parameters, the discrete states: a block's
+    ``u``, ``y`` and ``p`` records and its ``z`` view) made once per run instead of at every
+    call: numba needs them built in the call (they cost nothing compiled), Python pays for
+    each (the paper's diagram: 1.08 million views in 2,000 ticks). The same calls, in the
+    same order, on the same values; ``_bind`` makes the table for a run's arrays, each
+    function looks it up by the identity of its signal vector (so runs in threads do not
+    share one)."""
+    import re
+    lasting = re.compile(r"^(?:_R\d+\((?:(?:_V\((?:sig|P|z), \d+, \d+\)|P\[\d+\]|_V2\(P, \d+, \d+, "
+                         r"\d+\)|True|False|-?\d+)(?:, )?)*\)|_V\(z, \d+, \d+\))$")
+    table: dict[str, int] = {}
+    out, i = [], 0
+    start = re.compile(r"_R\d+\(|_V\(z, ")
+    while True:
+        m = start.search(body, i)
+        if m is None:
+            out.append(body[i:])
+            break
+        end = _scan(body, m.end() - 1) if body[m.end() - 1] == "(" else _scan(body, m.start() + 2)
+        expr = body[m.start():end]
+        if lasting.match(expr):
+            k = table.setdefault(expr, len(table))
+            out.append(body[i:m.start()] + f"_b[{k}]")
+        else:
+            out.append(body[i:end])
+        i = end
+    text = "".join(out)
+    text = re.sub(r"_V\((\w+), (\d+), \2\)", "_E", text)     # an empty state: one array
+    lines = []
+    for line in text.split("\n"):
+        lines.append(line)
+        if line.startswith("def ") and "sig" in line:
+            lines.append("    _b = _TABLES[id(sig)]")
+    items = "".join(f"        {e},\n" for e in table)
+    return ("_E = np.zeros(0)\n_TABLES = {}\n\n\ndef _bind(z, sig, P):\n"
+            "    \"\"\"The arguments that depend only on this run's lasting arrays.\"\"\"\n"
+            f"    _TABLES[id(sig)] = [\n{items}    ]\n\n\n"
+            "def _unbind(sig):\n    _TABLES.pop(id(sig), None)\n\n\n" + "\n".join(lines))
 
 
 def python_path(plan: Plan) -> str:
