@@ -86,9 +86,11 @@ class Integrator(Block):
     def outputs(t, x, z, u, p, y):
         if p.limits:
             for i in range(x.size):
-                if z[i] == HIGH:
+                # at a limit its value, exactly; free, the state, which a step may carry past
+                # a limit by rounding before the crossing is located: never beyond it
+                if z[i] == HIGH or x[i] > p.upper[i]:
                     y.y[i] = p.upper[i]
-                elif z[i] == LOW:
+                elif z[i] == LOW or x[i] < p.lower[i]:
                     y.y[i] = p.lower[i]
                 else:
                     y.y[i] = x[i]
@@ -140,6 +142,12 @@ class Integrator(Block):
                 z[i] = FREE
             elif z[i] == LOW and crossed[n + i] > 0:
                 z[i] = FREE
+            # held at a limit, the state is the limit itself (set, not integrated onto it:
+            # the located crossing lies within the root finder's tolerance past it)
+            if z[i] == HIGH:
+                x[i] = p.upper[i]
+            elif z[i] == LOW:
+                x[i] = p.lower[i]
 
     @staticmethod
     def update(t, x, z, u, p, fired):

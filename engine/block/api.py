@@ -35,7 +35,9 @@ code, and pdb works there). Each one computes **into** its last arguments, as Dr
 ``select_modes(t, x, z, u, p, crossed, fresh)``
     choose the modes (stored in ``z``, in place). ``fresh`` is True at the start and after
     events (choose from the signals alone); otherwise ``crossed`` holds +1 (rising), -1
-    (falling) or 0 per surface.
+    (falling) or 0 per surface. It may also set ``x`` to the bound a mode holds it at (the
+    integrator's limits: set exactly, not integrated onto it); the engine restarts the solver
+    after a mode choice, as after any state jump.
 
 The arguments:
 
