@@ -29,6 +29,21 @@ def _assignment(text: str) -> tuple[str, str]:
     return name, value
 
 
+def set_value(text: str):
+    """A ``--set`` value read as the same text in the file would be: a YAML scalar or list
+    (``false``, ``2.5``, ``[1, 2]``), else an expression of the context (``2*T``)."""
+    from blocksim.engine.diagram.yamlio import load_yaml
+    from blocksim.engine.errors import DiagramError
+    try:
+        v = load_yaml(text, "--set")
+    except DiagramError:
+        return text
+    if isinstance(v, (bool, int, float)) or (isinstance(v, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+        return tuple(v) if isinstance(v, list) else v
+    return text
+
+
 def _number_or_expr(text: str):
     """A solver setting: a number, or an expression of the context (evaluated by compile)."""
     try:
@@ -145,7 +160,7 @@ def _load_model(args):
         val = getattr(args, opt, None)
         if val is not None:
             solver[key] = val
-    overrides = dict(args.sets)
+    overrides = {k: set_value(v) for k, v in args.sets}
     if overrides or solver:
         diagram = diagram.with_overrides(overrides, solver)
     model = compile_diagram(diagram)

@@ -99,7 +99,7 @@ def test_set_override_shifts_the_delay_and_is_recorded(tmp_path, capsys):
     assert np.abs(y[after] - np.sin(2 * np.pi * 5 * (t[after] - 0.02) + 0.5)).max() < 1e-12
     assert np.array_equal(y, blocksim.run(SKELETON, set={"T": "0.02"})["y"])
     info = json.loads((out / "run.json").read_text())
-    assert info["overrides"] == {"T": "0.02"}
+    assert info["overrides"] == {"T": 0.02}            # (read as the file would: a number)
     assert info["context"]["T"] == 0.02
 
 

@@ -392,6 +392,8 @@ def convert_param(q: Param, value: Any) -> Any:
             raise ValueError(f"must be a number or a list of numbers, got {value!r}") from None
         if arr.ndim > 1:
             raise ValueError(f"must be a number or a flat list of numbers, got {value!r}")
+        if arr.size == 0:
+            raise ValueError("must be a number or a list of at least one number, got []")
         return arr.reshape(-1)
     if k == "matrix":
         try:

@@ -40,6 +40,9 @@ CONST, DISC, CONT = 0, 1, 2
 RATE_NAMES = {CONST: "constant", DISC: "discrete", CONT: "continuous"}
 
 MAX_PORT_SIZE = 10_000_000
+#: a step or a step bound that would take more steps than this over the run is refused (a
+#: typo such as max_step: 5e-324 would otherwise hang; docs/diagram-format.md)
+MAX_STEPS = 1e10
 SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
 SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
@@ -826,19 +829,34 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
                 continue
             s[k] = match
             continue
+        where = "" if line else " (given on the command line)"
         if v is None:
+            if k in SOLVER_DEFAULTS and SOLVER_DEFAULTS[k] is not None:
+                probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be a "
+                                                     "number, got nothing (null)")
+                continue
             s[k] = None
+            continue
+        if isinstance(v, bool):
+            probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be a "
+                                                 f"number, got {v!r}")
             continue
         try:
             fn, _ = _compile_value(v, set(context))
             val = float(fn(context))
-        except (ExpressionError, ValueError, TypeError) as exc:
-            probs.add(Where(diagram.path, line), f"solver setting '{k}': {exc}")
+        except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
+            probs.add(Where(diagram.path, line), f"solver setting '{k}'{where}: cannot "
+                                                 f"evaluate: {type(exc).__name__}: {exc}"
+                      if isinstance(exc, ArithmeticError) else
+                      f"solver setting '{k}'{where}: {exc}")
             continue
         if k in ("rtol", "atol", "max_step", "first_step", "step", "time_tolerance") and \
                 not val > 0:
-            where = "" if line else " (given on the command line)"
             probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be > 0, "
+                                                 f"got {val:g}")
+            continue
+        if k in ("rtol", "atol", "time_tolerance", "first_step") and not math.isfinite(val):
+            probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be finite, "
                                                  f"got {val:g}")
             continue
         if k in ("final_time", "start_time") and not math.isfinite(val):
@@ -849,6 +867,14 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
         probs.add(Where(diagram.path, lines.get("final_time")),
                   f"final_time ({s['final_time']:g}) must be after start_time "
                   f"({s['start_time']:g})")
+    else:
+        span = s["final_time"] - s["start_time"]
+        for k in ("max_step", "step"):
+            h = s.get(k)
+            if h is not None and span / h > MAX_STEPS:
+                probs.add(Where(diagram.path, lines.get(k)), (
+                    f"solver setting '{k}' = {h:g} would take more than {MAX_STEPS:.0e} steps "
+                    f"over the run ({span:g} s); blocksim takes at most that many"))
     return s
 
 

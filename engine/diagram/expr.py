@@ -334,6 +334,22 @@ def _suggest(name: str, options) -> str:
     return f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
 
 
+#: limits on an expression's text and nesting (docs/diagram-format.md): the parser, the
+#: evaluator and the translator recurse over the tree
+MAX_LENGTH = 10_000
+MAX_DEPTH = 100
+
+
+def _check_depth(tree, text: str) -> None:
+    stack = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            raise ExpressionError(f"expression '{text[:40]}...' is nested more than "
+                                  f"{MAX_DEPTH} levels deep; blocksim reads at most {MAX_DEPTH}")
+        stack.extend((c, depth + 1) for c in ast.iter_child_nodes(node))
+
+
 def compile_expression(text: str, allowed: set[str] | frozenset[str] | None = None,
                        zero_crossing: bool = False,
                        functions: Mapping[str, tuple[Callable, int, int]] | None = None
@@ -346,8 +362,16 @@ def compile_expression(text: str, allowed: set[str] | frozenset[str] | None = No
     """
     if not isinstance(text, str):
         raise ExpressionError(f"expression must be text, got {text!r}")
+    if len(text) > MAX_LENGTH:
+        raise ExpressionError(f"expression of {len(text):,} characters: blocksim reads at most "
+                              f"{MAX_LENGTH:,} (compute long sums in a block, or in steps of "
+                              "the context)")
     try:
         tree = ast.parse(text.strip(), mode="eval")
+        _check_depth(tree, text)
+    except (RecursionError, MemoryError):
+        raise ExpressionError(f"expression '{text[:40]}...' is nested too deeply: blocksim reads "
+                              f"at most {MAX_DEPTH} levels") from None
     except SyntaxError as exc:
         lead = len(text) - len(text.lstrip())
         col = exc.offset if exc.offset and exc.offset > 0 else len(text.strip()) + 1

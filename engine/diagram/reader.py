@@ -223,7 +223,7 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
     if version is None:
         probs.add(W(data.line), f"missing format version: add 'blocksim: {FORMAT_VERSION}' "
                                 "at the top")
-    elif version != FORMAT_VERSION:
+    elif isinstance(version, bool) or version != FORMAT_VERSION:
         probs.add(W(data.line_of("blocksim")),
                   f"format version {version!r} is not supported (this blocksim reads "
                   f"version {FORMAT_VERSION})")

@@ -107,12 +107,56 @@ _Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
+#: limits on what a file may make the reader build (docs/diagram-format.md): nesting depth,
+#: and nodes counted with every alias expanded (a "billion laughs" file is a few lines whose
+#: aliases expand to 10^9 values)
+MAX_DEPTH = 64
+MAX_NODES = 1_000_000
+
+
+def _check_size(root, filename: str) -> None:
+    """Refuse a document nested deeper than MAX_DEPTH or larger than MAX_NODES nodes once its
+    aliases are expanded (walked without recursion, stopping at the limit)."""
+    stack, seen = [(root, 1)], 0
+    while stack:
+        node, depth = stack.pop()
+        seen += 1
+        if seen > MAX_NODES:
+            line = node.start_mark.line + 1
+            raise DiagramError(Problem(Where(filename, line), (
+                f"the file expands to more than {MAX_NODES:,} YAML values (aliases "
+                "repeating aliases?); blocksim reads at most that many")))
+        if depth > MAX_DEPTH:
+            raise DiagramError(Problem(Where(filename, node.start_mark.line + 1), (
+                f"the YAML is nested more than {MAX_DEPTH} levels deep here; blocksim "
+                f"reads at most {MAX_DEPTH}")))
+        if isinstance(node, yaml.MappingNode):
+            for k, v in node.value:
+                stack.append((k, depth + 1))
+                stack.append((v, depth + 1))
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend((v, depth + 1) for v in node.value)
+
+
 def load_yaml(text: str, filename: str) -> object:
     """Parse YAML text; syntax errors become a :class:`DiagramError` naming file and line."""
-    loader = _Loader(text)
-    loader.name = filename
+    loader = None
     try:
-        return loader.get_single_data()
+        loader = _Loader(text)       # (the reader refuses control characters here)
+        loader.name = filename
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_size(node, filename)
+        return loader.construct_document(node)
+    except yaml.reader.ReaderError as exc:
+        pos = exc.position if isinstance(exc.position, int) else 0
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        ch = exc.character if isinstance(exc.character, int) else ord(str(exc.character)[:1] or "?")
+        raise DiagramError(Problem(Where(filename, line), (
+            f"the file holds the control character U+{ch:04X} at column {col}: YAML allows "
+            "no NUL, ESC or other control characters (a binary file, or a bad paste?)"))) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
@@ -122,5 +166,10 @@ def load_yaml(text: str, filename: str) -> object:
         raise DiagramError(Problem(Where(filename, line), f"YAML syntax error: {msg}")) from None
     except yaml.YAMLError as exc:
         raise DiagramError(Problem(Where(filename), f"YAML error: {exc}")) from None
+    except RecursionError:
+        raise DiagramError(Problem(Where(filename), (
+            f"the YAML is nested too deeply to read; blocksim reads at most {MAX_DEPTH} "
+            "levels"))) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()

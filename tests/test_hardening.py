@@ -1,0 +1,126 @@
+"""Hostile and careless input (issue 13): each case a clean error naming the file (and line),
+exit 2, no traceback; the limits of docs/diagram-format.md hold."""
+from __future__ import annotations
+
+import time
+
+import pytest
+
+import blocksim
+from blocksim import cli
+from blocksim.engine.diagram import yamlio
+from blocksim.engine.diagram.expr import MAX_DEPTH, MAX_LENGTH
+from blocksim.engine.errors import DiagramError
+
+BASE = "blocksim: 1\nblocks:\n  c: {type: constant, value: 1}\n"
+
+
+def problem(text: str):
+    """The one problem a diagram text has (its compile step included)."""
+    with pytest.raises(DiagramError) as exc:
+        blocksim.compile(blocksim.loads(text, "d.yaml"))
+    assert len(exc.value.problems) >= 1
+    return exc.value.problems[0]
+
+
+def cli_error(capsys, tmp_path, text, *args):
+    p = tmp_path / "d.yaml"
+    p.write_text(text)
+    code = cli.main(["validate" if not args else "run", str(p), *args,
+                     *(["--out", str(tmp_path / "o")] if args else [])])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.startswith("error: ") and "Traceback" not in err, err
+    return err
+
+
+@pytest.mark.parametrize("char", ["\x00", "\x1b"])
+def test_a_control_character_is_named_with_its_line(char):
+    p = problem(BASE + f"  d: {{type: constant, value: 2{char}}}\n")
+    assert p.where.line == 4 and f"U+{ord(char):04X}" in p.message
+
+
+def test_yaml_nested_past_the_limit_is_refused():
+    deep = "[" * 500 + "1" + "]" * 500
+    p = problem(BASE + f"  d: {{type: constant, value: {deep}}}\n")
+    assert "nested" in p.message and str(yamlio.MAX_DEPTH) in p.message
+    just = "[" * (yamlio.MAX_DEPTH + 2) + "1" + "]" * (yamlio.MAX_DEPTH + 2)
+    p = problem(BASE + f"  d: {{type: constant, value: {just}}}\n")
+    assert f"more than {yamlio.MAX_DEPTH} levels" in p.message and p.where.line == 4
+
+
+@pytest.mark.parametrize("section", ["context", "figures"])
+def test_an_alias_bomb_is_refused_quickly(section):
+    lines = [f"{section}:", "  a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    prev = "a"
+    for k in "bcdefghi":                       # 10^9 values once expanded
+        lines.append(f"  {k}: &{k} [" + ", ".join([f"*{prev}"] * 10) + "]")
+        prev = k
+    t0 = time.perf_counter()
+    p = problem(BASE + "\n".join(lines) + "\n")
+    assert time.perf_counter() - t0 < 30        # (a guard against a hang, not a timing test)
+    assert "more than 1,000,000 YAML values" in p.message
+
+
+@pytest.mark.parametrize("expr, what", [
+    ("-" * 900 + "1", f"nested more than {MAX_DEPTH} levels"),
+    ("not " * 3000 + "1", f"at most {MAX_LENGTH:,}"),
+    ("+".join(["1"] * 100_000), ""),
+])
+def test_huge_or_deep_expressions_are_refused(expr, what):
+    p = problem("blocksim: 1\ncontext:\n  k: '" + expr + "'\nblocks:\n"
+                "  c: {type: constant, value: k}\n")
+    assert p.where.line == 3 and what in p.message
+
+
+def test_a_huge_expression_in_a_parameter_is_refused():
+    p = problem("blocksim: 1\nblocks:\n  c: {type: constant, value: '"
+                + "+".join(["1"] * 100_000) + "'}\n")
+    assert p.where.block == "c"
+
+
+@pytest.mark.parametrize("setting, message", [
+    ("start_time: null", "'start_time' must be a number, got nothing (null)"),
+    ("max_step: null", "'max_step' must be a number, got nothing (null)"),
+    ("max_step: 0/0", "'max_step': cannot evaluate: ZeroDivisionError"),
+    ("max_step: 5e-324", "would take more than 1e+10 steps"),
+    ("step: 1e-12", "would take more than 1e+10 steps"),
+    ("rtol: true", "'rtol' must be a number, got True"),
+])
+def test_bad_solver_settings_are_reported_before_the_run(setting, message):
+    p = problem(BASE + f"solver: {{{setting}}}\n")
+    assert message in p.message and p.where.line == 4
+
+
+@pytest.mark.parametrize("args, message", [
+    (("--final-time", "1/0"), "'final_time' (given on the command line): cannot evaluate: "
+                              "ZeroDivisionError"),
+    (("--rtol", "10**400"), "'rtol' (given on the command line): cannot evaluate: "
+                            "OverflowError"),
+    (("--max-step", "1%0"), "'max_step' (given on the command line): cannot evaluate: "
+                            "ZeroDivisionError"),
+])
+def test_bad_solver_options_are_reported_before_the_run(capsys, tmp_path, args, message):
+    assert message in cli_error(capsys, tmp_path, BASE, *args)
+    assert not (tmp_path / "o").exists()         # nothing ran
+
+
+def test_an_empty_vector_parameter_is_refused():
+    p = problem("blocksim: 1\nblocks:\n  s: {type: sine}\n"
+                "  d: {type: time_delay, delay: 0.1, initial: []}\nlinks: [s.y -> d.u]\n")
+    assert p.where.block == "d" and "initial" in p.message and "at least one number" in p.message
+
+
+def test_a_boolean_is_not_a_format_version():
+    p = problem(BASE.replace("blocksim: 1", "blocksim: true"))
+    assert "format version True is not supported" in p.message
+
+
+def test_set_reads_a_value_as_the_file_would(tmp_path, capsys):
+    p = tmp_path / "d.yaml"
+    p.write_text("blocksim: 1\ncontext: {zc: true, k: 2}\nblocks:\n  s: {type: sine}\n"
+                 "  q: {type: saturation, zero_crossing: zc}\n  g: {type: gain, gain: k}\n"
+                 "links: [s.y -> q.u, q.y -> g.u]\n")
+    assert cli.main(["validate", str(p), "--set", "zc=false", "--set", "k=2*3"]) == 0
+    assert cli.set_value("false") is False and cli.set_value("1e-3") == 1e-3
+    assert cli.set_value("[1, 2]") == (1, 2) and cli.set_value("2*T") == "2*T"
