@@ -7,7 +7,9 @@
     blocksim draw FILE [--set k=v ...] [--out PNG]
 
 Exit codes: 0 success; 1 the run failed (the result files are still written, with what was
-recorded); 2 a problem with the input (diagram, file, option); 130 interrupted (Ctrl-C).
+recorded), or its results could not be written; 2 a problem with the input (diagram, file,
+option, an --out that cannot be used); 130 interrupted (Ctrl-C), 143 / 129 stopped by SIGTERM /
+SIGHUP (the same partial results).
 User errors are printed as ``error: file:line: block 'b', port 'p': message``, one per line,
 never as a traceback.
 """
@@ -209,24 +211,33 @@ def cmd_run(args) -> int:
     wall0 = time.perf_counter()
     model, overrides = _load_model(args)
     out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    lock = _claim_output(out_dir)          # (before the run: a bad --out costs nothing)
     bar = Progress()
     try:
         result = simulate(model, progress=bar, engine=args.engine,
                           notice=lambda msg: print(f"notice: {msg}", file=sys.stderr))
     finally:
         bar.clear()
-    paths = write_results(out_dir, result, model, overrides=overrides,
-                          command=["blocksim"] + list(args.argv),
-                          wall_time=time.perf_counter() - wall0)
-    written = [p.name for p in paths.values()]
-    if args.plot or args.figures:
-        from blocksim.engine.output.figures import draw_figures
-        from blocksim.engine.output.plotting import plot_signals
-        pngs = plot_signals(result, out_dir, model)
-        pngs += draw_figures(model.figures, result, model.context, out_dir)
-        written += [p.name for p in pngs]
-        update_run_info(paths["json"], plots=[p.name for p in pngs],
-                        wall_time=time.perf_counter() - wall0)
+    try:
+        paths = write_results(out_dir, result, model, overrides=overrides,
+                              command=["blocksim"] + list(args.argv),
+                              wall_time=time.perf_counter() - wall0)
+        written = [p.name for p in paths.values()]
+        if args.plot or args.figures:
+            from blocksim.engine.output.figures import draw_figures
+            from blocksim.engine.output.plotting import plot_signals
+            pngs = plot_signals(result, out_dir, model)
+            pngs += draw_figures(model.figures, result, model.context, out_dir)
+            written += [p.name for p in pngs]
+            update_run_info(paths["json"], plots=[p.name for p in pngs],
+                            wall_time=time.perf_counter() - wall0)
+    except OSError as exc:        # the run is done; its results could not all be written
+        where = exc.filename or out_dir
+        _err(f"cannot write the results: {where}: {exc.strerror or exc} (the run itself "
+             f"{'succeeded' if result.ok else result.status})")
+        return EXIT_FAILED
+    finally:
+        lock.close()
     if args.figures:
         failed = _figure_runs(args, model, overrides, out_dir, written)
         if failed and result.error is None:
@@ -237,7 +248,7 @@ def cmd_run(args) -> int:
           f"{st.wall_time:.3g} s ({result.solver.get('engine', 'interpreted')}) -> {out_dir}/ ({', '.join(written)})")
     if result.status == "interrupted":
         _err(f"interrupted at t = {result.t_end:.9g}; partial results written")
-        return EXIT_INTERRUPTED
+        return _interrupted_code()
     if result.error is not None:
         _err(result.error)
         cause = getattr(result.error, "__cause__", None)
@@ -246,6 +257,41 @@ def cmd_run(args) -> int:
             traceback.print_exception(cause, file=sys.stderr)
         return EXIT_FAILED
     return EXIT_OK
+
+
+def _claim_output(out_dir: Path):
+    """Check, before the run, that the results can go to ``out_dir`` (a folder, created,
+    writable) and that no other blocksim run is writing there (a lock held until the end).
+    Returns the lock (close it to release)."""
+    import fcntl
+    if out_dir.exists() and not out_dir.is_dir():
+        raise _InputError(f"--out {out_dir}: is a file, not a folder")
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        lock = open(out_dir / ".blocksim.lock", "w")
+    except OSError as exc:
+        raise _InputError(f"--out {out_dir}: cannot write there: {exc.strerror or exc}")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        lock.close()
+        raise _InputError(f"--out {out_dir}: another blocksim run is writing its results "
+                          "there; wait for it or choose another --out")
+    return lock
+
+
+#: the signal that stopped the run (SIGTERM, SIGHUP), if not Ctrl-C
+_SIGNAL: list = [None]
+
+
+def _on_signal(signum, frame):
+    """SIGTERM and SIGHUP stop a run the way Ctrl-C does: partial results written."""
+    _SIGNAL[0] = signum
+    raise KeyboardInterrupt
+
+
+def _interrupted_code() -> int:
+    return 128 + _SIGNAL[0] if _SIGNAL[0] else EXIT_INTERRUPTED
 
 
 def _figure_runs(args, model, overrides, out_dir, written) -> bool:
@@ -366,6 +412,12 @@ def main(argv: list[str] | None = None) -> int:
     from blocksim.engine.errors import BlocksimError, DiagramError, SimulationError
 
     argv = list(sys.argv[1:] if argv is None else argv)
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, _on_signal)
+    _SIGNAL[0] = None
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:          # argparse: usage errors exit 2, --help exits 0
@@ -388,8 +440,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:          # outside the run (the run itself reports it)
         print(file=sys.stderr)
-        _err("interrupted")
-        return EXIT_INTERRUPTED
+        _err("interrupted (results not written, or marked 'writing' in run.json)")
+        return _interrupted_code()
 
 
 if __name__ == "__main__":

@@ -271,6 +271,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
             break
     except KeyboardInterrupt:
         status = "interrupted"
+        if state.n_rec:       # (as Python the state's time moves only at the loop's returns)
+            state.t = max(float(state.t), float(rec_t[int(state.n_rec) - 1]))
         error = SimulationError("interrupted", float(state.t))
     except SimulationError as exc:        # (the external solver's f, blamed by the run)
         status, error = "failed", exc

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 
 import blocksim
@@ -124,3 +125,103 @@ def test_set_reads_a_value_as_the_file_would(tmp_path, capsys):
     assert cli.main(["validate", str(p), "--set", "zc=false", "--set", "k=2*3"]) == 0
     assert cli.set_value("false") is False and cli.set_value("1e-3") == 1e-3
     assert cli.set_value("[1, 2]") == (1, 2) and cli.set_value("2*T") == "2*T"
+
+
+@pytest.mark.parametrize("engine", ["interpreted", "compiled"])
+def test_a_value_going_bad_between_steps_fails_the_run_at_its_time(engine):
+    """No state, no event: one solver step spans the run, the grid samples are passes of
+    their own; log(1 - t) is -inf at t = 1 and the run fails there, keeping what it had."""
+    r = blocksim.run(blocksim.loads(
+        "blocksim: 1\nblocks:\n  s: {type: signal, expr: 'log(1-t)'}\n"
+        "solver: {final_time: 2}\nrecord: {signals: {y: s.y}, every: 0.1}\n", "d.yaml"),
+        engine=engine, check=False)
+    assert r.status == "failed" and r.error.block == "s"
+    assert r.error.time == pytest.approx(1.0, abs=1e-9) and r.t_end == pytest.approx(1.0)
+    assert r.t.size == 11 and r["y"][-1] == -np.inf
+    np.testing.assert_allclose(r["y"][:-1], np.log(1 - r.t[:-1]), rtol=1e-14)
+
+
+# ---- results: checked before the run, never mixed with an earlier run's ----------------------
+SLOW = ("blocksim: 1\nblocks:\n  s: {type: sine}\n  i: {type: integrator}\n"
+        "links: [s.y -> i.u]\nsolver: {method: RK4, step: 1e-4, final_time: 1}\n"
+        "record: {signals: {x: i.y}, every: 0.01}\n")
+
+
+def write(tmp_path, text=SLOW):
+    p = tmp_path / "d.yaml"
+    p.write_text(text)
+    return str(p)
+
+
+def test_an_out_that_is_a_file_is_refused_before_the_run(tmp_path, capsys):
+    (tmp_path / "o").write_text("not a folder")
+    code = cli.main(["run", write(tmp_path), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and "is a file, not a folder" in err
+    assert (tmp_path / "o").read_text() == "not a folder"
+
+
+def test_a_run_stopped_while_writing_never_leaves_the_earlier_runs_status(tmp_path, capsys,
+                                                                          monkeypatch):
+    import json
+    from blocksim.engine.output import results
+    out = tmp_path / "o"
+    assert cli.main(["run", write(tmp_path), "--out", str(out)]) == 0
+    assert json.loads((out / "run.json").read_text())["status"] == "ok"
+
+    def stopped(*a, **k):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(results, "write_npz", stopped)
+    code = cli.main(["run", write(tmp_path), "--out", str(out)])
+    assert code == 130
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "writing" and info["run_status"] == "ok"
+    assert not list(out.glob(".*.tmp*"))               # no temporary file left behind
+
+
+def test_no_space_left_is_exit_1_naming_the_file(tmp_path, capsys, monkeypatch):
+    import errno
+    from blocksim.engine.output import results
+
+    def full(path, *a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+    monkeypatch.setattr(results, "write_csv", full)
+    code = cli.main(["run", write(tmp_path), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 1 and "No space left on device" in err and "signals.csv" in err
+
+
+def test_two_runs_into_one_out_do_not_interleave(tmp_path, capsys):
+    import fcntl
+    out = tmp_path / "o"
+    out.mkdir()
+    with open(out / ".blocksim.lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        code = cli.main(["run", write(tmp_path), "--out", str(out)])
+    assert code == 2 and "another blocksim run is writing" in capsys.readouterr().err
+    assert not (out / "run.json").exists()
+
+
+@pytest.mark.parametrize("signame, code", [("SIGTERM", 143), ("SIGHUP", 129)])
+def test_sigterm_and_sighup_stop_a_run_like_ctrl_c(tmp_path, signame, code):
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    text = SLOW.replace("final_time: 1", "final_time: 1000")
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", write(tmp_path, text),
+                          "--engine", "interpreted", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.0)                                     # well into the run
+    os.kill(p.pid, getattr(signal, signame))
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == code, err
+    assert "interrupted at t = " in err and "Traceback" not in err
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and 0 < info["t_end"] < 1000
+    assert (out / "signals.csv").read_text().count("\n") > 2

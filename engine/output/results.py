@@ -147,6 +147,26 @@ def run_info(result, model, *, overrides: Mapping[str, Any] | None = None,
     })
 
 
+def _replace(path: Path, write) -> None:
+    """Write a file through a temporary one in the same folder, renamed over it at the end:
+    a reader sees the old file or the whole new one, never a truncated one."""
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def _write_json(path: Path, info) -> None:
+    def w(tmp):
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(info, fh, indent=2)
+            fh.write("\n")
+    _replace(path, w)
+
+
 def write_results(out_dir: str | os.PathLike, result, model, *,
                   overrides: Mapping[str, Any] | None = None,
                   command: Sequence[str] | None = None,
@@ -154,20 +174,22 @@ def write_results(out_dir: str | os.PathLike, result, model, *,
                   extra_files: Mapping[str, str] | None = None) -> dict[str, Path]:
     """Write ``signals.csv``, ``signals.npz`` and ``run.json`` into ``out_dir`` (created).
 
-    Returns the paths written, by kind (``csv``, ``npz``, ``json``).
+    The files are never a mix of two runs: ``run.json`` is written first with the status
+    ``writing`` (so a run stopped while writing leaves that, never an earlier run's ``ok``), each
+    signal file through a temporary file renamed over the old one, and ``run.json`` last with
+    the run's status. Returns the paths written, by kind (``csv``, ``npz``, ``json``).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = {"csv": out / "signals.csv", "npz": out / "signals.npz", "json": out / "run.json"}
-    write_csv(paths["csv"], result.t, result.signals)
-    write_npz(paths["npz"], result.t, result.signals)
     files = {k: p.name for k, p in paths.items()}
     files.update(extra_files or {})
     info = run_info(result, model, overrides=overrides, command=command, wall_time=wall_time,
                     files=files)
-    with open(paths["json"], "w", encoding="utf-8") as fh:
-        json.dump(info, fh, indent=2)
-        fh.write("\n")
+    _write_json(paths["json"], {**info, "status": "writing", "run_status": info.get("status")})
+    _replace(paths["csv"], lambda tmp: write_csv(tmp, result.t, result.signals))
+    _replace(paths["npz"], lambda tmp: write_npz(tmp, result.t, result.signals))
+    _write_json(paths["json"], info)
     return paths
 
 
@@ -176,9 +198,7 @@ def update_run_info(path: str | os.PathLike, **fields: Any) -> None:
     with open(path, encoding="utf-8") as fh:
         info = json.load(fh)
     info.update(jsonable(fields))
-    with open(path, "w", encoding="utf-8") as fh:
-        json.dump(info, fh, indent=2)
-        fh.write("\n")
+    _write_json(Path(path), info)
 
 
 __all__ = ["write_results", "write_csv", "write_npz", "run_info", "column_names",

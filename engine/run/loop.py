@@ -710,7 +710,8 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
     N_LINES = C.cfg[0].n_lines
     N_CONT_LINES = C.cfg[0].n_cont_lines
     REC_MODE = C.cfg[0].rec_mode
-    """Work on an accepted step [a, b] (b <= b_step, the solver's step end)."""
+    """Work on an accepted step [a, b] (b <= b_step, the solver's step end). Returns NaN,
+    or the time of a grid sample whose values are not finite (the run fails there)."""
     interior = False
     if N_CONT_LINES and b > a:
         h = b - a
@@ -750,6 +751,8 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
             _pass_cont(tg, tmp, z, sig, P, H)
             st.output_passes += 1
             _take(tg, sig, rec_idx, rec_t, rec_v, st, rec_dec)
+            if not _finite(tmp, sig):
+                return tg           # a sample went non-finite: the run fails at its time
             interior = True
     if b != b_step:
         _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q)
@@ -776,7 +779,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
                                  st, rec_dec)
     for l in range(N_LINES):
         _hist_prune(H, l, b)
-    return
+    return np.nan
 
 
 @njit(cache=True, inline='always')
@@ -1065,13 +1068,29 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                           zc_sign, z, sig, P, H, st, gq)
                             st.zero_crossings += 1
                             if t_c < b:
-                                _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q, False, z, sig,
+                                bad = _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q, False, z,
+                                                sig, 
                                           P, H, dl_last, node1, node2, rec_idx, rec_t, rec_v,
                                           st, rec_dec, rec_every, t0, ttol, tmp)
+                                if bad == bad:
+                                    for i in range(n):
+                                        x[i] = tmp[i]
+                                    st.status = NONFINITE
+                                    st.t_fail = bad
+                                    st.t = bad
+                                    return
                             else:
-                                _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z,
+                                bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
+                                                end_is_event, z, 
                                           sig, P, H, dl_last, node1, node2, rec_idx, rec_t,
                                           rec_v, st, rec_dec, rec_every, t0, ttol, tmp)
+                                if bad == bad:
+                                    for i in range(n):
+                                        x[i] = tmp[i]
+                                    st.status = NONFINITE
+                                    st.t_fail = bad
+                                    st.t = bad
+                                    return
                             # x_c: the state at t_c (the interpreted engine's dense(t_c))
                             _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q)
                             _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, st)
@@ -1109,9 +1128,17 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                         if not dense_ready:
                             _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
                             dense_ready = True
-                    _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z, sig, P, H,
+                    bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z, sig, P,
+                                    H, 
                               dl_last, node1, node2, rec_idx, rec_t, rec_v, st, rec_dec,
                               rec_every, t0, ttol, tmp)
+                    if bad == bad:
+                        for i in range(n):
+                            x[i] = tmp[i]
+                        st.status = NONFINITE
+                        st.t_fail = bad
+                        st.t = bad
+                        return
                     if not _finite(ynew, sig):
                         for i in range(n):
                             x[i] = ynew[i]
