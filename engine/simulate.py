@@ -20,6 +20,11 @@ from blocksim.engine.run.schedule import Schedule
 from blocksim.engine.run.solvers import Integrator, SolverFailure
 
 
+#: the most memory the recording buffers may take, found before the run (a clock of period
+#: 1e-8 over 10 s recorded at every tick would need 7.45 GiB per signal)
+MAX_RECORDING_BYTES = 4 * 2**30
+
+
 def simulate(model: Model, final_time: float | None = None,
              progress: Callable[[float, float], None] | None = None,
              engine: str = "interpreted", notice: Callable[[str], None] | None = None
@@ -196,6 +201,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         ncap = codegen.REC_CAP
     # (the "every" grid and a clock's ticks fit from the start; loop.ROOM is kept free)
     ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * loop.ROOM)
+    need = ncap * (rec_idx.size + 1) * 8
+    if need > MAX_RECORDING_BYTES:
+        raise SimulationError(
+            f"the recording would hold {ncap:,} samples of {rec_idx.size} value(s) "
+            f"({need / 2**30:.3g} GiB, over blocksim's {MAX_RECORDING_BYTES / 2**30:.3g} GiB): "
+            "record less often (record: every: ..., decimate: ...) or a shorter run", t0)
     rec_t = np.zeros(ncap)
     rec_v = np.zeros((ncap, rec_idx.size))
     # the state carried across the loop's returns (its progress, flags, counters): a record

@@ -225,3 +225,42 @@ def test_sigterm_and_sighup_stop_a_run_like_ctrl_c(tmp_path, signame, code):
     info = json.loads((out / "run.json").read_text())
     assert info["status"] == "interrupted" and 0 < info["t_end"] < 1000
     assert (out / "signals.csv").read_text().count("\n") > 2
+
+
+def test_a_recording_too_large_for_memory_is_refused_before_the_run(monkeypatch):
+    from blocksim.engine import simulate as simulate_mod
+    from blocksim.engine.errors import SimulationError
+    d = blocksim.loads("blocksim: 1\nblocks:\n  c: {type: clock, period: 1e-8}\n"
+                       "  s: {type: sine}\n  h: {type: samphold}\nlinks: [s.y -> h.u]\n"
+                       "events: [c -> h]\nsolver: {final_time: 10}\n"
+                       "record: {on: c, signals: {y: h.y}}\n", "d.yaml")
+    t0 = time.perf_counter()
+    with pytest.raises(SimulationError) as exc:          # (a run that cannot start)
+        blocksim.run(d, engine="interpreted")
+    assert "1,000,000,0" in str(exc.value) and "GiB" in str(exc.value)
+    assert time.perf_counter() - t0 < 30
+    monkeypatch.setattr(simulate_mod, "MAX_RECORDING_BYTES", 1000)   # the limit is the test
+    with pytest.raises(SimulationError, match="record less often"):
+        blocksim.run(d, final_time=1e-6, engine="interpreted")
+
+
+def test_a_corrupted_compiled_cache_repairs_itself(tmp_path, monkeypatch):
+    import warnings
+    from pathlib import Path
+    from blocksim.engine.compiled import codegen
+    monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path))
+    skeleton = Path(__file__).resolve().parents[1] / "diagrams" / "skeleton.yaml"
+    m = blocksim.compile(str(skeleton))
+    codegen._LOADED.clear()                            # (compiled into this cache folder)
+    assert blocksim.run(m, engine="compiled").solver["engine"] == "compiled"
+    files = list((tmp_path / "kernels" / "__pycache__").glob("*.nbi"))
+    assert files
+    for f in files:
+        f.write_text("garbage")                        # a crash while numba wrote its index
+    codegen._LOADED.clear()                            # (as in a new process)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        r = blocksim.run(m, engine="compiled")
+    assert r.solver["engine"] == "compiled", [str(x.message) for x in w]
+    assert not [x for x in w if "compiled run stopped" in str(x.message)]
+    assert all(f.read_bytes() != b"garbage" for f in files if f.exists())   # written anew

@@ -95,6 +95,7 @@ class Plan:
     method: str
     C: tuple = ()                  # the structural numbers of engine.run.loop (runtime arrays)
     python_source: str = ""        # the same functions for the plain-Python run
+    modules: tuple = ()            # the modules of the blocks' functions it imports
 
 
 def _tableau(method: str):
@@ -546,7 +547,8 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
         h.update(_module_hash(mod).encode())
     h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
     return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
-                C=g.constants(method), python_source=python_text)
+                C=g.constants(method), python_source=python_text,
+                modules=tuple(sorted(g.modules)))
 
 
 _LOADED: dict[str, Any] = {}
@@ -566,12 +568,47 @@ def load_module(plan: Plan):
         tmp = path.with_suffix(f".tmp{os.getpid()}")
         tmp.write_text(plan.source)
         os.replace(tmp, path)
+    try:
+        mod = _exec(name, path)
+    except Exception as first:     # an unreadable cache (a crash while it was written, a
+        # disk error): numba's files of this module and its blocks go, and it compiles anew
+        from numba.core.errors import NumbaError
+        if isinstance(first, NumbaError):
+            raise                  # (code numba cannot compile: compiling again changes nothing)
+        sys.modules.pop(name, None)
+        _forget(d, name, plan.modules)
+        try:
+            mod = _exec(name, path)
+        except Exception as exc:
+            raise RuntimeError(f"the compiled code of this diagram cannot be built "
+                               f"({type(exc).__name__}: {exc}; first {type(first).__name__}); "
+                               "`blocksim cache --clear` empties the cache") from exc
+    _LOADED[plan.key] = mod
+    return mod
+
+
+def _exec(name: str, path: Path):
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     spec.loader.exec_module(mod)
-    _LOADED[plan.key] = mod
     return mod
+
+
+def _forget(d: Path, name: str, modules) -> None:
+    """Delete numba's cached machine code of the module ``name`` (in ``d``) and of the block
+    modules it imports, so that the next load compiles them again."""
+    folders = [(d / "__pycache__", name)]
+    for m in modules:
+        origin = getattr(importlib.util.find_spec(m), "origin", None) if m else None
+        if origin:
+            folders.append((Path(origin).parent / "__pycache__", Path(origin).stem))
+    for folder, stem in folders:
+        for f in folder.glob(f"{stem}.*.nb[ic]") if folder.is_dir() else ():
+            try:
+                f.unlink()
+            except OSError:
+                pass
 
 
 def _scan(text: str, i: int) -> int:
