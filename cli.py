@@ -68,6 +68,13 @@ def build_parser() -> argparse.ArgumentParser:
                "130 interrupted")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
+    def add_trust(sp):
+        sp.add_argument("--trust-code", action="store_true",
+                        help="let the diagram run Python code from anywhere (plugin files "
+                             "outside its folder, any installed module as type: module:Class);"
+                             " by default only its own folder, the library folders and "
+                             "installed blocksim plugins")
+
     def add_set(sp):
         sp.add_argument("--set", dest="sets", action="append", type=_assignment, default=[],
                         metavar="NAME=EXPR",
@@ -79,6 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(and with --plot, PNG plots) into the output directory.")
     r.add_argument("file", help="diagram file (YAML)")
     add_set(r)
+    add_trust(r)
     r.add_argument("--final-time", type=_number_or_expr, metavar="T",
                    help="simulate until T (overrides solver.final_time)")
     r.add_argument("--solver", metavar="NAME",
@@ -110,6 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "problem found.")
     v.add_argument("file", help="diagram file (YAML)")
     add_set(v)
+    add_trust(v)
     v.set_defaults(func=cmd_validate)
 
     b = sub.add_parser("blocks", help="list the block palette",
@@ -118,6 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("type", nargs="?", help="a block type (e.g. gain)")
     b.add_argument("--markdown", action="store_true",
                    help="emit the reference page as Markdown (docs/blocks.md)")
+    add_trust(b)
     b.add_argument("--diagram", metavar="FILE",
                    help="also list the block types this diagram adds (its plugins: and "
                         "library: folders)")
@@ -128,6 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "arrows, activation links dashed red.")
     d.add_argument("file", help="diagram file (YAML)")
     add_set(d)
+    add_trust(d)
     d.add_argument("--out", metavar="PNG",
                    help="image file (default: runs/<diagram file stem>/diagram.png)")
     d.set_defaults(func=cmd_draw)
@@ -423,6 +434,10 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:          # argparse: usage errors exit 2, --help exits 0
         return int(exc.code or 0)
     args.argv = argv
+    import os
+    trust_before = os.environ.get("BLOCKSIM_TRUST_CODE")
+    if getattr(args, "trust_code", False):
+        os.environ["BLOCKSIM_TRUST_CODE"] = "1"     # (for this command; workers inherit it)
     try:
         return args.func(args)
     except DiagramError as exc:
@@ -442,6 +457,11 @@ def main(argv: list[str] | None = None) -> int:
         print(file=sys.stderr)
         _err("interrupted (results not written, or marked 'writing' in run.json)")
         return _interrupted_code()
+    finally:
+        if trust_before is None:
+            os.environ.pop("BLOCKSIM_TRUST_CODE", None)
+        else:
+            os.environ["BLOCKSIM_TRUST_CODE"] = trust_before
 
 
 if __name__ == "__main__":

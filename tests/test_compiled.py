@@ -293,9 +293,10 @@ def test_cache_is_keyed_by_structure_only(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("way", ["expression", "subsystem", "python"])
-def test_friction_three_ways_both_engines(tmp_path, way):
+def test_friction_three_ways_both_engines(tmp_path, way, monkeypatch):
     """The friction bench of test_friction_library (zero crossings of a Coulomb law written as
     an expression, a YAML subsystem, and the user plugin, written once)."""
+    monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")   # (the plugin is outside the diagram folder)
     from test_friction_library import BENCH, THREE_WAYS
     plugins, law = THREE_WAYS[way]
     text = textwrap.dedent(BENCH.format(plugins=plugins, law=law))

@@ -130,7 +130,8 @@ def test_the_users_plugin_on_its_own(compiled):
     assert list(call_select_modes(blk, p, [], [-1.0], [3.0], crossed=[0], **kw)) == [-1.0]
 
 
-def test_same_law_three_ways_same_trajectory(tmp_path):
+def test_same_law_three_ways_same_trajectory(tmp_path, monkeypatch):
+    monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")   # (the plugin is outside the diagram folder)
     res = {}
     for way, (plugins, law) in THREE_WAYS.items():
         res[way] = run_text(tmp_path, BENCH.format(plugins=plugins, law=law), f"{way}.yaml")

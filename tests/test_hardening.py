@@ -264,3 +264,32 @@ def test_a_corrupted_compiled_cache_repairs_itself(tmp_path, monkeypatch):
     assert r.solver["engine"] == "compiled", [str(x.message) for x in w]
     assert not [x for x in w if "compiled run stopped" in str(x.message)]
     assert all(f.read_bytes() != b"garbage" for f in files if f.exists())   # written anew
+
+
+# ---- code a diagram names ----------------------------------------------------------------------
+def test_a_module_outside_the_diagrams_folder_is_not_imported(tmp_path, capsys):
+    p = tmp_path / "d.yaml"
+    p.write_text('blocksim: 1\nblocks:\n  z: {type: "this:Foo"}\n')
+    assert cli.main(["validate", str(p)]) == 2
+    out = capsys.readouterr()
+    assert "module 'this'" in out.err and "--trust-code" in out.err
+    assert "Beautiful is better" not in out.out          # the Zen of Python was not printed
+
+
+@pytest.mark.parametrize("where", ["absolute", "parent"])
+def test_a_plugin_file_outside_the_diagrams_folder_needs_trust(tmp_path, capsys, where,
+                                                               monkeypatch):
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "d").mkdir()
+    plugin = tmp_path / "lib" / "p.py"
+    plugin.write_text("raise SystemExit('this plugin ran')\n")
+    ref = str(plugin) if where == "absolute" else "../lib/p.py"
+    d = tmp_path / "d" / "d.yaml"
+    d.write_text(f"blocksim: 1\nplugins: [{ref}]\nblocks:\n  c: {{type: constant, value: 1}}\n")
+    assert cli.main(["validate", str(d)]) == 2
+    err = capsys.readouterr().err
+    assert "lies outside the diagram's folder" in err and "this plugin ran" not in err
+    assert err.count("\n") == 1 and ":2:" in err            # one line, naming the line
+    monkeypatch.delenv("BLOCKSIM_TRUST_CODE", raising=False)
+    code = cli.main(["validate", str(d), "--trust-code"])    # asked: the file is imported
+    assert code == 2 and "this plugin ran" in capsys.readouterr().err

@@ -219,7 +219,8 @@ def test_an_update_past_the_discrete_state_names_the_block(tmp_path):
     assert "update() raised IndexError" in str(exc.value) and "upd.py:" in str(exc.value)
 
 
-def test_user_plugin_file_from_examples(tmp_path):
+def test_user_plugin_file_from_examples(tmp_path, monkeypatch):
+    monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")   # (the plugin is outside the diagram folder)
     d = write(tmp_path, "d.yaml", f"""
         blocksim: 1
         plugins: [{PLUGIN}]

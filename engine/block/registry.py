@@ -23,9 +23,12 @@ import importlib
 import importlib.util
 import inspect
 import os
+import contextlib
+import contextvars
 import re
 import sys
 import traceback
+from importlib import metadata
 from types import ModuleType
 from typing import Iterable
 
@@ -34,6 +37,41 @@ from blocksim.engine.errors import BlocksimError
 
 ENTRY_POINT_GROUP = "blocksim.blocks"
 _TYPE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+#: where a diagram being read may take Python code from (engine/compile sets it for the run
+#: of the compile step: the top diagram's folder, the library folders); None: no diagram is
+#: being read (a program's own call), anywhere. BLOCKSIM_TRUST_CODE=1 (``--trust-code``) lifts
+#: the limit. docs/reliability.md, "Code a diagram names".
+TRUSTED_ROOTS: contextvars.ContextVar = contextvars.ContextVar("blocksim_trusted_roots",
+                                                               default=None)
+TRUST_ENV = "BLOCKSIM_TRUST_CODE"
+
+
+@contextlib.contextmanager
+def trusted_roots(folders):
+    """Read a diagram whose code may come from these folders (and their subfolders) only."""
+    token = TRUSTED_ROOTS.set(tuple(os.path.realpath(f) for f in folders if f))
+    try:
+        yield
+    finally:
+        TRUSTED_ROOTS.reset(token)
+
+
+def _inside(path: str, roots) -> bool:
+    real = os.path.realpath(path)
+    return any(real == r or real.startswith(r.rstrip(os.sep) + os.sep) for r in roots)
+
+
+def _refuse_untrusted(what: str, path: str | None) -> None:
+    roots = TRUSTED_ROOTS.get()
+    if roots is None or os.environ.get(TRUST_ENV) == "1":
+        return
+    if path is not None and _inside(path, roots):
+        return
+    raise PluginError(f"{what} lies outside the diagram's folder and the library folders: "
+                      "blocksim runs no code from there unless asked (--trust-code, or "
+                      f"{TRUST_ENV}=1; docs/reliability.md)", path)
 
 
 class PluginError(BlocksimError):
@@ -130,6 +168,7 @@ def _error_line(exc: BaseException, path: str) -> int | None:
 def load_plugin_file(path: str) -> ModuleType:
     """Import a Python file of block classes (once per file version); PluginError if it fails."""
     path = os.path.abspath(path)
+    _refuse_untrusted(f"plugin file {path}", path)
     try:
         mtime = os.stat(path).st_mtime
     except OSError as exc:
@@ -195,6 +234,7 @@ def load_class(spec: str, folder: str) -> tuple[type[Block], str]:
         mod = load_plugin_file(path)
         origin = path
     else:
+        _check_module(mod_txt)
         try:
             mod = importlib.import_module(mod_txt)
         except BaseException as exc:  # noqa: BLE001
@@ -215,6 +255,32 @@ def load_class(spec: str, folder: str) -> tuple[type[Block], str]:
     if problem:
         raise PluginError(f"{origin}: {problem}", origin)
     return cls, origin
+
+
+def _check_module(name: str) -> None:
+    """``module:Class`` while a diagram is read: the module must be an installed blocksim
+    plugin (a ``blocksim.blocks`` entry point) or lie in a trusted folder; it is located
+    without importing it (its top-level package's file), so nothing runs before the check."""
+    if TRUSTED_ROOTS.get() is None or os.environ.get(TRUST_ENV) == "1":
+        return
+    top = name.split(".")[0]
+    try:
+        eps = metadata.entry_points(group=ENTRY_POINT_GROUP)
+    except Exception:  # pragma: no cover - broken metadata
+        eps = []
+    if any(ep.value.split(":")[0].split(".")[0] == top for ep in eps):
+        return
+    try:
+        spec = importlib.util.find_spec(top)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None:
+        return             # (the import fails with its own message)
+    where = spec.origin if spec.origin not in (None, "built-in", "frozen") else None
+    if where is None and spec.submodule_search_locations:
+        where = list(spec.submodule_search_locations)[0]
+    _refuse_untrusted(f"module '{name}' ({where or 'built in'}; not a blocksim plugin)",
+                      where)
 
 
 def classes_in(obj) -> list[type[Block]]:

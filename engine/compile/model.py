@@ -206,7 +206,17 @@ def _eval_param(q, raw, context):
 
 # -------------------------------------------------------------------------------------------
 def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
-    """Check and compile a diagram. Raises :class:`DiagramError` with every problem found."""
+    """Check and compile a diagram. Raises :class:`DiagramError` with every problem found.
+
+    Python code the diagram names (plugin files, ``module:Class``) is taken only from its own
+    folder, the library folders and installed plugins (engine/block/registry.py)."""
+    from blocksim.engine.block.registry import trusted_roots
+    from blocksim.engine.compile.subsystems import default_search_path
+    with trusted_roots((diagram.folder,) + default_search_path()):
+        return _compile_diagram(diagram, registry)
+
+
+def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
     reg = registry or default_registry()
     probs = ProblemList()
     path = diagram.path

@@ -13,7 +13,9 @@ import re
 from importlib import metadata
 
 from blocksim.engine.block.api import REQUIRED, Block, Param
-from blocksim.engine.block.registry import ENTRY_POINT_GROUP, PluginError, Registry, class_problem, classes_in, load_class
+from blocksim.engine.block.registry import (ENTRY_POINT_GROUP, PluginError, Registry,
+                                            class_problem, classes_in, load_class,
+                                            trusted_roots)
 from blocksim.engine.diagram.reader import Diagram, load
 from blocksim.engine.errors import DiagramError, ProblemList
 from blocksim.engine.compile.subsystems import Origin, builtin_library, default_search_path, file_registry, find_in_library, library_names, load_subsystem, search_path, show_path
@@ -78,19 +80,25 @@ def palette_registry(diagram_path: str | None = None, registry: Registry | None 
     spath = default_search_path()
     if diagram_path is not None:
         d = load(diagram_path)
-        probs = ProblemList()
-        reg = file_registry(d, reg, Origin(d.path), probs)
-        for spec in d.blocks:          # classes named directly, type: file.py:Class
-            if ":" in spec.type:
-                try:
-                    cls, where = load_class(spec.type, d.folder)
-                    reg.add_plugin(cls, show_path(where))
-                except PluginError as exc:
-                    Origin(d.path).add(probs, spec.line, f"type '{spec.type}': {exc}",
-                                       spec.name)
-        probs.raise_if_any()
-        spath = search_path(d)
+        with trusted_roots((d.folder,) + spath):
+            return _with_diagram(reg, d)
     add_library_types(reg, spath)
+    return reg
+
+
+def _with_diagram(reg: Registry, d: Diagram) -> Registry:
+    """The palette with ``d``'s plugins and library folders."""
+    probs = ProblemList()
+    reg = file_registry(d, reg, Origin(d.path), probs)
+    for spec in d.blocks:          # classes named directly, type: file.py:Class
+        if ":" in spec.type:
+            try:
+                cls, where = load_class(spec.type, d.folder)
+                reg.add_plugin(cls, show_path(where))
+            except PluginError as exc:
+                Origin(d.path).add(probs, spec.line, f"type '{spec.type}': {exc}", spec.name)
+    probs.raise_if_any()
+    add_library_types(reg, search_path(d))
     return reg
 
 
