@@ -20,6 +20,7 @@ The :class:`Model` is immutable: a run keeps its own state (:mod:`engine.simulat
 """
 from __future__ import annotations
 
+import collections
 import math
 from dataclasses import dataclass, field
 from blocksim.engine.frozen import FrozenDict as MappingProxyType
@@ -430,34 +431,57 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         s.update({op.name: out_size[(i, j)] for j, op in enumerate(blk.outputs_)})
         return s
 
+    readers: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for (di, dp), (si, so, _) in driver.items():
+        readers.setdefault((si, so), []).append((di, dp))
+
+    def output_size(i, blk, op):
+        """The size of output ``op`` of block ``i`` from what is known, or None."""
+        if op.size is None:
+            inh = [in_size[(i, k)] for k, ip in enumerate(blk.inputs) if ip.size is None]
+            return max(inh) if inh and all(v is not None for v in inh) else None
+        if isinstance(op.size, str):
+            try:
+                return in_size[(i, blk.in_index(op.size))]
+            except KeyError:
+                return known_sizes(i).get(op.size)
+        if callable(op.size):
+            return op.size(known_sizes(i))
+        return None
+
     def propagate():
-        changed = True
-        while changed:
-            changed = False
-            for (di, dp), (si, so, _) in driver.items():
-                if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
-                    in_size[(di, dp)] = out_size[(si, so)]
-                    changed = True
-            for i, (_, blk, _) in enumerate(instances):
-                for j, op in enumerate(blk.outputs_):
-                    if out_size[(i, j)] is not None:
-                        continue
-                    s = None
-                    if op.size is None:
-                        inh = [in_size[(i, k)] for k, ip in enumerate(blk.inputs)
-                               if ip.size is None]
-                        if inh and all(v is not None for v in inh):
-                            s = max(inh)
-                    elif isinstance(op.size, str):
-                        try:
-                            s = in_size[(i, blk.in_index(op.size))]
-                        except KeyError:
-                            s = known_sizes(i).get(op.size)
-                    elif callable(op.size):
-                        s = op.size(known_sizes(i))
-                    if s is not None:
-                        out_size[(i, j)] = int(s)
-                        changed = True
+        """Sizes along the links to a fixed point, with a work list: a block is looked at
+        again only when one of its inputs got a size (linear in the diagram; sweeping every
+        link and block until nothing changed took a sweep per block of a chain: 3.3 s for
+        2,000 gains)."""
+        for (di, dp), (si, so, _) in driver.items():
+            if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
+                in_size[(di, dp)] = out_size[(si, so)]
+        work = collections.deque(range(len(instances)))
+        queued = set(work)
+        while work:
+            i = work.popleft()
+            queued.discard(i)
+            blk = instances[i][1]
+            got = False
+            for j, op in enumerate(blk.outputs_):
+                if out_size[(i, j)] is not None:
+                    continue
+                sz = output_size(i, blk, op)
+                if sz is None:
+                    continue
+                out_size[(i, j)] = int(sz)
+                got = True
+                for (di, dp) in readers.get((i, j), ()):
+                    if in_size[(di, dp)] is None:
+                        in_size[(di, dp)] = int(sz)
+                        if di not in queued:
+                            work.append(di)
+                            queued.add(di)
+            if got and i not in queued and any(
+                    out_size[(i, j)] is None for j in range(len(blk.outputs_))):
+                work.append(i)          # (an output's size may follow from another's)
+                queued.add(i)
 
     propagate()
     while any(v is None for v in out_size.values()) or any(v is None for v in in_size.values()):
