@@ -110,7 +110,9 @@ COUNTER = """
     """
 
 
-@pytest.mark.parametrize("tf, n_events", [(1.0, 4), (1.0 + 1e-11, 4), (1.1, 5), (0.9, 4)])
+# (1 + 1e-11: the tick at 1 is strictly before the final time, so it runs, as Xcos runs every
+# event before tf; it lies within the time tolerance, which merges events, not the end)
+@pytest.mark.parametrize("tf, n_events", [(1.0, 4), (1.0 + 1e-11, 5), (1.1, 5), (0.9, 4)])
 def test_event_at_final_time_not_executed(tf, n_events):
     r = run(COUNTER.format(tf=tf))
     assert r.stats.events == n_events
@@ -510,3 +512,24 @@ def test_stats():
     assert s.zero_crossings == 0
     assert 0 < s.wall_time < 60
     assert np.abs(r["y"] - r.t).max() <= 1e-12          # held 1 from t = 0: y = t
+
+
+@pytest.mark.parametrize("engine", ["interpreted", "compiled"])
+def test_an_event_just_before_the_final_time_is_executed(engine):
+    """Xcos executes every event strictly before the final time; only one at the final time
+    itself (up to rounding) is not: 5e-11 before it, inside the time tolerance, is before."""
+    text = """
+        blocksim: 1
+        blocks:
+          clk: {type: clock, period: 0.05}
+          one: {type: constant, value: 1}
+          n:   {type: unit_delay}
+          s:   {type: sum, signs: [1, 1]}
+        links: [one.y -> s.u1, n.y -> s.u2, s.y -> n.u]
+        events: [clk -> n]
+        solver: {final_time: FINAL}
+        record: {signals: {count: n.y}}
+        """
+    before = run(text.replace("FINAL", repr(1.05 + 5e-11)), engine=engine)
+    at = run(text.replace("FINAL", "1.05"), engine=engine)
+    assert before.stats.events == 22 and at.stats.events == 21     # ticks 0, 0.05, ..., 1.05

@@ -874,6 +874,9 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                       settings.max_events)
     S = _strip(S)
     st = S[0]
+    # an event strictly before the final time is executed (as in Xcos); one within rounding
+    # of it (a tick k * period computed an ulp below tf) is the final time's, and is not
+    t_last = tf - 16.0 * (np.nextafter(tf, np.inf) - tf)
     LINES = C.lines
     FN = Glue(f0, f1, f2, f3, f4, f5, f6, f7, f8)
     _pass_init = FN.pass_init
@@ -902,7 +905,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
             for i in range(N_ZC):
                 zc_sign[i] = _sgn(g[i])
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
-        start_ev = M != 0 and t_ev <= t + ttol and t_ev < tf - ttol
+        start_ev = M != 0 and t_ev <= t + ttol and t_ev < t_last
         if start_ev:
             _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
                    bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
@@ -931,7 +934,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
             st.status = GROW
             return
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
-        executes = t_ev < tf - ttol
+        executes = t_ev < t_last
         t_target = t_ev if executes else tf
         if t_target > t:
             # -- _integrate_to --
