@@ -291,18 +291,16 @@ def _claim_output(out_dir: Path):
     return lock
 
 
-#: the signal that stopped the run (SIGTERM, SIGHUP), if not Ctrl-C
-_SIGNAL: list = [None]
-
-
 def _on_signal(signum, frame):
     """SIGTERM and SIGHUP stop a run the way Ctrl-C does: partial results written."""
-    _SIGNAL[0] = signum
+    from blocksim.engine.errors import STOP_SIGNAL
+    STOP_SIGNAL[0] = signum
     raise KeyboardInterrupt
 
 
 def _interrupted_code() -> int:
-    return 128 + _SIGNAL[0] if _SIGNAL[0] else EXIT_INTERRUPTED
+    from blocksim.engine.errors import interrupted_exit_code
+    return interrupted_exit_code()
 
 
 def _figure_runs(args, model, overrides, out_dir, written) -> bool:
@@ -428,7 +426,8 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, _on_signal)
-    _SIGNAL[0] = None
+    from blocksim.engine.errors import STOP_SIGNAL
+    STOP_SIGNAL[0] = None
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:          # argparse: usage errors exit 2, --help exits 0

@@ -116,3 +116,14 @@ class ParameterError(BlocksimError):
     def __init__(self, param: str | None, message: str):
         self.param = param
         super().__init__(message)
+
+
+# ---- how a command was stopped ----------------------------------------------------------------
+#: the signal that stopped the current command (SIGTERM, SIGHUP), None for Ctrl-C; set by the
+#: command line's handler, read for the exit code
+STOP_SIGNAL: list = [None]
+
+
+def interrupted_exit_code() -> int:
+    """130 after Ctrl-C, 128 + the signal's number after SIGTERM (143) or SIGHUP (129)."""
+    return 128 + STOP_SIGNAL[0] if STOP_SIGNAL[0] else 130

@@ -293,3 +293,65 @@ def test_a_plugin_file_outside_the_diagrams_folder_needs_trust(tmp_path, capsys,
     monkeypatch.delenv("BLOCKSIM_TRUST_CODE", raising=False)
     code = cli.main(["validate", str(d), "--trust-code"])    # asked: the file is imported
     assert code == 2 and "this plugin ran" in capsys.readouterr().err
+
+
+def _descendants(pid: int) -> set[int]:
+    """The pids below ``pid`` (Linux /proc)."""
+    import glob
+    out, todo = set(), [pid]
+    while todo:
+        p = todo.pop()
+        for f in glob.glob(f"/proc/{p}/task/*/children"):
+            try:
+                kids = [int(k) for k in open(f).read().split()]
+            except (OSError, ValueError):
+                continue
+            for k in kids:
+                if k not in out:
+                    out.add(k)
+                    todo.append(k)
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGKILL"])
+def test_a_sweep_stopped_leaves_no_worker_computing(tmp_path, signame):
+    import os
+    import signal
+    import subprocess
+    import sys
+    if not os.path.isdir("/proc/self/task"):
+        pytest.skip("needs Linux's /proc")
+    d = tmp_path / "d.yaml"
+    d.write_text(SLOW.replace("final_time: 1", "final_time: 200").replace(
+        "i: {type: integrator}", "i: {type: integrator}\n  g: {type: gain, gain: k}").replace(
+        "links: [s.y -> i.u]", "links: [s.y -> g.u, g.y -> i.u]").replace(
+        "blocksim: 1\n", "blocksim: 1\ncontext: {k: 1}\n"))
+    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "sweep", str(d), "--grid",
+                          "k=1,2,3,4", "--metric", "m=max(x)", "--workers", "2",
+                          "--engine", "interpreted", "--out", str(tmp_path / "s")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    workers: set[int] = set()
+    while time.monotonic() < deadline:
+        workers = _descendants(p.pid)
+        if len(workers) >= 3:                 # the forkserver and two workers
+            break
+        time.sleep(0.2)
+    assert len(workers) >= 3, workers
+    time.sleep(2.0)                           # computing
+    os.kill(p.pid, getattr(signal, signame))
+    p.communicate(timeout=60)
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and any(_alive(w) for w in workers):
+        time.sleep(0.2)
+    assert not [w for w in workers if _alive(w)]
+    if signame == "SIGTERM":
+        assert p.returncode == 143

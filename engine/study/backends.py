@@ -72,7 +72,7 @@ class ProcessBackend:
         from blocksim.engine.study.worker import init_pool
         method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
         self._ex = ProcessPoolExecutor(self.workers, mp_context=mp.get_context(method),
-                                       initializer=init_pool, initargs=(payload,))
+                                       initializer=init_pool, initargs=(payload, os.getpid()))
         # start every process now (the pool would start them on demand), so that start-up
         # is paid, and measured, here
         for f in [self._ex.submit(os.getpid) for _ in range(self.workers)]:

@@ -10,6 +10,7 @@
 Given a study file, the options add to it (a ``--grid``/``--dist``/``--metric`` of a name the
 file has replaces the file's; ``--set`` adds to its ``set:``). Exit codes as ``blocksim run``:
 0 every run ok, 1 some run failed (the table is still written), 2 bad input, 130 interrupted
+(143 / 129 after SIGTERM / SIGHUP)
 (the table holds the finished runs; the same command resumes).
 """
 from __future__ import annotations
@@ -18,6 +19,8 @@ import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
+
+from blocksim.engine.errors import interrupted_exit_code
 
 
 def _pair(text: str) -> tuple[str, str]:
@@ -187,7 +190,7 @@ def cmd_sweep(args) -> int:
     if rep.interrupted:
         print(f"error: interrupted; {rep.missing} runs left: run the same command to resume",
               file=sys.stderr)
-        return 130
+        return interrupted_exit_code()   # 130, or 143/129 (SIGTERM/SIGHUP)
     return 1 if n_failed else 0
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import pickle
 import signal
+import threading
 import time
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -78,10 +79,32 @@ def _state(payload: Packed | None) -> _WorkerState:
     return st
 
 
-def init_pool(payload: Packed) -> None:
-    """Process-pool initializer: install the study; leave Ctrl-C to the parent process."""
+def init_pool(payload: Packed, sweep_pid: int | None = None) -> None:
+    """Process-pool initializer: install the study; leave Ctrl-C to the parent process, and
+    end this worker when the sweep's process is gone (a sweep killed with SIGKILL leaves no
+    worker computing: the pool's forkserver, the workers' parent, outlives it)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sweep_pid is not None:
+        threading.Thread(target=_end_with, args=(sweep_pid,), daemon=True,
+                         name="blocksim-sweep-watch").start()
     warm_up(payload)
+
+
+def _end_with(pid: int, every: float = 0.5) -> None:
+    while True:
+        time.sleep(every)
+        try:
+            os.kill(pid, 0)           # (signal 0: is it there?)
+        except ProcessLookupError:
+            os._exit(1)
+        except PermissionError:       # (a pid taken by another user's process: gone too)
+            os._exit(1)
+        try:
+            with open(f"/proc/{pid}/stat") as fh:
+                if fh.read().rsplit(")", 1)[-1].split()[0] == "Z":
+                    os._exit(1)       # (a zombie: ended, not yet reaped)
+        except OSError:
+            pass
 
 
 def warm_up(payload: Packed) -> float:
