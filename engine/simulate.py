@@ -1,11 +1,10 @@
-"""Run a compiled model on the engine asked for: the one entry point above both engines
-(``engine.run.interpreted``, the reference, and ``engine.compiled``, one numba kernel)."""
+"""Run a compiled model: the one event loop (engine/run/loop.py) driven compiled by numba or
+as plain Python (the interpreted engine), with the arrays of the run made and read here."""
 from __future__ import annotations
 
 import math
-from typing import Callable
-
 import time as _time
+from typing import Callable
 
 import numpy as np
 
@@ -371,8 +370,9 @@ class _External:
     (engine/run/solvers.py's Integrator), for the plain-Python run: the loop says when to
     restart, extend, step and read the dense output; f is the diagram's generated ``_rhs``."""
 
-    def __init__(self, plan, model, z, sig, P, holder, state, h_fixed):
+    def __init__(self, plan, model, rhs, z, sig, P, holder, state, h_fixed):
         s = model.solver
+        self._rhs = rhs             # the glue's derivatives, as Python
         self.failure = None         # the solver's message when a step failed
         self._state = state
         self._z, self._sig, self._P, self._holder = z, sig, P, holder
@@ -418,9 +418,7 @@ class _External:
 def _external(plan, model, z, sig, P, holder, state, h_fixed):
     if plan.C[0][1] != 3 or model.n_x == 0:
         return pymode.loop().none_ext
-    ext = _External(plan, model, z, sig, P, holder, state, h_fixed)
-    ext._rhs = load_python(plan)._rhs
-    return ext
+    return _External(plan, model, load_python(plan)._rhs, z, sig, P, holder, state, h_fixed)
 
 
 def _block_failure(plan: Plan, exc: BaseException) -> SimulationError:
