@@ -32,18 +32,9 @@ def _assignment(text: str) -> tuple[str, str]:
 
 
 def set_value(text: str):
-    """A ``--set`` value read as the same text in the file would be: a YAML scalar or list
-    (``false``, ``2.5``, ``[1, 2]``), else an expression of the context (``2*T``)."""
-    from blocksim.engine.diagram.yamlio import load_yaml
-    from blocksim.engine.errors import DiagramError
-    try:
-        v = load_yaml(text, "--set")
-    except DiagramError:
-        return text
-    if isinstance(v, (bool, int, float)) or (isinstance(v, list) and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
-        return tuple(v) if isinstance(v, list) else v
-    return text
+    """A ``--set`` value (engine.diagram.yamlio.value_of_text: as the file would read it)."""
+    from blocksim.engine.diagram.yamlio import value_of_text
+    return value_of_text(text)
 
 
 def _number_or_expr(text: str):

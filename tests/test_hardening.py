@@ -355,3 +355,14 @@ def test_a_sweep_stopped_leaves_no_worker_computing(tmp_path, signame):
     assert not [w for w in workers if _alive(w)]
     if signame == "SIGTERM":
         assert p.returncode == 143
+
+
+def test_a_sweeps_set_reads_a_value_as_the_file_would(tmp_path, capsys):
+    d = tmp_path / "d.yaml"
+    d.write_text("blocksim: 1\ncontext: {zc: true, k: 1}\nblocks:\n  s: {type: sine}\n"
+                 "  q: {type: saturation, zero_crossing: zc}\n  g: {type: gain, gain: k}\n"
+                 "  i: {type: integrator}\nlinks: [s.y -> q.u, q.y -> g.u, g.y -> i.u]\n"
+                 "solver: {final_time: 0.2}\nrecord: {signals: {x: i.y}}\n")
+    code = cli.main(["sweep", str(d), "--grid", "k=1,2", "--set", "zc=false", "--metric",
+                     "m=max(x)", "--workers", "1", "--out", str(tmp_path / "s")])
+    assert code == 0, capsys.readouterr().err

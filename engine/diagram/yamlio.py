@@ -173,3 +173,17 @@ def load_yaml(text: str, filename: str) -> object:
     finally:
         if loader is not None:
             loader.dispose()
+
+
+def value_of_text(text: str):
+    """A value given on the command line (``--set NAME=VALUE``) read as the same text in a
+    diagram file would be: a YAML number, boolean or list of numbers (``false``, ``2.5``,
+    ``[1, 2]``, as a tuple), else the text itself, an expression of the context (``2*T``)."""
+    try:
+        v = load_yaml(text, "--set")
+    except DiagramError:
+        return text
+    if isinstance(v, (bool, int, float)) or (isinstance(v, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+        return tuple(v) if isinstance(v, list) else v
+    return text

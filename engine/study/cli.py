@@ -20,6 +20,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from blocksim.engine.diagram.yamlio import value_of_text
 from blocksim.engine.errors import interrupted_exit_code
 
 
@@ -147,7 +148,8 @@ def build_study(args):
         grid=merge(study.grid, grid, lambda a: a.name),
         dists=merge(study.dists, dists, lambda d: d.name),
         metrics=merge(study.metrics, tuple(args.metric), lambda m: m[0]),
-        sets=merge(study.sets, tuple(args.sets), lambda s: s[0]),
+        sets=merge(study.sets, tuple((k, value_of_text(v)) for k, v in args.sets),
+                   lambda s: s[0]),
         solver=tuple(solver.items()),
     )
     if args.seed is not None:
