@@ -317,7 +317,10 @@ class KarnoppFriction(_AxleFriction):
     Inputs: qd [rad/s] (and Fa [N] with ``applied_force``). Outputs: Q [N·m], F [N].
     Parameters: Fc, Fs [N], Fv [N·s/m], dv (band half-width Δv [m/s]), applied_force, nu, S.
     Events: two zero-crossing surfaces, v − Δv and v + Δv: the zone (slip −, stick, slip +)
-    is a mode frozen during each solver step and switched at the located crossing.
+    is a mode frozen during each solver step and switched at the located crossing. With
+    ``applied_force``, two more, Fa − Fs and Fa + Fs: whether the stuck body's applied force
+    is within the stiction force, so that breakaway is located too (a corner of sat(Fa, Fs)
+    inside a step would otherwise be stepped over, its time off by the step's error).
     Reference: D. Karnopp, "Computer simulation of stick-slip friction in mechanical dynamic
     systems", ASME J. Dynamic Systems, Measurement, and Control 107(1):100-103, 1985.
     Xcos: none.
@@ -341,10 +344,10 @@ class KarnoppFriction(_AxleFriction):
 
     @property
     def n_zero_crossings(self):
-        return 2
+        return 4 if self.params.applied_force else 2
 
     def initial_discrete_state(self, p):
-        return np.ones(2)
+        return np.ones(4 if p.applied_force else 2)
 
     @staticmethod
     def zero_crossings(t, x, z, u, p, g):
@@ -383,19 +386,42 @@ class KarnoppFriction(_AxleFriction):
             f = -(p.Fc + p.Fv * v)
         elif z[1] < 0:
             f = -(-p.Fc + p.Fv * v)
-        else:                              # in the band: balances Fa, up to ±Fs
-            fa = u.Fa[0]                   # -min(max(Fa, -Fs), Fs), as Python's builtins
-            if -p.Fs > fa:
-                fa = -p.Fs
-            if p.Fs < fa:
-                fa = p.Fs
-            f = -fa
+        elif z[2] > 0:                     # in the band, Fa above +Fs: breaking away
+            f = -p.Fs
+        elif z[3] < 0:                     # in the band, Fa below -Fs
+            f = p.Fs
+        else:                              # in the band: balances Fa exactly
+            f = -u.Fa[0]
         y.Q[0] = p.nu * p.S * f
         y.F[0] = f
+
+    @staticmethod
+    def zero_crossings_applied_force(t, x, z, u, p, g):
+        v = p.nu * p.S * u.qd[0]
+        g[0] = v - p.dv
+        g[1] = v + p.dv
+        g[2] = u.Fa[0] - p.Fs
+        g[3] = u.Fa[0] + p.Fs
+
+    @staticmethod
+    def select_modes_applied_force(t, x, z, u, p, crossed, fresh):
+        if fresh:
+            v = p.nu * p.S * u.qd[0]
+            z[0] = -1.0 if v - p.dv < 0 else 1.0
+            z[1] = -1.0 if v + p.dv < 0 else 1.0
+            z[2] = -1.0 if u.Fa[0] - p.Fs < 0 else 1.0
+            z[3] = -1.0 if u.Fa[0] + p.Fs < 0 else 1.0
+        else:
+            for i in range(4):
+                if crossed[i] != 0:
+                    z[i] = float(crossed[i])
 
     def functions(self):
         # the input Fa exists only with applied_force: the outputs that read it
         fns = super().functions()
         if self.params.applied_force:
-            fns = dataclasses.replace(fns, outputs=KarnoppFriction.outputs_applied_force)
+            fns = dataclasses.replace(
+                fns, outputs=KarnoppFriction.outputs_applied_force,
+                zero_crossings=KarnoppFriction.zero_crossings_applied_force,
+                select_modes=KarnoppFriction.select_modes_applied_force)
         return fns

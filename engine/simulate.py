@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from blocksim.engine.compile.model import DISC, Model
+from blocksim.engine.compile.model import CHATTER_WINDOW, DISC, Model
 from blocksim.engine.compiled import codegen
 from blocksim.engine.compiled.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
@@ -219,13 +219,19 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     h_fixed = float(step) if step is not None else (max_step if math.isfinite(max_step)
                                                     else 1e-3)
     h_fixed = min(h_fixed, max_step)
+    cw = s.get("chatter_window")
+    chatter_window = float(cw) if cw is not None else CHATTER_WINDOW * max(1.0, abs(tf - t0))
+    # the loop pauses after this much work (f evaluations + output passes) within steps, so
+    # that Ctrl-C and the progress bar are served between its calls; adapted below so that a
+    # call lasts about 50 ms whatever a pass costs
+    budget = 20_000
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
     # the solver's work arrays (loop.Work), kept across pauses
     n, nz = m.n_x, run.n_zc
     mx = max([dl.size for dl, _ in run.lines] or [1])
-    work = loop.Work(np.zeros((plan.C[0][2] + 1, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-                      np.zeros((n, 4)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
+    work = loop.Work(np.zeros((plan.C[0][2] + 4, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+                      np.zeros((n, 7)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
                       np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
                       np.zeros((max(L, 1), mx)))
     cfg = np.zeros(1, loop.STRUCTURE_DTYPE)
@@ -240,7 +246,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     breaks = loop.Breaks(bq, bqh, bqt, lb)
     settings = loop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
                               max_step, first_step, every, int(max(rec.decimate, 1)),
-                              codegen.CHUNK_EVENTS)
+                              codegen.CHUNK_EVENTS, chatter_window,
+                              int(s.get("chatter_count") or 100), budget)
+    # the implicit kernels' work arrays and scalars (engine/run/implicit.py), kept across pauses
+    IW = loop.implicit.make_work(n)
+    IS = np.zeros(1, loop.implicit.STATE_DTYPE)
+    IS_loop = IS.view(np.recarray) if python else IS
     # (the plain-Python loop reads the state by name through the record view)
     S_loop = S.view(np.recarray) if python else S
     status, error = "ok", None
@@ -253,11 +264,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     quiet.__enter__()
     try:
         while True:
+            c0 = _time.perf_counter()
             loop.run_kernel(
                 mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
                 mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
                 arrays, H, loop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
-                settings, S_loop)
+                settings, S_loop, IW, IS_loop)
             code = int(state.status)
             if state.overflow:     # (never seen; run_model reruns it interpreted)
                 raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
@@ -269,6 +281,12 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                 continue
             if code == loop.PAUSED:  # report progress, then go on
                 state.status = loop.OK
+                spent = _time.perf_counter() - c0
+                if spent < 0.02 and budget < 1 << 40:
+                    budget *= 2
+                elif spent > 0.1 and budget > 1000:
+                    budget //= 2
+                settings = settings._replace(max_work=budget)
                 if progress is not None and _time.monotonic() - last_progress > 0.1:
                     progress(float(state.t), tf)
                     last_progress = _time.monotonic()
@@ -276,7 +294,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
             if code != 0:
                 run.H = H
                 error = _failure(run, code, float(state.t_fail), x, z, sig, plan.method, dirs,
-                                 getattr(ext, "failure", None))
+                                 getattr(ext, "failure", None),
+                                 (settings.chatter_count, settings.chatter_window))
                 status = "failed"
             break
     except KeyboardInterrupt:
@@ -336,7 +355,7 @@ def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
 
 
 def _failure(run: Schedule, code: int, t: float, x, z, sig, method: str, dirs,
-             solver_message: str | None) -> SimulationError:
+             solver_message: str | None, chatter=(100, 0.0)) -> SimulationError:
     """The error for the loop's failure ``code``, blamed on a block (engine.run.schedule)."""
     run.sig[:] = sig
     run.z[:] = z
@@ -360,8 +379,14 @@ def _failure(run: Schedule, code: int, t: float, x, z, sig, method: str, dirs,
                                  "without bound or the derivative is singular)")
         return SimulationError(f"solver {method} failed: {why}", t, run._stiffest_block(t, x))
     if code == 3:
-        return SimulationError("zero crossings chatter: more than 50 at the same instant "
-                               "(modes keep switching)", t, run._zc_owner(dirs))
+        count, window = chatter
+        return SimulationError(
+            f"zero crossings chatter: {count} in a row, each within {window:.3g} s of the one "
+            "before (a mode that switches back at once, as a Coulomb sign(v) at rest does: the "
+            "run would creep on). Remedy: a law with a stuck mode (karnopp_friction with "
+            "applied_force: true balances the applied force while stuck), a smooth law "
+            "(tanh(v/eps)), or, if the switching is real, the solver settings chatter_count "
+            "and chatter_window", t, run._zc_owner(dirs))
     return SimulationError("a breakpoint queue overflowed (internal limit)", t)
 
 

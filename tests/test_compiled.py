@@ -232,13 +232,19 @@ def test_a_failure_keeps_what_was_computed():
     assert str(rc.error) == str(ri.error)
 
 
-def test_fallback_notice_for_a_solver_not_compiled():
-    # (the skeleton has no continuous state: any method runs compiled there)
-    m = model_of(PLANT.replace("METHOD", "LSODA") + "record: {signals: {x: integ.y}}\n")
+@pytest.mark.parametrize("method", ["LSODA", "RK45", "DOP853", "Radau", "BDF"])
+def test_every_adaptive_method_runs_compiled_without_a_notice(method):
+    # issue 12: no solver falls back to the interpreted run; the compiled methods are the
+    # loop's own, the plain-Python run's are scipy's (the reference), to the tolerance
+    m = model_of(PLANT.replace("METHOD", method) + "record: {signals: {x: integ.y}}\n")
     notes = []
-    res = simulate(m, engine="compiled", notice=notes.append)
-    assert res.solver["engine"] == "interpreted" and res.ok
-    assert len(notes) == 1 and "LSODA" in notes[0] and "interpreted" in notes[0]
+    rc = simulate(m, engine="compiled", notice=notes.append)
+    assert rc.ok and rc.solver["engine"] == "compiled" and notes == []
+    ri = simulate(m, engine="interpreted")
+    ref = np.interp(rc.t, ri.t, ri["x"])
+    # (the reference's own linear interpolation between its points is the coarser part)
+    assert np.abs(rc["x"] - ref).max() < 1e-3 * np.abs(ri["x"]).max()
+    assert rc.stats.steps > 0
 
 
 def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):

@@ -340,13 +340,15 @@ def test_karnopp_zones_on_a_hand_made_state(compiled):
     assert F[0] == pytest.approx(1.0 + 0.5 * 0.3, rel=1e-14)
     blk, p = instantiate(KarnoppFriction, {"qd": 1, "Fa": 1, "Q": 1, "F": 1}, nu=1.0, S=1.0,
                          Fs=2.0, dv=0.01, applied_force=True)
-    _, F = call_outputs(blk, p, [0.0], [1.2], z=[-1.0, 1.0], **kw)
-    assert F[0] == -1.2                                     # balances the applied force
-    _, F = call_outputs(blk, p, [0.0], [5.0], z=[-1.0, 1.0], **kw)
-    assert F[0] == -2.0                                     # up to the stiction force
-    _, F = call_outputs(blk, p, [0.0], [-5.0], z=[-1.0, 1.0], **kw)
-    assert F[0] == 2.0
-    _, F = call_outputs(blk, p, [0.5], [-5.0], z=[1.0, 1.0], **kw)
+    # with the applied force, the modes of Fa - Fs and Fa + Fs say whether it is held
+    for fa, zfa, f in ((1.2, [-1.0, 1.0], -1.2),          # balances the applied force
+                       (5.0, [1.0, 1.0], -2.0),           # up to the stiction force
+                       (-5.0, [-1.0, -1.0], 2.0)):
+        z = call_select_modes(blk, p, [], np.ones(4), [0.0], [fa], **kw)
+        assert list(z) == [-1.0, 1.0] + zfa
+        _, F = call_outputs(blk, p, [0.0], [fa], z=z, **kw)
+        assert F[0] == f
+    _, F = call_outputs(blk, p, [0.5], [-5.0], z=[1.0, 1.0, -1.0, -1.0], **kw)
     assert F[0] == -1.0                                     # sliding: Fa plays no part
 
 
@@ -360,20 +362,28 @@ def test_karnopp_surfaces_and_modes_by_hand(compiled, applied):
     blk, p = instantiate(KarnoppFriction, Fc=Fc, Fs=Fs, Fv=Fv, dv=dv, nu=nu, S=S,
                          applied_force=applied)
     kw = dict(compiled=compiled)
+    # (with the applied force Fa = 0.7, two more surfaces: Fa - Fs and Fa + Fs, whose modes
+    # are -1 and +1 here: within the stiction force)
+    extra = (-1.0, 1.0) if applied else ()
+    ng = 4 if applied else 2
     for qd in (-1.0, -0.05, -0.04, 0.0, 0.01, 0.05, 2.0):
         v = nu * S * qd
         u = [[qd], [0.7]] if applied else [[qd]]
-        g = call_zero_crossings(blk, p, [], [1.0, 1.0], *u, **kw)
-        np.testing.assert_allclose(g, [v - dv, v + dv], rtol=1e-15, atol=0)
-        zf = call_select_modes(blk, p, [], [1.0, -1.0], *u, **kw)
-        assert list(zf) == [-1.0 if v - dv < 0 else 1.0, -1.0 if v + dv < 0 else 1.0]
+        g = call_zero_crossings(blk, p, [], np.ones(ng), *u, **kw)
+        np.testing.assert_allclose(g, [v - dv, v + dv] + ([0.7 - Fs, 0.7 + Fs] if applied
+                                                          else []), rtol=1e-15, atol=0)
+        zf = call_select_modes(blk, p, [], [1.0, -1.0] + [1.0] * (ng - 2), *u, **kw)
+        assert list(zf) == [-1.0 if v - dv < 0 else 1.0,
+                            -1.0 if v + dv < 0 else 1.0] + list(extra)
         for crossed in ((1, 0), (-1, 1), (0, -1), (0, 0)):
-            z = call_select_modes(blk, p, [], [-1.0, 1.0], *u, crossed=crossed, **kw)
-            assert list(z) == [float(c) if c else m for c, m in zip(crossed, (-1.0, 1.0))]
+            crossed = crossed + (0,) * (ng - 2)
+            z0 = (-1.0, 1.0) + extra
+            z = call_select_modes(blk, p, [], list(z0), *u, crossed=crossed, **kw)
+            assert list(z) == [float(c) if c else m for c, m in zip(crossed, z0)]
         for z, f in (((1.0, 1.0), -(Fc + Fv * v)), ((1.0, -1.0), -(Fc + Fv * v)),
                      ((-1.0, -1.0), -(-Fc + Fv * v)),
                      ((-1.0, 1.0), -0.7 if applied else -Fs * v / dv)):
-            Q, F = call_outputs(blk, p, *u, z=z, **kw)
+            Q, F = call_outputs(blk, p, *u, z=z + extra, **kw)
             assert F[0] == pytest.approx(f, rel=1e-14, abs=1e-300), (qd, z)
             assert Q[0] == pytest.approx(nu * S * f, rel=1e-14, abs=1e-300)
 

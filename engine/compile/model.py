@@ -47,7 +47,10 @@ MAX_STEPS = 1e10
 SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
 SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
-                   "time_tolerance": 1e-10}
+                   "time_tolerance": 1e-10, "chatter_window": None, "chatter_count": 100}
+#: the chattering window when none is set: zero crossings each closer than this to the one
+#: before, ``chatter_count`` times in a row, stop the run (docs/semantics.md, "Chattering")
+CHATTER_WINDOW = 1e-9
 
 
 @dataclass(frozen=True)
@@ -884,18 +887,25 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
                       if isinstance(exc, ArithmeticError) else
                       f"solver setting '{k}'{where}: {exc}")
             continue
-        if k in ("rtol", "atol", "max_step", "first_step", "step", "time_tolerance") and \
-                not val > 0:
+        if k in ("rtol", "atol", "max_step", "first_step", "step", "time_tolerance",
+                 "chatter_window", "chatter_count") and not val > 0:
             probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be > 0, "
                                                  f"got {val:g}")
             continue
-        if k in ("rtol", "atol", "time_tolerance", "first_step") and not math.isfinite(val):
+        if k in ("rtol", "atol", "time_tolerance", "first_step", "chatter_window",
+                 "chatter_count") and not math.isfinite(val):
             probs.add(Where(diagram.path, line), f"solver setting '{k}'{where} must be finite, "
                                                  f"got {val:g}")
             continue
         if k in ("final_time", "start_time") and not math.isfinite(val):
             probs.add(Where(diagram.path, line), f"solver setting '{k}' must be finite")
             continue
+        if k == "chatter_count":
+            if val != int(val) or val < 2:
+                probs.add(Where(diagram.path, line), f"solver setting 'chatter_count'{where} "
+                                                     f"must be a whole number >= 2, got {val:g}")
+                continue
+            val = int(val)
         s[k] = val
     if s["final_time"] <= s["start_time"]:
         probs.add(Where(diagram.path, lines.get("final_time")),

@@ -50,9 +50,13 @@ from blocksim.engine.compile.model import CONT, Model, continuous_upstream
 from blocksim.engine.block.records import _encode, glue_record, layout
 from blocksim.engine.run.schedule import Schedule
 
-#: the methods the loop has itself (engine/run/loop.py); any other runs through its
-#: external-solver seam, in the plain-Python run only (METHOD 3)
-METHODS = {"RK4": 0, "RK8": 1, "RK45": 2}
+#: the methods the loop has itself (engine/run/loop.py: its RK4, RK8, RK45 and DOP853, the
+#: implicit kernels of engine/run/implicit.py for BDF and Radau, and its automatic method for
+#: LSODA); the plain-Python run takes scipy's own for the last four, through the loop's
+#: external-solver seam (METHOD 3), as the reference
+METHODS = {"RK4": 0, "RK8": 1, "RK45": 2, "DOP853": 4, "BDF": 5, "Radau": 6, "LSODA": 7}
+#: the methods the plain-Python run takes from the loop itself
+PYTHON_METHODS = ("RK4", "RK8", "RK45")
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
 #: the event's pass inlines its kernels too (the paper's diagram: 1.5 s more compile, its
@@ -99,7 +103,14 @@ class Plan:
 
 
 def _tableau(method: str):
-    if method == "RK45":
+    """The Runge-Kutta arrays the loop reads (A, B, C, E, P, stages). DOP853: its full 16-stage
+    A and C (the last three stages are the dense output's), E = E5 then E3, P = D."""
+    if method == "DOP853":
+        from scipy.integrate._ivp import dop853_coefficients as dc
+        ns = dc.N_STAGES
+        return (dc.A, dc.B, dc.C, np.concatenate([dc.E5, dc.E3]), dc.D, ns)
+    if method in ("RK45", "LSODA", "BDF", "Radau"):
+        # (LSODA: the automatic method's non-stiff phase; BDF and Radau: shapes only)
         from scipy.integrate import RK45
         A, B, C, E, P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
         return A, B, C, E, P, RK45.n_stages
@@ -423,7 +434,7 @@ class _Gen:
             srcb = blocks[dl.block].in_src_block[dl.input]
             self.line_act.append(act_mask[srcb])
 
-    def constants(self, method: str):
+    def constants(self, method: str, python: bool = False):
         """The structural numbers the loop reads (engine/cloop.py's ``C``)."""
         run = self.run
         A, B, Cc, E, Pm, ns = _tableau(method)
@@ -433,7 +444,8 @@ class _Gen:
         if rec.mode == "on":
             keys = [key for key, _, _ in run.sources]
             on_src = keys.index(tuple(rec.on)) if tuple(rec.on) in keys else 0
-        cfg = np.array([run.n_zc, METHODS.get(method, 3), ns, len(run.sources), len(run.lines),
+        code = METHODS[method] if (method in PYTHON_METHODS or not python) else 3
+        cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit], dtype=np.int64)
         lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
@@ -547,7 +559,7 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
         h.update(_module_hash(mod).encode())
     h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
     return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
-                C=g.constants(method), python_source=python_text,
+                C=g.constants(method, python), python_source=python_text,
                 modules=tuple(sorted(g.modules)))
 
 

@@ -43,6 +43,7 @@ try:
     PYTHON = __blocksim_python__        # noqa: F821  (set by engine.run.pymode)
 except NameError:
     PYTHON = False
+from blocksim.engine.run import implicit
 if PYTHON:
     from blocksim.engine.run.pymode import njit, row as _row, strip as _strip
 else:
@@ -78,12 +79,14 @@ STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
 #: progress, flags and counters, one record (field names of the counters are Stats's)
 STATE_DTYPE = np.dtype(
     [(n, np.int64) for n in ("phase", "cold", "f_valid", "n_rec", "rec_count", "rec_k",
-                             "n_same", "status", "fresh_start", "resume", "overflow")]
-    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail")]
+                             "n_same", "status", "fresh_start", "resume", "overflow",
+                             "stiff", "n_stiff", "n_nonstiff")]
+    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail", "h_window")]
     + [(n, np.int64) for n in ("steps", "rhs_evaluations", "output_passes", "events",
                                "restarts", "continuations", "zero_crossings", "breakpoints",
-                               "root_find_evaluations")], align=True)
-COUNTERS = STATE_DTYPE.names[-9:]
+                               "root_find_evaluations", "jacobians", "lu_decompositions",
+                               "method_switches")], align=True)
+COUNTERS = STATE_DTYPE.names[-12:]
 #: the diagram's generated functions (FN); the loop receives them one by one (numba passes
 #: first-class functions as arguments, not inside a tuple) and names them here
 Glue = collections.namedtuple("Glue", "pass_init pass_cont pass_cont_fresh rhs surf "
@@ -104,7 +107,8 @@ Breaks = collections.namedtuple("Breaks", "queue head tail delay")
 Work = collections.namedtuple("Work", "K ynew tmp fb Q xa xq g gq sg zb node1 node2")
 #: the numbers of a run
 Settings = collections.namedtuple("Settings", "t0 tf ttol h_fixed rtol atol max_step "
-                                              "first_step rec_every rec_decimate max_events")
+                                              "first_step rec_every rec_decimate max_events "
+                                              "chatter_window chatter_count max_work")
 _rec = types.Array(numba.from_dtype(STRUCTURE_DTYPE), 1, "C")
 _state = types.Array(numba.from_dtype(STATE_DTYPE), 1, "C")
 RUN_SIG = types.void(
@@ -116,8 +120,11 @@ RUN_SIG = types.void(
     types.NamedTuple((_i1, _a1, _a1, _a1), Clocks),
     types.NamedTuple((_a2, _i1, _i1, _a1), Breaks),
     types.NamedTuple((_a2, _a1, _a1, _a1, _a2, _a1, _a1, _a1, _a1, _a1, _a1, _a2, _a2), Work),
-    types.NamedTuple((_f8,) * 9 + (types.int64, types.int64), Settings),
-    _state)
+    types.NamedTuple((_f8,) * 9 + (types.int64, types.int64, _f8, types.int64, types.int64),
+                     Settings),
+    _state,
+    numba.typeof(implicit.make_work(2)),
+    types.Array(numba.from_dtype(implicit.STATE_DTYPE), 1, "C"))
 #: free entries a history line and the recording keep between two checks (a step appends
 #: at most one entry per line and records at most two samples outside the "every" grid,
 #: whose buffer is sized for the whole run; an event appends one and records two)
@@ -152,8 +159,11 @@ def none_ext(op, t, y, t_bound, out):
 #: the bound; take one step (the new state into ``out``, returns the new time, NaN if the
 #: solver failed); write the last step's dense output at ``t`` into ``out``
 EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
-#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]
-RK4, RK8, RK45, EXTERNAL = 0, 1, 2, 3
+#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]; AUTO: the automatic
+#: non-stiff/stiff method that runs for LSODA (Dormand-Prince 5(4) <-> BDF)
+RK4, RK8, RK45, EXTERNAL, DOP853, BDF, RADAU, AUTO = 0, 1, 2, 3, 4, 5, 6, 7
+#: the automatic method's stiff member (docs/solvers.md: why Radau IIA rather than BDF)
+AUTO_STIFF = RADAU
 
 
 # status codes (the state's ``status``; Status names them for Python)
@@ -317,17 +327,23 @@ def _rms(v):
 
 
 @njit(cache=True)
-def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H, st, tmp, f1):
+def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H, st, tmp, f1,
+                  order):
     _rhs = FN.rhs
-    # scipy.integrate._ivp.common.select_initial_step, order 4 (RK45)
+    # scipy.integrate._ivp.common.select_initial_step for an error estimator of ``order``
     if y0.size == 0:
         return np.inf
     interval = abs(t_bound - t0)
     if interval == 0.0:
         return 0.0
-    scale = atol + np.abs(y0) * rtol
-    d0 = _rms(y0 / scale)
-    d1 = _rms(f0 / scale)
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(y0.size):
+        sc = atol + abs(y0[i]) * rtol
+        d0 += (y0[i] / sc) ** 2
+        d1 += (f0[i] / sc) ** 2
+    d0 = np.sqrt(d0 / y0.size)
+    d1 = np.sqrt(d1 / y0.size)
     if d0 < 1e-5 or d1 < 1e-5:
         h0 = 1e-6
     else:
@@ -337,26 +353,106 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
         tmp[i] = y0[i] + h0 * f0[i]
     _rhs(t0 + h0, tmp, z, sig, P, H, f1)
     st.rhs_evaluations += 1
-    d2 = _rms((f1 - f0) / scale) / h0
+    d2 = 0.0
+    for i in range(y0.size):
+        sc = atol + abs(y0[i]) * rtol
+        d2 += ((f1[i] - f0[i]) / sc) ** 2
+    d2 = np.sqrt(d2 / y0.size) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
-        h1 = (0.01 / max(d1, d2)) ** (1 / 5)
+        h1 = (0.01 / max(d1, d2)) ** (1 / (order + 1))
     return min(100 * h0, h1, interval, max_step)
 
 
 @njit(cache=True, inline='always')
-def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step, z, sig, P, H):
+def _is_implicit(METHOD, st):
+    """Whether the step is the implicit kernels' (BDF, Radau, or the automatic method while
+    it is in its stiff phase)."""
+    return METHOD == BDF or METHOD == RADAU or (METHOD == AUTO and st.stiff == 1)
+
+
+@njit(cache=True)
+def _settle_phase(FN, C, t, x, K, st, z, sig, P, H, IW, IS):
+    """The automatic method enters the phase its last step decided (2: stiff, 3: non-stiff),
+    at (t, x), the end of that step: BDF starts with the step size the explicit pair had and
+    f(t, x) in K[0] (FSAL); the explicit pair starts with BDF's step size."""
+    if st.stiff == 2:
+        st.stiff = 1
+        st.method_switches += 1
+        IS[0].h_abs = st.h_abs
+        if AUTO_STIFF == RADAU:
+            implicit.radau_start(FN.rhs, t, x, _row(K, 0), st.h_abs, z, sig, P, H, IW, IS)
+        else:
+            implicit.bdf_start(FN.rhs, t, x, _row(K, 0), st.h_abs, z, sig, P, H, IW, IS)
+    elif st.stiff == 3:
+        st.stiff = 0
+        st.method_switches += 1
+        st.n_stiff = 0
+        st.n_nonstiff = 0
+        st.f_valid = 0
+
+
+@njit(cache=True)
+def _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS, tmp, fb, fresh, rtol, atol,
+             max_step, first_step):
+    """(Re)start the solver at (t, x) after a discontinuity, keeping what is still valid: the
+    step size (all methods), the Jacobian (the implicit ones; a stale one is a good Newton
+    matrix and a failing Newton iteration evaluates a new one), the automatic method's phase.
+    ``fresh``: the run's first start, which chooses the first step."""
+    _rhs = FN.rhs
+    METHOD = C.cfg[0].method
+    n = x.size
+    if st.stiff == 3:
+        st.stiff = 0
+        st.method_switches += 1
+    elif st.stiff == 2:
+        st.stiff = 1
+        st.method_switches += 1
+    st.f_valid = 0
+    if n == 0:
+        return
+    if METHOD == EXTERNAL:
+        FN.external(EXT_RESTART, t, x, t_target, x)
+        return
+    if METHOD == RK4 or METHOD == RK8:
+        return
+    _rhs(t, x, z, sig, P, H, _row(K, 0))
+    st.rhs_evaluations += 1
+    st.f_valid = 1
+    if fresh:
+        if first_step > 0:
+            st.h_abs = min(first_step, t_target - t)
+        else:
+            order = 4                   # (scipy's error-estimator orders)
+            if METHOD == DOP853:
+                order = 7
+            elif METHOD == BDF:
+                order = 1
+            elif METHOD == RADAU:
+                order = 3
+            st.h_abs = _initial_step(FN, C, t, x, t_target, max_step, _row(K, 0), rtol,
+                                     atol, z, sig, P, H, st, tmp, fb, order)
+    if _is_implicit(METHOD, st):
+        IS[0].h_abs = min(st.h_abs, max_step)
+        if METHOD == RADAU or (METHOD == AUTO and AUTO_STIFF == RADAU):
+            implicit.radau_start(_rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
+        else:
+            implicit.bdf_start(_rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
+
+
+@njit(cache=True, inline='always')
+def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step, z, sig, P, H,
+          IW, IS):
     _rhs = FN.rhs
     METHOD = C.cfg[0].method
     NSTAGES = C.cfg[0].n_stages
     RK_A = C.rk_a
     RK_B = C.rk_b
     RK_C = C.rk_c
-    RK_E = C.rk_e
     """One step from (t, y) towards t_bound. K[0] holds f(t, y) when st.f_valid; on return
-    ynew holds the new state, K the stages (K[-1] = f(t_new, ynew) for RK45) and the
-    returned t_new > t, or t_new = t for a failed step (step size underflow)."""
+    ynew holds the new state, K the stages (K[NSTAGES] = f(t_new, ynew) for the embedded
+    pairs) and the returned t_new > t, or t_new = t for a failed step (step size underflow)."""
     n = y.size
     if n == 0:
         hh = t_bound - t
@@ -366,11 +462,14 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
     if METHOD == EXTERNAL:
         t_new = FN.external(EXT_STEP, t, y, t_bound, ynew)
         return t_new if t_new == t_new else t       # NaN: the solver failed
+    if _is_implicit(METHOD, st):
+        return _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step,
+                              z, sig, P, H, IW, IS)
     if st.f_valid == 0:
         _rhs(t, y, z, sig, P, H, _row(K, 0))
         st.rhs_evaluations += 1
         st.f_valid = 1
-    if METHOD == 0 or METHOD == 1:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th order)
+    if METHOD == RK4 or METHOD == RK8:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th)
         h = h_fixed
         remaining = t_bound - t
         if remaining <= h * (1 + 1e-9):
@@ -378,7 +477,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
             t_new = t_bound
         else:
             t_new = t + h
-        if METHOD == 0:
+        if METHOD == RK4:
             k1 = _row(K, 0)
             for i in range(n):
                 tmp[i] = y[i] + 0.5 * h * k1[i]
@@ -408,7 +507,28 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
                 ynew[i] = y[i] + h * acc
         st.f_valid = 0       # f(t_new) is computed when something needs it
         return t_new
-    # RK45: scipy's RungeKutta._step_impl with the Dormand-Prince pair
+    return _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
+                          z, sig, P, H)
+
+
+@njit(cache=True)
+def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step, z, sig, P,
+                   H):
+    """An adaptive step of an embedded explicit pair, scipy's RungeKutta._step_impl: the
+    Dormand-Prince 5(4) pair (RK45, and the automatic method's non-stiff phase) or DOP853
+    with its 5th and 3rd order estimators. After an accepted step of the automatic method,
+    Hairer's stiffness test (DOPRI5: h·|Δf|/|Δy| between the last stage and the new end point
+    against the stability boundary 3.25, 15 times of late) switches it to its stiff phase."""
+    _rhs = FN.rhs
+    METHOD = C.cfg[0].method
+    NSTAGES = C.cfg[0].n_stages
+    RK_A = C.rk_a
+    RK_B = C.rk_b
+    RK_C = C.rk_c
+    RK_E = C.rk_e
+    n = y.size
+    is853 = METHOD == DOP853
+    exponent = -1.0 / 8.0 if is853 else -1.0 / 5.0
     min_step = 10 * abs(np.nextafter(t, np.inf) - t)
     h_abs = st.h_abs
     if h_abs > max_step:
@@ -438,35 +558,111 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
             ynew[i] = y[i] + h * acc
         _rhs(t + h, ynew, z, sig, P, H, _row(K, NSTAGES))
         st.rhs_evaluations += NSTAGES
-        err = 0.0
-        for i in range(n):
-            acc = 0.0
-            for j in range(NSTAGES + 1):
-                acc += K[j, i] * RK_E[j]
-            sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-            e = acc * h / sc
-            err += e * e
-        err = np.sqrt(err / n)
+        if is853:
+            e5 = 0.0
+            e3 = 0.0
+            for i in range(n):
+                a5 = 0.0
+                a3 = 0.0
+                for j in range(NSTAGES + 1):
+                    a5 += K[j, i] * RK_E[j]
+                    a3 += K[j, i] * RK_E[NSTAGES + 1 + j]
+                sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
+                e5 += (a5 / sc) ** 2
+                e3 += (a3 / sc) ** 2
+            if e5 == 0.0 and e3 == 0.0:
+                err = 0.0
+            else:
+                err = h_abs * e5 / np.sqrt((e5 + 0.01 * e3) * n)
+        else:
+            err = 0.0
+            for i in range(n):
+                acc = 0.0
+                for j in range(NSTAGES + 1):
+                    acc += K[j, i] * RK_E[j]
+                sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
+                e = acc * h / sc
+                err += e * e
+            err = np.sqrt(err / n)
         if err < 1:
             if err == 0:
                 factor = 10.0
             else:
-                factor = min(10.0, 0.9 * err ** (-1 / 5))
+                factor = min(10.0, 0.9 * err ** exponent)
             if rejected:
                 factor = min(1.0, factor)
+            if METHOD == AUTO:
+                # Hairer's test: tmp is the last stage's point (c = 1), K[NSTAGES - 1] its f
+                num = 0.0
+                den = 0.0
+                for i in range(n):
+                    num += (K[NSTAGES, i] - K[NSTAGES - 1, i]) ** 2
+                    den += (ynew[i] - tmp[i]) ** 2
+                if den > 0 and h_abs * np.sqrt(num / den) > 3.25:
+                    st.n_nonstiff = 0
+                    st.n_stiff += 1
+                    if st.n_stiff >= 15:
+                        st.stiff = 2            # (becomes 1 at the end of this step)
+                else:
+                    st.n_nonstiff += 1
+                    if st.n_nonstiff >= 6:
+                        st.n_stiff = 0
             h_abs *= factor
             break
-        h_abs *= max(0.2, 0.9 * err ** (-1 / 5))
+        h_abs *= max(0.2, 0.9 * err ** exponent)
         rejected = True
     st.h_abs = h_abs
     return t_new
 
 
 @njit(cache=True)
-def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
+def _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step, z, sig, P, H,
+                   IW, IS):
+    """A step of the implicit kernels (engine/run/implicit.py), their counters added to the
+    run's. The automatic method checks every 50 steps whether the problem is still stiff:
+    when the explicit pair would have been stable at the largest step its stiff member took
+    in those 50 (h·ρ(J) below half the pair's stability boundary 3.25, ρ by power iteration
+    on a Jacobian at the current point) it switches back. The largest, not the last: after
+    each clock tick the step shrinks while a fast mode's transient is resolved, which is no
+    sign that the problem stopped being stiff (switching there made the DC motor example
+    thrash, 1,647 switches in 20,000 ticks)."""
+    _rhs = FN.rhs
     METHOD = C.cfg[0].method
-    """The last step's dense output at tq: cubic Hermite (fixed step; fb = f(b)) or
-    scipy's RK45 quartic interpolant (Q = K.T @ P, filled by _prepare_dense)."""
+    nfev0 = IS[0].nfev
+    njev0 = IS[0].njev
+    nlu0 = IS[0].nlu
+    if METHOD == RADAU or (METHOD == AUTO and AUTO_STIFF == RADAU):
+        t_new = implicit.radau_step(_rhs, t, y, t_bound, max_step, rtol, atol, z, sig, P, H,
+                                    IW, IS, ynew)
+    else:
+        t_new = implicit.bdf_step(_rhs, t, y, t_bound, max_step, rtol, atol, z, sig, P, H,
+                                  IW, IS, ynew)
+    if METHOD == AUTO and t_new > t:
+        st.n_stiff += 1
+        st.h_window = max(st.h_window, t_new - t)
+        if st.n_stiff >= 50:
+            if IS[0].njev == njev0:         # a Jacobian at the new point, for the test
+                _rhs(t_new, ynew, z, sig, P, H, _row(K, 1))
+                IS[0].nfev += 1
+                implicit.jacobian(_rhs, t_new, ynew, _row(K, 1), z, sig, P, H, IW, IS)
+            st.n_stiff = 0
+            rho = implicit.spectral_radius(IW, 20)
+            if st.h_window * rho < 0.5 * 3.25:
+                st.stiff = 3                    # (becomes 0 at the end of this step)
+            st.h_window = 0.0
+    st.rhs_evaluations += IS[0].nfev - nfev0
+    st.jacobians += IS[0].njev - njev0
+    st.lu_decompositions += IS[0].nlu - nlu0
+    st.h_abs = IS[0].h_abs
+    return t_new
+
+
+@njit(cache=True)
+def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IW, IS):
+    METHOD = C.cfg[0].method
+    """The last step's dense output at tq: cubic Hermite (fixed step; fb = f(b)), scipy's
+    RK45 quartic or DOP853 7th-degree interpolant (Q, filled by _prepare_dense), or the
+    implicit kernels' polynomial."""
     n = ya.size
     h = b - a
     if n == 0:
@@ -474,7 +670,14 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
     if METHOD == EXTERNAL:
         FN.external(EXT_DENSE, tq, ya, b, out)
         return
-    if METHOD == 2:
+    stiff_auto = METHOD == AUTO and (st.stiff == 1 or st.stiff == 3)
+    if METHOD == BDF or (stiff_auto and AUTO_STIFF == BDF):
+        implicit.bdf_dense(tq, IW, IS, out)
+        return
+    if METHOD == RADAU or stiff_auto:
+        implicit.radau_dense(tq, IW, IS, out)
+        return
+    if METHOD == RK45 or METHOD == AUTO:
         x = (tq - a) / h
         for i in range(n):
             acc = 0.0
@@ -483,6 +686,18 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
                 acc += Q[i, j] * pw
                 pw *= x
             out[i] = ya[i] + h * acc
+        return
+    if METHOD == DOP853:
+        x = (tq - a) / h
+        for i in range(n):
+            acc = 0.0
+            for k in range(7):
+                acc += Q[i, 6 - k]
+                if k % 2 == 0:
+                    acc *= x
+                else:
+                    acc *= 1 - x
+            out[i] = ya[i] + acc
         return
     if h == 0:
         for i in range(n):
@@ -499,21 +714,50 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q):
 
 
 @njit(cache=True)
-def _prepare_dense(FN, C, b, yb, K, fb, Q, st, z, sig, P, H):
+def _prepare_dense(FN, C, a, b, ya, yb, K, fb, Q, st, z, sig, P, H, tmp):
     _rhs = FN.rhs
     METHOD = C.cfg[0].method
     NSTAGES = C.cfg[0].n_stages
+    RK_A = C.rk_a
+    RK_C = C.rk_c
     RK_P = C.rk_p
-    """Make the last step's dense output available (f at its end, or RK45's Q)."""
-    if yb.size == 0 or METHOD == EXTERNAL:
+    """Make the last step's dense output available (f at its end, RK45's Q, DOP853's three
+    extra stages and F; the implicit methods have theirs already)."""
+    n = yb.size
+    if n == 0 or METHOD == EXTERNAL or _is_implicit(METHOD, st) or st.stiff == 3:
         return
-    if METHOD == 2:
-        for i in range(yb.size):
+    if METHOD == RK45 or METHOD == AUTO:
+        for i in range(n):
             for j in range(4):
                 acc = 0.0
                 for s in range(NSTAGES + 1):
                     acc += K[s, i] * RK_P[s, j]
                 Q[i, j] = acc
+        return
+    if METHOD == DOP853:
+        h = b - a
+        for s in range(NSTAGES + 1, NSTAGES + 4):
+            for i in range(n):
+                acc = 0.0
+                for j in range(s):
+                    acc += K[j, i] * RK_A[s, j]
+                tmp[i] = ya[i] + acc * h
+            _rhs(a + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
+        st.rhs_evaluations += 3
+        for i in range(n):
+            dy = yb[i] - ya[i]
+            Q[i, 0] = dy
+            Q[i, 1] = h * K[0, i] - dy
+            Q[i, 2] = 2 * dy - h * (K[NSTAGES, i] + K[0, i])
+            for r in range(4):
+                acc = 0.0
+                for s in range(NSTAGES + 4):
+                    acc += RK_P[r, s] * K[s, i]
+                Q[i, 3 + r] = h * acc
+        # the extra stages left the signals at an interior point: back to the step's end,
+        # where the loop expects them (the embedded pairs' last f is at the end)
+        FN.pass_cont(b, yb, z, sig, P, H)
+        st.output_passes += 1
         return
     if st.f_valid == 0:
         _rhs(b, yb, z, sig, P, H, fb)
@@ -635,11 +879,11 @@ def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, st):
 
 
 @njit(cache=True)
-def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq):
+def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS):
     _pass_cont = FN.pass_cont
     _surf = FN.surf
     st.root_find_evaluations += 1
-    _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q)
+    _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, st, IW, IS)
     _pass_cont(tq, xq, z, sig, P, H)
     st.output_passes += 1
     _surf(tq, xq, z, sig, P, H, gq)
@@ -647,7 +891,7 @@ def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq):
 
 @njit(cache=True)
 def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z, sig, P, H,
-            st, gq):
+            st, gq, IW, IS):
     _pass_cont = FN.pass_cont
     _surf = FN.surf
     N_ZC = C.cfg[0].n_zc
@@ -660,12 +904,12 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             continue
         lo, hi = a, t_c
         if hi < b_loc:
-            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
+            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
             if _sgn(gq[i]) == s_lo:
                 continue
-        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
+        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
         f_lo = gq[i]
-        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
+        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
         f_hi = gq[i]
         if _sgn(f_lo) != s_lo:
             t_c = lo
@@ -678,7 +922,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             tm = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
             if not (lo < tm < hi):
                 tm = 0.5 * (lo + hi)
-            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq)
+            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
             fm = gq[i]
             if _sgn(fm) == s_lo:
                 lo, f_lo = tm, fm
@@ -691,7 +935,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
                     f_lo *= 0.5
                 side = 1
         t_c = hi
-    _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q)
+    _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
     _pass_cont(t_c, xq, z, sig, P, H)
     st.output_passes += 1
     _surf(t_c, xq, z, sig, P, H, gq)
@@ -704,7 +948,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
 
 @njit(cache=True)
 def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last, node1,
-              node2, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol, tmp):
+              node2, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IW, IS):
     LINES = C.lines
     _pass_cont = FN.pass_cont
     N_LINES = C.cfg[0].n_lines
@@ -717,7 +961,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         h = b - a
         for which in range(2):
             tm = a + (1 / 3 if which == 0 else 2 / 3) * h
-            _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q)
+            _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
             _pass_cont(tm, tmp, z, sig, P, H)
             st.output_passes += 1
             for l in range(N_LINES):
@@ -747,7 +991,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         st.rec_k = k
         for kk in range(k_first, k):
             tg = min(max(t0 + kk * rec_every, a), b)
-            _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q)
+            _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
             _pass_cont(tg, tmp, z, sig, P, H)
             st.output_passes += 1
             _take(tg, sig, rec_idx, rec_t, rec_v, st, rec_dec)
@@ -755,7 +999,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
                 return tg           # a sample went non-finite: the run fails at its time
             interior = True
     if b != b_step:
-        _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q)
+        _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
     else:
         for i in range(yb.size):
             tmp[i] = yb[i]
@@ -844,7 +1088,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
 # ---- the run -------------------------------------------------------------------------------
 @njit(RUN_SIG, cache=True)
 def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, breaks, work,
-               settings, S):
+               settings, S, IW, IS):
     """Run from the state in the arguments until the end, a failure, ``max_events`` events
     or a buffer that must grow; the state's ``status`` says which (OK, PAUSED, GROW or a
     failure code). The arguments: the glue functions (f0..f8, see Glue), then the records
@@ -872,8 +1116,12 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     max_step, first_step = settings.max_step, settings.first_step
     rec_every, rec_dec, max_events = (settings.rec_every, settings.rec_decimate,
                                       settings.max_events)
+    chatter_window, chatter_count = settings.chatter_window, settings.chatter_count
+    max_work = settings.max_work
     S = _strip(S)
+    IS = _strip(IS)
     st = S[0]
+    work0 = st.rhs_evaluations + st.output_passes
     # an event strictly before the final time is executed (as in Xcos); one within rounding
     # of it (a tick k * period computed an ulp below tf) is the final time's, and is not
     t_last = tf - 16.0 * (np.nextafter(tf, np.inf) - tf)
@@ -941,20 +1189,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
             if st.resume:     # back from growing a buffer in the middle of the steps
                 st.resume = 0
             elif st.cold:
-                st.f_valid = 0
-                if METHOD == EXTERNAL and n:
-                    FN.external(EXT_RESTART, t, x, t_target, x)
-                if METHOD == 2 and n:
-                    _rhs(t, x, z, sig, P, H, _row(K, 0))
-                    st.rhs_evaluations += 1
-                    st.f_valid = 1
-                    if st.fresh_start:
-                        if first_step > 0:
-                            st.h_abs = min(first_step, t_target - t)
-                        else:
-                            st.h_abs = _initial_step(FN, C, t, x, t_target, max_step,
-                                                     _row(K, 0), rtol, 
-                                                      atol, z, sig, P, H, st, tmp, fb)
+                _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS, tmp, fb,
+                         st.fresh_start == 1, rtol, atol, max_step, first_step)
                 if not st.fresh_start:
                     st.restarts += 1
                 st.fresh_start = 0
@@ -970,7 +1206,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                     return
                 a = t
                 b = _step(FN, C, t, x, t_target, K, ynew, tmp, st, h_fixed, rtol, atol,
-                          max_step, z, sig, P, H)
+                          max_step, z, sig, P, H, IW, IS)
                 if not b > a:
                     st.status = STEP_UNDERFLOW
                     st.t_fail = a
@@ -1009,11 +1245,11 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                             if zc_sign[i] == 0 and sg[i] != 0:
                                 any_left = True
                         if any_left:
-                            _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
+                            _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                             dense_ready = True
                             if b > a:
                                 tq = a + 1e-3 * (b - a)
-                                _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q)
+                                _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
                                 _pass_cont(tq, xq, z, sig, P, H)
                                 _surf(tq, xq, z, sig, P, H, gq)
                                 st.output_passes += 1
@@ -1028,13 +1264,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 if left:
                                     zc_sign[i] = sg[i]
                             if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, st):
-                                st.f_valid = 0
-                                if METHOD == EXTERNAL:
-                                    FN.external(EXT_RESTART, a, x, t_target, x)
-                                if METHOD == 2:
-                                    _rhs(a, x, z, sig, P, H, _row(K, 0))
-                                    st.rhs_evaluations += 1
-                                    st.f_valid = 1
+                                _restart(FN, C, a, x, t_target, K, st, z, sig, P, H, IW, IS,
+                                         tmp, fb, False, rtol, atol, max_step, first_step)
                                 st.restarts += 1
                                 continue
                             _pass_cont(b, ynew, z, sig, P, H)
@@ -1046,10 +1277,10 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                         b_loc = b
                         if not crossed and b > a:
                             if not dense_ready:
-                                _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
+                                _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                                 dense_ready = True
                             tm = 0.5 * (a + b)
-                            _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q)
+                            _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
                             _pass_cont(tm, xq, z, sig, P, H)
                             _surf(tm, xq, z, sig, P, H, gq)
                             st.output_passes += 1
@@ -1065,16 +1296,16 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 st.output_passes += 1
                         if crossed:
                             if not dense_ready:
-                                _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
+                                _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                                 dense_ready = True
                             t_c = _locate(FN, C, a, b_loc, g, dirs, xq, xa, ynew, K, fb, Q, b,
-                                          zc_sign, z, sig, P, H, st, gq)
+                                          zc_sign, z, sig, P, H, st, gq, IW, IS)
                             st.zero_crossings += 1
                             if t_c < b:
                                 bad = _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q, False, z,
                                                 sig, 
                                           P, H, dl_last, node1, node2, rec_idx, rec_t, rec_v,
-                                          st, rec_dec, rec_every, t0, ttol, tmp)
+                                          st, rec_dec, rec_every, t0, ttol, tmp, IW, IS)
                                 if bad == bad:
                                     for i in range(n):
                                         x[i] = tmp[i]
@@ -1086,7 +1317,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
                                                 end_is_event, z, 
                                           sig, P, H, dl_last, node1, node2, rec_idx, rec_t,
-                                          rec_v, st, rec_dec, rec_every, t0, ttol, tmp)
+                                          rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IW, IS)
                                 if bad == bad:
                                     for i in range(n):
                                         x[i] = tmp[i]
@@ -1095,7 +1326,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                     st.t = bad
                                     return
                             # x_c: the state at t_c (the interpreted engine's dense(t_c))
-                            _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q)
+                            _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
                             _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, st)
                             _surf(t_c, xq, z, sig, P, H, g)
                             for i in range(N_ZC):
@@ -1108,33 +1339,30 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 st.t_fail = t
                                 st.t = t
                                 return
-                            if t_c == st.t_last_crossing:
+                            # chattering: many crossings, each within the window of the
+                            # one before (a true sign(v) creeping at ever later instants)
+                            if t_c - st.t_last_crossing <= chatter_window:
                                 st.n_same += 1
                             else:
                                 st.n_same = 0
                             st.t_last_crossing = t_c
-                            if st.n_same > 50:
+                            if st.n_same >= chatter_count:
                                 st.status = CHATTER
                                 st.t_fail = t
                                 st.t = t
                                 return
-                            st.f_valid = 0
-                            if METHOD == EXTERNAL:
-                                FN.external(EXT_RESTART, t, x, t_target, x)
-                            if METHOD == 2:
-                                _rhs(t, x, z, sig, P, H, _row(K, 0))
-                                st.rhs_evaluations += 1
-                                st.f_valid = 1
+                            _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS,
+                                     tmp, fb, False, rtol, atol, max_step, first_step)
                             st.restarts += 1
                             continue
                     if N_CONT_LINES or REC_MODE == 1:
                         if not dense_ready:
-                            _prepare_dense(FN, C, b, ynew, K, fb, Q, st, z, sig, P, H)
+                            _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                             dense_ready = True
                     bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z, sig, P,
                                     H, 
                               dl_last, node1, node2, rec_idx, rec_t, rec_v, st, rec_dec,
-                              rec_every, t0, ttol, tmp)
+                              rec_every, t0, ttol, tmp, IW, IS)
                     if bad == bad:
                         for i in range(n):
                             x[i] = tmp[i]
@@ -1152,15 +1380,23 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                 for i in range(n):
                     x[i] = ynew[i]
                 t = b
-                # the first stage of the next step: RK45 has it (FSAL), a fixed-step
-                # method has it when the dense output computed it
-                if METHOD == 2:
+                # the first stage of the next step: the embedded pairs have it (FSAL), a
+                # fixed-step method has it when the dense output computed it
+                if METHOD == RK45 or METHOD == DOP853 or (METHOD == AUTO and
+                                                          (st.stiff == 0 or st.stiff == 2)):
                     for i in range(n):
                         K[0, i] = K[NSTAGES, i]
                 elif st.f_valid == 2:
                     for i in range(n):
                         K[0, i] = fb[i]
                     st.f_valid = 1
+                if st.stiff >= 2:     # the automatic method changes phase here
+                    _settle_phase(FN, C, t, x, K, st, z, sig, P, H, IW, IS)
+                if st.rhs_evaluations + st.output_passes - work0 > max_work:
+                    st.t = t        # a pause in the middle of the steps (Ctrl-C, progress)
+                    st.resume = 1 if t < t_target else 0
+                    st.status = PAUSED
+                    return
             t = t_target
         if not executes:
             break

@@ -7,3 +7,7 @@ for c in skeleton clock_edges samphold_unitdelay_order integrator_of_held delay_
     echo "== $c"
     scilab-cli -nb -f "tests/xcos/$c.sce" -quit
 done
+for dt in 1e-3 1e-4; do                  # the paper's diagram (tests/test_mrac_xcos.py)
+    echo "== mrac dt=$dt"
+    MRAC_DT=$dt scilab-cli -nb -f tests/xcos/mrac.sce -quit < /dev/null
+done
