@@ -200,6 +200,50 @@ def _finite(x, sig):
     return True
 
 
+#: the implicit kernels' work arrays, by name (engine/run/implicit.py's Work; checked below)
+_WORK_FIELDS = ('D', 'J', 'J2', 'LU', 'piv', 'LUc', 'pivc', 'yp', 'psi', 'dd', 'fv', 'dy', 'scale', 'ytmp', 'yj', 'fj', 'f0', 'yc', 'y_old', 'err', 'cv', 'Z', 'F', 'Wt', 'Q', 'R', 'U', 'RU', 'dtmp', 'sv1', 'sv2')
+assert implicit.Work._fields == _WORK_FIELDS, "engine/run/implicit.py's Work changed: update _strip_work"
+
+
+@njit(cache=True, inline='always')
+def _strip_work(W):
+    """The implicit kernels' work arrays without reference counts (views.strip): the
+    inlined solver step passes them on, and 31 atomic reference-count operations each way
+    per step cost the paper's run 1.7x (measured)."""
+    return implicit.Work(
+        _strip(W.D),
+        _strip(W.J),
+        _strip(W.J2),
+        _strip(W.LU),
+        _strip(W.piv),
+        _strip(W.LUc),
+        _strip(W.pivc),
+        _strip(W.yp),
+        _strip(W.psi),
+        _strip(W.dd),
+        _strip(W.fv),
+        _strip(W.dy),
+        _strip(W.scale),
+        _strip(W.ytmp),
+        _strip(W.yj),
+        _strip(W.fj),
+        _strip(W.f0),
+        _strip(W.yc),
+        _strip(W.y_old),
+        _strip(W.err),
+        _strip(W.cv),
+        _strip(W.Z),
+        _strip(W.F),
+        _strip(W.Wt),
+        _strip(W.Q),
+        _strip(W.R),
+        _strip(W.U),
+        _strip(W.RU),
+        _strip(W.dtmp),
+        _strip(W.sv1),
+        _strip(W.sv2))
+
+
 # ---- histories -----------------------------------------------------------------------------
 @njit(cache=True)
 def _hist_compact(H, l):
@@ -393,8 +437,8 @@ def _settle_phase(FN, C, t, x, K, st, z, sig, P, H, IW, IS):
         st.f_valid = 0
 
 
-@njit(cache=True)
-def _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS, tmp, fb, fresh, rtol, atol,
+@njit(cache=True, inline='always')
+def _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, tmp, fb, fresh, rtol, atol,
              max_step, first_step):
     """(Re)start the solver at (t, x) after a discontinuity, keeping what is still valid: the
     step size (all methods), the Jacobian (the implicit ones; a stale one is a good Newton
@@ -433,17 +477,24 @@ def _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS, tmp, fb, fresh,
                 order = 3
             st.h_abs = _initial_step(FN, C, t, x, t_target, max_step, _row(K, 0), rtol,
                                      atol, z, sig, P, H, st, tmp, fb, order)
-    if _is_implicit(METHOD, st):
-        IS[0].h_abs = min(st.h_abs, max_step)
-        if METHOD == RADAU or (METHOD == AUTO and AUTO_STIFF == RADAU):
-            implicit.radau_start(_rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
-        else:
-            implicit.bdf_start(_rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
+
+
+@njit(cache=True)
+def _restart_implicit(FN, C, t, x, K, st, z, sig, P, H, IW, IS, max_step):
+    """The implicit kernels' part of a restart (after _restart, which put f(t, x) in K[0]);
+    apart so that the explicit methods' calls never pass the kernels' work arrays (a tuple
+    of 30 arrays: their reference counts cost more than an explicit step)."""
+    METHOD = C.cfg[0].method
+    IS[0].h_abs = min(st.h_abs, max_step)
+    if METHOD == RADAU or (METHOD == AUTO and AUTO_STIFF == RADAU):
+        implicit.radau_start(FN.rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
+    else:
+        implicit.bdf_start(FN.rhs, t, x, _row(K, 0), IS[0].h_abs, z, sig, P, H, IW, IS)
 
 
 @njit(cache=True, inline='always')
 def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step, z, sig, P, H,
-          IW, IS):
+          IW, IS, Q):
     _rhs = FN.rhs
     METHOD = C.cfg[0].method
     NSTAGES = C.cfg[0].n_stages
@@ -464,7 +515,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
         return t_new if t_new == t_new else t       # NaN: the solver failed
     if _is_implicit(METHOD, st):
         return _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step,
-                              z, sig, P, H, IW, IS)
+                              z, sig, P, H, IW, IS, Q)
     if st.f_valid == 0:
         _rhs(t, y, z, sig, P, H, _row(K, 0))
         st.rhs_evaluations += 1
@@ -617,7 +668,7 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
 
 @njit(cache=True)
 def _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step, z, sig, P, H,
-                   IW, IS):
+                   IW, IS, Q):
     """A step of the implicit kernels (engine/run/implicit.py), their counters added to the
     run's. The automatic method checks every 50 steps whether the problem is still stiff:
     when the explicit pair would have been stable at the largest step its stiff member took
@@ -654,11 +705,23 @@ def _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step, z, s
     st.jacobians += IS[0].njev - njev0
     st.lu_decompositions += IS[0].nlu - nlu0
     st.h_abs = IS[0].h_abs
+    if t_new > t:       # the step's dense output, where _dense reads it (Q, n x 7)
+        n = y.size
+        if METHOD == BDF or (METHOD == AUTO and AUTO_STIFF == BDF):
+            for k in range(IS[0].order + 1):
+                for i in range(n):
+                    Q[i, k] = IW.D[k, i]
+        else:
+            for i in range(n):
+                Q[i, 0] = IW.y_old[i]
+                Q[i, 1] = IW.Q[0, i]
+                Q[i, 2] = IW.Q[1, i]
+                Q[i, 3] = IW.Q[2, i]
     return t_new
 
 
 @njit(cache=True)
-def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IW, IS):
+def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IS):
     METHOD = C.cfg[0].method
     """The last step's dense output at tq: cubic Hermite (fixed step; fb = f(b)), scipy's
     RK45 quartic or DOP853 7th-degree interpolant (Q, filled by _prepare_dense), or the
@@ -672,10 +735,24 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IW, IS):
         return
     stiff_auto = METHOD == AUTO and (st.stiff == 1 or st.stiff == 3)
     if METHOD == BDF or (stiff_auto and AUTO_STIFF == BDF):
-        implicit.bdf_dense(tq, IW, IS, out)
+        # implicit.bdf_dense's polynomial, on the differences _step_implicit copied into Q
+        t = IS[0].t
+        hh = IS[0].h_abs
+        for i in range(n):
+            out[i] = Q[i, 0]
+        pr = 1.0
+        for k in range(IS[0].order):
+            pr *= (tq - (t - hh * k)) / (hh * (1 + k))
+            for i in range(n):
+                out[i] += Q[i, k + 1] * pr
         return
     if METHOD == RADAU or stiff_auto:
-        implicit.radau_dense(tq, IW, IS, out)
+        # implicit.radau_dense's polynomial: y_old in Q[:, 0], its coefficients in Q[:, 1:4]
+        t_old = IS[0].t_old
+        hh = IS[0].t - t_old
+        xq = (tq - t_old) / hh if hh != 0.0 else 0.0
+        for i in range(n):
+            out[i] = Q[i, 0] + xq * (Q[i, 1] + xq * (Q[i, 2] + xq * Q[i, 3]))
         return
     if METHOD == RK45 or METHOD == AUTO:
         x = (tq - a) / h
@@ -879,11 +956,11 @@ def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, st):
 
 
 @njit(cache=True)
-def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS):
+def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS):
     _pass_cont = FN.pass_cont
     _surf = FN.surf
     st.root_find_evaluations += 1
-    _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, st, IW, IS)
+    _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, st, IS)
     _pass_cont(tq, xq, z, sig, P, H)
     st.output_passes += 1
     _surf(tq, xq, z, sig, P, H, gq)
@@ -891,7 +968,7 @@ def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS):
 
 @njit(cache=True)
 def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z, sig, P, H,
-            st, gq, IW, IS):
+            st, gq, IS):
     _pass_cont = FN.pass_cont
     _surf = FN.surf
     N_ZC = C.cfg[0].n_zc
@@ -904,12 +981,12 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             continue
         lo, hi = a, t_c
         if hi < b_loc:
-            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
+            _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS)
             if _sgn(gq[i]) == s_lo:
                 continue
-        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
+        _g_at(FN, C, lo, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS)
         f_lo = gq[i]
-        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
+        _g_at(FN, C, hi, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS)
         f_hi = gq[i]
         if _sgn(f_lo) != s_lo:
             t_c = lo
@@ -922,7 +999,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
             tm = hi - f_hi * (hi - lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
             if not (lo < tm < hi):
                 tm = 0.5 * (lo + hi)
-            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IW, IS)
+            _g_at(FN, C, tm, xq, a, b_step, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS)
             fm = gq[i]
             if _sgn(fm) == s_lo:
                 lo, f_lo = tm, fm
@@ -935,7 +1012,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
                     f_lo *= 0.5
                 side = 1
         t_c = hi
-    _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
+    _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q, st, IS)
     _pass_cont(t_c, xq, z, sig, P, H)
     st.output_passes += 1
     _surf(t_c, xq, z, sig, P, H, gq)
@@ -948,7 +1025,7 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
 
 @njit(cache=True)
 def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H, dl_last, node1,
-              node2, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IW, IS):
+              node2, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IS):
     LINES = C.lines
     _pass_cont = FN.pass_cont
     N_LINES = C.cfg[0].n_lines
@@ -961,7 +1038,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         h = b - a
         for which in range(2):
             tm = a + (1 / 3 if which == 0 else 2 / 3) * h
-            _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
+            _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q, st, IS)
             _pass_cont(tm, tmp, z, sig, P, H)
             st.output_passes += 1
             for l in range(N_LINES):
@@ -991,7 +1068,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         st.rec_k = k
         for kk in range(k_first, k):
             tg = min(max(t0 + kk * rec_every, a), b)
-            _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
+            _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q, st, IS)
             _pass_cont(tg, tmp, z, sig, P, H)
             st.output_passes += 1
             _take(tg, sig, rec_idx, rec_t, rec_v, st, rec_dec)
@@ -999,7 +1076,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
                 return tg           # a sample went non-finite: the run fails at its time
             interior = True
     if b != b_step:
-        _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q, st, IW, IS)
+        _dense(FN, C, b, tmp, a, b_step, xa, yb, K, fb, Q, st, IS)
     else:
         for i in range(yb.size):
             tmp[i] = yb[i]
@@ -1120,6 +1197,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     max_work = settings.max_work
     S = _strip(S)
     IS = _strip(IS)
+    IW = _strip_work(IW)
     st = S[0]
     work0 = st.rhs_evaluations + st.output_passes
     # an event strictly before the final time is executed (as in Xcos); one within rounding
@@ -1189,8 +1267,10 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
             if st.resume:     # back from growing a buffer in the middle of the steps
                 st.resume = 0
             elif st.cold:
-                _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS, tmp, fb,
+                _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, tmp, fb,
                          st.fresh_start == 1, rtol, atol, max_step, first_step)
+                if n and _is_implicit(METHOD, st):
+                    _restart_implicit(FN, C, t, x, K, st, z, sig, P, H, IW, IS, max_step)
                 if not st.fresh_start:
                     st.restarts += 1
                 st.fresh_start = 0
@@ -1206,7 +1286,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                     return
                 a = t
                 b = _step(FN, C, t, x, t_target, K, ynew, tmp, st, h_fixed, rtol, atol,
-                          max_step, z, sig, P, H, IW, IS)
+                          max_step, z, sig, P, H, IW, IS, Q)
                 if not b > a:
                     st.status = STEP_UNDERFLOW
                     st.t_fail = a
@@ -1249,7 +1329,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                             dense_ready = True
                             if b > a:
                                 tq = a + 1e-3 * (b - a)
-                                _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
+                                _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q, st, IS)
                                 _pass_cont(tq, xq, z, sig, P, H)
                                 _surf(tq, xq, z, sig, P, H, gq)
                                 st.output_passes += 1
@@ -1264,8 +1344,11 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 if left:
                                     zc_sign[i] = sg[i]
                             if _switch(FN, C, a, x, z, sig, P, H, dirs, zb, st):
-                                _restart(FN, C, a, x, t_target, K, st, z, sig, P, H, IW, IS,
+                                _restart(FN, C, a, x, t_target, K, st, z, sig, P, H,
                                          tmp, fb, False, rtol, atol, max_step, first_step)
+                                if _is_implicit(METHOD, st):
+                                    _restart_implicit(FN, C, a, x, K, st, z, sig, P, H, IW,
+                                                      IS, max_step)
                                 st.restarts += 1
                                 continue
                             _pass_cont(b, ynew, z, sig, P, H)
@@ -1280,7 +1363,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                                 dense_ready = True
                             tm = 0.5 * (a + b)
-                            _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
+                            _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q, st, IS)
                             _pass_cont(tm, xq, z, sig, P, H)
                             _surf(tm, xq, z, sig, P, H, gq)
                             st.output_passes += 1
@@ -1299,13 +1382,13 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 _prepare_dense(FN, C, a, b, xa, ynew, K, fb, Q, st, z, sig, P, H, tmp)
                                 dense_ready = True
                             t_c = _locate(FN, C, a, b_loc, g, dirs, xq, xa, ynew, K, fb, Q, b,
-                                          zc_sign, z, sig, P, H, st, gq, IW, IS)
+                                          zc_sign, z, sig, P, H, st, gq, IS)
                             st.zero_crossings += 1
                             if t_c < b:
                                 bad = _per_step(FN, C, a, t_c, b, xa, ynew, K, fb, Q, False, z,
                                                 sig, 
                                           P, H, dl_last, node1, node2, rec_idx, rec_t, rec_v,
-                                          st, rec_dec, rec_every, t0, ttol, tmp, IW, IS)
+                                          st, rec_dec, rec_every, t0, ttol, tmp, IS)
                                 if bad == bad:
                                     for i in range(n):
                                         x[i] = tmp[i]
@@ -1317,7 +1400,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q,
                                                 end_is_event, z, 
                                           sig, P, H, dl_last, node1, node2, rec_idx, rec_t,
-                                          rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IW, IS)
+                                          rec_v, st, rec_dec, rec_every, t0, ttol, tmp, IS)
                                 if bad == bad:
                                     for i in range(n):
                                         x[i] = tmp[i]
@@ -1326,7 +1409,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                     st.t = bad
                                     return
                             # x_c: the state at t_c (the interpreted engine's dense(t_c))
-                            _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q, st, IW, IS)
+                            _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q, st, IS)
                             _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, st)
                             _surf(t_c, xq, z, sig, P, H, g)
                             for i in range(N_ZC):
@@ -1351,8 +1434,11 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 st.t_fail = t
                                 st.t = t
                                 return
-                            _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, IW, IS,
+                            _restart(FN, C, t, x, t_target, K, st, z, sig, P, H,
                                      tmp, fb, False, rtol, atol, max_step, first_step)
+                            if _is_implicit(METHOD, st):
+                                _restart_implicit(FN, C, t, x, K, st, z, sig, P, H, IW, IS,
+                                                  max_step)
                             st.restarts += 1
                             continue
                     if N_CONT_LINES or REC_MODE == 1:
@@ -1362,7 +1448,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                     bad = _per_step(FN, C, a, b, b, xa, ynew, K, fb, Q, end_is_event, z, sig, P,
                                     H, 
                               dl_last, node1, node2, rec_idx, rec_t, rec_v, st, rec_dec,
-                              rec_every, t0, ttol, tmp, IW, IS)
+                              rec_every, t0, ttol, tmp, IS)
                     if bad == bad:
                         for i in range(n):
                             x[i] = tmp[i]

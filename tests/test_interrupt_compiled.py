@@ -1,0 +1,59 @@
+"""Ctrl-C and SIGTERM stop a compiled run promptly and keep what it computed (issue 12).
+
+The compiled loop used to return to Python only every 20,000 events, so a run without events
+(or one creeping through zero crossings) ignored Ctrl-C until its end. It now also returns
+after a budget of work that the driver keeps at 20-100 ms a call (docs/solvers.md). The
+bound asserted below (5 s from the signal to the exit, results written) is generous against
+the measured figure (printed; ~0.1-0.3 s), and far below the run's own length (minutes).
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+import blocksim
+
+# Van der Pol, mu = 1, no clock, no event: 1e6 s of RK45 at rtol 1e-9 (minutes compiled)
+VDP = """
+blocksim: 1
+blocks:
+  x1: {type: integrator, initial: 2}
+  x2: {type: integrator, initial: 0}
+  f:  {type: expression, inputs: 2, expr: "(1 - u1**2)*u2 - u1"}
+links: [x2.y -> x1.u, x1.y -> f.u1, x2.y -> f.u2, f.y -> x2.u]
+solver: {method: RK45, rtol: 1e-9, atol: 1e-12, final_time: FINAL}
+record: {every: 10, signals: {x1: x1.y}}
+"""
+
+
+@pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
+    # the structure compiled (and cached on disk) here, so the child only loads it
+    r = blocksim.run(blocksim.loads(VDP.replace("FINAL", "20"), "v.yaml"), engine="compiled")
+    assert r.ok and r.solver["engine"] == "compiled"
+    path = tmp_path / "vdp.yaml"
+    path.write_text(VDP.replace("FINAL", "1e6"))
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
+                          "compiled", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(3.0)                                     # well into the kernel
+    assert p.poll() is None
+    t0 = time.monotonic()
+    os.kill(p.pid, getattr(signal, signame))
+    _, err = p.communicate(timeout=120)
+    took = time.monotonic() - t0
+    print(f"{signame}: exit {took:.3f} s after the signal")
+    assert p.returncode == code, err
+    assert took < 5.0
+    assert "interrupted at t = " in err and "Traceback" not in err
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and 100 < info["t_end"] < 1e6
+    assert (out / "signals.csv").read_text().count("\n") > 10   # what it computed is kept
