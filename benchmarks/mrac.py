@@ -108,6 +108,77 @@ def hand_loop(n_ticks, dt, P, C, record_every):
     return rec_t, rec_qS, rec_U
 
 
+@njit(cache=False, inline="always")
+def _f(t, qM, qdM, qS, qdS, Qe, U, P):
+    """The derivatives as scalars (no array): q'M, q''M, q'S, q''S, Q'e, e'I."""
+    A, w, LM, I, Cid, nu, S = P[0], P[1], P[2], P[3], P[4], P[5], P[6]
+    R, L, Th, b, K, m, g = P[7], P[8], P[9], P[10], P[11], P[12], P[13]
+    Aw, Bw, Cw, Dw = P[14], P[15], P[16], P[17]
+    swt = math.sin(w * t)
+    qN = A * swt
+    qdN = A * w * math.cos(w * t)
+    qddN = -A * w * w * swt
+    qddM = (I * (qddN + 2.0 * LM * (qdN - qdM) + LM * LM * (qN - qM))
+            - Cid * nu * nu * S * S * qdM) / I
+    wv = nu * qdS
+    r = wv / Dw
+    r2 = wv / Bw
+    r2 *= r2
+    Fw = -(Cw * r / (1.0 + abs(r)) - Aw * r * r * r / (1.0 + r2 * r2))
+    qddS = (Qe + nu * S * Fw - b * qdS - m * g * S * math.sin(nu * qS)) / Th
+    dQe = (-R * Qe - K * K * qdS + K * U) / L
+    return qdM, qddM, qdS, qddS, dQe, qM - qS
+
+
+@njit(cache=False)
+def tight_loop(n_ticks, dt, P, C, record_every, rec_t, rec_qS, rec_U):
+    """The same run as :func:`hand_loop`, the tightest we can write by hand (issue 15): the
+    state in scalar locals (registers), the derivatives inlined and returning scalars,
+    parameters at run time (the arrays P and C, not constants), nothing allocated (the
+    recording goes into the caller's arrays), the same RK4 at h = dt. Returns the samples
+    written."""
+    LS, Kc, Bc, Ac, adaptive = C[0], C[1], C[2], C[3], C[4]
+    Cid, nu, S, R, Th, b, K, m, g = P[4], P[5], P[6], P[7], P[9], P[10], P[11], P[12], P[13]
+    qM = qdM = qS = qdS = Qe = eI = 0.0
+    prev_req = 0.0
+    j = 0
+    h = dt
+    for k in range(n_ticks):
+        t = k * dt
+        _, qddM, _, qddS, _, _ = _f(t, qM, qdM, qS, qdS, Qe, 0.0, P)
+        qdd_des = qddM + LS ** 3 * eI + 3 * LS * LS * (qM - qS) + 3 * LS * (qdM - qdS)
+        if adaptive != 0.0:
+            s = Ac * (qddS - qdd_des)
+            s = -1.0 if s < -1.0 else (1.0 if s > 1.0 else s)
+            qdd_req = (prev_req + Kc) * (1.0 + Bc * s) - Kc
+        else:
+            qdd_req = qdd_des
+        U = (R / K) * (Th * qdd_req + b * qdS + m * g * S * math.sin(nu * qS)
+                       + Cid * nu * nu * S * S * qdS) + K * qdS
+        if k % record_every == 0:
+            rec_t[j] = t
+            rec_qS[j] = qS
+            rec_U[j] = U
+            j += 1
+        prev_req = qdd_req
+        a1, a2, a3, a4, a5, a6 = _f(t, qM, qdM, qS, qdS, Qe, U, P)
+        hh = 0.5 * h
+        b1, b2, b3, b4, b5, b6 = _f(t + hh, qM + hh * a1, qdM + hh * a2, qS + hh * a3,
+                                    qdS + hh * a4, Qe + hh * a5, U, P)
+        c1, c2, c3, c4, c5, c6 = _f(t + hh, qM + hh * b1, qdM + hh * b2, qS + hh * b3,
+                                    qdS + hh * b4, Qe + hh * b5, U, P)
+        d1, d2, d3, d4, d5, d6 = _f((k + 1) * dt, qM + h * c1, qdM + h * c2, qS + h * c3,
+                                    qdS + h * c4, Qe + h * c5, U, P)
+        h6 = h / 6.0
+        qM += h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+        qdM += h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
+        qS += h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3)
+        qdS += h6 * (a4 + 2.0 * b4 + 2.0 * c4 + d4)
+        Qe += h6 * (a5 + 2.0 * b5 + 2.0 * c5 + d5)
+        eI += h6 * (a6 + 2.0 * b6 + 2.0 * c6 + d6)
+    return j
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dt", type=float, default=1e-4)
@@ -141,16 +212,23 @@ def main(argv=None):
     t0 = time.perf_counter()
     hand_loop(10, dt, P, C, every)                   # compile (numba) first
     t_compile = time.perf_counter() - t0
+    Pa, Ca = np.array(P), np.array(C)
+    n_rec = (n_ticks + every - 1) // every
+    tt, tq, tu = np.empty(n_rec), np.empty(n_rec), np.empty(n_rec)
+    tight_loop(10, dt, Pa, Ca, every, tt, tq, tu)
     from blocksim.engine.simulate import simulate_compiled
     # compiled, warm (this process: compile or load once, then time the later runs); the two
     # are timed alternately, best of --repeat each, so that the machine's drift (timings move
     # by up to 50 % over a day on a shared VM) affects both alike
     res = simulate_compiled(model)
-    best = warm = math.inf
+    best = warm = tight = math.inf
     for _ in range(args.repeat):
         t0 = time.perf_counter()
         ht, hq, hu = hand_loop(n_ticks, dt, P, C, every)
         best = min(best, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        tight_loop(n_ticks, dt, Pa, Ca, every, tt, tq, tu)
+        tight = min(tight, time.perf_counter() - t0)
         t0 = time.perf_counter()
         res = simulate_compiled(model)
         warm = min(warm, time.perf_counter() - t0)
@@ -158,6 +236,7 @@ def main(argv=None):
     n = min(bt.size, ht.size)
     assert np.allclose(bt[:n], ht[:n], rtol=0, atol=1e-9), "time bases differ"
     dq = float(np.abs(bq[:n] - hq[:n]).max())
+    dq_tight = float(np.abs(tq[:n] - hq[:n]).max())
     du = float(np.abs(bu[:n] - hu[:n]).max())
 
     cold = _cold_run(dt, tf, numba_cache=False)
@@ -177,8 +256,10 @@ def main(argv=None):
     print(f"MRAC diagram, dt = {dt:g} s, {tf:g} s: {n_ticks} controller ticks, RK4 with h = dt")
     print(f"  hand-written numba loop : {best:8.3f} s  ({best / n_ticks * 1e9:7.1f} ns/tick; "
           f"numba compile {t_compile:.2f} s)")
+    print(f"  tight hand-written loop : {tight:8.3f} s  ({tight / n_ticks * 1e9:7.1f} ns/tick; "
+          f"no allocation, scalars; its |qS - hand-written| = {dq_tight:.1e} rad)")
     print(f"  blocksim compiled, warm : {warm:8.3f} s  ({warm / n_ticks * 1e9:7.1f} ns/tick)   "
-          f"warm / hand-written = {warm / best:.2f}")
+          f"warm / hand-written = {warm / best:.2f}, warm / tight = {warm / tight:.2f}")
     print(f"  compiled, cold          : {cold:8.3f} s  (new diagram structure: its module and "
           f"kernels compiled)")
     print(f"  first run after install : {first:8.3f} s  (numba's cache empty too)")
@@ -190,7 +271,8 @@ def main(argv=None):
     print(f"  same trajectory: compiled vs hand-written max |qS difference| = {dq:.2e} rad, "
           f"max |U difference| = {du:.2e} V over {n} samples; compiled vs interpreted "
           f"{d_ci:.2e} rad")
-    print(f"RESULT hand_s={best:.4g} warm_s={warm:.4g} warm_ratio={warm / best:.4g} "
+    print(f"RESULT hand_s={best:.4g} tight_s={tight:.4g} warm_s={warm:.4g} "
+          f"warm_ratio={warm / best:.4g} warm_tight_ratio={warm / tight:.4g} "
           f"cold_s={cold:.4g} first_install_s={first:.4g} cli_s={cli:.4g} "
           f"interpreted_s={t_interp:.4g} interpreted_ratio={t_interp / best:.4g} "
           f"max_dq={dq:.3g} max_dU={du:.3g} ticks={n_ticks}")

@@ -49,3 +49,24 @@ def test_diagram_equals_a_hand_written_loop_of_the_same_equations():
     C_off = C[:3] + (1.1 * C[3],) + C[4:]
     _, hq_off, _ = bench.hand_loop(int(round(tf / dt)), dt, P, C_off, 1)
     assert np.abs(r["qS"][:n] - hq_off).max() > 1e-4
+
+
+def test_the_tight_baseline_computes_the_same_run():
+    """benchmarks/mrac.py's allocation-free loop (issue 15's baseline) is the same
+    computation as its first hand-written loop, not a cheaper one."""
+    bench = _bench()
+    dt, tf = 1e-3, 3.0
+    model = blocksim.compile(ROOT / "diagrams" / "mrac_master_slave.yaml",
+                             set={"dt": repr(dt), "final_time": repr(tf)})
+    c = model.context
+    P = tuple(float(c[k]) for k in ("qN_amp", "qN_omega", "Lambda_M", "I_M", "C_id", "nu",
+                                    "S", "R", "L", "Theta", "b", "K", "m", "g", "Aw", "Bw",
+                                    "Cw", "Dw"))
+    C = tuple(float(c[k]) for k in ("Lambda_S", "Kc", "Bc", "Ac", "adaptive"))
+    n = int(round(tf / dt))
+    ht, hq, hu = bench.hand_loop(n, dt, P, C, 1)
+    tt, tq, tu = np.zeros(n), np.zeros(n), np.zeros(n)
+    assert bench.tight_loop(n, dt, np.array(P), np.array(C), 1, tt, tq, tu) == n
+    assert np.array_equal(tt, ht)
+    # the same arithmetic up to the order of a few operations (r**3 written as r*r*r)
+    assert np.abs(tq - hq).max() < 1e-9 and np.abs(tu - hu).max() < 1e-6
