@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import math
 import os
 import shutil
 import subprocess
@@ -198,37 +199,84 @@ def restarts(figures):
             h = S[0]["h_abs"]
         return t
 
+    _restart_pair("DC motor (n = 3), Radau", run, 3, n_ticks, "restart", figures)
+
+    # a stiff chain (the method of lines for heat conduction, n = 60): a Jacobian costs 61
+    # evaluations of f and its LU 60^3/3 operations, as in a plant with many states
+    N = 60
+
+    @numba.njit(SIG_RHS)
+    def chain(t, y, z, sig, P, H, out):
+        k = 1e4                                  # (eigenvalues down to about -4e4)
+        out[0] = k * (P[0] - 2.0 * y[0] + y[1])
+        for i in range(1, N - 1):
+            out[i] = k * (y[i - 1] - 2.0 * y[i] + y[i + 1])
+        out[N - 1] = k * (y[N - 2] - 2.0 * y[N - 1])
+
+    @numba.njit
+    def run_chain(cold, y, f, z, sig, P, H, W, S, ynew):
+        h = 1e-5
+        t = 0.0
+        for k in range(n_ticks):
+            P[0] = math.cos(100.0 * t)           # a held input, new at every tick
+            chain(t, y, z, sig, P, H, f)
+            if cold:
+                S[0]["have_jac"] = 0
+                S[0]["lu_kind"] = 0
+                h = implicit.initial_step(chain, t, y, f, t + dt, np.inf, 1e-8, 1e-10, 3,
+                                          z, sig, P, H, W, S)
+            implicit.radau_start(chain, t, y, f, h, z, sig, P, H, W, S)
+            t_end = (k + 1) * dt
+            while t < t_end:
+                t = implicit.radau_step(chain, t, y, t_end, np.inf, 1e-8, 1e-10, z, sig, P, H,
+                                        W, S, ynew)
+                for i in range(N):
+                    y[i] = ynew[i]
+            h = S[0]["h_abs"]
+        return t
+
+    _restart_pair(f"heat chain (n = {N}), Radau", run_chain, N, n_ticks, "restart_chain",
+                  figures)
+
+
+def _restart_pair(label, run, n, n_ticks, key, figures):
+    from blocksim.engine.run import implicit
     out = {}
     for cold in (False, True):
         def once():
-            y, f, ynew = np.zeros(3), np.zeros(3), np.zeros(3)
+            y, f, ynew = np.zeros(n), np.zeros(n), np.zeros(n)
             z, sig, P = np.zeros(1), np.zeros(1), np.zeros(1)
             H = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 1, 1)),
                  np.zeros((1, 1), np.int64), np.zeros((1, 1)))
-            W, S = implicit.make_work(3), np.zeros(1, implicit.STATE_DTYPE)
+            W, S = implicit.make_work(n), np.zeros(1, implicit.STATE_DTYPE)
             run(cold, y, f, z, sig, P, H, W, S, ynew)
             return y.copy(), S[0].copy()
         once()
         w, (y, s) = _best(once)
         out[cold] = (w, y, s)
-        print(f"restarts, Radau, DC motor, 20,000 ticks: {'cold' if cold else 'kept':4s} "
-              f"{w * 1e3:7.1f} ms ({w / n_ticks * 1e6:5.2f} us/tick), steps {s['n_steps']}, "
+        print(f"restarts, {label}, {n_ticks:,} ticks: {'cold' if cold else 'kept':4s} "
+              f"{w * 1e3:7.1f} ms ({w / n_ticks * 1e6:6.2f} us/tick), steps {s['n_steps']}, "
               f"f evals {s['nfev']}, Jacobians {s['njev']}, LU {s['nlu']}")
     gain = out[True][0] / out[False][0]
     diff = np.abs(out[True][1] - out[False][1]).max()
     print(f"  cold / kept = {gain:.2f}; end states differ by {diff:.1e}")
-    figures["restart_cold_over_kept"] = round(gain, 2)
-    figures["restart_kept_us_per_tick"] = round(out[False][0] / n_ticks * 1e6, 2)
+    figures[f"{key}_cold_over_kept"] = round(gain, 2)
+    figures[f"{key}_kept_us_per_tick"] = round(out[False][0] / n_ticks * 1e6, 2)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions, dt = 1e-3 only")
+    ap.add_argument("--only", choices=("examples", "paper", "restarts"),
+                    help="one part of the benchmark")
     args = ap.parse_args(argv)
     figures = {}
-    examples(_tests(), args.quick, figures)
-    paper(args.quick, figures)
-    restarts(figures)
+    if args.only in (None, "examples"):
+        examples(_tests(), args.quick, figures)
+    if args.only in (None, "paper"):
+        paper(args.quick, figures)
+    if args.only in (None, "restarts"):
+        restarts(figures)
     print("RESULT " + " ".join(f"{k}={v}" for k, v in figures.items()))
 
 
