@@ -4,6 +4,11 @@
    1 s: 1000 controller ticks, ~0.5 s a run with its compile) on 1 worker process and on a
    process per local core, counting from the first run submitted (steady state) and with
    the start-up of the workers; their ratio is the speed-up.
+0. Monte Carlo at the limit (issue 15): ``--mc N`` runs of the paper at dt = 1e-3 for its
+   full 30 s, the tissue's A_w and C_w drawn at random, one metric, on a process per core;
+   runs per second against the limit, the single run's warm compiled time x runs / cores,
+   measured in this process (so the per-run overhead of the sweep is what the ratio shows),
+   and the 10,000-run time it extrapolates to.
 2. Overhead: a study of near-empty runs (the skeleton diagram for 10 ms, ~2 ms a run) through
    the serial loop, the process pool and a Dask LocalCluster, each with as many workers as
    cores: time per run beyond the serial loop's, and the Dask backend's extra cost per run
@@ -34,6 +39,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=12, help="MRAC runs per measurement")
     ap.add_argument("--tiny-runs", type=int, default=200, help="near-empty runs")
+    ap.add_argument("--mc", type=int, default=200,
+                    help="Monte Carlo runs of the full paper at dt = 1e-3 (0: skip)")
     a = ap.parse_args()
     cores = local_cores()
     print(f"machine: {platform.processor() or platform.machine()}, {cores} cores, "
@@ -52,6 +59,32 @@ def main() -> None:
             rep = run_study(study, Path(d) / "out", backend, progress=lambda *_: None)
         assert rep.executed == study.n_runs and rep.failed == 0, rep.table
         return rep
+
+    mc_figures = ""
+    if a.mc:
+        import time
+        import blocksim
+        from blocksim.engine.simulate import simulate
+        from blocksim.engine.study import parse_dist
+        mc = Study(str(ROOT / "diagrams" / "mrac_master_slave.yaml"), sets=(("dt", 1e-3),),
+                   dists=(parse_dist("Aw", "uniform(25, 35)"), parse_dist("Cw", "uniform(25, 35)")),
+                   samples=a.mc, seed=1, metrics=(("e", "max(abs(qM - qS))"),))
+        m = blocksim.compile(ROOT / "diagrams" / "mrac_master_slave.yaml", set={"dt": "1e-3"})
+        simulate(m, engine="compiled")
+        single = min(_timed(lambda: simulate(m, engine="compiled")) for _ in range(5))
+        rep = measure(mc, ProcessBackend(cores))
+        rate = mc.n_runs / rep.loop_time
+        limit = cores / single
+        print(f"\n0. Monte Carlo: {mc.n_runs} runs of the paper (dt = 1e-3, 30 s), {cores} "
+              f"worker processes")
+        print(f"   {rate:6.2f} runs/s; the limit (one warm run {single * 1e3:.1f} ms x runs / "
+              f"cores) {limit:6.2f} runs/s: {rate / limit:.2f} of it; 10,000 runs would take "
+              f"{10_000 / rate:.0f} s (+ {rep.startup_time:.1f} s start-up); per-run overhead "
+              f"{(cores / rate - single) * 1e3:.1f} ms = {(cores / rate - single) / single:.0%} "
+              f"of the run")
+        mc_figures = (f"mc_runs={mc.n_runs} mc_runs_per_s={rate:.3f} mc_limit_runs_per_s="
+                      f"{limit:.3f} mc_of_limit={rate / limit:.3f} mc_10000_s={10_000 / rate:.0f} "
+                      f"mc_single_ms={single * 1e3:.2f} ")
 
     print(f"\n1. speed-up: {mrac.n_runs} MRAC runs (dt = 1e-3, final_time = 1 s)")
     r_ser = measure(mrac, SerialBackend())
@@ -89,7 +122,7 @@ def main() -> None:
     print(f"   per-run overhead per worker over the serial loop: pool {pool_ovh * 1e3:.2f} ms, "
           f"dask {dask_ovh * 1e3:.2f} ms; dask against pool: "
           f"{(per['dask'] - per['pool']) * 1e3:+.2f} ms a run (wall, {cores} workers)")
-    print(f"RESULT cores={cores} mrac_runs={mrac.n_runs} serial_runs_per_s="
+    print(f"RESULT {mc_figures}cores={cores} mrac_runs={mrac.n_runs} serial_runs_per_s="
           f"{mrac.n_runs / r_ser.loop_time:.3f} runs_per_s_1={rate1:.3f} "
           f"runs_per_s_{cores}={raten:.3f} speedup={speedup:.3f} "
           f"speedup_with_startup={coldn / cold1:.3f} "
@@ -98,6 +131,13 @@ def main() -> None:
           f"serial_ms_per_run={per['serial'] * 1e3:.3f} pool_ms_per_run={per['pool'] * 1e3:.3f} "
           f"dask_ms_per_run={per['dask'] * 1e3:.3f} "
           f"dask_overhead_ms_per_run={(per['dask'] - per['pool']) * 1e3:.3f}")
+
+
+def _timed(fn):
+    import time
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
 
 if __name__ == "__main__":

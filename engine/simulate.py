@@ -123,6 +123,10 @@ def _long(model, final_time) -> bool:
 
 
 
+#: the loop's work budget per call, as adapted by the last run of each structure (plan key)
+_BUDGETS: dict[str, int] = {}
+
+
 def simulate_compiled(model: Model, final_time: float | None = None,
                       progress: Callable[[float, float], None] | None = None,
                       plan: Plan | None = None, python: bool = False) -> Result:
@@ -223,8 +227,10 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     chatter_window = float(cw) if cw is not None else CHATTER_WINDOW * max(1.0, abs(tf - t0))
     # the loop pauses after this much work (f evaluations + output passes) within steps, so
     # that Ctrl-C and the progress bar are served between its calls; adapted below so that a
-    # call lasts about 50 ms whatever a pass costs
-    budget = 20_000
+    # call lasts 20-100 ms whatever a pass costs; a structure run again (a sweep) starts
+    # with the budget its last run ended with (each call of the loop costs ~1 ms of numba
+    # resolving the glue's function addresses)
+    budget = _BUDGETS.get(plan.key, 20_000)
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
     # the solver's work arrays (loop.Work), kept across pauses
@@ -315,6 +321,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         quiet.__exit__(None, None, None)
         if python:
             mod._unbind(sig)
+    _BUDGETS[plan.key] = budget
     st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
     n = int(state.n_rec)
     t = rec_t[:n].copy()

@@ -98,7 +98,14 @@ class Plan:
     P: np.ndarray
     method: str
     C: tuple = ()                  # the structural numbers of engine.run.loop (runtime arrays)
-    python_source: str = ""        # the same functions for the plain-Python run
+    python_text: Any = ""          # the same functions for the plain-Python run (or a
+                                   # function that writes them: only a Python run needs them)
+
+    @property
+    def python_source(self) -> str:
+        if callable(self.python_text):
+            self.python_text = self.python_text()
+        return self.python_text
     modules: tuple = ()            # the modules of the blocks' functions it imports
 
 
@@ -547,8 +554,8 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
     head.append(f"_ZI = np.zeros({max(run.n_zc, 1)}, dtype=np.int64)")
     head.append("")
     text = "\n".join(head[:2] + _HEAD_COMPILED + head[2:]) + "\n\n" + body
-    python_text = ("\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n"
-                   + _bound(body))
+    def python_text():
+        return "\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n" + _bound(body)
     import numba
     h = hashlib.sha256()
     h.update(text.encode())
@@ -559,7 +566,8 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
         h.update(_module_hash(mod).encode())
     h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
     return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
-                C=g.constants(method, python), python_source=python_text,
+                C=g.constants(method, python),
+                python_text=python_text() if python else python_text,
                 modules=tuple(sorted(g.modules)))
 
 

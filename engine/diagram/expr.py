@@ -31,6 +31,7 @@ never literals in the source.
 from __future__ import annotations
 
 import ast
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
@@ -362,6 +363,20 @@ def compile_expression(text: str, allowed: set[str] | frozenset[str] | None = No
     """
     if not isinstance(text, str):
         raise ExpressionError(f"expression must be text, got {text!r}")
+    if functions is None and len(text) <= MAX_LENGTH:
+        # an Expression is immutable: one per (text, names, zero_crossing) and process (a
+        # sweep compiles the same diagram's expressions for every run: 4.6 ms a run)
+        return _compile_cached(text, frozenset(allowed) if allowed is not None else None,
+                               bool(zero_crossing))
+    return _compile_expression(text, allowed, zero_crossing, functions)
+
+
+@functools.lru_cache(maxsize=4096)
+def _compile_cached(text, allowed, zero_crossing):
+    return _compile_expression(text, allowed, zero_crossing, None)
+
+
+def _compile_expression(text, allowed, zero_crossing, functions) -> Expression:
     if len(text) > MAX_LENGTH:
         raise ExpressionError(f"expression of {len(text):,} characters: blocksim reads at most "
                               f"{MAX_LENGTH:,} (compute long sums in a block, or in steps of "
