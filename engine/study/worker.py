@@ -110,10 +110,16 @@ def _end_with(pid: int, every: float = 0.5) -> None:
 def warm_up(payload: Packed) -> float:
     """Install the study and compile its base diagram once: the imports and first-use costs
     of a fresh worker (~0.5 s) are paid at start-up, not by its first run. Returns the pid."""
-    from blocksim.engine.simulate import simulate  # noqa: F401
+    from blocksim.engine.simulate import simulate
     st = _state(payload)
     try:
-        st.model({})
+        m, _ = st.model({})
+        # a run of one step's length loads the structure's compiled code (~0.5 s a process)
+        # now, at start-up, rather than in the worker's first run
+        s = m.solver
+        simulate(m, final_time=float(s["start_time"]) + 1e-9 * max(
+            1.0, float(s["final_time"]) - float(s["start_time"])),
+            engine="compiled" if st.p.engine == "auto" else st.p.engine)
     except Exception:       # a base diagram that does not compile alone: runs will say why
         pass
     return os.getpid()
