@@ -75,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a diagram and write its results",
                        description="Run a diagram; write signals.csv, signals.npz and run.json "
                                    "(and with --plot, PNG plots) into the output directory.")
-    r.add_argument("file", help="diagram file (YAML)")
+    r.add_argument("file", help="diagram file (YAML, or Xcos .xcos/.zcos)")
     add_set(r)
     add_trust(r)
     r.add_argument("--final-time", type=_number_or_expr, metavar="T",
@@ -107,7 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check a diagram without running it",
                        description="Load and compile a diagram; print a summary or every "
                                    "problem found.")
-    v.add_argument("file", help="diagram file (YAML)")
+    v.add_argument("file", help="diagram file (YAML, or Xcos .xcos/.zcos)")
     add_set(v)
     add_trust(v)
     v.set_defaults(func=cmd_validate)
@@ -127,12 +127,24 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("draw", help="draw a picture of a diagram",
                        description="Draw the diagram: blocks as boxes, data links as solid "
                                    "arrows, activation links dashed red.")
-    d.add_argument("file", help="diagram file (YAML)")
+    d.add_argument("file", help="diagram file (YAML, or Xcos .xcos/.zcos)")
     add_set(d)
     add_trust(d)
     d.add_argument("--out", metavar="PNG",
                    help="image file (default: runs/<diagram file stem>/diagram.png)")
     d.set_defaults(func=cmd_draw)
+    im = sub.add_parser("import", help="translate an Xcos diagram (.xcos/.zcos) to YAML",
+                        description="Read an Xcos 6.1 file and write the equivalent blocksim "
+                                    "diagram: one YAML file, plus one subsystem file per "
+                                    "superblock beside it (docs/xcos.md). Nothing the file "
+                                    "names is run; a block without a mapping is listed with "
+                                    "its path, and nothing is written.")
+    im.add_argument("file", help="Xcos file (.xcos or .zcos)")
+    im.add_argument("--out", metavar="YAML",
+                    help="the diagram file to write (default: print the diagram; subsystem "
+                         "files, if any, need --out)")
+    im.set_defaults(func=cmd_import)
+
     c = sub.add_parser("cache", help="where the compiled engine keeps its code; --clear",
                        description="The compiled engine caches each diagram structure's "
                                    "generated module and numba's machine code here "
@@ -153,11 +165,14 @@ def _err(msg: str) -> None:
 
 def _load_model(args):
     from blocksim.engine.compile.model import compile_diagram
-    from blocksim.engine.diagram.reader import load
+    from blocksim.engine.xcos import is_xcos, load_any
 
     if not Path(args.file).exists():
         raise _InputError(f"{args.file}: no such file")
-    diagram = load(args.file)
+    diagram = load_any(args.file)
+    if is_xcos(args.file):
+        print(f"note: {args.file}: an Xcos file, imported on the fly (`blocksim import` shows "
+              "the YAML); semantics: blocksim's exact semantics (docs/xcos.md)", file=sys.stderr)
     solver = {}
     for opt, key in (("solver", "method"), ("rtol", "rtol"), ("atol", "atol"),
                      ("max_step", "max_step"), ("final_time", "final_time")):
@@ -370,6 +385,40 @@ def cmd_validate(args) -> int:
     print(f"ok: {len(model.blocks)} blocks, {n_links} links, {n_events} activation links, "
           f"{model.n_x} continuous states, {model.z0.size} discrete states, "
           f"{len(model.record)} recorded signals, clocks: {', '.join(clocks) or 'none'}")
+    return EXIT_OK
+
+
+def cmd_import(args) -> int:
+    from blocksim.engine.diagram.reader import load
+    from blocksim.engine.xcos import import_file, is_xcos
+
+    src = Path(args.file)
+    if not src.exists():
+        raise _InputError(f"{args.file}: no such file")
+    if not is_xcos(src):
+        raise _InputError(f"{args.file}: not an Xcos file (.xcos or .zcos)")
+    out = Path(args.out) if args.out else None
+    stem = out.stem if out else src.stem
+    imp = import_file(src, lambda p: f"{stem}.{p.replace('/', '.')}.yaml")
+    if out is None and imp.subsystems:
+        raise _InputError(f"{args.file}: has superblocks, which become subsystem files: "
+                          "give --out FILE.yaml")
+    header = (f"# Imported from {src.name} by `blocksim import` ({imp.n_blocks} Xcos blocks).\n"
+              "# Semantics: blocksim's exact semantics (docs/xcos.md lists where they differ "
+              "from Xcos).\n")
+    for n in imp.notes:
+        print(f"note: {n}", file=sys.stderr)
+    if out is None:
+        print(header + imp.main, end="")
+        return EXIT_OK
+    files = {out: header + imp.main}
+    files.update({out.parent / f: f"# Imported from {src.name}: a superblock.\n" + t
+                  for f, t in imp.subsystems.items()})
+    out.parent.mkdir(parents=True, exist_ok=True)
+    for path, text in files.items():
+        path.write_text(text, encoding="utf-8")
+    load(out)            # what was written reads back (a bug here is ours, not the file's)
+    print(f"wrote {', '.join(str(p) for p in files)}; semantics: blocksim's exact semantics")
     return EXIT_OK
 
 

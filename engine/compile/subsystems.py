@@ -181,11 +181,21 @@ _KIND_PORTS = {"in": "inputs", "out": "outputs", "evin": "event_inputs",
 _KIND_TEXT = {"in": "input", "out": "output", "evin": "event input", "evout": "event output"}
 
 _SUB_CACHE: dict[tuple[str, float], Diagram] = {}
+#: subsystems that exist only in memory (an Xcos file's superblocks, engine/xcos), by path
+_VIRTUAL: dict[str, Diagram] = {}
+
+
+def register_virtual(path: str, d: Diagram) -> None:
+    """Make ``path`` (a name no real file has, e.g. ``model.zcos#super1.yaml``) read as
+    ``d``: the importer's superblocks, which have no file of their own."""
+    _VIRTUAL[os.path.abspath(path)] = d
 
 
 def load_subsystem(path: str) -> Diagram:
     """Read a subsystem file once per version (a Diagram is immutable, so it can be shared)."""
     path = os.path.abspath(path)
+    if path in _VIRTUAL:
+        return _VIRTUAL[path]
     try:
         key = (path, os.stat(path).st_mtime)
     except OSError:

@@ -122,7 +122,8 @@ def build_study(args):
     path = args.file
     if not Path(path).exists():
         raise StudyError(f"{path}: no such file")
-    if is_study_file(path):
+    from blocksim.engine.xcos import is_xcos
+    if not is_xcos(path) and is_study_file(path):
         study = load_study(path)
     else:
         study = Study(diagram=path, name=Path(path).stem + "-sweep", title=Path(path).stem)

@@ -187,8 +187,8 @@ class Study:
     def load_diagram(self):
         """The base diagram with ``sets`` and ``solver`` applied (read once, then kept)."""
         if self._diagram_obj is None:
-            from blocksim.engine.diagram.reader import load
-            d = load(self.diagram)
+            from blocksim.engine.xcos import load_any
+            d = load_any(self.diagram)
             if self.sets or self.solver:
                 d = d.with_overrides(dict(self.sets), dict(self.solver))
             object.__setattr__(self, "_diagram_obj", d)

@@ -1,0 +1,57 @@
+"""Xcos interop: read .xcos/.zcos files as blocksim diagrams (docs/xcos.md)."""
+from __future__ import annotations
+
+import os
+
+from blocksim.engine.diagram.reader import Diagram, load, loads
+from blocksim.engine.errors import DiagramError, Problem, Where
+from blocksim.engine.xcos.translate import ImportError_, Imported, translate
+from blocksim.engine.xcos.xcosfile import XcosError, read
+
+XCOS_EXTS = (".xcos", ".zcos")
+
+
+def is_xcos(path) -> bool:
+    return os.fspath(path).lower().endswith(XCOS_EXTS)
+
+
+def _fail(path, msg):
+    raise DiagramError([Problem(Where(os.fspath(path), None), msg)])
+
+
+def import_file(path, sub_file=None) -> Imported:
+    """Translate ``path`` to YAML texts (raises DiagramError naming every problem)."""
+    path = os.fspath(path)
+    stem = os.path.splitext(os.path.basename(path))[0]
+    sub_file = sub_file or (lambda p: f"{stem}.{p.replace('/', '.')}.yaml")
+    try:
+        xd = read(path)
+        return translate(xd, path, sub_file)
+    except XcosError as exc:
+        msg = str(exc)
+        _fail(path, msg[len(path) + 2:] if msg.startswith(path + ": ") else msg)
+    except ImportError_ as exc:
+        raise DiagramError([Problem(Where(path, None, p), m) for p, m in exc.problems]) \
+            from None
+
+
+def load_xcos(path) -> Diagram:
+    """An Xcos file as a blocksim Diagram (its superblocks as in-memory subsystem files,
+    named ``<file>#<superblock>.yaml`` in messages)."""
+    from blocksim.engine.compile import subsystems
+    path = os.fspath(path)
+    base = os.path.basename(path)
+    imp = import_file(path, lambda p: f"{base}#{p.replace('/', '.')}.yaml")
+    folder = os.path.dirname(os.path.abspath(path))
+    for fname, text in imp.subsystems.items():
+        full = os.path.join(folder, fname)
+        subsystems.register_virtual(full, loads(text, full))
+    return loads(imp.main, path)
+
+
+def load_any(path) -> Diagram:
+    """A diagram file: YAML, or Xcos (.xcos/.zcos) imported on the fly."""
+    return load_xcos(path) if is_xcos(path) else load(path)
+
+
+__all__ = ["is_xcos", "import_file", "load_xcos", "load_any", "Imported", "XCOS_EXTS"]

@@ -1,0 +1,310 @@
+"""Reading an Xcos 6.1 file (``.xcos``: XML; ``.zcos``: a zip of XML and a Java dictionary)
+into a plain description: blocks with their interface function, parameters and ports, and
+links between ports. Nothing here knows what a block means (``engine/xcos/mapping.py`` does).
+
+A file is untrusted input. The XML is parsed by :mod:`xml.etree` after refusing any
+document type declaration (so no entity can be declared, let alone expanded: no "billion
+laughs", no external entity); the zip is read member by member with a cap on every member's
+uncompressed size and on the ratio to its compressed size (a "zip bomb" stops at the cap, whatever
+its header claims); the Java dictionary is read by :mod:`engine.xcos.javaser`, which loads no
+class. Past any limit the reader stops with :class:`XcosError`, one line naming the file.
+"""
+from __future__ import annotations
+
+import io
+import os
+import xml.etree.ElementTree as ET
+import zipfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from blocksim.engine.xcos.javaser import JavaStreamError, read_stream, scilab_value
+
+MAX_FILE_BYTES = 64 * 1024 * 1024          # an .xcos file, or a .zcos archive
+MAX_MEMBER_BYTES = 256 * 1024 * 1024       # one member of a .zcos, uncompressed
+MAX_RATIO = 200                            # uncompressed / compressed size of a member
+MAX_BLOCKS = 100_000                       # blocks in a file, all levels
+MAX_NESTING = 32                           # superblocks inside superblocks
+
+
+class XcosError(Exception):
+    """A file that cannot be read as an Xcos diagram (the message names the file)."""
+
+
+@dataclass
+class XPort:
+    id: str
+    kind: str               # "in", "out", "evin", "evout"
+    ordering: int
+    initial: float | None   # CommandPort: the initial firing time (-1: none)
+
+
+@dataclass
+class XBlock:
+    id: str
+    gui: str
+    sim: str
+    exprs: list | None      # list of str (column), or None when exprs is not a string matrix
+    values: dict            # rpar, ipar, opar, state, dState, ... as Scilab values
+    label: str
+    style: str
+    ports: list = field(default_factory=list)
+    child: "XDiagram | None" = None
+
+    def port_list(self, kind: str) -> list:
+        return sorted((p for p in self.ports if p.kind == kind), key=lambda p: p.ordering)
+
+    def real(self, key: str) -> np.ndarray:
+        """A double parameter as a flat array (column-major, as Scilab stores it)."""
+        v = self.values.get(key)
+        if v is None or v[0] != "double":
+            return np.zeros(0)
+        return np.asarray(v[1], dtype=float).flatten(order="F")
+
+    def ints(self, key: str) -> np.ndarray:
+        v = self.values.get(key)
+        if v is None or v[0] not in ("int", "double"):
+            return np.zeros(0, dtype=np.int64)
+        return np.asarray(v[1]).flatten(order="F").astype(np.int64)
+
+
+@dataclass
+class XLink:
+    kind: str               # "data" or "event"
+    source: str             # port id
+    target: str             # port id
+
+
+@dataclass
+class XDiagram:
+    title: str
+    context: list           # lines of Scilab
+    props: dict             # finalIntegrationTime, tolerances, solver (XcosDiagram attributes)
+    blocks: list
+    links: list
+
+
+_PORT_KINDS = {"ExplicitInputPort": "in", "ImplicitInputPort": "in",
+               "ExplicitOutputPort": "out", "ImplicitOutputPort": "out",
+               "ControlPort": "evin", "CommandPort": "evout"}
+_LINK_KINDS = {"ExplicitLink": "data", "ImplicitLink": "data", "CommandControlLink": "event"}
+
+
+def read(path: str) -> XDiagram:
+    """Read ``path`` (``.xcos`` or ``.zcos``)."""
+    ext = os.path.splitext(path)[1].lower()
+    try:
+        size = os.path.getsize(path)
+    except OSError as exc:
+        raise XcosError(f"{path}: cannot read the file: {exc.strerror}") from None
+    if size > MAX_FILE_BYTES:
+        raise XcosError(f"{path}: the file has {size} bytes; blocksim reads Xcos files of at "
+                        f"most {MAX_FILE_BYTES} bytes")
+    try:
+        if ext == ".zcos":
+            xml_bytes, dictionary = _read_zcos(path)
+        else:
+            with open(path, "rb") as fh:
+                xml_bytes, dictionary = fh.read(), None
+    except OSError as exc:
+        raise XcosError(f"{path}: cannot read the file: {exc.strerror}") from None
+    root = _parse_xml(path, xml_bytes)
+    if root.tag != "XcosDiagram":
+        raise XcosError(f"{path}: not an Xcos diagram (the document is <{root.tag}>, "
+                        "expected <XcosDiagram>)")
+    return _Builder(path, dictionary).diagram(root, 0)
+
+
+def _read_member(z: zipfile.ZipFile, info: zipfile.ZipInfo, path: str) -> bytes:
+    cap = min(MAX_MEMBER_BYTES, max(1, info.compress_size) * MAX_RATIO + 65536)
+    out = bytearray()
+    with z.open(info) as fh:
+        while True:
+            chunk = fh.read(1 << 20)
+            if not chunk:
+                break
+            out += chunk
+            if len(out) > cap:
+                raise XcosError(f"{path}: member '{info.filename}' expands past {cap} bytes "
+                                f"(compressed {info.compress_size}): refused as a zip bomb")
+    return bytes(out)
+
+
+def _read_zcos(path: str):
+    try:
+        with zipfile.ZipFile(path) as z:
+            infos = {i.filename: i for i in z.infolist()}
+            if "content.xml" not in infos:
+                raise XcosError(f"{path}: not an Xcos .zcos archive (no content.xml)")
+            content = _read_member(z, infos["content.xml"], path)
+            d = infos.get("dictionary/dictionary.ser")
+            ser = _read_member(z, d, path) if d is not None else None
+    except zipfile.BadZipFile as exc:
+        raise XcosError(f"{path}: not a valid .zcos (zip) file: {exc}") from None
+    except (RuntimeError, NotImplementedError, EOFError) as exc:   # encrypted, bad method
+        raise XcosError(f"{path}: cannot read the archive: {exc}") from None
+    dictionary = None
+    if ser is not None:
+        try:
+            v = scilab_value(read_stream(ser))
+        except JavaStreamError as exc:
+            raise XcosError(f"{path}: dictionary/dictionary.ser: {exc}") from None
+        if v[0] != "list":
+            raise XcosError(f"{path}: dictionary/dictionary.ser is not a Scilab list")
+        dictionary = v[1]
+    return content, dictionary
+
+
+def _parse_xml(path: str, data: bytes) -> ET.Element:
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise XcosError(f"{path}: not UTF-8 XML (byte 0x{data[exc.start]:02x} at "
+                        f"position {exc.start})") from None
+    if "<!DOCTYPE" in text or "<!ENTITY" in text:
+        raise XcosError(f"{path}: the XML declares a document type or entities; Xcos never "
+                        "writes one, and blocksim refuses them (entity expansion)")
+    try:
+        return ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise XcosError(f"{path}: XML syntax error: {exc}") from None
+
+
+class _Builder:
+    def __init__(self, path, dictionary):
+        self.path = path
+        self.dictionary = dictionary
+        self.n_blocks = 0
+
+    def fail(self, msg):
+        raise XcosError(f"{self.path}: {msg}")
+
+    # -- values ------------------------------------------------------------------------------
+    def value(self, el: ET.Element):
+        if el.get("binary") == "true":
+            if self.dictionary is None:
+                self.fail(f"<{el.tag} as='{el.get('as')}'> refers to a dictionary the file lacks")
+            try:
+                pos = int(el.get("position", ""))
+            except ValueError:
+                self.fail(f"<{el.tag}> has a bad dictionary position")
+            if not 0 <= pos < len(self.dictionary):
+                self.fail(f"dictionary position {pos} out of range")
+            return self.dictionary[pos]
+        tag = el.tag
+        if tag == "Array":
+            cls = el.get("scilabClass", "")
+            if cls == "String[]":
+                return ("string", np.array([[a.get("value", "")] for a in el if a.tag == "add"],
+                                           dtype=object).reshape(-1, 1))
+            return ("list", [self.value(c) for c in el if c.tag != "add"])
+        if tag in ("ScilabDouble", "ScilabString", "ScilabInteger", "ScilabBoolean"):
+            h, w = self._dims(el)
+            kind = {"ScilabDouble": float, "ScilabString": object,
+                    "ScilabInteger": np.int64, "ScilabBoolean": bool}[tag]
+            m = np.zeros((h, w), dtype=kind) if kind is not object else np.full((h, w), "",
+                                                                                  dtype=object)
+            for d in el:
+                if d.tag != "data":
+                    continue
+                try:
+                    i, j = int(d.get("line", "")), int(d.get("column", ""))
+                except ValueError:
+                    self.fail(f"<{tag}> has a <data> without line/column")
+                if not (0 <= i < h and 0 <= j < w):
+                    self.fail(f"<{tag}> element ({i}, {j}) outside its {h}x{w} size")
+                try:
+                    if tag == "ScilabDouble":
+                        m[i, j] = float(d.get("realPart", "0"))
+                    elif tag == "ScilabString":
+                        m[i, j] = d.get("value", "")
+                    elif tag == "ScilabInteger":
+                        m[i, j] = int(d.get("value", "0"))
+                    else:
+                        m[i, j] = d.get("value", "false") == "true"
+                except ValueError:
+                    self.fail(f"<{tag}> element ({i}, {j}) is not a number")
+            kind_name = {"ScilabDouble": "double", "ScilabString": "string",
+                         "ScilabInteger": "int", "ScilabBoolean": "bool"}[tag]
+            return (kind_name, m)
+        if tag in ("ScilabList", "ScilabTList", "ScilabMList"):
+            return ("list" if tag == "ScilabList" else "tlist", [self.value(c) for c in el])
+        return ("other", None)
+
+    def _dims(self, el):
+        try:
+            h, w = int(el.get("height", "0")), int(el.get("width", "0"))
+        except ValueError:
+            self.fail(f"<{el.tag}> has a bad height/width")
+        if h < 0 or w < 0 or h * w > 10_000_000:
+            self.fail(f"<{el.tag}> has an impossible size {h}x{w}")
+        return h, w
+
+    # -- structure ---------------------------------------------------------------------------
+    def diagram(self, el: ET.Element, depth: int) -> XDiagram:
+        if depth > MAX_NESTING:
+            self.fail(f"superblocks nested deeper than {MAX_NESTING}")
+        context = []
+        model = None
+        for c in el:
+            if c.get("as") == "context":
+                v = self.value(c)
+                if v[0] == "string":
+                    context = [str(s) for s in np.asarray(v[1]).flatten(order="F")]
+            elif c.tag == "mxGraphModel":
+                model = c
+        if model is None:
+            self.fail("a diagram without an <mxGraphModel>")
+        root = model.find("root")
+        if root is None:
+            self.fail("a diagram without a <root>")
+        blocks, links, by_id = [], [], {}
+        ports = []
+        for c in root:
+            if c.get("interfaceFunctionName") is not None:
+                self.n_blocks += 1
+                if self.n_blocks > MAX_BLOCKS:
+                    self.fail(f"more than {MAX_BLOCKS} blocks")
+                b = self.block(c, depth)
+                blocks.append(b)
+                by_id[b.id] = b
+            elif c.tag in _PORT_KINDS:
+                ports.append(c)
+            elif c.tag in _LINK_KINDS:
+                src, dst = c.get("source"), c.get("target")
+                if src is None or dst is None:
+                    self.fail(f"link {c.get('id')} without a source or target")
+                links.append(XLink(_LINK_KINDS[c.tag], src, dst))
+        for p in ports:
+            b = by_id.get(p.get("parent"))
+            if b is None:
+                continue            # a port of no block at this level: links to it are reported
+            try:
+                order = int(p.get("ordering", "1"))
+            except ValueError:
+                self.fail(f"port {p.get('id')} has a bad ordering")
+            init = p.get("initialState")
+            try:
+                init = float(init) if init is not None else None
+            except ValueError:
+                init = None
+            b.ports.append(XPort(p.get("id"), _PORT_KINDS[p.tag], order, init))
+        props = {k: v for k, v in el.attrib.items()}
+        return XDiagram(el.get("title", ""), context, props, blocks, links)
+
+    def block(self, el: ET.Element, depth: int) -> XBlock:
+        values, child = {}, None
+        for c in el:
+            key = c.get("as")
+            if c.tag == "SuperBlockDiagram":
+                child = self.diagram(c, depth + 1)
+            elif key and c.tag not in ("mxGeometry",):
+                values[key] = self.value(c)
+        exprs = values.get("exprs")
+        ex = None
+        if exprs is not None and exprs[0] == "string":
+            ex = [str(s) for s in np.asarray(exprs[1]).flatten(order="F")]
+        return XBlock(el.get("id", ""), el.get("interfaceFunctionName", ""),
+                      el.get("simulationFunctionName", ""), ex, values,
+                      el.get("value", "") or "", el.get("style", "") or "", [], child)
