@@ -210,7 +210,8 @@ def _signs_of(v, n):
 
 
 @rule("SUMMATION", "BIGSOM_f", "SUM_f", blocksim="sum",
-      how="signs (SUMMATION's datatype and saturation must be the defaults)")
+      how="signs (SUMMATION's datatype and saturation must be the defaults); BIGSOM_f weights "
+          "other than 1/-1 give an expression (a weighted sum)")
 def _sum(b, P):
     n = _n(b, "in")
     if b.gui == "SUM_f":
@@ -226,8 +227,12 @@ def _sum(b, P):
         signs = _signs_of(P.value(0, fb), n)
     if len(signs) != n:
         raise Unmapped(f"{len(signs)} signs for {n} inputs")
-    ins, outs = _io(n, 1, names_in=[f"u{k + 1}" for k in range(n)])
-    return Mapped("sum", {"signs": signs}, ins, outs)
+    ins = [f"u{k + 1}" for k in range(n)]
+    if all(s_ in (1, -1) for s_ in signs):
+        return Mapped("sum", {"signs": signs}, ins, ["y"])
+    # BIGSOM_f's weights are any numbers (or context expressions): a weighted sum
+    expr = " + ".join(f"({w}) * u{k + 1}" for k, w in enumerate(signs))
+    return Mapped("expression", {"inputs": n, "expr": expr}, ins, ["y"])
 
 
 @rule("PRODUCT", "PROD_f", blocksim="product", how="ops (1 multiply, -1 divide)")
@@ -327,31 +332,33 @@ def _rel(b, P):
 
 
 @rule("LOGICAL_OP", blocksim="expression",
-      how="AND, OR, NAND, NOR of n inputs, XOR of 2, NOT of 1 (nonzero is true; 1/0 out)")
+      how="AND, OR, NAND, NOR, XOR of n >= 2 inputs, NOT of 1 (an input > 0 is true; 1/0 out; "
+          "no zero crossing, as in Xcos)")
 def _logical(b, P):
     n = P.flag(0, 2)
     op = P.flag(1, 0)
-    if len(b.exprs or []) > 3 and P.flag(3, 1) != 1:
+    if len(b.exprs or []) > 2 and P.flag(2, 1) != 1:
         raise Unmapped("only datatype 1 (double) is mapped")
-    if len(b.exprs or []) > 2 and P.flag(2, 0) != 0:
-        raise Unmapped("rule 1 (bitwise) is not mapped")
-    terms = [f"(u{k + 1} != 0)" for k in range(n)]
+    if len(b.exprs or []) > 3 and P.flag(3, 0) != 0:
+        raise Unmapped("the bitwise rule is not mapped")
+    terms = [f"(u{k + 1} > 0)" for k in range(n)]
     if op == 5:
         if n != 1:
             raise Unmapped("NOT takes one input")
-        expr = "u1 == 0"
+        expr = "1 if u1 <= 0 else 0"
+    elif n < 2:
+        raise Unmapped(f"operator {op} over the elements of one input is not mapped")
     elif op in (0, 2):
-        expr = " and ".join(terms)
-        expr = expr if op == 0 else f"not ({expr})"
+        expr = f"1 if {' and '.join(terms)} else 0"
+        expr = expr if op == 0 else f"1 - ({expr})"
     elif op in (1, 3):
-        expr = " or ".join(terms)
-        expr = expr if op == 1 else f"not ({expr})"
-    elif op == 4 and n == 2:
-        expr = f"{terms[0]} != {terms[1]}"
+        expr = f"1 if {' or '.join(terms)} else 0"
+        expr = expr if op == 1 else f"1 - ({expr})"
+    elif op == 4:
+        expr = f"({' + '.join(terms)}) % 2"
     else:
-        raise Unmapped(f"operator {op} with {n} inputs is not mapped")
-    return Mapped("expression", {"inputs": n, "expr": f"1 if {expr} else 0"
-                                 if op != 5 else f"1 if {expr} else 0"},
+        raise Unmapped(f"operator {op} is not one of 0..5")
+    return Mapped("expression", {"inputs": n, "expr": expr},
                   [f"u{k + 1}" for k in range(n)], ["y"])
 
 
