@@ -1,4 +1,4 @@
-"""Discrete: clock, sample-and-hold, unit delay."""
+"""Discrete: clock, one-shot event, sample-and-hold, unit delay."""
 from __future__ import annotations
 
 import numpy as np
@@ -33,6 +33,29 @@ class Clock(Block):
         return [(0, p.period, p.offset)]
 
     # nothing to compute: the engine reads schedule() when compiling
+
+
+class Event(Block):
+    """One event, at a given time (a one-shot event source).
+
+    Equation: fires its event output once, at t = ``time`` (not at all if ``time`` is before
+    the start, or at or after the final time: an event at exactly the final time is not
+    executed, as for a clock).
+    Inputs/outputs: none; event output ``out``.
+    Parameters: time [s].
+    Xcos: EVTGEN_f (same; its parameter is "event time", default 0).
+    """
+
+    type_name = "event"
+    category = "discrete"
+    xcos = "EVTGEN_f"
+    parameters = (Param("time", "float", 0.0, "time of the event", unit="s"),)
+
+    def setup(self, p):
+        self.add_event_output("out")
+
+    def schedule(self, p):
+        return [(0, np.inf, p.time)]
 
 
 class SampleHold(Block):

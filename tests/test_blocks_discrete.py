@@ -69,3 +69,35 @@ def test_unit_delay_outputs_its_state_then_stores_its_input(n, initial, compiled
             x2, z2 = call_update(blk, p, None, z, u, fired=fired, compiled=compiled)
             assert x2.size == 0 and z2.tolist() == u.tolist()
         z = z2
+
+
+def test_event_fires_once_at_its_time():
+    from blocksim.blocks.discrete import Event
+    blk, p = instantiate(Event, time=0.3)
+    assert blk.event_outputs == ["out"] and blk.schedule(p) == [(0, np.inf, 0.3)]
+
+
+@pytest.mark.parametrize("when, held", [(0.3, 0.6), (0.0, 0.0), (-0.5, None), (1.0, None)])
+def test_an_event_samples_a_ramp_once(when, held):
+    """A sample-hold of y = 2 t triggered by the one-shot event: 2·time from the event on
+    (exactly: the ramp is evaluated at the event's own time), 0 before; an event before the
+    start or at the final time never fires."""
+    import blocksim
+    d = blocksim.loads(f"""
+blocksim: 1
+blocks:
+  r: {{type: ramp, slope: 2, start: 0}}
+  ev: {{type: event, time: {when}}}
+  h: {{type: samphold}}
+  clk: {{type: clock, period: 0.1}}
+links: [r.y -> h.u]
+events: [ev -> h]
+solver: {{final_time: 1}}
+record: {{on: clk, signals: {{y: h.y}}}}
+""")
+    r = blocksim.run(d)
+    y = np.asarray(r["y"])
+    if held is None:
+        assert np.all(y == 0.0)
+    else:
+        assert np.all(y[r.t >= when] == held) and np.all(y[r.t < when] == 0.0)

@@ -46,6 +46,9 @@ MAPPERS: dict[str, Rule] = {}
 
 #: Blocks the importer handles structurally (not a block of the YAML diagram)
 STRUCTURAL = {
+    "EVTDLY_c": "fed back to itself (through CLKSPLIT_f): a `clock` (period: the delay, "
+                "offset: the initial event); fed by a clock (period P, offset o) and without "
+                "an initial event: a `clock` (P, o + delay); otherwise not mapped",
     "SPLIT_f": "dissolved: a data link with several targets",
     "CLKSPLIT_f": "dissolved: an activation link with several targets",
     "SUPER_f": "a subsystem file (its blocks, its IN_f/OUT_f as ports); the context names it "
@@ -537,6 +540,12 @@ def _clock_c(b, P):
                [], [], [], ["out"])
     P.notes.extend(Q.notes)
     return m
+
+
+@rule("EVTGEN_f", blocksim="event", how="time (the event time)")
+def _evtgen(b, P):
+    fb = [p.initial for p in b.port_list("evout") if p.initial is not None] or [0.0]
+    return Mapped("event", {"time": P.number(0, fb)}, [], [], [], ["out"])
 
 
 @rule("TIME_DELAY", blocksim="time_delay", how="delay, initial (the buffer size is not needed)")

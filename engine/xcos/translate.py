@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import blocksim.engine.xcos.scilab as scilab
 from blocksim.engine.xcos.mapping import MAPPERS, STRUCTURAL, Mapped, Params, Unmapped, yaml_value
+from blocksim.engine.xcos.mapping import Rule
 from blocksim.engine.xcos.xcosfile import XBlock, XDiagram
 
 SINKS = ("TOWS_c", "CSCOPE", "CMSCOPE", "AFFICH_m", "CSCOPXY", "CEVENTSCOPE")
@@ -25,6 +26,10 @@ SOLVERS = {0: ("LSODA", "LSodar"), 1: ("BDF", "CVODE BDF/Newton"),
            4: ("LSODA", "CVODE Adams/functional"), 5: ("RK45", "Dormand-Prince"),
            6: ("RK45", "Runge-Kutta 4(5)"), 7: ("Radau", "implicit Runge-Kutta"),
            8: ("Radau", "Crank-Nicolson")}
+
+
+def _Rule(fn):
+    return Rule(lambda b, P: fn(b, P), "clock", "")
 
 
 class ImportError_(Exception):
@@ -98,9 +103,12 @@ class _Level:
                 s, t = t, s                      # a link drawn from its target
             self.src_of[t] = s
         rename = {}
-        blocks_yaml, sub_uses = [], []
+        blocks_yaml = []
         records, rec_clocks, sinks = [], set(), []
-        for b in xd.blocks:
+        self.skip_evin: set[str] = set()
+        order = [b for b in xd.blocks if b.gui != "EVTDLY_c"] + \
+            [b for b in xd.blocks if b.gui == "EVTDLY_c"]   # after the clocks that feed them
+        for b in order:
             self.tr.n_blocks += 1
             if b.gui in SPLITS or (self.is_sub and b.gui in PORT_BLOCKS):
                 continue
@@ -114,6 +122,8 @@ class _Level:
                 self.problem(b, "a port block outside a superblock")
                 continue
             r = MAPPERS.get(b.gui)
+            if b.gui == "EVTDLY_c":
+                r = _Rule(self.event_delay)
             if r is None:
                 self.problem(b, "no blocksim mapping for this Xcos block"
                              + (" (a superblock's port block)" if b.gui in STRUCTURAL else ""))
@@ -138,6 +148,44 @@ class _Level:
         out = []
         return self.emit(out, blocks_yaml, links, events, records, rec_clocks, sub_in,
                          sub_out, sub_evin)
+
+    def event_delay(self, b: XBlock, P: Params) -> Mapped:
+        """EVTDLY_c: a clock when it is one (see STRUCTURAL in mapping.py)."""
+        d = P.value(0, b.real("realParameters")[0:1])
+        firing = [p.initial for p in b.port_list("evout")]
+        firing = firing[0] if firing and firing[0] is not None else -1.0
+        ins = b.port_list("evin")
+        src = self.raw_driver(ins[0].id) if ins else None
+        if src is None:
+            raise Unmapped("its event input is not connected (an event delay that never fires)")
+        sb, _, _ = src
+        self.skip_evin.add(b.id)
+        if sb is b:
+            if firing < 0:
+                raise Unmapped("fed back to itself without an initial event: it never fires")
+            return Mapped("clock", {"period": d, "offset": P.value(1, [firing])}, [], [], [],
+                          ["out"])
+        m = self.mapped.get(sb.id)
+        if m is not None and m.type == "clock" and firing < 0:
+            o = m.params.get("offset", 0)
+            off = o + d if isinstance(o, (int, float)) and isinstance(d, (int, float)) \
+                else f"({o}) + ({d})"
+            return Mapped("clock", {"period": m.params["period"], "offset": off}, [], [], [],
+                          ["out"])
+        self.skip_evin.discard(b.id)
+        raise Unmapped("an event delay fed by anything but a clock (or with an initial event "
+                       "besides one) is not mapped")
+
+    def raw_driver(self, port_id: str, depth: int = 0):
+        """The (block, kind, order) of the port driving ``port_id``, through split blocks."""
+        src = self.src_of.get(port_id)
+        if src is None or src not in self.port or depth > 10_000:
+            return None
+        b, kind, order = self.port[src]
+        if b.gui in SPLITS:
+            ins = b.port_list("in") + b.port_list("evin")
+            return self.raw_driver(ins[0].id, depth + 1) if ins else None
+        return b, kind, order
 
     # -- ports and links ---------------------------------------------------------------------
     def port_name(self, b: XBlock, kind: str, order: int) -> str | None:
@@ -196,6 +244,8 @@ class _Level:
                 continue
             name = self.names.get(b.id)
             for kind in ("in", "evin"):
+                if kind == "evin" and b.id in self.skip_evin:
+                    continue
                 for p in b.port_list(kind):
                     pn = self.port_name(b, kind, p.ordering)
                     if pn is None:
