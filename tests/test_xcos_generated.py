@@ -63,3 +63,37 @@ def test_the_superblocks_keep_their_labels_as_names():
     d = load_xcos(HERE / "superblocks.zcos")
     assert d.block("controller") is not None
     assert d.block("controller").type.endswith("superblocks.zcos#controller.yaml")
+
+
+# ---- where blocksim's exact semantics differ from Xcos (docs/semantics.md, measured) -------
+def test_coinciding_ticks_of_two_clocks_are_one_event_in_blocksim():
+    """SampleCLK(0.1, 0.05) -> sample-hold of sin t, recorded by a TOWS_c on CLOCK_c(0.01):
+    the ticks coincide at 0.05 + 0.1 k. blocksim merges them into one event, so the recorder
+    sees the new sample at every one; Xcos runs the two clocks' events one after the other,
+    and at t = 0.15 and 0.85 its TOWS_c ran first and recorded the previous sample."""
+    r = blocksim.run(load_xcos(HERE / "coinciding.zcos"))
+    exp = np.loadtxt(HERE / "coinciding.csv", delimiter=",", skiprows=1)
+    y = np.asarray(r["Y"])
+    held = np.where(r.t >= 0.05 - 1e-12, np.sin(np.floor((r.t - 0.05) / 0.1 + 1e-9) * 0.1
+                                                 + 0.05), 0.0)
+    assert np.abs(y - held).max() < 1e-15                 # blocksim: the new sample, always
+    diff = np.nonzero(np.abs(y - exp[:, 1]) > 1e-15)[0]
+    assert r.t[diff].round(6).tolist() == [0.15, 0.85]     # Xcos: the old one at two of them
+    assert np.abs(exp[diff, 1] - np.sin(r.t[diff] - 0.1)).max() < 1e-15
+    # and the time Xcos gives the coinciding tick at 0.35 is 0.35, not 35 * 0.01
+    assert np.nonzero(r.t != exp[:, 0])[0].tolist() == [35]
+    assert exp[35, 0] == 0.35 and r.t[35] == 35 * 0.01
+
+
+def test_a_variable_delay_reads_the_current_delay_input_where_xcos_reads_the_previous():
+    """u = t through VARIABLE_DELAY, its delay input d = 0.02 + 0.1 t held at the ticks of the
+    recording clock (0.1 s): at tick t_k blocksim gives t_k - d(t_k) (the input of this
+    instant), Xcos t_k - d(t_{k-1}), 0.01 more."""
+    r = blocksim.run(load_xcos(HERE / "vardelay_events.zcos"))
+    exp = np.loadtxt(HERE / "vardelay_events.csv", delimiter=",", skiprows=1)
+    y = np.asarray(r["Y"])
+    assert np.array_equal(r.t, exp[:, 0])
+    d = 0.02 + 0.1 * r.t
+    assert np.abs(y[1:, 0] - (r.t[1:] - d[1:])).max() < 1e-12
+    assert np.abs(exp[1:, 1] - (r.t[1:] - (d[1:] - 0.01))).max() < 1e-12
+    assert np.array_equal(y[:, 1], exp[:, 2])
