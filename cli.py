@@ -145,6 +145,17 @@ def build_parser() -> argparse.ArgumentParser:
                          "files, if any, need --out)")
     im.set_defaults(func=cmd_import)
 
+    ex = sub.add_parser("export", help="write a diagram as an Xcos 6.1 file (.xcos)",
+                        description="Compile a diagram and write it as an Xcos file that "
+                                    "Xcos 6.1 opens and simulates: each block as the Xcos "
+                                    "block it mirrors, subsystems flattened, each recorded "
+                                    "signal a TOWS_c on the recording clock (docs/xcos.md).")
+    ex.add_argument("file", help="diagram file (YAML, or Xcos .xcos/.zcos)")
+    ex.add_argument("--out", metavar="XCOS", required=True, help="the .xcos file to write")
+    add_set(ex)
+    add_trust(ex)
+    ex.set_defaults(func=cmd_export)
+
     c = sub.add_parser("cache", help="where the compiled engine keeps its code; --clear",
                        description="The compiled engine caches each diagram structure's "
                                    "generated module and numba's machine code here "
@@ -419,6 +430,22 @@ def cmd_import(args) -> int:
         path.write_text(text, encoding="utf-8")
     load(out)            # what was written reads back (a bug here is ours, not the file's)
     print(f"wrote {', '.join(str(p) for p in files)}; semantics: blocksim's exact semantics")
+    return EXIT_OK
+
+
+def cmd_export(args) -> int:
+    from blocksim.engine.xcos.export import export_model
+
+    out = Path(args.out)
+    if out.suffix.lower() != ".xcos":
+        raise _InputError(f"--out {out}: blocksim writes Xcos files as .xcos (XML)")
+    model, _ = _load_model(args)
+    data = export_model(model)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(out)
+    print(f"wrote {out} ({len(model.blocks)} blocks, {len(model.record)} TOWS_c)")
     return EXIT_OK
 
 

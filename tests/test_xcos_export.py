@@ -1,0 +1,131 @@
+"""blocksim export: YAML -> .xcos that Xcos 6.1 opens and simulates with the same output.
+
+The round trips through Xcos run where Scilab is installed (``scilab-adv-cli`` and
+``xvfb-run``: the Java import needs a display) and are skipped, saying so, where it is not."""
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import blocksim
+from blocksim.cli import main
+from blocksim.engine.errors import DiagramError
+from blocksim.engine.xcos import load_xcos
+from blocksim.engine.xcos.export import export_model, scilab_expr
+
+ROOT = Path(__file__).resolve().parents[1]
+FILES = Path(__file__).parent / "xcos_files"
+HAVE_SCILAB = shutil.which("scilab-adv-cli") is not None and shutil.which("xvfb-run") is not None
+needs_scilab = pytest.mark.skipif(not HAVE_SCILAB, reason="Scilab (scilab-adv-cli) and "
+                                  "xvfb-run are not installed: Xcos cannot check the export")
+
+CHECK = """
+funcprot(0);
+function messagebox(m, varargin)
+  mprintf("xcos message: %s\\n", strcat(string(m), " "));
+endfunction
+loadXcosLibs(); loadScicos();
+for f = 1:size(FILES, "*")
+  ok = importXcosDiagram(FILES(f));
+  if ~ok then mprintf("IMPORT FAILED %s\\n", FILES(f)); exit(3); end
+  Info = scicos_simulate(scs_m, list(), "nw");
+  execstr("V = " + NAMES(f) + ";");
+  fd = mopen(FILES(f) + ".csv", "w");
+  for i = 1:size(V.time, 1)
+    mfprintf(fd, "%.17g", V.time(i));
+    for j = 1:size(V.values, 2); mfprintf(fd, ",%.17g", V.values(i, j)); end
+    mfprintf(fd, "\\n");
+  end
+  mclose(fd);
+end
+"""
+
+
+def _xcos_runs(tmp_path, cases):
+    """cases: [(xcos path, recorded name)] -> {path: array of Xcos's (t, values...)}."""
+    files = "[" + ";".join(f'"{p}"' for p, _ in cases) + "]"
+    names = "[" + ";".join(f'"{n}"' for _, n in cases) + "]"
+    script = tmp_path / "check.sce"
+    script.write_text(f"FILES = {files}; NAMES = {names};\n" + CHECK)
+    proc = subprocess.run(["timeout", "600", "xvfb-run", "-a", "scilab-adv-cli", "-nb", "-f",
+                           str(script), "-quit"], stdin=subprocess.DEVNULL,
+                          capture_output=True, text=True)
+    out = {}
+    for p, _ in cases:
+        csv = Path(str(p) + ".csv")
+        assert csv.exists(), proc.stdout[-2000:] + proc.stderr[-2000:]
+        out[p] = np.loadtxt(csv, delimiter=",", ndmin=2)
+    return out
+
+
+#: imported generated files (their YAML is blocksim's), exported back: Xcos's run of the
+#: export against blocksim's run of the diagram (tolerance: as tests/test_xcos_generated.py)
+ROUND = {"math": 1e-15, "sources": 0.0, "continuous": 7e-8, "nonlinear": 4e-8,
+         "discrete": 5e-8, "delays": 1e-14, "events": 1e-15, "sinks": 3e-8,
+         "superblocks": 1e-7}                # measured: 0, 0, 2.3e-8, 1.2e-8, ... 3.4e-8
+
+
+@needs_scilab
+def test_exported_diagrams_run_in_xcos_with_the_same_output(tmp_path):
+    cases, runs = [], {}
+    for name in ROUND:
+        model = blocksim.compile(load_xcos(FILES / f"{name}.zcos"))
+        out = tmp_path / f"{name}.xcos"
+        out.write_bytes(export_model(model))
+        cases.append((out, "Y"))
+        runs[out] = blocksim.run(model)
+    model = blocksim.compile(ROOT / "diagrams" / "skeleton.yaml")
+    out = tmp_path / "skeleton.xcos"
+    out.write_bytes(export_model(model))
+    cases.append((out, "held"))        # (a TOWS_c named y comes back empty from scicos_simulate)
+    runs[out] = blocksim.run(model)
+    xc = _xcos_runs(tmp_path, cases)
+    for (path, name) in cases:
+        r, x = runs[path], xc[path]
+        assert np.array_equal(x[:, 0], r.t), path.name            # the same ticks, exactly
+        y = np.asarray(r[name]).reshape(len(r.t), -1)
+        err = np.abs(x[:, 1:] - y).max()
+        assert err <= ROUND.get(path.stem, 0.0), (path.name, err)
+
+
+def test_export_refuses_blocks_without_an_xcos_form_naming_them(tmp_path, capsys):
+    out = tmp_path / "mrac.xcos"
+    assert main(["export", str(ROOT / "diagrams" / "mrac_master_slave.yaml"),
+                 "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "has no Xcos equivalent" in err and "dc_motor" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_export_needs_a_recording_clock(tmp_path):
+    d = blocksim.loads("""
+blocksim: 1
+blocks: {s: {type: sine}}
+record: {signals: {y: s.y}}
+""")
+    with pytest.raises(DiagramError, match="record: on"):
+        export_model(blocksim.compile(d))
+
+
+def test_expressions_are_written_in_scilab():
+    assert scilab_expr("u1**2 + 0.5*sin(u2) - pi*(u1 > 0)", {}) == \
+        "(((u1^2)+(0.5*sin(u2)))-(%pi*(u1>0)))"
+    assert scilab_expr("k*u1", {"k": 3.0}) == "((3)*u1)"
+    assert scilab_expr("u1 != 0 and not u2 < 1", {}) == "((u1~=0)&(~((u2<1))))"
+    assert scilab_expr("u1 if u2 > 0 else 3", {}) == "((u2>0)*u1+(1-(u2>0))*3)"
+    with pytest.raises(Exception, match="no Scilab form"):
+        scilab_expr("u1[0]", {})
+
+
+def test_the_export_is_xml_blocksim_reads_back(tmp_path):
+    """The exported file is itself an Xcos file blocksim imports, and runs the same."""
+    model = blocksim.compile(load_xcos(FILES / "continuous.zcos"))
+    out = tmp_path / "c.xcos"
+    out.write_bytes(export_model(model))
+    r1, r2 = blocksim.run(model), blocksim.run(load_xcos(out))
+    assert np.array_equal(r1.t, r2.t)
+    assert np.abs(np.asarray(r1["Y"]) - np.asarray(r2["Y"])).max() < 1e-12
