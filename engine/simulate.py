@@ -194,8 +194,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     if rec.mode == "every":
         ncap = int((tf - t0) / every) + 4
     elif rec.mode == "on":
-        pr = dict(((k, p) for k, p, _ in run.sources)).get(tuple(rec.on), 1.0)
-        ncap = int((tf - t0) / pr) + 4 if math.isfinite(pr) else 16
+        ncap = rec.clock_capacity(t0, tf)
     else:
         ncap = codegen.REC_CAP
     # (the "every" grid and a clock's ticks fit from the start; loop.ROOM is kept free)
@@ -305,6 +304,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         blk = data[:, col:col + spec.size]
         out[spec.name] = blk[:, 0].copy() if spec.size == 1 else blk.copy()
         col += spec.size
+    out = rec.by_clock(t, out)         # signals of one clock among several: NaN at the others
     st.recorded_samples = n
     st.wall_time = _time.perf_counter() - wall0
     if progress is not None and status == "ok":

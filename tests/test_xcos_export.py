@@ -66,17 +66,23 @@ def _xcos_runs(tmp_path, cases):
 #: export against blocksim's run of the diagram (tolerance: as tests/test_xcos_generated.py)
 ROUND = {"math": 1e-15, "sources": 0.0, "continuous": 7e-8, "nonlinear": 4e-8,
          "discrete": 5e-8, "delays": 1e-14, "events": 1e-15, "sinks": 3e-8,
-         "superblocks": 1e-7}                # measured: 0, 0, 2.3e-8, 1.2e-8, ... 3.4e-8
+         "superblocks": 1e-7, "two_clocks_Y": 5e-8, "two_clocks_Z": 0.0}                # measured: 0, 0, 2.3e-8, 1.2e-8, ... 3.4e-8
 
 
 @needs_scilab
 def test_exported_diagrams_run_in_xcos_with_the_same_output(tmp_path):
     cases, runs = [], {}
-    for name in ROUND:
+    for name in [k for k in ROUND if not k.startswith("two_clocks")]:
         model = blocksim.compile(load_xcos(FILES / f"{name}.zcos"))
         out = tmp_path / f"{name}.xcos"
         out.write_bytes(export_model(model))
         cases.append((out, "Y"))
+        runs[out] = blocksim.run(model)
+    model = blocksim.compile(load_xcos(FILES / "two_clocks.zcos"))     # two TOWS_c, two clocks
+    for name in ("Y", "Z"):
+        out = tmp_path / f"two_clocks_{name}.xcos"
+        out.write_bytes(export_model(model))
+        cases.append((out, name))
         runs[out] = blocksim.run(model)
     model = blocksim.compile(ROOT / "diagrams" / "skeleton.yaml")
     out = tmp_path / "skeleton.xcos"
@@ -86,9 +92,10 @@ def test_exported_diagrams_run_in_xcos_with_the_same_output(tmp_path):
     xc = _xcos_runs(tmp_path, cases)
     for (path, name) in cases:
         r, x = runs[path], xc[path]
-        assert np.array_equal(x[:, 0], r.t), path.name            # the same ticks, exactly
         y = np.asarray(r[name]).reshape(len(r.t), -1)
-        err = np.abs(x[:, 1:] - y).max()
+        own = ~np.isnan(y).any(axis=1)                          # its own clock's rows
+        assert np.array_equal(x[:, 0], r.t[own]), path.name      # the same ticks, exactly
+        err = np.abs(x[:, 1:] - y[own]).max()
         assert err <= ROUND.get(path.stem, 0.0), (path.name, err)
 
 

@@ -97,3 +97,17 @@ def test_a_variable_delay_reads_the_current_delay_input_where_xcos_reads_the_pre
     assert np.abs(y[1:, 0] - (r.t[1:] - d[1:])).max() < 1e-12
     assert np.abs(exp[1:, 1] - (r.t[1:] - (d[1:] - 0.01))).max() < 1e-12
     assert np.array_equal(y[:, 1], exp[:, 2])
+
+
+def test_two_tows_c_on_two_clocks_each_keep_their_own_samples():
+    """TOWS_c Y on CLOCK_c(0.01) and Z on CLOCK_c(0.03, 0.005): the import records each on its
+    own clock (NaN at the other's ticks); each matches its Xcos variable, ticks exactly."""
+    r = blocksim.run(load_xcos(HERE / "two_clocks.zcos"))
+    Y = np.loadtxt(HERE / "two_clocks.csv", delimiter=",", skiprows=1)
+    Z = np.loadtxt(HERE / "two_clocks.Z.csv", delimiter=",", skiprows=1)
+    y, z = np.asarray(r["Y"]), np.asarray(r["Z"])
+    ky, kz = ~np.isnan(y), ~np.isnan(z)
+    assert (ky | kz).all() and ky.sum() == len(Y) == 101 and kz.sum() == len(Z) == 34
+    assert np.array_equal(r.t[ky], Y[:, 0]) and np.array_equal(r.t[kz], Z[:, 0])
+    assert np.abs(y[ky] - Y[:, 1]).max() < 5e-8             # measured 1.7e-8 (an integral)
+    assert np.array_equal(z[kz], Z[:, 1])                    # a sample-hold of a sine: 0

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import collections
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from blocksim.engine.frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
@@ -85,6 +85,9 @@ class RecordSpec:
     port: int
     sl: slice
     size: int
+    #: the clock (block, event output) it is sampled on, when the record has several clocks
+    #: and this signal names one; None: every recording tick
+    on: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -635,20 +638,32 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         ref = f"{instances[src][0].name}.{instances[src][1].outputs_[so].name}"
         record.append(RecordSpec(rname, ref, src, so, sl, sl.stop - sl.start))
     rmode = dict(diagram.record_mode)
-    if "on" in rmode:
-        on = rmode["on"]
-        ref = None
-        if isinstance(on, str) and on in index:
-            ref = FRef(on, None, diagram.record_line, Origin(path))
-        elif isinstance(on, str) and on.rpartition(".")[0] in index:
-            ref = FRef(on.rpartition(".")[0], on.rpartition(".")[2], diagram.record_line,
-                       Origin(path))
-        if ref is None:
-            probs.add(W(diagram.record_line), f"record: 'on: {on}' must name a clock block")
-        else:
+    clocks = dict(diagram.record_clocks)
+    if "on" in rmode or clocks:
+        def clock_of(on):
+            ref = None
+            if isinstance(on, str) and on in index:
+                ref = FRef(on, None, diagram.record_line, Origin(path))
+            elif isinstance(on, str) and on.rpartition(".")[0] in index:
+                ref = FRef(on.rpartition(".")[0], on.rpartition(".")[2], diagram.record_line,
+                           Origin(path))
+            if ref is None:
+                probs.add(W(diagram.record_line), f"record: 'on: {on}' must name a clock block")
+                return None
             eo = port_of(ref, instances[index[ref.block]][1].event_outputs, "event output")
-            if eo is not None:
-                rmode["on"] = (index[ref.block], eo)
+            return None if eo is None else (index[ref.block], eo)
+        on = rmode.get("on", ())
+        ons = list(on) if isinstance(on, (list, tuple)) else [on]
+        if not ons and not clocks:
+            probs.add(W(diagram.record_line), "record: 'on' needs at least one clock")
+        pairs = [clock_of(o) for o in ons]
+        by_name = {n: clock_of(c) for n, c in clocks.items()}
+        allp = [p_ for p_ in pairs + list(by_name.values()) if p_ is not None]
+        if allp:
+            rmode["on"] = allp[0]
+            rmode["on_all"] = tuple(dict.fromkeys(allp))
+        record = [replace(r, on=by_name.get(r.name)) if len(rmode.get("on_all", ())) > 1
+                  else r for r in record]
     if "every" in rmode:
         try:
             fn, _ = _compile_value(rmode["every"], set(context))

@@ -429,10 +429,10 @@ class _Gen:
         A, B, Cc, E, Pm, ns = _tableau(method)
         rec = run.rec
         mode = {"steps": 0, "every": 1, "on": 2}[rec.mode]
-        on_src = 0
+        on_src = 0            # the recording clocks, as a mask of the sources (bit i: source i)
         if rec.mode == "on":
             keys = [key for key, _, _ in run.sources]
-            on_src = keys.index(tuple(rec.on)) if tuple(rec.on) in keys else 0
+            on_src = sum(1 << keys.index(tuple(o)) for o in rec.on_all if tuple(o) in keys)
         cfg = np.array([run.n_zc, METHODS.get(method, 3), ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit], dtype=np.int64)

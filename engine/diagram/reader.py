@@ -142,6 +142,8 @@ class Diagram:
     record_mode: Mapping[str, Any]
     record: tuple[tuple[str, PortRef], ...]
     record_line: int | None = None
+    #: recorded name -> the clock it is sampled on (``{from: a.y, on: clk}``), if not all
+    record_clocks: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
     overrides: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
     #: the ``figures:`` section as written (checked by the compile step, engine/figures.py)
     figures: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
@@ -302,6 +304,7 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
     rec_raw = data.get("record") or LMap()
     record: list[tuple[str, PortRef]] = []
     record_mode: dict[str, Any] = {}
+    record_clocks: dict[str, str] = {}
     if isinstance(rec_raw, LSeq):  # short form: a list of block.port (named as written)
         r2 = LMap(signals=LMap({str(v): v for v in rec_raw}))
         r2.line = rec_raw.line
@@ -337,6 +340,19 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
                 if rname == "t":
                     probs.add(W(rl), "'t' is reserved for the time column; pick another name")
                     continue
+                if isinstance(ref, LMap):        # {from: block.port, on: clock}
+                    bad = [k for k in ref if k not in ("from", "on")]
+                    if bad or "from" not in ref:
+                        probs.add(W(rl), f"recorded signal '{rname}': give {{from: block.port, "
+                                         "on: clock}} (on: optional)")
+                        continue
+                    if "on" in ref:
+                        if not isinstance(ref["on"], str):
+                            probs.add(W(rl), f"recorded signal '{rname}': 'on' must name a "
+                                             "clock")
+                            continue
+                        record_clocks[rname] = ref["on"]
+                    ref = ref["from"]
                 pr = _parse_ref(ref, rl, path, probs)
                 if pr is not None:
                     record.append((rname, pr))
@@ -361,6 +377,7 @@ def loads(text: str, path: str | None = "<string>") -> Diagram:
         solver=MappingProxyType(solver), solver_lines=MappingProxyType(solver_lines),
         record_mode=MappingProxyType(record_mode), record=tuple(record),
         record_line=getattr(rec_raw, "line", None),
+        record_clocks=MappingProxyType(record_clocks),
         figures=MappingProxyType({k: _freeze(v) for k, v in figs.items()}),
         figure_lines=MappingProxyType({k: figs.line_of(k) for k in figs}),
         subsystem=subsystem, plugins=plugins, library=library)

@@ -804,7 +804,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
             else:
                 cnext[s] = np.inf
     rec_active = rec_idx.size > 0
-    take_on = rec_active and REC_MODE == 2 and (M & (1 << REC_ON_SRC)) != 0
+    take_on = rec_active and REC_MODE == 2 and (M & REC_ON_SRC) != 0   # a mask of clocks
     keeps = rec_dec == 1 or st.rec_count % rec_dec == 0
     recording = rec_active and keeps and (
         take_on or REC_MODE == 0 or

@@ -310,8 +310,8 @@ class Schedule:
                 if any(src in act for src in blocks[i].in_src_block):
                     critical = True
                     break
-        on = self.rec.on
-        record_on = recording and self.rec.mode == "on" and on in fired
+        record_on = recording and self.rec.mode == "on" and \
+            any(on in fired for on in self.rec.on_all)
         pc_lines = [k for k, (dl, _) in enumerate(self.lines)
                     if dl.piecewise_constant and blocks[blocks[dl.block].in_src_block[dl.input]]
                     .index in act]

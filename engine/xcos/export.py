@@ -357,18 +357,24 @@ def export_model(model) -> bytes:
             db = model.blocks[idx[d.block]]
             di = db.block.event_inputs.index(d.port) if d.port else 0
             ev.setdefault(src, []).append(ports[db.index]["evin"][di])
-    # the recorders: one TOWS_c per recorded signal, on the recording clock
-    clock_block, clock_out = rm["on"]
-    n_ticks = 0
-    per, off = None, None
-    for eo, period, offset in model.blocks[clock_block].block.schedule(model.blocks[clock_block].params):
-        if eo == clock_out:
-            per, off = period, offset
+    # the recorders: one TOWS_c per recorded signal, on its recording clock
     tf = float(model.solver["final_time"])
     t0 = float(model.solver.get("start_time") or 0.0)
-    n_ticks = int((tf - max(off, t0)) / per) + 2 if per and math.isfinite(per) else 2
-    csrc = ports[clock_block]["evout"][clock_out]
+    several = len(rm.get("on_all", ())) > 1
     for spec in model.record:
+        if several and getattr(spec, "on", None) is None:
+            raise DiagramError([Problem(Where(path, model.diagram.record_line),
+                                        f"export: recorded signal '{spec.name}' is sampled on "
+                                        "several clocks; a TOWS_c has one: give it its own "
+                                        "({from: ..., on: CLOCK})")])
+        clock_block, clock_out = spec.on if getattr(spec, "on", None) else rm["on"]
+        per = off = None
+        cb = model.blocks[clock_block]
+        for eo, period, offset in cb.block.schedule(cb.params):
+            if eo == clock_out:
+                per, off = period, offset
+        n_ticks = int((tf - max(off, t0)) / per) + 2 if per and math.isfinite(per) else 2
+        csrc = ports[clock_block]["evout"][clock_out]
         tw = w.block("TOWS_c", [str(n_ticks), spec.name.replace(".", "_"), "0"], spec.name,
                      1, 0, 1, 0)
         src = ports[spec.block]["out"][spec.port]

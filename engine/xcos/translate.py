@@ -274,6 +274,14 @@ class _Level:
             names = [self.names[b.id]]
         else:
             names = [f"{self.names[b.id]}_{k + 1}" for k in range(len(ins))]
+        clock = None
+        for p in b.port_list("evin"):
+            d = self.driver(p.id)
+            if d is not None and d[0] == "block":
+                clock = d[1]
+                clocks.add(d[1])
+            elif d is not None:
+                self.problem(b, "a sink activated from a superblock's event input is not mapped")
         for p, n in zip(ins, names):
             d = self.driver(p.id)
             if d is None:
@@ -282,13 +290,7 @@ class _Level:
             if d[0] == "subin":
                 self.problem(b, "a sink fed straight from a superblock input is not mapped")
                 continue
-            records.append((n, f"{d[1]}.{d[2]}", b))
-        for p in b.port_list("evin"):
-            d = self.driver(p.id)
-            if d is not None and d[0] == "block":
-                clocks.add(d[1])
-            elif d is not None:
-                self.problem(b, "a sink activated from a superblock's event input is not mapped")
+            records.append((n, f"{d[1]}.{d[2]}", b, clock))
 
     def superblock(self, b: XBlock, blocks_yaml: list):
         if b.child is None:
@@ -379,23 +381,19 @@ class _Level:
             out.extend(tr.solver_lines())
         if records:
             out.append("record:")
-            if not self.is_sub:
-                if len(rec_clocks) > 1:
-                    for _, _, b in records:
-                        self.problem(b, "sinks on different clocks ("
-                                        + ", ".join(sorted(rec_clocks))
-                                        + "): recording on several clocks is not supported yet")
-                        break
-                elif rec_clocks:
-                    out.append(f"  on: {sorted(rec_clocks)[0]}")
-            out.append("  signals:")
+            several = not self.is_sub and len(rec_clocks) > 1
+            if not self.is_sub and len(rec_clocks) == 1:
+                out.append(f"  on: {sorted(rec_clocks)[0]}")
+            out.append("  signals:" + ("          # each on the clock of its Xcos sink"
+                                       if several else ""))
             seen = set()
-            for n, ref, b in records:
+            for n, ref, b, clk in records:
                 if n in seen:
                     self.problem(b, f"a second sink records the name '{n}'")
                     continue
                 seen.add(n)
-                out.append(f"    {n}: {ref}        # Xcos {b.gui}")
+                val = f"{{from: {ref}, on: {clk}}}" if several and clk else ref
+                out.append(f"    {n}: {val}        # Xcos {b.gui}")
         return "\n".join(out) + "\n"
 
 

@@ -81,8 +81,9 @@ function scs_m = record_y(scs_m, a, pa, dt, n)
   scs_m = elnk(scs_m, c, 1, t, 1);
 endfunction
 
-// export, re-import, simulate; write NAME.zcos, NAME.xcos and NAME.csv (t, then Y's columns)
-function finish(scs_m, name)
+// export, re-import, simulate; write NAME.zcos, NAME.xcos and NAME.csv (t, then Y's columns),
+// and NAME.V.csv (t, v) for each other TOWS_c variable V in `others`
+function finish(scs_m, name, others)
   %cpr = list(); needcompile = 4;
   [%scicos_context, ierr] = script2var(scs_m.props.context, struct());
   [scs_m, %cpr, needcompile, ok] = do_eval(scs_m, %cpr, %scicos_context);
@@ -101,5 +102,14 @@ function finish(scs_m, name)
     mfprintf(fd, "\n");
   end
   mclose(fd);
+  if argn(2) > 2 then
+    for k = 1:size(others, "*")
+      execstr("V = " + others(k) + ";");
+      fd = mopen(name + "." + others(k) + ".csv", "w");
+      mfprintf(fd, "t,v\n");
+      for i = 1:size(V.time, 1); mfprintf(fd, "%.17g,%.17g\n", V.time(i), V.values(i, 1)); end
+      mclose(fd);
+    end
+  end
   mprintf("%s: %d rows, %d columns\n", name, size(Y.time, 1), size(Y.values, 2));
 endfunction
