@@ -1,9 +1,10 @@
-"""Discrete: clock, one-shot event, sample-and-hold, unit delay."""
+"""Discrete: clock, one-shot event, sample-and-hold, unit delay, discrete state space."""
 from __future__ import annotations
 
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param
+from blocksim.engine.errors import ParameterError
 
 
 class Clock(Block):
@@ -124,3 +125,84 @@ class UnitDelay(Block):
         for i in range(z.size):
             z[i] = u.u[i]
 
+
+
+class DiscreteStateSpace(Block):
+    """Discrete linear system in state-space form, updated at its activations.
+
+    Equation: at activation k: y_k = C x_k + D u_k, then x_(k+1) = A x_k + B u_k;
+    x_0 = x0. Between activations y holds; before the first one it is C x0.
+    Inputs: u (size m, the columns of B). Outputs: y (size p, the rows of C); direct
+    feedthrough only if D has a nonzero entry.
+    Parameters: A (n x n), B (n x m), C (p x n), D (p x m, or 0), x0 (a number or n numbers).
+    Events: event input ``in`` (required).
+    Xcos: DLSS (same parameters, same order: output, then update) and DLR (a transfer function
+    in z, which Xcos realises as this state space: the import takes its A, B, C, D). Before
+    the first activation Xcos outputs C x0 + D u(start) (it evaluates the block at its
+    initialisation); blocksim C x0, the same when D = 0.
+    """
+
+    type_name = "discrete_state_space"
+    category = "discrete"
+    xcos = "DLSS"
+    parameters = (
+        Param("A", "matrix", doc="state matrix (n x n)"),
+        Param("B", "matrix", doc="input matrix (n x m)"),
+        Param("C", "matrix", doc="output matrix (p x n)"),
+        Param("D", "matrix", 0.0, "feedthrough matrix (p x m), 0 for none"),
+        Param("x0", "vector", 0.0, "initial state"),
+    )
+
+    def setup(self, p):
+        from blocksim.blocks.continuous import StateSpace
+        A, B, C, D = StateSpace._matrices(p)
+        n, m, q = A.shape[0], B.shape[1], C.shape[0]
+        if np.size(p.x0) not in (1, n):
+            raise ParameterError("x0", f"x0 must have {n} entries (the size of A) or 1, got "
+                                       f"{np.size(p.x0)}")
+        self.n, self.m, self.p = n, m, q
+        self.feedthrough = bool(np.any(D))
+        self.add_input("u", size=m)
+        self.add_output("y", size=q, depends_on=None if self.feedthrough else ())
+        self.add_event_input("in")
+
+    def initial_discrete_state(self, p):
+        return np.broadcast_to(np.asarray(p.x0, dtype=float), (self.n,)).copy()
+
+    def initial_outputs(self, p):
+        from blocksim.blocks.continuous import StateSpace
+        C = StateSpace._matrices(p)[2]
+        return [C @ self.initial_discrete_state(p)]
+
+    def derived(self, p):
+        from blocksim.blocks.continuous import StateSpace
+        A, B, C, D = StateSpace._matrices(p)
+        return {"A": A, "B": B, "C": C, "D": D, "feedthrough": self.feedthrough}
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        n = z.size
+        m = u.u.size
+        for r in range(y.y.size):
+            acc = 0.0
+            for k in range(n):
+                acc += p.C[r, k] * z[k]
+            if p.feedthrough:
+                for k in range(m):
+                    acc += p.D[r, k] * u.u[k]
+            y.y[r] = acc
+
+    @staticmethod
+    def update(t, x, z, u, p, fired):
+        n = z.size
+        m = u.u.size
+        new = np.empty(n)
+        for r in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += p.A[r, k] * z[k]
+            for k in range(m):
+                acc += p.B[r, k] * u.u[k]
+            new[r] = acc
+        for r in range(n):
+            z[r] = new[r]

@@ -101,3 +101,29 @@ record: {{on: clk, signals: {{y: h.y}}}}
         assert np.all(y == 0.0)
     else:
         assert np.all(y[r.t >= when] == held) and np.all(y[r.t < when] == 0.0)
+
+
+@BOTH
+def test_discrete_state_space_outputs_then_updates(compiled):
+    """y_k = C x_k + D u_k, then x_(k+1) = A x_k + B u_k, against the recursion by hand."""
+    from blocksim.blocks.discrete import DiscreteStateSpace
+    A = [[0.5, 0.1], [0.0, 0.8]]
+    blk, p = instantiate(DiscreteStateSpace, {"u": 1, "y": 1}, A=A, B=[[1.0], [0.5]],
+                         C=[[1.0, 2.0]], D=0.2, x0=[0.3, 1.0])
+    assert blk.event_inputs == ["in"] and blk.has_update
+    z = blk.initial_discrete_state(p)
+    assert blk.initial_outputs(p)[0].tolist() == [0.3 + 2.0]          # C x0
+    xs = np.array([0.3, 1.0])
+    for k, uk in enumerate([1.0, -2.0, 0.5, 4.0]):
+        (y,) = call_outputs(blk, p, np.array([uk]), z=z, compiled=compiled)
+        assert y[0] == pytest.approx(xs[0] + 2 * xs[1] + 0.2 * uk, abs=1e-15)
+        _, z = call_update(blk, p, None, z, np.array([uk]), fired=(True,), compiled=compiled)
+        xs = np.array(A) @ xs + np.array([1.0, 0.5]) * uk
+        assert np.allclose(z, xs, rtol=0, atol=1e-15)
+
+
+def test_discrete_state_space_without_feedthrough_breaks_a_loop():
+    from blocksim.blocks.discrete import DiscreteStateSpace
+    blk, _ = instantiate(DiscreteStateSpace, {"u": 1, "y": 1}, A=[[0.5]], B=[[1.0]],
+                         C=[[1.0]])
+    assert blk.outputs_[0].depends_on == ()

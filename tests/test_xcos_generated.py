@@ -111,3 +111,17 @@ def test_two_tows_c_on_two_clocks_each_keep_their_own_samples():
     assert np.array_equal(r.t[ky], Y[:, 0]) and np.array_equal(r.t[kz], Z[:, 0])
     assert np.abs(y[ky] - Y[:, 1]).max() < 5e-8             # measured 1.7e-8 (an integral)
     assert np.array_equal(z[kz], Z[:, 1])                    # a sample-hold of a sine: 0
+
+
+def test_dlss_and_dlr_reproduce_xcos_from_their_first_activation():
+    """DLSS (D = 0.2) and DLR on CLOCK_c(0.05, 0.005), fed sin(3t + 0.2): equal to Xcos at
+    every tick from the first activation on; before it Xcos shows C x0 + D u(0) (it evaluates
+    the DLSS at its initialisation), blocksim C x0 (docs/blocks.md, discrete_state_space)."""
+    r = blocksim.run(load_xcos(HERE / "discrete_lti.zcos"))
+    exp = np.loadtxt(HERE / "discrete_lti.csv", delimiter=",", skiprows=1)
+    y = np.asarray(r["Y"])
+    assert np.array_equal(r.t, exp[:, 0])
+    after = r.t > 0.005
+    assert np.array_equal(y[after], exp[after, 1:])          # exact
+    assert np.array_equal(y[:, 1], exp[:, 2])                # DLR (D = 0): everywhere
+    assert y[0, 0] == 0.0 and exp[0, 1] == pytest.approx(0.2 * np.sin(0.2), abs=1e-15)

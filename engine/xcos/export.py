@@ -172,6 +172,8 @@ def _block_exprs(cb, model) -> tuple[str, list[str]]:
                               _vec(g("upper")) if lim else "1", _vec(g("lower")) if lim else "-1"]
     if t == "state_space":
         return "CLSS", [_mat(g("A")), _mat(g("B")), _mat(g("C")), _mat(g("D")), _vec(g("x0"))]
+    if t == "discrete_state_space":
+        return "DLSS", [_mat(g("A")), _mat(g("B")), _mat(g("C")), _mat(g("D")), _vec(g("x0"))]
     if t == "transfer_function":
         return "CLR", [_poly(g("num")), _poly(g("den"))]
     if t == "saturation":

@@ -516,6 +516,43 @@ def _poly(n: scilab.Node, var: str) -> list:
 
 
 # ---- discrete and delays -------------------------------------------------------------------
+
+@rule("DLSS", blocksim="discrete_state_space", how="A, B, C, D, x0 (output then update, at "
+      "its activations)")
+def _dlss(b, P):
+    params = {}
+    for i, k in enumerate(("A", "B", "C", "D", "x0")):
+        params[k] = P.value(i)
+        if params[k] == [] and k == "D":
+            params[k] = 0
+    if params["A"] == []:
+        raise Unmapped("a DLSS without states (A = []) is not mapped")
+    for k in ("A", "B", "C"):          # a scalar or a row where a matrix is read
+        if not isinstance(params[k], list):
+            params[k] = [[params[k]]]
+        elif params[k] and not isinstance(params[k][0], list):
+            params[k] = [params[k]] if k != "B" else [[v] for v in params[k]]
+    return Mapped("discrete_state_space", params, ["u"], ["y"], ["in"])
+
+
+@rule("DLR", blocksim="discrete_state_space",
+      how="the state space Xcos computed from num(z)/den(z) (its model: A, B, C, D, x0)")
+def _dlr(b, P):
+    n = b.real("dState").size
+    r = b.real("realParameters")
+    if n == 0 or r.size != n * n + 2 * n + 1:
+        raise Unmapped("its model parameters are not [A(:); B; C; D] of a state space")
+    A = r[:n * n].reshape((n, n), order="F")
+    B = r[n * n:n * n + n].reshape((n, 1))
+    C = r[n * n + n:n * n + 2 * n].reshape((1, n))
+    P.notes.append(f"num/den {P.text(0, '')!r} / {P.text(1, '')!r}: the state space Xcos "
+                   "computed is used")
+    return Mapped("discrete_state_space",
+                  {"A": [[_plain(x) for x in row] for row in A],
+                   "B": [[_plain(x)] for x in B.flatten()],
+                   "C": [[_plain(x) for x in C.flatten()]], "D": _plain(r[-1]),
+                   "x0": _plain(b.real("dState"))}, ["u"], ["y"], ["in"])
+
 @rule("SAMPHOLD_m", blocksim="samphold", how="")
 def _samphold(b, P):
     return Mapped("samphold", {}, ["u"], ["y"], ["in"])

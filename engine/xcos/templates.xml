@@ -528,6 +528,107 @@
     <ExplicitOutputPort id="31abb149:1a282a23f57:-7ff2" parent="31abb149:1a282a23f57:-7ff4" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
     <ExplicitOutputPort id="31abb149:1a282a23f57:-7ff1" parent="31abb149:1a282a23f57:-7ff4" ordering="2" dataType="REAL_MATRIX" dataColumns="1" dataLines="-2" initialState="0.0" style="" value="" />
   </Template>
+  <Template gui="DLSS">
+    <BasicBlock id="29dedbf0:1a282b79743:-7fee" parent="0:2:0" interfaceFunctionName="DLSS" blockType="d" dependsOnU="1" dependsOnT="0" simulationFunctionName="dsslti4" simulationFunctionType="C_OR_FORTRAN" style="">
+      <ScilabString as="exprs" height="5" width="1">
+        <data line="0" column="0" value="[0.5 0.1; 0 0.8]" />
+        <data line="1" column="0" value="[1; 0.5]" />
+        <data line="2" column="0" value="[1 0]" />
+        <data line="3" column="0" value="0.2" />
+        <data line="4" column="0" value="[0; 1]" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="1" width="9">
+        <data line="0" column="0" realPart="0.5" />
+        <data line="0" column="1" realPart="0.0" />
+        <data line="0" column="2" realPart="0.1" />
+        <data line="0" column="3" realPart="0.8" />
+        <data line="0" column="4" realPart="1.0" />
+        <data line="0" column="5" realPart="0.5" />
+        <data line="0" column="6" realPart="1.0" />
+        <data line="0" column="7" realPart="0.0" />
+        <data line="0" column="8" realPart="0.2" />
+      </ScilabDouble>
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="1" width="2">
+        <data line="0" column="0" realPart="0.0" />
+        <data line="0" column="1" realPart="1.0" />
+      </ScilabDouble>
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="180.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="29dedbf0:1a282b79743:-7fed" parent="29dedbf0:1a282b79743:-7fee" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="29dedbf0:1a282b79743:-7fec" parent="29dedbf0:1a282b79743:-7fee" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ControlPort id="29dedbf0:1a282b79743:-7feb" parent="29dedbf0:1a282b79743:-7fee" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="DLR">
+    <BasicBlock id="29dedbf0:1a282b79743:-7fea" parent="0:2:0" interfaceFunctionName="DLR" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="dsslti4" simulationFunctionType="C_OR_FORTRAN" style="DLR;displayedLabel=$\small\mathsf\frac{0.5+z}{z^{2}-0.3\,z+0.1}$">
+      <ScilabString as="exprs" height="2" width="1">
+        <data line="0" column="0" value="0.5+z" />
+        <data line="1" column="0" value="z^2-0.3*z+0.1" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="1" width="9">
+        <data line="0" column="0" realPart="0.0" />
+        <data line="0" column="1" realPart="-0.1" />
+        <data line="0" column="2" realPart="1.0" />
+        <data line="0" column="3" realPart="0.3" />
+        <data line="0" column="4" realPart="0.0" />
+        <data line="0" column="5" realPart="1.0" />
+        <data line="0" column="6" realPart="0.5" />
+        <data line="0" column="7" realPart="1.0" />
+        <data line="0" column="8" realPart="0.0" />
+      </ScilabDouble>
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="1" width="2">
+        <data line="0" column="0" realPart="0.0" />
+        <data line="0" column="1" realPart="0.0" />
+      </ScilabDouble>
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="240.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="29dedbf0:1a282b79743:-7fe9" parent="29dedbf0:1a282b79743:-7fea" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="29dedbf0:1a282b79743:-7fe8" parent="29dedbf0:1a282b79743:-7fea" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ControlPort id="29dedbf0:1a282b79743:-7fe7" parent="29dedbf0:1a282b79743:-7fea" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="CLKSPLIT_f">
+    <SplitBlock id="29dedbf0:1a282b79743:-7fde" parent="0:2:0" interfaceFunctionName="CLKSPLIT_f" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="split" simulationFunctionType="DEFAULT" style="">
+      <ScilabDouble as="exprs" height="0" width="0" />
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="600.0" y="0.0" width="40.0" height="40.0" />
+    </SplitBlock>
+    <ControlPort id="29dedbf0:1a282b79743:-7fdd" parent="29dedbf0:1a282b79743:-7fde" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <CommandPort id="29dedbf0:1a282b79743:-7fdc" parent="29dedbf0:1a282b79743:-7fde" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="-1.0" style="" value="" />
+    <CommandPort id="29dedbf0:1a282b79743:-7fdb" parent="29dedbf0:1a282b79743:-7fde" ordering="2" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="-1.0" style="" value="" />
+  </Template>
   <Template gui="TIME_f">
     <BasicBlock id="9811524:1a282a5cc6d:-7ffe" parent="0:2:0" interfaceFunctionName="TIME_f" blockType="c" dependsOnU="0" dependsOnT="1" simulationFunctionName="timblk" simulationFunctionType="DEFAULT" style="">
       <ScilabDouble as="exprs" height="0" width="0" />
@@ -596,28 +697,6 @@
     </BasicBlock>
     <ControlPort id="9811524:1a282a5cc6d:-7ff3" parent="9811524:1a282a5cc6d:-7ff4" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
     <CommandPort id="9811524:1a282a5cc6d:-7ff2" parent="9811524:1a282a5cc6d:-7ff4" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.013" style="" value="" />
-  </Template>
-  <Template gui="CLKSPLIT_f">
-    <SplitBlock id="9811524:1a282a5cc6d:-7ff1" parent="0:2:0" interfaceFunctionName="CLKSPLIT_f" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="split" simulationFunctionType="DEFAULT" style="">
-      <ScilabDouble as="exprs" height="0" width="0" />
-      <ScilabDouble as="realParameters" height="0" width="0" />
-      <ScilabDouble as="integerParameters" height="0" width="0" />
-      <Array as="objectsParameters" scilabClass="ScilabList" />
-      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
-        <data line="0" column="0" value="0" />
-      </ScilabInteger>
-      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
-        <data line="0" column="0" value="0" />
-      </ScilabInteger>
-      <ScilabDouble as="state" height="0" width="0" />
-      <ScilabDouble as="dState" height="0" width="0" />
-      <Array as="oDState" scilabClass="ScilabList" />
-      <Array as="equations" scilabClass="ScilabList" />
-      <mxGeometry as="geometry" x="360.0" y="0.0" width="40.0" height="40.0" />
-    </SplitBlock>
-    <ControlPort id="9811524:1a282a5cc6d:-7ff0" parent="9811524:1a282a5cc6d:-7ff1" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
-    <CommandPort id="9811524:1a282a5cc6d:-7fef" parent="9811524:1a282a5cc6d:-7ff1" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="-1.0" style="" value="" />
-    <CommandPort id="9811524:1a282a5cc6d:-7fee" parent="9811524:1a282a5cc6d:-7ff1" ordering="2" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="-1.0" style="" value="" />
   </Template>
   <Template gui="GAINBLK">
     <BasicBlock id="152498a3:1a282a3e1c5:-7ffa" parent="0:2:0" interfaceFunctionName="GAINBLK" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="gainblk" simulationFunctionType="C_OR_FORTRAN" style="">
