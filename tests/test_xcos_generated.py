@@ -28,6 +28,7 @@ CASES = {
     "sinks": [3e-8],                                   # 9.4e-9
     "superblocks": [1e-7, 0.0, 1e-15],                 # 3.4e-8, 0, 1.1e-16
     "events": [0.0, 0.0, 1e-15],                       # 0, 0, 2.2e-16
+    "masked": [2e-7],                                  # 8.3e-8 (Xcos is 8.3e-8 from exact)
 }
 
 
@@ -57,6 +58,16 @@ def test_the_generated_and_shared_files_cover_every_mapped_block():
         _guis(read(str(f)), seen)
     missing = (set(MAPPERS) | set(STRUCTURAL)) - seen
     assert not missing, f"no generated Xcos file uses {sorted(missing)}"
+
+
+def test_a_masked_superblock_takes_its_mask_values_from_the_parent_context():
+    """DSUPER with mask K = 2*w, x0 = 0.25 around x0 + integral of K sin(w t) (w = 1.5 in the
+    top context): y = 0.25 + 2 (1 - cos 1.5 t), and K follows a --set of w."""
+    d = load_xcos(HERE / "masked.zcos")
+    r = blocksim.run(d)
+    assert np.abs(np.asarray(r["Y"]) - (0.25 + 2 * (1 - np.cos(1.5 * r.t)))).max() < 1e-9
+    r = blocksim.run(d, set={"w": 3.0})
+    assert np.abs(np.asarray(r["Y"]) - (0.25 + 2 * (1 - np.cos(3 * r.t)))).max() < 1e-9
 
 
 def test_the_superblocks_keep_their_labels_as_names():

@@ -53,6 +53,8 @@ STRUCTURAL = {
     "CLKSPLIT_f": "dissolved: an activation link with several targets",
     "SUPER_f": "a subsystem file (its blocks, its IN_f/OUT_f as ports); the context names it "
                "reads are passed as parameters",
+    "DSUPER": "a masked superblock: a subsystem file whose parameters are the mask's (their "
+              "values, Scilab text of the parent's context, at the use) and the parent's context",
     "IN_f": "an input port of the subsystem (its number: the port number)",
     "OUT_f": "an output port of the subsystem",
     "CLKINV_f": "an event input of the subsystem",

@@ -115,7 +115,7 @@ class _Level:
             if b.gui in SINKS:
                 sinks.append(b)
                 continue
-            if b.gui == "SUPER_f":
+            if b.gui in ("SUPER_f", "DSUPER"):
                 self.superblock(b, blocks_yaml)
                 continue
             if b.gui in PORT_BLOCKS:
@@ -196,7 +196,7 @@ class _Level:
             if 1 <= order <= len(lst):
                 return lst[order - 1]
             return None
-        if b.gui == "SUPER_f":
+        if b.gui in ("SUPER_f", "DSUPER"):
             return {"in": "in", "out": "out", "evin": "evin", "evout": "evout"}[kind] + str(order)
         return None
 
@@ -232,7 +232,7 @@ class _Level:
         sub_evin: dict[int, list[str]] = {}
         sub_out: dict[int, str] = {}
         for b in self.xd.blocks:
-            if b.id not in self.mapped and b.gui != "SUPER_f":
+            if b.id not in self.mapped and b.gui not in ("SUPER_f", "DSUPER"):
                 if self.is_sub and b.gui in ("OUT_f", "CLKOUTV_f"):
                     for p in b.port_list("in") + b.port_list("evin"):
                         d = self.driver(p.id)
@@ -296,8 +296,13 @@ class _Level:
         if b.child is None:
             self.problem(b, "a superblock without its inner diagram")
             return
-        if b.exprs:
-            self.problem(b, "a masked superblock (with parameters) is not mapped yet")
+        mask = []                    # (parameter name, its value in the parent's scope)
+        if b.gui == "DSUPER":
+            mask = self.mask_of(b)
+            if mask is None:
+                return
+        elif b.exprs:
+            self.problem(b, "a superblock with a dialog of its own is not mapped")
             return
         name = self.names[b.id]
         inner_ctx = []
@@ -305,15 +310,18 @@ class _Level:
             inner_ctx = scilab.context_entries(b.child.context)
         except scilab.ScilabSyntaxError as exc:
             self.problem(b, f"its context: {exc}")
-        visible = list(dict.fromkeys(self.visible + [k for k, _ in inner_ctx]))
-        lvl = _Level(self.tr, b.child, f"{self.path}{name}/", self.visible, True)
+        names = list(dict.fromkeys(self.visible + [k for k, _ in mask]))
+        lvl = _Level(self.tr, b.child, f"{self.path}{name}/", names, True)
         lvl.inner_context = inner_ctx
+        lvl.mask = {k for k, _ in mask}
         text = lvl.run()
         fname = self.tr.sub_file(self.path + name)
         self.tr.subsystems[fname] = text
-        passed = "".join(f", {k}: {k}" for k in self.visible)
-        blocks_yaml.append(f"  # Xcos SUPER_f{(' ' + repr(b.label)) if b.label else ''}: "
-                           f"the subsystem {fname}")
+        values = dict(mask)
+        passed = "".join(f", {k}: {yaml_value(values[k]) if k in values else k}" for k in names)
+        blocks_yaml.append(f"  # Xcos {b.gui}{(' ' + repr(b.label)) if b.label else ''}: "
+                           f"the subsystem {fname}"
+                           + (" (a masked superblock)" if mask else ""))
         blocks_yaml.append(f"  {name}: {{type: {yaml_value(fname)}{passed}}}")
         self.mapped[b.id] = Mapped("subsystem",
                                    inputs=[f"in{k + 1}" for k in range(len(b.port_list('in')))],
@@ -323,7 +331,30 @@ class _Level:
                                               range(len(b.port_list('evin')))],
                                    ev_outputs=[f"evout{k + 1}" for k in
                                                range(len(b.port_list('evout')))])
-        del visible
+
+    def mask_of(self, b: XBlock):
+        """A masked superblock's parameters: [(name, value)], the values translated."""
+        ex = b.values.get("exprs")
+        try:
+            vals = [str(v) for v in ex[1][0][1].flatten(order="F")]
+            names = [str(v) for v in ex[1][1][1][0][1].flatten(order="F")]
+        except (TypeError, IndexError, AttributeError, KeyError):
+            self.problem(b, "a masked superblock whose mask cannot be read")
+            return None
+        if len(vals) != len(names):
+            self.problem(b, f"its mask has {len(names)} names and {len(vals)} values")
+            return None
+        out = []
+        for k, v in zip(names, vals):
+            if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", k):
+                self.problem(b, f"mask parameter name {k!r} is not a valid name")
+                return None
+            try:
+                out.append((k, scilab.to_value(v)))
+            except scilab.ScilabSyntaxError as exc:
+                self.problem(b, f"mask parameter {k} = {v!r}: {exc}")
+                return None
+        return out
 
     # -- text --------------------------------------------------------------------------------
     def emit(self, out, blocks_yaml, links, events, records, rec_clocks, sub_in, sub_out,
@@ -336,9 +367,12 @@ class _Level:
             out.append("subsystem:")
             out.append(f"  doc: {yaml_value('Xcos superblock ' + self.path.rstrip('/'))}")
             if self.visible:
-                out.append("  parameters:   # the context names of the diagram that uses it")
+                out.append("  parameters:   # the mask's, and the context names of the diagram "
+                           "that uses it")
                 for k in self.visible:
-                    out.append(f"    {k}: {{doc: context of the parent}}")
+                    what = "mask parameter" if k in getattr(self, "mask", ()) else \
+                        "context of the parent"
+                    out.append(f"    {k}: {{doc: {what}}}")
             if sub_in:
                 out.append("  inputs:")
                 for k in sorted(sub_in):
