@@ -15,8 +15,13 @@ def is_xcos(path) -> bool:
     return os.fspath(path).lower().endswith(XCOS_EXTS)
 
 
+def _one_line(text: str) -> str:
+    """A message from an untrusted file on one line: control characters shown escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
 def _fail(path, msg):
-    raise DiagramError([Problem(Where(os.fspath(path), None), msg)])
+    raise DiagramError([Problem(Where(os.fspath(path), None), _one_line(msg))])
 
 
 def import_file(path, sub_file=None) -> Imported:
@@ -31,8 +36,13 @@ def import_file(path, sub_file=None) -> Imported:
         msg = str(exc)
         _fail(path, msg[len(path) + 2:] if msg.startswith(path + ": ") else msg)
     except ImportError_ as exc:
-        raise DiagramError([Problem(Where(path, None, p), m) for p, m in exc.problems]) \
-            from None
+        raise DiagramError([Problem(Where(path, None, _one_line(p)), _one_line(m))
+                            for p, m in exc.problems]) from None
+    except (ValueError, TypeError, KeyError, IndexError, AttributeError, RecursionError,
+            OverflowError) as exc:
+        # a file whose structure the reader did not foresee (tests/test_xcos_fuzz.py): one
+        # line naming the file, never a traceback
+        _fail(path, f"not a valid Xcos diagram ({type(exc).__name__}: {exc})"[:500])
 
 
 def load_xcos(path) -> Diagram:

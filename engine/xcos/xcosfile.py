@@ -15,6 +15,7 @@ import io
 import os
 import xml.etree.ElementTree as ET
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -142,7 +143,8 @@ def _read_zcos(path: str):
             ser = _read_member(z, d, path) if d is not None else None
     except zipfile.BadZipFile as exc:
         raise XcosError(f"{path}: not a valid .zcos (zip) file: {exc}") from None
-    except (RuntimeError, NotImplementedError, EOFError) as exc:   # encrypted, bad method
+    except (RuntimeError, NotImplementedError, EOFError, zlib.error, ValueError) as exc:
+        # encrypted, an unknown compression, corrupt deflate data, a bad header
         raise XcosError(f"{path}: cannot read the archive: {exc}") from None
     dictionary = None
     if ser is not None:
