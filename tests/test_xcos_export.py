@@ -64,7 +64,7 @@ def _xcos_runs(tmp_path, cases):
 
 #: imported generated files (their YAML is blocksim's), exported back: Xcos's run of the
 #: export against blocksim's run of the diagram (tolerance: as tests/test_xcos_generated.py)
-ROUND = {"math": 1e-15, "sources": 0.0, "continuous": 7e-8, "nonlinear": 4e-8,
+ROUND = {"math": 1e-15, "math2": 1e-14, "sources": 0.0, "continuous": 7e-8, "nonlinear": 4e-8,
          "discrete": 5e-8, "delays": 1e-14, "events": 1e-15, "sinks": 3e-8,
          "superblocks": 1e-7, "two_clocks_Y": 5e-8, "two_clocks_Z": 0.0}                # measured: 0, 0, 2.3e-8, 1.2e-8, ... 3.4e-8
 

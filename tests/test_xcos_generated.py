@@ -20,6 +20,7 @@ HERE = Path(__file__).parent / "xcos_files"
 #: file -> largest difference allowed from Xcos's output, per column (measured in comments)
 CASES = {
     "math": [1e-15] * 13,                              # 0 (and 3.5e-18 for POWBLK_f)
+    "math2": [1e-15] * 6 + [1e-14] + [0.0] * 4,        # 0, 2.2e-16 (tan), 2.7e-15 (2 ** u)
     "sources": [0.0] * 8,                              # 0: the step and the ramp's kink too
     "continuous": [5e-8, 2e-8, 7e-8, 1e-15],           # 1.6e-8, 4.7e-9, 2.3e-8, 2.8e-17
     "nonlinear": [0.0] * 5 + [1e-8, 4e-8, 4e-12, 1e-15, 1e-14],  # 2.5e-9, 1.2e-8, 1.3e-12

@@ -65,8 +65,9 @@ def _poly(coefs, var="s") -> str:
 _SCI_OPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "^"}
 _SCI_CMP = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==",
             ast.NotEq: "~="}
+#: the functions Xcos's EXPRESSION compiles (no sqrt: write u^0.5)
 _SCI_FUN = {"sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "exp", "log",
-            "log10", "sqrt", "abs", "sign", "floor", "ceil", "round", "min", "max"}
+            "log10", "abs", "sign", "floor", "ceil", "round", "min", "max"}
 
 
 def scilab_expr(text: str, context: dict) -> str:
@@ -102,6 +103,9 @@ def scilab_expr(text: str, context: dict) -> str:
             if not isinstance(n.test, (ast.Compare, ast.BoolOp, ast.UnaryOp)):
                 c = f"({c}~=0)"
             return f"({c}*{go(n.body)}+(1-{c})*{go(n.orelse)})"
+        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id == "sqrt" \
+                and len(n.args) == 1 and not n.keywords:
+            return f"(({go(n.args[0])})^0.5)"
         if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in _SCI_FUN \
                 and not n.keywords:
             return f"{n.func.id}({','.join(go(a) for a in n.args)})"
@@ -156,6 +160,8 @@ def _block_exprs(cb, model) -> tuple[str, list[str]]:
             return "ABS_VALUE", [zc]
         if f == "sign":
             return "SIGNUM", [zc]
+        if f == "sqrt":                 # (EXPRESSION's compiler has no sqrt)
+            return "SQRT", ["1"]
         expr = {"square": "u1^2"}.get(f, f"{f}(u1)")
         return "EXPRESSION", ["1", expr, "0"]
     if t == "expression":
@@ -186,6 +192,8 @@ def _block_exprs(cb, model) -> tuple[str, list[str]]:
         return "CLOCK_c", [_num(g("period")), _num(g("offset"))]
     if t == "event":
         return "EVTGEN_f", [_num(g("time"))]
+    if t == "unit_delay":
+        return "DOLLAR_m", [_vec(g("initial")), "0"]
     if t == "samphold":
         if np.any(np.asarray(g("initial")) != 0):
             raise ExportError("a sample-hold with a nonzero initial output has no SAMPHOLD_m form")

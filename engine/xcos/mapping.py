@@ -286,6 +286,36 @@ def _pow(b, P):
     return Mapped("expression", {"inputs": 1, "expr": f"u1 ** ({a})"}, ["u1"], ["y"])
 
 
+@rule("SINBLK_f", "COSBLK_f", "TANBLK_f", "ABSBLK_f", "SQRT", blocksim="mathfn",
+      how="sin, cos, tan, abs (no zero crossing, as ABSBLK_f), sqrt (SQRT: datatype 1)")
+def _fn_blocks(b, P):
+    f = {"SINBLK_f": "sin", "COSBLK_f": "cos", "TANBLK_f": "tan", "ABSBLK_f": "abs",
+         "SQRT": "sqrt"}[b.gui]
+    if b.gui == "SQRT" and P.flag(0, 1) != 1:
+        raise Unmapped("only datatype 1 (double) is mapped")
+    params = {"function": f}
+    if f == "abs":
+        params["zero_crossing"] = False
+    return Mapped("mathfn", params, ["u"], ["y"])
+
+
+@rule("INVBLK", blocksim="expression", how="y = 1 / u1")
+def _inv(b, P):
+    return Mapped("expression", {"inputs": 1, "expr": "1 / u1"}, ["u1"], ["y"])
+
+
+@rule("EXPBLK_m", blocksim="expression", how="y = a ** u1 (the base a)")
+def _expblk(b, P):
+    a = P.value(0, b.real("realParameters"))
+    return Mapped("expression", {"inputs": 1, "expr": f"({a}) ** u1"}, ["u1"], ["y"])
+
+
+@rule("LOGBLK_f", blocksim="expression", how="y = log(u1) / log(a) (the base a)")
+def _logblk(b, P):
+    a = P.value(0, b.real("realParameters"))
+    return Mapped("expression", {"inputs": 1, "expr": f"log(u1) / log({a})"}, ["u1"], ["y"])
+
+
 @rule("EXPRESSION", blocksim="expression",
       how="the Scilab expression translated (u1..un, context names), zero crossing")
 def _expression(b, P):
@@ -558,6 +588,16 @@ def _dlr(b, P):
 @rule("SAMPHOLD_m", blocksim="samphold", how="")
 def _samphold(b, P):
     return Mapped("samphold", {}, ["u"], ["y"], ["in"])
+
+
+@rule("DOLLAR_m", "DOLLAR", "DOLLAR_f", blocksim="unit_delay",
+      how="initial (with its event input; the inheriting form is not mapped)")
+def _dollar(b, P):
+    if len(b.exprs or []) > 1 and P.flag(1, 0) != 0:
+        raise Unmapped("the inheriting form (no event input) is not mapped")
+    if not b.port_list("evin"):
+        raise Unmapped("a unit delay without an event input is not mapped")
+    return Mapped("unit_delay", {"initial": P.value(0, b.real("dState"))}, ["u"], ["y"], ["in"])
 
 
 @rule("SampleCLK", blocksim="clock", how="period (sample time), offset")

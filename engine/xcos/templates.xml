@@ -698,6 +698,181 @@
     <ControlPort id="9811524:1a282a5cc6d:-7ff3" parent="9811524:1a282a5cc6d:-7ff4" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
     <CommandPort id="9811524:1a282a5cc6d:-7ff2" parent="9811524:1a282a5cc6d:-7ff4" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.013" style="" value="" />
   </Template>
+  <Template gui="DSUPER">
+    <SuperBlock id="db9194:1a282b95d1f:-7ffc" parent="0:2:0" interfaceFunctionName="DSUPER" blockType="h" dependsOnU="0" dependsOnT="0" simulationFunctionName="csuper" simulationFunctionType="DEFAULT" style="" value="masked">
+      <Array as="exprs" scilabClass="ScilabList">
+        <ScilabString height="2" width="1">
+          <data line="0" column="0" value="2*w" />
+          <data line="1" column="0" value="0.25" />
+        </ScilabString>
+        <Array scilabClass="ScilabList">
+          <ScilabString height="2" width="1">
+            <data line="0" column="0" value="K" />
+            <data line="1" column="0" value="x0" />
+          </ScilabString>
+          <ScilabString height="3" width="1">
+            <data line="0" column="0" value="Mask" />
+            <data line="1" column="0" value="gain K" />
+            <data line="2" column="0" value="initial x0" />
+          </ScilabString>
+          <Array scilabClass="ScilabList">
+            <ScilabString height="1" width="1">
+              <data line="0" column="0" value="vec" />
+            </ScilabString>
+            <ScilabDouble height="1" width="1">
+              <data line="0" column="0" realPart="1.0" />
+            </ScilabDouble>
+            <ScilabString height="1" width="1">
+              <data line="0" column="0" value="vec" />
+            </ScilabString>
+            <ScilabDouble height="1" width="1">
+              <data line="0" column="0" realPart="1.0" />
+            </ScilabDouble>
+          </Array>
+        </Array>
+      </Array>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabInteger as="integerParameters" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="1" />
+      </ScilabInteger>
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="120.0" y="0.0" width="40.0" height="40.0" />
+      <SuperBlockDiagram as="child" background="-1" gridEnabled="1" title="">
+        <Array as="context" scilabClass="String[]" />
+        <mxGraphModel as="model">
+          <root>
+            <mxCell id="db9194:1a282b95d20:-7ffc" />
+            <mxCell id="db9194:1a282b95d21:-7ffc" parent="db9194:1a282b95d20:-7ffc" />
+            <ExplicitInBlock id="db9194:1a282b95d1f:-7ffb" parent="db9194:1a282b95d21:-7ffc" interfaceFunctionName="IN_f" blockType="c" dependsOnU="0" dependsOnT="0" simulationFunctionName="input" simulationFunctionType="DEFAULT" style="">
+              <ScilabString as="exprs" height="3" width="1">
+                <data line="0" column="0" value="1" />
+                <data line="1" column="0" value="[-1 -2]" />
+                <data line="2" column="0" value="-1" />
+              </ScilabString>
+              <ScilabDouble as="realParameters" height="0" width="0" />
+              <ScilabInteger as="integerParameters" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="1" />
+              </ScilabInteger>
+              <Array as="objectsParameters" scilabClass="ScilabList" />
+              <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabDouble as="state" height="0" width="0" />
+              <ScilabDouble as="dState" height="0" width="0" />
+              <Array as="oDState" scilabClass="ScilabList" />
+              <Array as="equations" scilabClass="ScilabList" />
+              <mxGeometry as="geometry" x="60.0" y="0.0" width="40.0" height="40.0" />
+            </ExplicitInBlock>
+            <ExplicitOutputPort id="db9194:1a282b95d1f:-7ffa" parent="db9194:1a282b95d1f:-7ffb" ordering="1" initialState="0.0" style="" value="" />
+            <BasicBlock id="db9194:1a282b95d1f:-7ff9" parent="db9194:1a282b95d21:-7ffc" interfaceFunctionName="GAINBLK" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="gainblk" simulationFunctionType="C_OR_FORTRAN" style="">
+              <ScilabString as="exprs" height="2" width="1">
+                <data line="0" column="0" value="K" />
+                <data line="1" column="0" value="0" />
+              </ScilabString>
+              <ScilabDouble as="realParameters" height="1" width="1">
+                <data line="0" column="0" realPart="3.0" />
+              </ScilabDouble>
+              <ScilabDouble as="integerParameters" height="0" width="0" />
+              <Array as="objectsParameters" scilabClass="ScilabList" />
+              <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabDouble as="state" height="0" width="0" />
+              <ScilabDouble as="dState" height="0" width="0" />
+              <Array as="oDState" scilabClass="ScilabList" />
+              <Array as="equations" scilabClass="ScilabList" />
+              <mxGeometry as="geometry" x="120.0" y="0.0" width="40.0" height="40.0" />
+            </BasicBlock>
+            <ExplicitInputPort id="db9194:1a282b95d1f:-7ff8" parent="db9194:1a282b95d1f:-7ff9" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+            <ExplicitOutputPort id="db9194:1a282b95d1f:-7ff7" parent="db9194:1a282b95d1f:-7ff9" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+            <BasicBlock id="db9194:1a282b95d1f:-7ff6" parent="db9194:1a282b95d21:-7ffc" interfaceFunctionName="INTEGRAL_m" blockType="c" dependsOnU="0" dependsOnT="1" simulationFunctionName="integral_func" simulationFunctionType="C_OR_FORTRAN" style="">
+              <ScilabString as="exprs" height="5" width="1">
+                <data line="0" column="0" value="x0" />
+                <data line="1" column="0" value="0" />
+                <data line="2" column="0" value="0" />
+                <data line="3" column="0" value="1" />
+                <data line="4" column="0" value="-1" />
+              </ScilabString>
+              <ScilabDouble as="realParameters" height="0" width="0" />
+              <ScilabDouble as="integerParameters" height="0" width="0" />
+              <Array as="objectsParameters" scilabClass="ScilabList" />
+              <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabDouble as="state" height="1" width="1">
+                <data line="0" column="0" realPart="0.25" />
+              </ScilabDouble>
+              <ScilabDouble as="dState" height="0" width="0" />
+              <Array as="oDState" scilabClass="ScilabList" />
+              <Array as="equations" scilabClass="ScilabList" />
+              <mxGeometry as="geometry" x="180.0" y="0.0" width="40.0" height="40.0" />
+            </BasicBlock>
+            <ExplicitInputPort id="db9194:1a282b95d1f:-7ff5" parent="db9194:1a282b95d1f:-7ff6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+            <ExplicitOutputPort id="db9194:1a282b95d1f:-7ff4" parent="db9194:1a282b95d1f:-7ff6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+            <ExplicitOutBlock id="db9194:1a282b95d1f:-7ff3" parent="db9194:1a282b95d21:-7ffc" interfaceFunctionName="OUT_f" blockType="c" dependsOnU="0" dependsOnT="0" simulationFunctionName="output" simulationFunctionType="DEFAULT" style="">
+              <ScilabString as="exprs" height="1" width="1">
+                <data line="0" column="0" value="1" />
+              </ScilabString>
+              <ScilabDouble as="realParameters" height="0" width="0" />
+              <ScilabInteger as="integerParameters" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="1" />
+              </ScilabInteger>
+              <Array as="objectsParameters" scilabClass="ScilabList" />
+              <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+                <data line="0" column="0" value="0" />
+              </ScilabInteger>
+              <ScilabDouble as="state" height="0" width="0" />
+              <ScilabDouble as="dState" height="0" width="0" />
+              <Array as="oDState" scilabClass="ScilabList" />
+              <Array as="equations" scilabClass="ScilabList" />
+              <mxGeometry as="geometry" x="240.0" y="0.0" width="40.0" height="40.0" />
+            </ExplicitOutBlock>
+            <ExplicitInputPort id="db9194:1a282b95d1f:-7ff2" parent="db9194:1a282b95d1f:-7ff3" ordering="1" initialState="0.0" style="" value="" />
+            <ExplicitLink id="db9194:1a282b95d1f:-7ff1" parent="db9194:1a282b95d21:-7ffc" source="db9194:1a282b95d1f:-7ffa" target="db9194:1a282b95d1f:-7ff8" style="" value="">
+              <mxGeometry as="geometry">
+                <Array as="points" />
+              </mxGeometry>
+            </ExplicitLink>
+            <ExplicitLink id="db9194:1a282b95d1f:-7ff0" parent="db9194:1a282b95d21:-7ffc" source="db9194:1a282b95d1f:-7ff7" target="db9194:1a282b95d1f:-7ff5" style="" value="">
+              <mxGeometry as="geometry">
+                <Array as="points" />
+              </mxGeometry>
+            </ExplicitLink>
+            <ExplicitLink id="db9194:1a282b95d1f:-7fef" parent="db9194:1a282b95d21:-7ffc" source="db9194:1a282b95d1f:-7ff4" target="db9194:1a282b95d1f:-7ff2" style="" value="">
+              <mxGeometry as="geometry">
+                <Array as="points" />
+              </mxGeometry>
+            </ExplicitLink>
+          </root>
+        </mxGraphModel>
+        <mxCell as="defaultParent" id="db9194:1a282b95d21:-7ffc" parent="db9194:1a282b95d20:-7ffc" />
+      </SuperBlockDiagram>
+    </SuperBlock>
+    <ExplicitInputPort id="db9194:1a282b95d1f:-7fee" parent="db9194:1a282b95d1f:-7ffc" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="db9194:1a282b95d1f:-7fed" parent="db9194:1a282b95d1f:-7ffc" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+  </Template>
   <Template gui="GAINBLK">
     <BasicBlock id="152498a3:1a282a3e1c5:-7ffa" parent="0:2:0" interfaceFunctionName="GAINBLK" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="gainblk" simulationFunctionType="C_OR_FORTRAN" style="">
       <ScilabString as="exprs" height="2" width="1">
@@ -1060,6 +1235,273 @@
     <ExplicitInputPort id="152498a3:1a282a3e1c5:-7fcf" parent="152498a3:1a282a3e1c5:-7fd1" ordering="2" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
     <ExplicitInputPort id="152498a3:1a282a3e1c5:-7fce" parent="152498a3:1a282a3e1c5:-7fd1" ordering="3" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
     <ExplicitOutputPort id="152498a3:1a282a3e1c5:-7fcd" parent="152498a3:1a282a3e1c5:-7fd1" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="SINBLK_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7ff6" parent="0:2:0" interfaceFunctionName="SINBLK_f" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="sinblk" simulationFunctionType="DEFAULT" style="">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value=" " />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="240.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7ff5" parent="-23b3ec8a:1a282bd667d:-7ff6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7ff4" parent="-23b3ec8a:1a282bd667d:-7ff6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="COSBLK_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7ff3" parent="0:2:0" interfaceFunctionName="COSBLK_f" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="cosblk" simulationFunctionType="DEFAULT" style="">
+      <ScilabDouble as="exprs" height="0" width="0" />
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="300.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7ff2" parent="-23b3ec8a:1a282bd667d:-7ff3" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7ff1" parent="-23b3ec8a:1a282bd667d:-7ff3" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="TANBLK_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7ff0" parent="0:2:0" interfaceFunctionName="TANBLK_f" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="tanblk" simulationFunctionType="DEFAULT" style="">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value="-1" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="360.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fef" parent="-23b3ec8a:1a282bd667d:-7ff0" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fee" parent="-23b3ec8a:1a282bd667d:-7ff0" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="ABSBLK_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fed" parent="0:2:0" interfaceFunctionName="ABSBLK_f" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="absblk" simulationFunctionType="TYPE_1" style="">
+      <ScilabDouble as="exprs" height="0" width="0" />
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="420.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fec" parent="-23b3ec8a:1a282bd667d:-7fed" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7feb" parent="-23b3ec8a:1a282bd667d:-7fed" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="SQRT">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fea" parent="0:2:0" interfaceFunctionName="SQRT" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="mat_sqrt" simulationFunctionType="C_OR_FORTRAN" style="">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value="1" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="480.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fe9" parent="-23b3ec8a:1a282bd667d:-7fea" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fe8" parent="-23b3ec8a:1a282bd667d:-7fea" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="INVBLK">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fe7" parent="0:2:0" interfaceFunctionName="INVBLK" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="invblk4" simulationFunctionType="C_OR_FORTRAN" style="">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value="1" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="1" width="1">
+        <data line="0" column="0" realPart="0.0" />
+      </ScilabDouble>
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="540.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fe6" parent="-23b3ec8a:1a282bd667d:-7fe7" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fe5" parent="-23b3ec8a:1a282bd667d:-7fe7" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="EXPBLK_m">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fe4" parent="0:2:0" interfaceFunctionName="EXPBLK_m" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="expblk_m" simulationFunctionType="C_OR_FORTRAN" style="EXPBLK_m;displayedLabel=$\mathsf{{2}^{\,\large u}}$">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value="2" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="1" width="1">
+        <data line="0" column="0" realPart="2.0" />
+      </ScilabDouble>
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="600.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fe3" parent="-23b3ec8a:1a282bd667d:-7fe4" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fe2" parent="-23b3ec8a:1a282bd667d:-7fe4" ordering="1" dataType="REAL_MATRIX" dataColumns="-2" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="LOGBLK_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fe1" parent="0:2:0" interfaceFunctionName="LOGBLK_f" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="logblk" simulationFunctionType="DEFAULT" style="">
+      <ScilabString as="exprs" height="1" width="1">
+        <data line="0" column="0" value="10" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="1" width="1">
+        <data line="0" column="0" realPart="10.0" />
+      </ScilabDouble>
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="0" width="0" />
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="660.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fe0" parent="-23b3ec8a:1a282bd667d:-7fe1" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fdf" parent="-23b3ec8a:1a282bd667d:-7fe1" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="-1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="DOLLAR_m">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fde" parent="0:2:0" interfaceFunctionName="DOLLAR_m" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="dollar4" simulationFunctionType="C_OR_FORTRAN" style="">
+      <ScilabString as="exprs" height="2" width="1">
+        <data line="0" column="0" value="0.5" />
+        <data line="1" column="0" value="0" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="1" width="1">
+        <data line="0" column="0" realPart="0.5" />
+      </ScilabDouble>
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="720.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fdd" parent="-23b3ec8a:1a282bd667d:-7fde" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fdc" parent="-23b3ec8a:1a282bd667d:-7fde" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ControlPort id="-23b3ec8a:1a282bd667d:-7fdb" parent="-23b3ec8a:1a282bd667d:-7fde" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="DOLLAR">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fda" parent="0:2:0" interfaceFunctionName="DOLLAR" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="dollar4" simulationFunctionType="C_OR_FORTRAN" style="">
+      <ScilabString as="exprs" height="2" width="1">
+        <data line="0" column="0" value="-0.5" />
+        <data line="1" column="0" value="0" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="1" width="1">
+        <data line="0" column="0" realPart="-0.5" />
+      </ScilabDouble>
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="780.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fd9" parent="-23b3ec8a:1a282bd667d:-7fda" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fd8" parent="-23b3ec8a:1a282bd667d:-7fda" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ControlPort id="-23b3ec8a:1a282bd667d:-7fd7" parent="-23b3ec8a:1a282bd667d:-7fda" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+  </Template>
+  <Template gui="DOLLAR_f">
+    <BasicBlock id="-23b3ec8a:1a282bd667d:-7fd6" parent="0:2:0" interfaceFunctionName="DOLLAR_f" blockType="d" dependsOnU="0" dependsOnT="0" simulationFunctionName="dollar" simulationFunctionType="DEFAULT" style="">
+      <ScilabString as="exprs" height="2" width="1">
+        <data line="0" column="0" value="1" />
+        <data line="1" column="0" value="0" />
+      </ScilabString>
+      <ScilabDouble as="realParameters" height="0" width="0" />
+      <ScilabDouble as="integerParameters" height="0" width="0" />
+      <Array as="objectsParameters" scilabClass="ScilabList" />
+      <ScilabInteger as="nbZerosCrossing" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabInteger as="nmode" height="1" width="1" intPrecision="sci_int32">
+        <data line="0" column="0" value="0" />
+      </ScilabInteger>
+      <ScilabDouble as="state" height="0" width="0" />
+      <ScilabDouble as="dState" height="1" width="1">
+        <data line="0" column="0" realPart="1.0" />
+      </ScilabDouble>
+      <Array as="oDState" scilabClass="ScilabList" />
+      <Array as="equations" scilabClass="ScilabList" />
+      <mxGeometry as="geometry" x="840.0" y="0.0" width="40.0" height="40.0" />
+    </BasicBlock>
+    <ExplicitInputPort id="-23b3ec8a:1a282bd667d:-7fd5" parent="-23b3ec8a:1a282bd667d:-7fd6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ExplicitOutputPort id="-23b3ec8a:1a282bd667d:-7fd4" parent="-23b3ec8a:1a282bd667d:-7fd6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
+    <ControlPort id="-23b3ec8a:1a282bd667d:-7fd3" parent="-23b3ec8a:1a282bd667d:-7fd6" ordering="1" dataType="REAL_MATRIX" dataColumns="1" dataLines="1" initialState="0.0" style="" value="" />
   </Template>
   <Template gui="SATURATION">
     <BasicBlock id="-6665d3d3:1a282a2d179:-7ffa" parent="0:2:0" interfaceFunctionName="SATURATION" blockType="c" dependsOnU="1" dependsOnT="0" simulationFunctionName="satur" simulationFunctionType="C_OR_FORTRAN" style="">

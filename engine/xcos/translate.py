@@ -17,7 +17,7 @@ from blocksim.engine.xcos.mapping import MAPPERS, STRUCTURAL, Mapped, Params, Un
 from blocksim.engine.xcos.mapping import Rule
 from blocksim.engine.xcos.xcosfile import XBlock, XDiagram
 
-SINKS = ("TOWS_c", "CSCOPE", "CMSCOPE", "AFFICH_m", "CSCOPXY", "CEVENTSCOPE")
+SINKS = ("TOWS_c", "CSCOPE", "CMSCOPE", "AFFICH_m")
 SPLITS = ("SPLIT_f", "CLKSPLIT_f", "IMPSPLIT_f")
 PORT_BLOCKS = ("IN_f", "OUT_f", "CLKINV_f", "CLKOUTV_f")
 #: Xcos's solver numbers (scs_m.props.tol(6)) -> blocksim method
