@@ -176,3 +176,11 @@ def test_a_context_script_becomes_entries():
         [("a", 2), ("w", 3), ("v", [1, 2]), ("k", "2 * pi")]
     with pytest.raises(scilab.ScilabSyntaxError):
         scilab.context_entries(["if a then b=1; end"])
+
+
+def test_draw_and_sweep_accept_xcos_files(tmp_path, capsys):
+    assert main(["draw", str(SHARED / "superblock.zcos"), "--out", str(tmp_path / "d.png")]) == 0
+    assert (tmp_path / "d.png").stat().st_size > 0
+    assert main(["sweep", str(SHARED / "context.zcos"), "--grid", "a=1,2", "--workers", "1",
+                 "--out", str(tmp_path / "sw")]) == 0
+    assert "2/2 runs done (2 ok, 0 failed)" in capsys.readouterr().out
