@@ -447,10 +447,10 @@ class _Gen:
         A, B, Cc, E, Pm, ns = _tableau(method)
         rec = run.rec
         mode = {"steps": 0, "every": 1, "on": 2}[rec.mode]
-        on_src = 0
+        on_src = 0            # the recording clocks, as a mask of the sources (bit i: source i)
         if rec.mode == "on":
             keys = [key for key, _, _ in run.sources]
-            on_src = keys.index(tuple(rec.on)) if tuple(rec.on) in keys else 0
+            on_src = sum(1 << keys.index(tuple(o)) for o in rec.on_all if tuple(o) in keys)
         code = METHODS[method] if (method in PYTHON_METHODS or not python) else 3
         cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
