@@ -474,12 +474,21 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
         record: {every: 0.01, signals: {x: i.y}}
         """)
     out = tmp_path / "o"
+    # the structure compiled here first (numba's cache on disk), so that the child's signal
+    # lands in its run, not in its compile (which stops with nothing written)
+    d = blocksim.loads(p.read_text().replace("final_time: 1e5", "final_time: 1"), "w.yaml")
+    blocksim.run(d, engine="compiled")
     # a child started from a background shell may inherit SIGINT ignored: restore Python's
     code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
             f"import cli; sys.exit(cli.main(['run', {str(p)!r}, '--out', {str(out)!r}]))")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=_env(), cwd=tmp_path)
-    time.sleep(2.5)
+    # into the run: its output folder is claimed (locked) before the run starts (on a busy
+    # machine start-up alone can take more than a fixed sleep)
+    deadline = time.monotonic() + 120
+    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr

@@ -118,3 +118,19 @@ def test_an_installation_has_one_top_level_name(tmp_path):
     r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                        cwd=tmp_path, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_the_loops_cache_knows_its_dependencies():
+    """numba keys a cached function on its own file only; engine/run/loop.py records the
+    hash of the files whose code its cached functions contain (implicit.py, views.py) and
+    compiles again when code loaded from the cache was built from others."""
+    from blocksim.engine.run import loop
+    import os
+    stamp = os.path.join(loop.run_kernel._cache._cache_path, "loop.dependencies")
+    with open(stamp, encoding="ascii") as fh:
+        assert fh.read().strip() == loop._dependencies_hash()
+    want = loop._dependencies_hash()
+    assert loop._cache_is_stale("0" * 24, want, cache_hits=1)       # loaded, built from others
+    assert loop._cache_is_stale(None, want, cache_hits=1)           # loaded, no record
+    assert not loop._cache_is_stale(want, want, cache_hits=1)       # loaded, the same
+    assert not loop._cache_is_stale("0" * 24, want, cache_hits=0)   # compiled just now

@@ -169,62 +169,9 @@ def _pow(x, e):
 # row interchanges in piv) and the solves work in place on the right-hand side.
 @njit(cache=True)
 def _lu_factor(A, piv):
-    """In-place LU of A with partial pivoting; returns False when a pivot is exactly zero."""
-    n = A.shape[0]
-    ok = True
-    for k in range(n):
-        p = k
-        amax = abs(A[k, k])
-        for i in range(k + 1, n):
-            a = abs(A[i, k])
-            if a > amax:
-                amax = a
-                p = i
-        piv[k] = p
-        if amax == 0.0:
-            ok = False
-            continue
-        if p != k:
-            for j in range(n):
-                tmp = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = tmp
-        inv = 1.0 / A[k, k]
-        for i in range(k + 1, n):
-            A[i, k] *= inv
-            lik = A[i, k]
-            if lik != 0.0:
-                for j in range(k + 1, n):
-                    A[i, j] -= lik * A[k, j]
-    return ok
-
-
-@njit(cache=True)
-def _lu_solve(A, piv, b):
-    """Solve (LU) x = b in place (b becomes x), A and piv from _lu_factor."""
-    n = A.shape[0]
-    for k in range(n):
-        p = piv[k]
-        if p != k:
-            tmp = b[k]
-            b[k] = b[p]
-            b[p] = tmp
-    for i in range(n):
-        s = b[i]
-        for j in range(i):
-            s -= A[i, j] * b[j]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= A[i, j] * b[j]
-        b[i] = s / A[i, i]
-
-
-@njit(cache=True)
-def _lu_factor_c(A, piv):
-    """Complex in-place LU with partial pivoting (pivot by |re| + |im|, as LAPACK's zgetrf
-    chooses by cabs1); returns False on an exactly zero pivot."""
+    """In-place LU of A (real or complex) with partial pivoting, the pivot chosen by
+    |re| + |im| (LAPACK's cabs1; |a| for a real matrix); returns False when a pivot is
+    exactly zero. numba compiles one version per dtype."""
     n = A.shape[0]
     ok = True
     for k in range(n):
@@ -255,7 +202,8 @@ def _lu_factor_c(A, piv):
 
 
 @njit(cache=True)
-def _lu_solve_c(A, piv, b):
+def _lu_solve(A, piv, b):
+    """Solve (LU) x = b in place (b becomes x), A and piv from _lu_factor (real or complex)."""
     n = A.shape[0]
     for k in range(n):
         p = piv[k]
@@ -273,6 +221,11 @@ def _lu_solve_c(A, piv, b):
         for j in range(i + 1, n):
             s -= A[i, j] * b[j]
         b[i] = s / A[i, i]
+
+
+#: the complex system of Radau's transformed Newton iteration uses the same two functions
+_lu_factor_c = _lu_factor
+_lu_solve_c = _lu_solve
 
 
 # ---- shared: initial step, Jacobian, spectral radius ----------------------------------------

@@ -1523,3 +1523,71 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
         _take(tf, sig, rec_idx, rec_t, rec_v, st, rec_dec)
     st.phase = 2
     return
+
+
+# ---- the cache's dependencies ----------------------------------------------------------------
+def _dependencies_hash() -> str:
+    """A hash of the files whose compiled code this module's cached functions contain besides
+    their own (numba links its callees' machine code into the caller's)."""
+    import hashlib
+    from blocksim.engine.compiled import views
+    h = hashlib.sha256()
+    for mod in (implicit, views):
+        with open(mod.__file__, "rb") as fh:
+            h.update(fh.read())
+    return h.hexdigest()[:24]
+
+
+def _check_cache_dependencies() -> None:
+    """numba keys a cached function on its own file's time stamp only: after a change to
+    engine/run/implicit.py alone (an editable install, a git pull), the cached run_kernel
+    would still run the old kernels. A stamp next to numba's cache records the dependencies'
+    hash; when the code came from the cache and the stamp differs (or is missing), every
+    cached function of this module is dropped and run_kernel compiled again."""
+    import os
+    cache = getattr(run_kernel, "_cache", None)
+    path = getattr(cache, "_cache_path", None)
+    if not path:
+        return
+    stamp = os.path.join(path, "loop.dependencies")
+    want = _dependencies_hash()
+    try:
+        with open(stamp, encoding="ascii") as fh:
+            have = fh.read().strip()
+    except OSError:
+        have = None
+    if not _cache_is_stale(have, want, sum(run_kernel.stats.cache_hits.values())):
+        if have != want:
+            _write_stamp(stamp, want)
+        return
+    for obj in list(globals().values()):
+        c = getattr(obj, "_cache", None)
+        if isinstance(obj, numba.core.registry.CPUDispatcher) and c is not None:
+            try:
+                c.flush()
+            except OSError:
+                pass
+    run_kernel.recompile()
+    _write_stamp(stamp, want)
+
+
+def _cache_is_stale(have, want, cache_hits: int) -> bool:
+    """Whether the code must be compiled again: it was loaded from the cache (not compiled
+    now from the current sources) and the dependencies recorded with it differ from the
+    current ones, or none were recorded (a cache older than the stamp)."""
+    return cache_hits > 0 and have != want
+
+
+def _write_stamp(stamp: str, want: str) -> None:
+    import os
+    try:
+        tmp = f"{stamp}.{os.getpid()}"
+        with open(tmp, "w", encoding="ascii") as fh:
+            fh.write(want + "\n")
+        os.replace(tmp, stamp)
+    except OSError:          # (a read-only installation: nothing to record, nothing stale)
+        pass
+
+
+if not PYTHON:
+    _check_cache_dependencies()
