@@ -138,6 +138,11 @@ def build_parser() -> argparse.ArgumentParser:
                                    "generated module and numba's machine code here "
                                    "($BLOCKSIM_CACHE_DIR, default ~/.cache/blocksim).")
     c.add_argument("--clear", action="store_true", help="delete the cached code")
+    c.add_argument("--warm", nargs="*", metavar="FILE",
+                   help="compile now what the first run would: the engine's loop (about a "
+                        "minute once per installation) and these diagrams' structures "
+                        "(default: the shipped diagrams/*.yaml)")
+    add_trust(c)
     c.set_defaults(func=cmd_cache)
 
     from blocksim.engine.study import cli as sweep_cli      # blocksim sweep / plot-sweep (studies)
@@ -339,6 +344,8 @@ def cmd_cache(args) -> int:
     import shutil
 
     from blocksim.engine.compiled.codegen import cache_dir
+    if args.warm is not None:
+        return _warm(args.warm)
     d = cache_dir()
     files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
     size = sum(p.stat().st_size for p in files)
@@ -350,6 +357,54 @@ def cmd_cache(args) -> int:
         n = len([p for p in files if p.suffix == ".py"])
         print(f"{d}: {n} compiled diagram structures, {len(files)} files, {size / 1e6:.1f} MB")
     return EXIT_OK
+
+
+def shipped_diagrams() -> list[Path]:
+    """The diagrams that come with blocksim (``diagrams/*.yaml`` next to the package: the
+    paper's and the skeleton case), if this installation has them."""
+    d = Path(__file__).resolve().parent / "diagrams"
+    return sorted(d.glob("*.yaml")) if d.is_dir() else []
+
+
+def _warm(files) -> int:
+    """``blocksim cache --warm [FILE ...]``: compile the engine's loop (numba caches it next
+    to engine/run/loop.py, once per installation) and each diagram's structure (its glue, and
+    the blocks' functions it calls), so that their first run only loads machine code."""
+    from blocksim.engine.errors import BlocksimError, DiagramError
+
+    t0 = time.perf_counter()
+    from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
+    print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.compiled.codegen import Unsupported, generate, load_module
+    from blocksim.engine.diagram.reader import load
+    code = EXIT_OK
+    for f in (files if files else shipped_diagrams()):
+        t1 = time.perf_counter()
+        try:
+            if not Path(f).exists():
+                raise _InputError(f"{f}: no such file")
+            load_module(generate(compile_diagram(load(f))))
+        except DiagramError as exc:
+            for p in exc.problems:
+                _err(p)
+            code = EXIT_INPUT
+            continue
+        except (BlocksimError, _InputError) as exc:
+            _err(exc)
+            code = EXIT_INPUT
+            continue
+        except Unsupported as exc:
+            print(f"{f}: not compiled ({exc}; it runs interpreted)", flush=True)
+            continue
+        print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
+    print(f"warm: {time.perf_counter() - t0:.1f} s; cached in {cache_dir_text()}")
+    return code
+
+
+def cache_dir_text() -> str:
+    from blocksim.engine.compiled.codegen import cache_dir
+    return str(cache_dir())
 
 
 def cmd_validate(args) -> int:
@@ -454,5 +509,32 @@ def main(argv: list[str] | None = None) -> int:
             os.environ["BLOCKSIM_TRUST_CODE"] = trust_before
 
 
+#: the commands whose process may end at once when they return (no pools, no threads):
+#: the interpreter's own teardown after a compiled run (freeing numba's and LLVM's objects)
+#: took 0.3-0.45 s, a third of the paper's warm run end to end (docs/performance.md)
+FAST_EXIT = ("run", "validate", "blocks", "draw", "cache")
+
+
+def entry() -> None:
+    """The ``blocksim`` console command: :func:`main`, then the process ends. After one of
+    :data:`FAST_EXIT` (and with no other thread left) it ends without the interpreter's
+    teardown: the exit handlers run, the streams are flushed, then ``os._exit`` with the
+    command's code (every file the command wrote is closed by then)."""
+    import os
+    import threading
+    argv = sys.argv[1:]
+    code = main(argv)
+    if argv and argv[0] in FAST_EXIT and threading.active_count() == 1:
+        import atexit
+        atexit._run_exitfuncs()
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -16,7 +16,6 @@ from blocksim.engine.errors import SimulationError
 from blocksim.engine.run import pymode
 from blocksim.engine.run.result import Result, Stats
 from blocksim.engine.run.schedule import Schedule
-from blocksim.engine.run.solvers import Integrator, SolverFailure
 
 
 #: the most memory the recording buffers may take, found before the run (a clock of period
@@ -396,6 +395,10 @@ class _External:
     restart, extend, step and read the dense output; f is the diagram's generated ``_rhs``."""
 
     def __init__(self, plan, model, rhs, z, sig, P, holder, state, h_fixed):
+        # (scipy.integrate, imported here: only the plain-Python run of scipy's methods needs
+        # it, and importing it takes longer than the paper's whole compiled run)
+        from blocksim.engine.run.solvers import Integrator, SolverFailure
+        self._failure_type = SolverFailure
         s = model.solver
         self._rhs = rhs             # the glue's derivatives, as Python
         self.failure = None         # the solver's message when a step failed
@@ -428,7 +431,7 @@ class _External:
         if op == step:
             try:
                 integ.step()
-            except SolverFailure as exc:
+            except self._failure_type as exc:
                 self.failure = str(exc)
                 return np.nan
             self._dense = None

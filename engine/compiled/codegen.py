@@ -102,20 +102,68 @@ class Plan:
     modules: tuple = ()            # the modules of the blocks' functions it imports
 
 
+#: scipy's RK45 tableau (scipy/integrate/_ivp/rk.py, class RK45: Dormand-Prince 5(4) and its
+#: quartic dense output), written out with the same fractions so that the values are the same
+#: doubles (tests/test_compiled.py checks them against scipy's): importing scipy.integrate
+#: takes 0.3-0.8 s, more than the paper's whole compiled run, and a compiled run needs nothing
+#: else from it
+RK45_C = np.array([0, 1/5, 3/10, 4/5, 8/9, 1])
+RK45_A = np.array([
+    [0, 0, 0, 0, 0],
+    [1/5, 0, 0, 0, 0],
+    [3/40, 9/40, 0, 0, 0],
+    [44/45, -56/15, 32/9, 0, 0],
+    [19372/6561, -25360/2187, 64448/6561, -212/729, 0],
+    [9017/3168, -355/33, 46732/5247, 49/176, -5103/18656]])
+RK45_B = np.array([35/384, 0, 500/1113, 125/192, -2187/6784, 11/84])
+RK45_E = np.array([-71/57600, 0, 71/16695, -71/1920, 17253/339200, -22/525, 1/40])
+RK45_P = np.array([
+    [1, -8048581381/2820520608, 8663915743/2820520608, -12715105075/11282082432],
+    [0, 0, 0, 0],
+    [0, 131558114200/32700410799, -68118460800/10900136933, 87487479700/32700410799],
+    [0, -1754552775/470086768, 14199869525/1410260304, -10690763975/1880347072],
+    [0, 127303824393/49829197408, -318862633887/49829197408, 701980252875 / 199316789632],
+    [0, -282668133/205662961, 2019193451/616988883, -1453857185/822651844],
+    [0, 40617522/29380423, -110615467/29380423, 69997945/29380423]])
+
+
+def _dop853_coefficients():
+    """scipy's DOP853 coefficients (scipy/integrate/_ivp/dop853_coefficients.py, which imports
+    only numpy), read from scipy's own file without importing the scipy.integrate package
+    (0.3-0.8 s of imports a compiled run does not need)."""
+    mod = sys.modules.get("scipy.integrate._ivp.dop853_coefficients")
+    if mod is not None:
+        return mod
+    mod = _DOP853.get("mod")
+    if mod is None:
+        spec = importlib.util.find_spec("scipy")       # (finds the package, imports nothing)
+        path = (Path(spec.submodule_search_locations[0]) / "integrate" / "_ivp"
+                / "dop853_coefficients.py") if spec is not None else None
+        if path is None or not path.is_file():
+            from scipy.integrate._ivp import dop853_coefficients as mod
+        else:
+            s = importlib.util.spec_from_file_location("_blocksim_dop853_coefficients", path)
+            mod = importlib.util.module_from_spec(s)
+            s.loader.exec_module(mod)
+        _DOP853["mod"] = mod
+    return mod
+
+
+_DOP853: dict = {}
+
+
 def _tableau(method: str):
     """The Runge-Kutta arrays the loop reads (A, B, C, E, P, stages). DOP853: its full 16-stage
     A and C (the last three stages are the dense output's), E = E5 then E3, P = D."""
     if method == "DOP853":
-        from scipy.integrate._ivp import dop853_coefficients as dc
+        dc = _dop853_coefficients()
         ns = dc.N_STAGES
         return (dc.A, dc.B, dc.C, np.concatenate([dc.E5, dc.E3]), dc.D, ns)
     if method in ("RK45", "LSODA", "BDF", "Radau"):
         # (LSODA: the automatic method's non-stiff phase; BDF and Radau: shapes only)
-        from scipy.integrate import RK45
-        A, B, C, E, P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
-        return A, B, C, E, P, RK45.n_stages
+        return RK45_A, RK45_B, RK45_C, RK45_E, RK45_P, 6
     if method == "RK8":
-        from scipy.integrate._ivp import dop853_coefficients as dc
+        dc = _dop853_coefficients()
         ns = dc.N_STAGES
         return dc.A[:ns, :ns], dc.B, dc.C[:ns], np.zeros(ns + 1), np.zeros((ns + 1, 4)), ns
     # RK4 is written out in the loop's _step; the arrays only give the shapes

@@ -1,0 +1,215 @@
+"""Start-up: how long the README's command waits, from a fresh installation to a warm cache,
+and Xcos end to end on the same diagram, side by side (issue 15, "instant start").
+
+    python benchmarks/startup.py                 # everything (about 3 minutes on 2 cores)
+    python benchmarks/startup.py --no-first-install --no-xcos     # the warm figures only
+
+Every figure is the wall time of a new process, as a user starts it (``blocksim`` on the
+command line), measured here from the parent:
+
+- ``warm_cmd_s``: ``blocksim cache --warm`` with numba's and blocksim's caches empty (fresh
+  ``NUMBA_CACHE_DIR`` and ``BLOCKSIM_CACHE_DIR``): the engine's loop compiled, and the shipped
+  diagrams' structures; the README's install line runs it once;
+- ``first_run_s``: the first ``blocksim run diagrams/mrac_master_slave.yaml`` after it (the
+  README's first run after installing);
+- ``cold_first_run_s`` (with ``--cold-first-run``): the same run with both caches empty and
+  no warm-up, what the first run cost before ``cache --warm``;
+- ``new_structure_s``: the run with the loop and the blocks' functions cached but not the
+  diagram's own glue (a fresh ``BLOCKSIM_CACHE_DIR``: what a user's edited diagram costs);
+- ``warm_s``: the run with everything cached, best of ``--repeat`` (the spread is printed);
+- ``xcos_s``: ``scilab-cli -nb -f tests/xcos/mrac.sce`` (the paper's diagram in scicos, LSodar,
+  dt = 1e-4, logged every 1e-3 s as the YAML diagram records), best of ``--repeat``, when
+  ``scilab-cli`` is installed;
+- the breakdown of one warm run in one process: interpreter and imports, loading the loop's
+  cached machine code, reading and compiling the diagram, loading its glue, the kernel,
+  writing the results, and the interpreter's exit (``blocksim`` skips its teardown,
+  ``cli.entry``).
+
+Ends with ``RESULT key=value ...``. Absolute times depend on the machine's load: the script
+prints the load average before and after.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DIAGRAM = ROOT / "diagrams" / "mrac_master_slave.yaml"
+XCOS = ROOT / "tests" / "xcos" / "mrac.sce"
+
+
+def blocksim_exe() -> list[str]:
+    exe = shutil.which("blocksim") or str(Path(sys.executable).with_name("blocksim"))
+    return [exe] if Path(exe).exists() else [sys.executable, "-m", "blocksim.cli"]
+
+
+def timed(cmd, env=None, cwd=None) -> float:
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True,
+                       stdin=subprocess.DEVNULL)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise SystemExit(f"failed ({r.returncode}): {' '.join(map(str, cmd))}\n{r.stderr}")
+    return dt
+
+
+def env_with(**kw) -> dict:
+    env = dict(os.environ)
+    env.update({k: str(v) for k, v in kw.items()})
+    return env
+
+
+_PHASES = r"""
+import time
+T = [time.perf_counter()]
+import sys
+sys.argv = ["blocksim"]
+import numpy, numba
+T.append(time.perf_counter())
+import blocksim.cli, blocksim.engine.simulate, blocksim.engine.output.results
+T.append(time.perf_counter())
+from blocksim.engine.run import loop
+T.append(time.perf_counter())
+from blocksim.engine.compile.model import compile_diagram
+from blocksim.engine.diagram.reader import load
+from blocksim.engine.compiled import codegen
+m = compile_diagram(load(DIAGRAM))
+plan = codegen.generate(m)
+T.append(time.perf_counter())
+codegen.load_module(plan)
+T.append(time.perf_counter())
+from blocksim.engine.simulate import simulate_compiled
+r = simulate_compiled(m, plan=plan)
+T.append(time.perf_counter())
+from blocksim.engine.output.results import write_results
+write_results(OUT, r, m)
+T.append(time.perf_counter())
+import os
+print("PHASES", *[b - a for a, b in zip(T, T[1:])], time.time(), flush=True)
+if EXIT_FAST:
+    os._exit(0)
+"""
+PHASE_NAMES = ("numpy + numba imports", "blocksim imports", "loop: cached code loaded",
+               "diagram read + compiled", "glue: cached code loaded", "kernel (the run)",
+               "results written")
+
+
+def phases(env, out: str, fast: bool) -> list[float]:
+    code = (f"DIAGRAM = {str(DIAGRAM)!r}\nOUT = {out!r}\nEXIT_FAST = {fast}\n" + _PHASES)
+    t0 = time.perf_counter()
+    w0 = time.time()
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       check=True)
+    wall = time.perf_counter() - t0
+    end = time.time()
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("PHASES")][-1].split()[1:]
+    vals = [float(v) for v in line[:-1]]
+    t_done = float(line[-1])
+    startup = wall - sum(vals) - (end - t_done)
+    return [startup] + vals + [end - t_done, wall]
+
+
+def load_text() -> str:
+    try:
+        return "load average " + " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        return "load average unknown"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=5, help="runs of each warm figure (best)")
+    ap.add_argument("--no-first-install", action="store_true",
+                    help="skip the figures with numba's cache empty (about a minute each)")
+    ap.add_argument("--cold-first-run", action="store_true",
+                    help="also time the first run with both caches empty and no warm-up")
+    ap.add_argument("--no-xcos", action="store_true", help="skip Xcos even if installed")
+    args = ap.parse_args()
+    bs = blocksim_exe()
+    print(f"{load_text()} (before); {os.cpu_count()} cores; python {sys.version.split()[0]}")
+    work = Path(tempfile.mkdtemp(prefix="blocksim-startup-"))
+    res: dict[str, float] = {}
+    try:
+        out = str(work / "out")
+        run = bs + ["run", str(DIAGRAM), "--out", out]
+        # -- a fresh installation: both caches empty (with --no-first-install: numba's cache
+        # of this installation, warm, and a new blocksim cache)
+        nbd = {} if args.no_first_install else {"NUMBA_CACHE_DIR": work / "numba"}
+        fresh = env_with(BLOCKSIM_CACHE_DIR=work / "blocksim", **nbd)
+        if not args.no_first_install:
+            if args.cold_first_run:
+                cold = env_with(NUMBA_CACHE_DIR=work / "numba0", BLOCKSIM_CACHE_DIR=work / "bs0")
+                res["cold_first_run_s"] = timed(run, cold, cwd=ROOT)
+                print(f"first run, no warm-up (both caches empty): "
+                      f"{res['cold_first_run_s']:7.2f} s")
+            res["warm_cmd_s"] = timed(bs + ["cache", "--warm"], fresh, cwd=ROOT)
+            print(f"blocksim cache --warm (both caches empty) : {res['warm_cmd_s']:7.2f} s")
+            res["first_run_s"] = timed(run, fresh, cwd=ROOT)
+            print(f"first run after it (README's first run)   : {res['first_run_s']:7.2f} s"
+                  "   target < 15 s")
+        else:
+            timed(run, fresh, cwd=ROOT)           # (the caches filled by a first run)
+        # -- a new structure: the loop and the blocks cached, the diagram's glue not
+        news = []
+        for i in range(max(1, min(args.repeat, 3))):
+            env = env_with(BLOCKSIM_CACHE_DIR=work / f"new{i}", **nbd)
+            news.append(timed(run, env, cwd=ROOT))
+        res["new_structure_s"] = min(news)
+        print(f"new structure (glue compiled)             : {min(news):7.2f} s   "
+              f"(runs: {', '.join(f'{v:.2f}' for v in news)})   target < 3 s")
+        # -- warm: everything cached
+        warm = [timed(run, fresh, cwd=ROOT) for _ in range(args.repeat)]
+        res["warm_s"] = min(warm)
+        print(f"warm, end to end                          : {min(warm):7.2f} s   "
+              f"(runs: {', '.join(f'{v:.2f}' for v in warm)})   target < 1 s")
+        # -- Xcos
+        scilab = None if args.no_xcos else shutil.which("scilab-cli")
+        if scilab:
+            xenv = env_with(MRAC_DT="1e-4", MRAC_LOG="1e-3", TMPDIR=work)
+            xs = [timed([scilab, "-nb", "-f", str(XCOS), "-quit"], xenv, cwd=ROOT)
+                  for _ in range(max(1, min(args.repeat, 3)))]
+            res["xcos_s"] = min(xs)
+            print(f"Xcos (scilab-cli, LSodar, dt 1e-4)       : {min(xs):7.2f} s   "
+                  f"(runs: {', '.join(f'{v:.2f}' for v in xs)})")
+            print(f"  Xcos / blocksim warm = {res['xcos_s'] / res['warm_s']:.1f}; "
+                  f"Xcos / blocksim new structure = {res['xcos_s'] / res['new_structure_s']:.1f}")
+            if "first_run_s" in res:
+                print(f"  Xcos / blocksim first run after warm-up = "
+                      f"{res['xcos_s'] / res['first_run_s']:.1f}")
+        else:
+            print("Xcos: scilab-cli not installed (skipped)")
+        # -- one warm run, phase by phase (best of the repeats, phase by phase)
+        rows = [phases(fresh, out, fast=True) for _ in range(args.repeat)]
+        slow = [phases(fresh, out, fast=False) for _ in range(max(1, min(args.repeat, 3)))]
+        best = [min(r[i] for r in rows) for i in range(len(rows[0]))]
+        names = ("interpreter start",) + PHASE_NAMES + ("exit (os._exit)", "total")
+        print("one warm run, phase by phase (best of each):")
+        for n, v in zip(names, best):
+            print(f"  {n:28s} {v:6.3f} s")
+        teardown = min(r[-2] for r in slow)
+        print(f"  {'exit with the teardown':28s} {teardown:6.3f} s   (a plain sys.exit)")
+        keys = ("start_s", "imports_s", "blocksim_imports_s", "loop_load_s", "diagram_s",
+                "glue_load_s", "kernel_s", "write_s", "exit_s", "phases_total_s")
+        res.update(dict(zip(keys, best)))
+        res["teardown_s"] = teardown
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print(f"{load_text()} (after)")
+    order = ("first_run_s", "warm_cmd_s", "cold_first_run_s", "new_structure_s", "warm_s",
+             "xcos_s")
+    head = [f"{k}={res[k]:.3g}" for k in order if k in res]
+    if "xcos_s" in res:
+        head.append(f"xcos_over_warm={res['xcos_s'] / res['warm_s']:.3g}")
+    rest = [f"{k}={v:.3g}" for k, v in res.items() if k not in order]
+    print("RESULT " + " ".join(head + rest))
+
+
+if __name__ == "__main__":
+    main()
