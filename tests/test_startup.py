@@ -79,3 +79,66 @@ def test_console_command_exits_with_its_code_and_output(tmp_path):
     r = subprocess.run(cmd + ["run", str(bad)], env=_env(tmp_path), capture_output=True,
                        text=True)
     assert r.returncode == 2 and r.stderr.startswith("error: ")
+
+
+def _matrix():
+    rng = np.random.default_rng(3)
+    data = rng.standard_normal((1001, 5)) * 10.0 ** rng.integers(-300, 300, (1001, 5))
+    data[0, :] = [np.inf, -np.inf, np.nan, -0.0, 5e-324]
+    return data
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+def test_csv_split_between_two_processes_is_the_same_text(tmp_path, monkeypatch):
+    from blocksim.engine.output import results
+    data = _matrix()
+    sig = {"a": data[:, 0], "v": data[:, 1:]}
+    t = np.arange(data.shape[0]) * 0.1
+    monkeypatch.setattr(results, "CSV_SPLIT_VALUES", 10**12)
+    results.write_csv(tmp_path / "one.csv", t, sig)
+    monkeypatch.setattr(results, "CSV_SPLIT_VALUES", 10)
+    monkeypatch.setattr(results, "_can_fork", lambda: True)
+    results.write_csv(tmp_path / "two.csv", t, sig)
+    one = (tmp_path / "one.csv").read_text()
+    assert one == (tmp_path / "two.csv").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv", "two.csv"]  # no .part
+    rows = [ln.split(",") for ln in one.splitlines()[1:]]
+    assert np.array_equal(np.array(rows, dtype=float)[:, 1:], data, equal_nan=True)
+    # the child cannot write its half: this process writes it, the text is the same
+    with open(tmp_path / "three.csv", "w", encoding="utf-8", newline="") as fh:
+        fh.write(one.splitlines()[0] + "\n")
+        results._write_rows_split(fh, results.signal_matrix(t, sig),
+                                  tmp_path / "no-such-folder" / "x.part")
+    assert (tmp_path / "three.csv").read_text() == one
+
+
+_SPLIT_RUN = """
+import sys, blocksim
+from blocksim.engine.compiled import codegen
+if {force}:
+    codegen._split_ok = lambda plan: True
+r = blocksim.run({diagram!r}, engine="compiled")
+assert r.solver["engine"] == "compiled", r.solver
+print(repr([r.t.tolist()] + [v.tolist() for v in r.signals.values()]))
+"""
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+def test_glue_compiled_by_two_processes_is_the_same_code(tmp_path):
+    """A new structure's glue compiled half in a forked child (codegen._exec_split): the run
+    is the same as with one process compiling it all, and the child's functions are in
+    numba's cache for the next run."""
+    diagram = str(ROOT / "diagrams" / "skeleton.yaml")
+    outs = []
+    for force in (True, False):
+        env = dict(os.environ, BLOCKSIM_CACHE_DIR=str(tmp_path / f"c{force}"))
+        env.pop("NUMBA_CACHE_DIR", None)
+        if not force:
+            env["BLOCKSIM_SPLIT_COMPILE"] = "0"
+        outs.append(subprocess.run([sys.executable, "-c", _SPLIT_RUN.format(
+            force=force, diagram=diagram)], env=env, capture_output=True, text=True,
+            check=True).stdout)
+    assert outs[0] == outs[1]
+    cached = {p.name.split(".")[1].split("-")[0]
+              for p in (tmp_path / "cTrue" / "kernels" / "__pycache__").glob("*.nbi")}
+    assert "_event_calls" in cached and "_rhs" in cached

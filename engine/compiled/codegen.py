@@ -346,7 +346,7 @@ class _Gen:
                 self.lines += ["", ""]
                 calls.append(f"{part}({params})")
             stmts = [[f"{ret} = {c} or {ret}" if flag else c] for c in calls]
-        self.lines.append(f"@njit({sig}, cache=True)")
+        self.lines.append(f"@_glue({sig})")
         self.lines.append(f"def {header}:")
         if flag:
             self.lines.append(f"    {ret} = False")
@@ -534,7 +534,7 @@ def _check_all() -> bool:
 _HEAD_COMPILED = [
     "import math", "import numpy as np", "from numba import njit",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
-    "from blocksim.engine.compiled.jit import jitted",
+    "from blocksim.engine.compiled.jit import glue as _glue, jitted",
     "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
     "from blocksim.engine.run.loop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                      SIG_EVENT_CALLS, SIG_EVENT_UPDATES, none_surf,",
@@ -545,7 +545,7 @@ _HEAD_PYTHON = [
     "import numpy as np",
     "from blocksim.engine.block.helpers import _NUMPY_MATH as math",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
-    "from blocksim.engine.run.pymode import jitted, njit, view as _V, view2 as _V2",
+    "from blocksim.engine.run.pymode import jitted, njit, njit as _glue, view as _V, view2 as _V2",
     "from blocksim.engine.run.pymode import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                        SIG_EVENT_CALLS, SIG_EVENT_UPDATES, loop as _loop)",
     "none_surf, none_select, none_updates = (_loop().none_surf, _loop().none_select,",
@@ -629,7 +629,7 @@ def load_module(plan: Plan):
         tmp.write_text(plan.source)
         os.replace(tmp, path)
     try:
-        mod = _exec(name, path)
+        mod = _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
     except Exception as first:     # an unreadable cache (a crash while it was written, a
         # disk error): numba's files of this module and its blocks go, and it compiles anew
         from numba.core.errors import NumbaError
@@ -645,6 +645,64 @@ def load_module(plan: Plan):
                                "`blocksim cache --clear` empties the cache") from exc
     _LOADED[plan.key] = mod
     return mod
+
+
+#: a new structure's glue is compiled by two processes (this one and a forked copy) when
+#: the machine has two cores or more: the forked one compiles these functions (the event's
+#: calls are the largest: 2.9 of the paper's 5.3 s), this one the passes and the derivatives,
+#: then loads the other's from numba's cache (the same file, the same machine code)
+SPLIT_CHILD = ("_event_calls", "_event_updates", "_surf", "_select_crossed")
+SPLIT = True
+
+
+def _split_ok(plan: Plan) -> bool:
+    import threading
+    return (SPLIT and hasattr(os, "fork") and (os.cpu_count() or 1) > 1
+            and threading.active_count() == 1 and not is_cached(plan)
+            and os.environ.get("BLOCKSIM_SPLIT_COMPILE", "1") != "0")
+
+
+def _exec_split(name: str, path: Path, plan: Plan):
+    """Execute the glue module with its compile shared by a forked child (:data:`SPLIT_CHILD`
+    there, the rest here); the child's functions are then compiled here from numba's cache, or
+    compiled here anyway if the child failed (its errors are this process's to report)."""
+    from blocksim.engine.compiled import jit
+    child = set(SPLIT_CHILD)
+    try:
+        pid = os.fork()
+    except OSError:
+        return _exec(name, path)
+    if pid == 0:                           # the child: its functions, then out at once
+        code = 1
+        try:
+            import signal
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.dup2(devnull, 2)
+            jit.SPLIT = jit.Split(compile_only=child)
+            _exec(name, path)
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        jit.SPLIT = jit.Split(skip=child)
+        try:
+            mod = _exec(name, path)
+        finally:
+            deferred, jit.SPLIT = jit.SPLIT.deferred, None
+        os.waitpid(pid, 0)
+        pid = 0
+        for dispatcher, sig in deferred:       # (from the cache the child wrote)
+            dispatcher.compile(sig)
+        return mod
+    finally:
+        if pid:                                # (an error or Ctrl-C here: no child left)
+            try:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
 
 
 def _exec(name: str, path: Path):
@@ -743,10 +801,24 @@ def load_python(plan: Plan):
     return python_module(str(path), f"bsk_{plan.key}_py", plan.python_source)
 
 
+def _numba_cache_of(py_file: Path) -> Path:
+    """Where numba keeps the machine code of the functions in ``py_file``: its folder's
+    ``__pycache__``, or under ``$NUMBA_CACHE_DIR`` when that is set (numba's own naming)."""
+    try:
+        from numba.core import config
+        from numba.core.caching import _CacheLocator
+        if config.CACHE_DIR:
+            return (Path(os.path.abspath(config.CACHE_DIR))
+                    / _CacheLocator.get_suitable_cache_subpath(str(py_file)))
+    except (ImportError, AttributeError):
+        pass
+    return py_file.parent / "__pycache__"
+
+
 def is_cached(plan: Plan) -> bool:
     """Whether the module's machine code is on disk already (a warm start)."""
     if plan.key in _LOADED:
         return True
-    d = cache_dir() / "kernels" / "__pycache__"
+    d = _numba_cache_of(cache_dir() / "kernels" / f"bsk_{plan.key}.py")
     return d.is_dir() and any(p.name.startswith(f"bsk_{plan.key}") and p.suffix == ".nbi"
                               for p in d.iterdir())

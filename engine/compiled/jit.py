@@ -28,3 +28,36 @@ def jitted(fn, boundscheck: bool = False):
     if d is None:
         d = _JITTED[(fn, boundscheck)] = njit(cache=True, boundscheck=boundscheck)(fn)
     return d
+
+
+class Split:
+    """While a glue module is executed with its compile shared by two processes
+    (engine/compiled/codegen.py, ``_exec_split``): the functions this process compiles
+    (``compile_only``) or leaves to the other (``skip``), and those it left (``deferred``:
+    compiled after the other process is done, from numba's cache)."""
+
+    def __init__(self, compile_only=None, skip=()):
+        self.compile_only = compile_only
+        self.skip = set(skip)
+        self.deferred: list = []
+
+    def compiles(self, name: str) -> bool:
+        if self.compile_only is not None:
+            return name in self.compile_only
+        return name not in self.skip
+
+
+SPLIT: Split | None = None
+
+
+def glue(sig):
+    """``@njit(sig, cache=True)`` for a generated glue function: compiled now, unless a
+    shared compile (:class:`Split`) leaves it to the other process (then compiled later, from
+    the cache)."""
+    def decorate(fn):
+        if SPLIT is not None and not SPLIT.compiles(fn.__name__):
+            d = njit(cache=True)(fn)
+            SPLIT.deferred.append((d, sig))
+            return d
+        return njit(sig, cache=True)(fn)
+    return decorate

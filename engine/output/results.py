@@ -59,14 +59,73 @@ def signal_matrix(t: np.ndarray, signals: Mapping[str, np.ndarray]) -> np.ndarra
     return np.hstack(parts) if parts else np.zeros((0, 1))
 
 
+#: from this many values on, the CSV's text is made by two processes, half the rows each
+#: (the paper's run: 420,000 values, 0.25-0.45 s of ``repr`` in one process; the shortest
+#: text of a double is the whole cost, whichever way it is written)
+CSV_SPLIT_VALUES = 100_000
+
+
+def _rows_text(data: np.ndarray) -> str:
+    return "".join([",".join(map(repr, row)) + "\n" for row in data.tolist()])
+
+
 def write_csv(path: str | os.PathLike, t: np.ndarray,
               signals: Mapping[str, np.ndarray]) -> None:
     data = signal_matrix(t, signals)
     header = ",".join(_csv_field(c) for c in ["t"] + column_names(signals))
     with open(path, "w", encoding="utf-8", newline="") as fh:
         fh.write(header + "\n")
-        for row in data.tolist():
-            fh.write(",".join(map(repr, row)) + "\n")
+        if data.size >= CSV_SPLIT_VALUES and _can_fork():
+            _write_rows_split(fh, data, Path(f"{os.fspath(path)}.part"))
+        else:
+            fh.write(_rows_text(data))
+
+
+def _can_fork() -> bool:
+    import threading
+    return hasattr(os, "fork") and threading.active_count() == 1 and (os.cpu_count() or 1) > 1
+
+
+def _write_rows_split(fh, data: np.ndarray, part: Path) -> None:
+    """The rows' text, the second half made by a forked copy of this process into ``part``
+    while this one makes the first half: the same text as :func:`_rows_text` (if the child
+    fails, this process makes its half too)."""
+    half = data.shape[0] // 2
+    try:
+        pid = os.fork()
+    except OSError:
+        fh.write(_rows_text(data))
+        return
+    if pid == 0:                         # the child: its half, then out without cleanup
+        ok = False
+        try:
+            import signal
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            with open(part, "w", encoding="utf-8", newline="") as out:
+                out.write(_rows_text(data[half:]))
+            ok = True
+        finally:
+            os._exit(0 if ok else 1)
+    try:
+        fh.write(_rows_text(data[:half]))
+        _, status = os.waitpid(pid, 0)
+        pid = 0
+        if status == 0:
+            with open(part, encoding="utf-8", newline="") as src:
+                fh.write(src.read())
+        else:
+            fh.write(_rows_text(data[half:]))
+    finally:
+        if pid:                           # (interrupted: the child is not left behind)
+            try:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
+        try:
+            part.unlink()
+        except OSError:
+            pass
 
 
 def _csv_field(name: str) -> str:
