@@ -149,11 +149,18 @@ def main() -> None:
                 res["cold_first_run_s"] = timed(run, cold, cwd=ROOT)
                 print(f"first run, no warm-up (both caches empty): "
                       f"{res['cold_first_run_s']:7.2f} s")
-            res["warm_cmd_s"] = timed(bs + ["cache", "--warm"], fresh, cwd=ROOT)
-            print(f"blocksim cache --warm (both caches empty) : {res['warm_cmd_s']:7.2f} s")
-            res["first_run_s"] = timed(run, fresh, cwd=ROOT)
-            print(f"first run after it (README's first run)   : {res['first_run_s']:7.2f} s"
-                  "   target < 15 s")
+            helptext = subprocess.run(bs + ["cache", "--help"], capture_output=True,
+                                      text=True).stdout
+            if "--warm" in helptext:
+                res["warm_cmd_s"] = timed(bs + ["cache", "--warm"], fresh, cwd=ROOT)
+                print(f"blocksim cache --warm (both caches empty) : {res['warm_cmd_s']:7.2f} s")
+                res["first_run_s"] = timed(run, fresh, cwd=ROOT)
+                print(f"first run after it (README's first run)   : "
+                      f"{res['first_run_s']:7.2f} s   target < 15 s")
+            else:        # (a blocksim before `cache --warm`: its first run is the cold one)
+                res["first_run_s"] = timed(run, fresh, cwd=ROOT)
+                print(f"first run (both caches empty, no --warm)  : "
+                      f"{res['first_run_s']:7.2f} s   target < 15 s")
         else:
             timed(run, fresh, cwd=ROOT)           # (the caches filled by a first run)
         # -- a new structure: the loop and the blocks cached, the diagram's glue not
@@ -181,10 +188,10 @@ def main() -> None:
             print(f"  Xcos / blocksim warm = {res['xcos_s'] / res['warm_s']:.1f}; "
                   f"Xcos / blocksim new structure = {res['xcos_s'] / res['new_structure_s']:.1f}")
             if "first_run_s" in res:
-                print(f"  Xcos / blocksim first run after warm-up = "
-                      f"{res['xcos_s'] / res['first_run_s']:.1f}")
+                what = "first run after warm-up" if "warm_cmd_s" in res else "first run"
+                print(f"  Xcos / blocksim {what} = {res['xcos_s'] / res['first_run_s']:.2f}")
         else:
-            print("Xcos: scilab-cli not installed (skipped)")
+            print("Xcos: skipped" + ("" if args.no_xcos else " (scilab-cli not installed)"))
         # -- one warm run, phase by phase (best of the repeats, phase by phase)
         rows = [phases(fresh, out, fast=True) for _ in range(args.repeat)]
         slow = [phases(fresh, out, fast=False) for _ in range(max(1, min(args.repeat, 3)))]
