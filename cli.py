@@ -376,7 +376,7 @@ def _warm(files) -> int:
     from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
     print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
     from blocksim.engine.compile.model import compile_diagram
-    from blocksim.engine.compiled.codegen import Unsupported, generate, load_module
+    from blocksim.engine.compiled.codegen import Unsupported, cache_dir, generate, load_module
     from blocksim.engine.diagram.reader import load
     code = EXIT_OK
     for f in (files if files else shipped_diagrams()):
@@ -398,13 +398,8 @@ def _warm(files) -> int:
             print(f"{f}: not compiled ({exc}; it runs interpreted)", flush=True)
             continue
         print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
-    print(f"warm: {time.perf_counter() - t0:.1f} s; cached in {cache_dir_text()}")
+    print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
     return code
-
-
-def cache_dir_text() -> str:
-    from blocksim.engine.compiled.codegen import cache_dir
-    return str(cache_dir())
 
 
 def cmd_validate(args) -> int:

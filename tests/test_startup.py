@@ -142,3 +142,23 @@ def test_glue_compiled_by_two_processes_is_the_same_code(tmp_path):
     cached = {p.name.split(".")[1].split("-")[0]
               for p in (tmp_path / "cTrue" / "kernels" / "__pycache__").glob("*.nbi")}
     assert "_event_calls" in cached and "_rhs" in cached
+
+
+def test_cache_warm_compiles_the_diagrams_it_is_given(tmp_path, monkeypatch, capsys):
+    from blocksim import cli
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.diagram.reader import load
+    monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
+    diagram = ROOT / "diagrams" / "skeleton.yaml"
+    plan = codegen.generate(compile_diagram(load(diagram)))
+    codegen._LOADED.pop(plan.key, None)
+    assert not codegen.is_cached(plan)
+    assert cli.main(["cache", "--warm", str(diagram)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("engine loop: ") and "skeleton.yaml: " in out
+    codegen._LOADED.pop(plan.key, None)
+    assert codegen.is_cached(plan)                      # numba's files are on disk
+    assert cli.main(["cache", "--warm", str(tmp_path / "none.yaml")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    assert [p.name for p in cli.shipped_diagrams()] == ["mrac_master_slave.yaml",
+                                                        "skeleton.yaml"]
