@@ -109,20 +109,68 @@ class Plan:
     modules: tuple = ()            # the modules of the blocks' functions it imports
 
 
+#: scipy's RK45 tableau (scipy/integrate/_ivp/rk.py, class RK45: Dormand-Prince 5(4) and its
+#: quartic dense output), written out with the same fractions so that the values are the same
+#: doubles (tests/test_compiled.py checks them against scipy's): importing scipy.integrate
+#: takes 0.3-0.8 s, more than the paper's whole compiled run, and a compiled run needs nothing
+#: else from it
+RK45_C = np.array([0, 1/5, 3/10, 4/5, 8/9, 1])
+RK45_A = np.array([
+    [0, 0, 0, 0, 0],
+    [1/5, 0, 0, 0, 0],
+    [3/40, 9/40, 0, 0, 0],
+    [44/45, -56/15, 32/9, 0, 0],
+    [19372/6561, -25360/2187, 64448/6561, -212/729, 0],
+    [9017/3168, -355/33, 46732/5247, 49/176, -5103/18656]])
+RK45_B = np.array([35/384, 0, 500/1113, 125/192, -2187/6784, 11/84])
+RK45_E = np.array([-71/57600, 0, 71/16695, -71/1920, 17253/339200, -22/525, 1/40])
+RK45_P = np.array([
+    [1, -8048581381/2820520608, 8663915743/2820520608, -12715105075/11282082432],
+    [0, 0, 0, 0],
+    [0, 131558114200/32700410799, -68118460800/10900136933, 87487479700/32700410799],
+    [0, -1754552775/470086768, 14199869525/1410260304, -10690763975/1880347072],
+    [0, 127303824393/49829197408, -318862633887/49829197408, 701980252875 / 199316789632],
+    [0, -282668133/205662961, 2019193451/616988883, -1453857185/822651844],
+    [0, 40617522/29380423, -110615467/29380423, 69997945/29380423]])
+
+
+def _dop853_coefficients():
+    """scipy's DOP853 coefficients (scipy/integrate/_ivp/dop853_coefficients.py, which imports
+    only numpy), read from scipy's own file without importing the scipy.integrate package
+    (0.3-0.8 s of imports a compiled run does not need)."""
+    mod = sys.modules.get("scipy.integrate._ivp.dop853_coefficients")
+    if mod is not None:
+        return mod
+    mod = _DOP853.get("mod")
+    if mod is None:
+        spec = importlib.util.find_spec("scipy")       # (finds the package, imports nothing)
+        path = (Path(spec.submodule_search_locations[0]) / "integrate" / "_ivp"
+                / "dop853_coefficients.py") if spec is not None else None
+        if path is None or not path.is_file():
+            from scipy.integrate._ivp import dop853_coefficients as mod
+        else:
+            s = importlib.util.spec_from_file_location("_blocksim_dop853_coefficients", path)
+            mod = importlib.util.module_from_spec(s)
+            s.loader.exec_module(mod)
+        _DOP853["mod"] = mod
+    return mod
+
+
+_DOP853: dict = {}
+
+
 def _tableau(method: str):
     """The Runge-Kutta arrays the loop reads (A, B, C, E, P, stages). DOP853: its full 16-stage
     A and C (the last three stages are the dense output's), E = E5 then E3, P = D."""
     if method == "DOP853":
-        from scipy.integrate._ivp import dop853_coefficients as dc
+        dc = _dop853_coefficients()
         ns = dc.N_STAGES
         return (dc.A, dc.B, dc.C, np.concatenate([dc.E5, dc.E3]), dc.D, ns)
     if method in ("RK45", "LSODA", "BDF", "Radau"):
         # (LSODA: the automatic method's non-stiff phase; BDF and Radau: shapes only)
-        from scipy.integrate import RK45
-        A, B, C, E, P = RK45.A, RK45.B, RK45.C, RK45.E, RK45.P
-        return A, B, C, E, P, RK45.n_stages
+        return RK45_A, RK45_B, RK45_C, RK45_E, RK45_P, 6
     if method == "RK8":
-        from scipy.integrate._ivp import dop853_coefficients as dc
+        dc = _dop853_coefficients()
         ns = dc.N_STAGES
         return dc.A[:ns, :ns], dc.B, dc.C[:ns], np.zeros(ns + 1), np.zeros((ns + 1, 4)), ns
     # RK4 is written out in the loop's _step; the arrays only give the shapes
@@ -305,7 +353,7 @@ class _Gen:
                 self.lines += ["", ""]
                 calls.append(f"{part}({params})")
             stmts = [[f"{ret} = {c} or {ret}" if flag else c] for c in calls]
-        self.lines.append(f"@njit({sig}, cache=True)")
+        self.lines.append(f"@_glue({sig})")
         self.lines.append(f"def {header}:")
         if flag:
             self.lines.append(f"    {ret} = False")
@@ -493,7 +541,7 @@ def _check_all() -> bool:
 _HEAD_COMPILED = [
     "import math", "import numpy as np", "from numba import njit",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
-    "from blocksim.engine.compiled.jit import jitted",
+    "from blocksim.engine.compiled.jit import glue as _glue, jitted",
     "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
     "from blocksim.engine.run.loop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                      SIG_EVENT_CALLS, SIG_EVENT_UPDATES, none_surf,",
@@ -504,7 +552,7 @@ _HEAD_PYTHON = [
     "import numpy as np",
     "from blocksim.engine.block.helpers import _NUMPY_MATH as math",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
-    "from blocksim.engine.run.pymode import jitted, njit, view as _V, view2 as _V2",
+    "from blocksim.engine.run.pymode import jitted, njit, njit as _glue, view as _V, view2 as _V2",
     "from blocksim.engine.run.pymode import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                        SIG_EVENT_CALLS, SIG_EVENT_UPDATES, loop as _loop)",
     "none_surf, none_select, none_updates = (_loop().none_surf, _loop().none_select,",
@@ -589,7 +637,7 @@ def load_module(plan: Plan):
         tmp.write_text(plan.source)
         os.replace(tmp, path)
     try:
-        mod = _exec(name, path)
+        mod = _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
     except Exception as first:     # an unreadable cache (a crash while it was written, a
         # disk error): numba's files of this module and its blocks go, and it compiles anew
         from numba.core.errors import NumbaError
@@ -605,6 +653,64 @@ def load_module(plan: Plan):
                                "`blocksim cache --clear` empties the cache") from exc
     _LOADED[plan.key] = mod
     return mod
+
+
+#: a new structure's glue is compiled by two processes (this one and a forked copy) when
+#: the machine has two cores or more: the forked one compiles these functions (the event's
+#: calls are the largest: 2.9 of the paper's 5.3 s), this one the passes and the derivatives,
+#: then loads the other's from numba's cache (the same file, the same machine code)
+SPLIT_CHILD = ("_event_calls", "_event_updates", "_surf", "_select_crossed")
+SPLIT = True
+
+
+def _split_ok(plan: Plan) -> bool:
+    import threading
+    return (SPLIT and hasattr(os, "fork") and (os.cpu_count() or 1) > 1
+            and threading.active_count() == 1 and not is_cached(plan)
+            and os.environ.get("BLOCKSIM_SPLIT_COMPILE", "1") != "0")
+
+
+def _exec_split(name: str, path: Path, plan: Plan):
+    """Execute the glue module with its compile shared by a forked child (:data:`SPLIT_CHILD`
+    there, the rest here); the child's functions are then compiled here from numba's cache, or
+    compiled here anyway if the child failed (its errors are this process's to report)."""
+    from blocksim.engine.compiled import jit
+    child = set(SPLIT_CHILD)
+    try:
+        pid = os.fork()
+    except OSError:
+        return _exec(name, path)
+    if pid == 0:                           # the child: its functions, then out at once
+        code = 1
+        try:
+            import signal
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.dup2(devnull, 2)
+            jit.SPLIT = jit.Split(compile_only=child)
+            _exec(name, path)
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        jit.SPLIT = jit.Split(skip=child)
+        try:
+            mod = _exec(name, path)
+        finally:
+            deferred, jit.SPLIT = jit.SPLIT.deferred, None
+        os.waitpid(pid, 0)
+        pid = 0
+        for dispatcher, sig in deferred:       # (from the cache the child wrote)
+            dispatcher.compile(sig)
+        return mod
+    finally:
+        if pid:                                # (an error or Ctrl-C here: no child left)
+            try:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
 
 
 def _exec(name: str, path: Path):
@@ -703,10 +809,24 @@ def load_python(plan: Plan):
     return python_module(str(path), f"bsk_{plan.key}_py", plan.python_source)
 
 
+def _numba_cache_of(py_file: Path) -> Path:
+    """Where numba keeps the machine code of the functions in ``py_file``: its folder's
+    ``__pycache__``, or under ``$NUMBA_CACHE_DIR`` when that is set (numba's own naming)."""
+    try:
+        from numba.core import config
+        from numba.core.caching import _CacheLocator
+        if config.CACHE_DIR:
+            return (Path(os.path.abspath(config.CACHE_DIR))
+                    / _CacheLocator.get_suitable_cache_subpath(str(py_file)))
+    except (ImportError, AttributeError):
+        pass
+    return py_file.parent / "__pycache__"
+
+
 def is_cached(plan: Plan) -> bool:
     """Whether the module's machine code is on disk already (a warm start)."""
     if plan.key in _LOADED:
         return True
-    d = cache_dir() / "kernels" / "__pycache__"
+    d = _numba_cache_of(cache_dir() / "kernels" / f"bsk_{plan.key}.py")
     return d.is_dir() and any(p.name.startswith(f"bsk_{plan.key}") and p.suffix == ".nbi"
                               for p in d.iterdir())
