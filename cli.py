@@ -90,6 +90,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--traceback", action="store_true",
                    help="when a block's own code raised, also print the Python traceback "
                         "into it (with --engine interpreted; pdb's breakpoint() works there)")
+    r.add_argument("--semantics", choices=("exact", "xcos"),
+                   help="exact (the default for YAML diagrams): blocksim's; xcos (the default "
+                        "for Xcos files): reproduce Xcos's numbers where they differ "
+                        "(docs/semantics.md, \"Differences from Xcos\")")
     r.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
     r.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
     r.add_argument("--max-step", type=_positive, metavar="X", help="largest solver step")
@@ -183,9 +187,11 @@ def _load_model(args):
     diagram = load_any(args.file)
     if is_xcos(args.file):
         print(f"note: {args.file}: an Xcos file, imported on the fly (`blocksim import` shows "
-              "the YAML); semantics: blocksim's exact semantics (docs/xcos.md)", file=sys.stderr)
+              "the YAML); semantics: xcos (Xcos's numbers where blocksim's exact semantics "
+              "differ, docs/semantics.md; --semantics exact for blocksim's)", file=sys.stderr)
     solver = {}
-    for opt, key in (("solver", "method"), ("rtol", "rtol"), ("atol", "atol"),
+    for opt, key in (("solver", "method"), ("semantics", "semantics"), ("rtol", "rtol"),
+                     ("atol", "atol"),
                      ("max_step", "max_step"), ("final_time", "final_time")):
         val = getattr(args, opt, None)
         if val is not None:
@@ -415,8 +421,8 @@ def cmd_import(args) -> int:
         raise _InputError(f"{args.file}: has superblocks, which become subsystem files: "
                           "give --out FILE.yaml")
     header = (f"# Imported from {src.name} by `blocksim import` ({imp.n_blocks} Xcos blocks).\n"
-              "# Semantics: blocksim's exact semantics (docs/xcos.md lists where they differ "
-              "from Xcos).\n")
+              "# Semantics: xcos (solver.semantics): Xcos's numbers where blocksim's exact "
+              "semantics differ (docs/semantics.md).\n")
     for n in imp.notes:
         print(f"note: {n}", file=sys.stderr)
     if out is None:
@@ -429,7 +435,8 @@ def cmd_import(args) -> int:
     for path, text in files.items():
         path.write_text(text, encoding="utf-8")
     load(out)            # what was written reads back (a bug here is ours, not the file's)
-    print(f"wrote {', '.join(str(p) for p in files)}; semantics: blocksim's exact semantics")
+    print(f"wrote {', '.join(str(p) for p in files)}; semantics: xcos (solver.semantics; "
+          "exact for blocksim's own, docs/semantics.md)")
     return EXIT_OK
 
 

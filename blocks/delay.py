@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param, fit
-from blocksim.engine.block.helpers import history_at, history_span
+from blocksim.engine.block.helpers import history_at, history_is_piecewise, history_span
 
 
 class TimeDelay(Block):
@@ -89,13 +89,27 @@ class VariableDelay(Block):
         self.history_inputs = ["u"]
         self.max_history = p.max_delay
 
+    #: under ``solver.semantics: xcos`` the delay input's history is kept too: Xcos's
+    #: VARIABLE_DELAY has no direct feedthrough, so at an event it reads the delay input as it
+    #: was before the event (docs/semantics.md, "Differences from Xcos")
+    xcos_history_inputs = ("delay",)
+
     def derived(self, p):
-        return {"initial": np.array(fit(p.initial, self.sizes["y"]))}
+        return {"initial": np.array(fit(p.initial, self.sizes["y"])),
+                "delay_before_event": 1.0 if "delay" in self.history_inputs else 0.0}
 
     @staticmethod
     def outputs(t, x, z, u, p, y, H, lines):
         # d = min(max(delay, 0.0), max_delay) as Python's builtins evaluate it (NaN stays NaN)
         d = u.delay[0]
+        if p.delay_before_event > 0.0:
+            # Xcos: the delay input before this instant's event (its history holds the values
+            # after each event, and this event's is stored after its outputs)
+            k = len(lines) - 1
+            dv = np.empty(1)
+            dv[0] = d
+            if history_is_piecewise(H, lines[k]) and history_at(H, lines[k], t, dv):
+                d = dv[0]
         if 0.0 > d:
             d = 0.0
         if p.max_delay < d:

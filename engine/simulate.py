@@ -164,7 +164,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
          np.zeros((max(L, 1), 2)))
     for li, (dl, _) in enumerate(run.lines):
         H[3][li, 3] = dl.size
-        H[3][li, 4] = int(dl.piecewise_constant)
+        H[3][li, 4] = (2 if m.solver.get("semantics") == "xcos" else 1) \
+            if dl.piecewise_constant else 0
         H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
         H[4][li, 1] = ttol
     dl_last = np.zeros((max(L, 1), width // 4))
@@ -216,6 +217,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     state = S.view(np.recarray)[0]          # (the same memory, read by name here)
     state.t = t0
     state.t_last_crossing = np.nan
+    state.t_point = state.t_point_prev = -np.inf
     zc_sign = np.zeros(max(run.n_zc, 1))
     max_step = float(run.max_step)
     step = s.get("step")

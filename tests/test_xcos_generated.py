@@ -101,13 +101,29 @@ def test_a_variable_delay_reads_the_current_delay_input_where_xcos_reads_the_pre
     """u = t through VARIABLE_DELAY, its delay input d = 0.02 + 0.1 t held at the ticks of the
     recording clock (0.1 s): at tick t_k blocksim gives t_k - d(t_k) (the input of this
     instant), Xcos t_k - d(t_{k-1}), 0.01 more."""
-    r = blocksim.run(load_xcos(HERE / "vardelay_events.zcos"))
+    r = blocksim.run(load_xcos(HERE / "vardelay_events.zcos").with_overrides(
+        {}, {"semantics": "exact"}))
     exp = np.loadtxt(HERE / "vardelay_events.csv", delimiter=",", skiprows=1)
     y = np.asarray(r["Y"])
     assert np.array_equal(r.t, exp[:, 0])
     d = 0.02 + 0.1 * r.t
     assert np.abs(y[1:, 0] - (r.t[1:] - d[1:])).max() < 1e-12
     assert np.abs(exp[1:, 1] - (r.t[1:] - (d[1:] - 0.01))).max() < 1e-12
+    assert np.array_equal(y[:, 1], exp[:, 2])
+
+
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_under_xcos_semantics_the_variable_delay_reads_the_delay_before_the_event(engine):
+    """semantics: xcos (the import's default): the delay input as it was before the event,
+    as Xcos's VARIABLE_DELAY (no direct feedthrough) reads it: Xcos's numbers, measured
+    1.1e-16 (its buffer's linear interpolation of u = t against blocksim's cubic)."""
+    d = load_xcos(HERE / "vardelay_events.zcos")
+    assert d.solver["semantics"] == "xcos"
+    r = blocksim.run(d, engine=engine)
+    exp = np.loadtxt(HERE / "vardelay_events.csv", delimiter=",", skiprows=1)
+    y = np.asarray(r["Y"])
+    assert np.array_equal(r.t, exp[:, 0])
+    assert np.abs(y[:, 0] - exp[:, 1]).max() < 1e-15
     assert np.array_equal(y[:, 1], exp[:, 2])
 
 

@@ -69,7 +69,8 @@ def test_import_writes_yaml_that_runs_the_same(tmp_path, capsys):
     r = blocksim.run(str(out))
     t, y, exp = _run(SHARED / "superblock.zcos")
     assert np.array_equal(np.asarray(r["Y"]), y[:, 0])
-    assert "semantics" in capsys.readouterr().out
+    assert "semantics: xcos" in capsys.readouterr().out
+    assert "semantics: xcos" in text and blocksim.load(str(out)).solver["semantics"] == "xcos"
 
 
 def test_import_without_out_prints_the_diagram(capsys):
@@ -184,3 +185,19 @@ def test_draw_and_sweep_accept_xcos_files(tmp_path, capsys):
     assert main(["sweep", str(SHARED / "context.zcos"), "--grid", "a=1,2", "--workers", "1",
                  "--out", str(tmp_path / "sw")]) == 0
     assert "2/2 runs done (2 ok, 0 failed)" in capsys.readouterr().out
+
+
+def test_run_semantics_option_overrides_the_imports_xcos(tmp_path, capsys):
+    """`blocksim run FILE.zcos` runs under semantics: xcos and says so; --semantics exact runs
+    blocksim's: the variable delay's output at the ticks differs by the delay step, 0.01."""
+    import csv as _csv
+    f = Path(__file__).parent / "xcos_files" / "vardelay_events.zcos"
+    cols = {}
+    for sem in ("xcos", "exact"):
+        out = tmp_path / sem
+        assert main(["run", str(f), "--semantics", sem, "--out", str(out)]) == 0
+        with open(out / "signals.csv") as fh:
+            rows = list(_csv.reader(fh))
+        cols[sem] = np.array([float(r[1]) for r in rows[2:]])
+    assert "semantics: xcos" in capsys.readouterr().err
+    assert np.allclose(cols["xcos"] - cols["exact"], 0.01, atol=1e-12)

@@ -212,6 +212,41 @@ def test_delay_of_held_between_buffer_samples():
     assert ref[0, 2] == pytest.approx(0.5, abs=EXACT)
 
 
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_delay_of_step_under_xcos_semantics(engine):
+    """semantics: xcos: a piecewise-constant history is read as Xcos's TIME_DELAY reads its
+    buffer, linearly from the run's last point before a jump (here the 0.01 reader's tick at
+    0.29) to the jump: the Xcos run's two readers in one diagram give Xcos's numbers, the
+    delayed step exactly (0.5 at 0.495) and the delayed held signal to 1.1e-15 (Xcos's
+    rounding of t - T at 0.9); the held signal itself differs at the coinciding ticks 0.3 and
+    0.6 (FIFO_ROWS: coinciding ticks stay one event under both semantics)."""
+    text = (DELAY.replace("READ_PERIOD", "1").replace("READ_OFFSET", "0.495")
+            .replace("  rd:", "  ry:   {type: clock, period: 0.01}\n  rd:")
+            .replace("on: rd", "on: [ry, rd]")
+            .replace("solver: {final_time: 1}", "solver: {final_time: 1, semantics: xcos}"))
+    r = run(text, engine=engine)
+    ref = csv("delay_of_step")[:, 1:]
+    ref = ref[np.argsort(ref[:, 0], kind="stable")]
+    assert np.array_equal(r.t, ref[:, 0])
+    assert np.array_equal(r["step"], ref[:, 1])
+    assert np.array_equal(r["delay_step"], ref[:, 2])
+    assert r["delay_step"][r.t == 0.495][0] == 0.5
+    assert np.abs(r["delay_held"] - ref[:, 4]).max() <= 2e-15
+    assert r["delay_held"][r.t == 0.495][0] == pytest.approx(0.25, abs=1e-15)
+    fifo = np.isin(np.round(r.t, 12), FIFO_ROWS)
+    assert np.abs(r["held"][~fifo] - ref[~fifo, 3]).max() <= EXACT
+    # the same diagram under the default (exact) semantics: the jump stays a jump
+    r = run(text.replace("semantics: xcos", "semantics: exact"), engine=engine)
+    assert r["delay_step"][r.t == 0.495][0] == 0.0
+    assert r["delay_held"][r.t == 0.495][0] == pytest.approx(0.2, abs=EXACT)
+
+
+def test_an_unknown_semantics_is_a_clear_error():
+    with pytest.raises(blocksim.DiagramError, match="unknown semantics 'xocs'.*exact, xcos"):
+        blocksim.compile(blocksim.loads(CLOCK.format(offset=0, tf=1).replace(
+            "solver: {final_time: 1}", "solver: {final_time: 1, semantics: xocs}"), "c.yaml"))
+
+
 def test_delay_of_step_is_exact():
     """The step holds its output between its events (``holds_output``), so its history is
     piecewise constant: blocksim delays it exactly, where Xcos ramps across the jump

@@ -47,6 +47,8 @@ def bc(a, i):
 #   t0[l, k], t1[l, k]: start and end time of entry k (t1 unused for piecewise constant);
 #   vals[l, k, node * size + j]: the entry's value(s) (1 node piecewise constant, 4 cubic);
 #   meta[l] = (start, n, hint, size, piecewise_constant); fmeta[l] = (max_delay, ttol).
+#   piecewise_constant: 0 no (cubic), 1 yes (exact), 2 yes, read as Xcos does
+#   (``semantics: xcos``: linear from the run's last point before a jump, its t1, to it).
 # The engine writes them; blocks only read through history_at (the same rules as
 # engine.history.History.at, which is the reference).
 @njit(cache=True)
@@ -91,6 +93,22 @@ def history_span(H, line):
     return (np.inf, -np.inf) if first is None else (first, last)
 
 
+def history_is_piecewise(H, line):
+    """Whether history ``line`` is piecewise constant (its source is constant or discrete)."""
+    if type(H[0]) is np.ndarray:
+        return _history_is_piecewise_arrays(H, line)
+    return bool(H[line].pc)
+
+
+def _history_is_piecewise_arrays(H, line):
+    return H[3][line, 4] != 0
+
+
+@overload(history_is_piecewise)
+def _history_is_piecewise_numba(H, line):
+    return _history_is_piecewise_arrays
+
+
 @overload(history_at)
 def _history_at_numba(H, line, tq, out):
     return _history_at_arrays
@@ -113,7 +131,16 @@ def _history_at_arrays(H, line, tq, out):
     if n <= start or ts < t0[line, start]:
         return False
     k = _hist_find(t0, meta, line, ts)
-    if meta[line, 4] == 1:
+    if meta[line, 4] == 2 and k + 1 < n:
+        # semantics: xcos: Xcos's TIME_DELAY interpolates linearly between its buffer's
+        # points, the last one before a jump (t1 of the entry after it) and the jump
+        a = t1[line, k + 1]
+        b = t0[line, k + 1]
+        if a > -np.inf and a >= t0[line, k] and tq > a and b > a:
+            for j in range(size):
+                out[j] = ((b - tq) * vals[line, k, j] + (tq - a) * vals[line, k + 1, j]) / (b - a)
+            return True
+    if meta[line, 4] != 0:
         for j in range(size):
             out[j] = vals[line, k, j]
         return True
@@ -144,7 +171,7 @@ def _history_span_arrays(H, line):
     n = meta[line, 1]
     if n <= start:
         return np.inf, -np.inf
-    last = t0[line, n - 1] if meta[line, 4] == 1 else t1[line, n - 1]
+    last = t0[line, n - 1] if meta[line, 4] != 0 else t1[line, n - 1]
     return t0[line, start], last
 
 
@@ -182,7 +209,8 @@ def source_namespace(source: str) -> dict:
     ns = _SOURCES.get(source)
     if ns is None:
         ns = {"np": np, "math": _NUMPY_MATH, "bc": bc, "history_at": history_at,
-              "history_span": history_span, "njit": _no_jit}
+              "history_span": history_span,
+              "history_is_piecewise": history_is_piecewise, "njit": _no_jit}
         exec(compile(source, "<blocksim generated source>", "exec"), ns)
         for name, f in list(ns.items()):
             # the translator's helpers (_xk_*) have numpy's semantics compiled

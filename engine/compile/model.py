@@ -48,7 +48,11 @@ MAX_STEPS = 1e10
 SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
 SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
-                   "time_tolerance": 1e-10, "chatter_window": None, "chatter_count": 100}
+                   "time_tolerance": 1e-10, "chatter_window": None, "chatter_count": 100,
+                   "semantics": "exact"}
+#: the values of solver.semantics (docs/semantics.md, "Differences from Xcos"): exact, or
+#: Xcos's numbers where blocksim's exact semantics deliberately differ
+SEMANTICS = ("exact", "xcos")
 #: the chattering window when none is set: zero crossings each closer than this to the one
 #: before, ``chatter_count`` times in a row, stop the run (docs/semantics.md, "Chattering")
 CHATTER_WINDOW = 1e-9
@@ -312,6 +316,13 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         if msg:
             P(spec.line, f"{msg} (class {cls.__name__} from {fb.plugin or cls.__module__})")
             continue
+        # solver.semantics: a block whose Xcos counterpart reads an input as it was before
+        # the event (the variable delay's delay input) keeps that input's history too
+        blk.semantics = solver["semantics"]
+        for name in (getattr(blk, "xcos_history_inputs", ()) if blk.semantics == "xcos"
+                     else ()):
+            if name not in blk.history_inputs:
+                blk.history_inputs = list(blk.history_inputs) + [name]
         instances.append((fb, blk, params))
 
     index = {fb.name: i for i, (fb, _, _) in enumerate(instances)}
@@ -891,6 +902,13 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
                                                      f"one of {', '.join(SOLVER_METHODS)}")
                 continue
             s[k] = match
+            continue
+        if k == "semantics":
+            if not isinstance(v, str) or v.lower() not in SEMANTICS:
+                probs.add(Where(diagram.path, line), f"unknown semantics {v!r}; choose one of "
+                                                     f"{', '.join(SEMANTICS)} (docs/semantics.md)")
+                continue
+            s[k] = v.lower()
             continue
         where = "" if line else " (given on the command line)"
         if v is None:

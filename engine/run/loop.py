@@ -81,7 +81,8 @@ STATE_DTYPE = np.dtype(
     [(n, np.int64) for n in ("phase", "cold", "f_valid", "n_rec", "rec_count", "rec_k",
                              "n_same", "status", "fresh_start", "resume", "overflow",
                              "stiff", "n_stiff", "n_nonstiff")]
-    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail", "h_window")]
+    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail", "h_window",
+                                 "t_point", "t_point_prev")]
     + [(n, np.int64) for n in ("steps", "rhs_evaluations", "output_passes", "events",
                                "restarts", "continuations", "zero_crossings", "breakpoints",
                                "root_find_evaluations", "jacobians", "lu_decompositions",
@@ -295,6 +296,16 @@ def _hist_slot(H, l, st):
 
 
 @njit(cache=True, inline='always')
+def _mark_point(st, t, ttol):
+    """A point of the run (an event, a solver step's start when there are states): the
+    points Xcos's delay buffers sample at; a piecewise-constant entry keeps the last one
+    before it (its t1), where ``semantics: xcos`` starts the linear ramp to its value."""
+    if t > st.t_point + ttol:
+        st.t_point_prev = st.t_point
+        st.t_point = t
+
+
+@njit(cache=True, inline='always')
 def _hist_append_value(H, l, t, sig, src, size, st):
     t0, t1, vals, meta, fmeta = H
     n = meta[l, 1]
@@ -308,6 +319,7 @@ def _hist_append_value(H, l, t, sig, src, size, st):
     for j in range(size):
         vals[l, i, j] = sig[src + j]
     t0[l, i] = t
+    t1[l, i] = st.t_point if st.t_point < t - fmeta[l, 1] else st.t_point_prev
     meta[l, 1] = i + 1
 
 
@@ -336,7 +348,7 @@ def _hist_prune(H, l, now):
     horizon = now - md * (1 + 1e-9) - 1e-12
     n = meta[l, 1]
     k = meta[l, 0]
-    if meta[l, 4] == 1:
+    if meta[l, 4] != 0:
         while k + 1 < n and t0[l, k + 1] <= horizon:
             k += 1
     else:
@@ -1158,6 +1170,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
         return
     _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0,
                                  ttol)
+    _mark_point(st, t, ttol)
     st.cold = 1 if crit else 0
     return
 
@@ -1250,6 +1263,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
         if not start_ev:
             _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec,
                                          rec_every, t0, ttol)
+        _mark_point(st, t, ttol)
         st.cold = 1
         st.phase = 1
         st.fresh_start = 1
@@ -1285,6 +1299,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                     st.status = GROW
                     return
                 a = t
+                if n:
+                    _mark_point(st, a, ttol)
                 b = _step(FN, C, t, x, t_target, K, ynew, tmp, st, h_fixed, rtol, atol,
                           max_step, z, sig, P, H, IW, IS, Q)
                 if not b > a:

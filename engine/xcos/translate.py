@@ -458,9 +458,10 @@ class _Translator:
                                                "Modelica blocks) has no blocksim equivalent"))
             kind = 0
         method, xname = SOLVERS[kind]
-        s = [f"solver:              # Xcos: {xname} (solver {kind}); semantics: blocksim's exact "
-             "semantics (docs/xcos.md)",
-             f"  method: {method}", f"  final_time: {yaml_value(_num(tf))}"]
+        s = [f"solver:              # Xcos: {xname} (solver {kind})",
+             f"  method: {method}", f"  final_time: {yaml_value(_num(tf))}",
+             "  semantics: xcos     # Xcos's numbers where blocksim's exact semantics differ "
+             "(docs/semantics.md); exact: blocksim's"]
         for key, name in (("integratorRelativeTolerance", "rtol"),
                           ("integratorAbsoluteTolerance", "atol"),
                           ("toleranceOnTime", "time_tolerance")):
