@@ -14,7 +14,10 @@ class Clock(Block):
     from the integer k (no drift, however many ticks). An event at exactly the final time is
     not executed (as in Xcos).
     Inputs/outputs: none; event output ``out``.
-    Parameters: period > 0 [s], offset [s] (the first tick; Xcos calls it "init time").
+    Parameters: period > 0 [s], offset [s] (the first tick; Xcos calls it "init time"),
+    sample_clock (an imported Xcos SampleCLK: under ``solver.semantics: xcos`` its ticks are
+    offset + (k n) / d, n / d the period as a decimal fraction, as Xcos computes them, and
+    all sample clocks fire as one source; ignored under exact semantics).
     Xcos: CLOCK_c / SampleCLK. Xcos's CLOCK_c defaults to period 0.1, init time 0.1; blocksim
     defaults to offset 0 (the first tick at the start), as SampleCLK does.
     """
@@ -25,6 +28,8 @@ class Clock(Block):
     parameters = (
         Param("period", "float", doc="time between ticks", min=0, strict=True, unit="s"),
         Param("offset", "float", 0.0, "time of the first tick", unit="s"),
+        Param("sample_clock", "bool", False, "an Xcos SampleCLK: under solver.semantics: "
+              "xcos its ticks are rounded as Xcos computes them (docs/semantics.md)"),
     )
 
     def setup(self, p):

@@ -249,7 +249,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
     ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else loop.none_ext
     arrays = loop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
-    clocks = loop.Clocks(ck, cnext, per, off)
+    den, seq, grp = _xcos_clocks(m, run, ck, cnext, per, off)
+    clocks = loop.Clocks(ck, cnext, per, off, den, seq, grp)
     breaks = loop.Breaks(bq, bqh, bqt, lb)
     settings = loop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
                               max_step, first_step, every, int(max(rec.decimate, 1)),
@@ -475,3 +476,32 @@ def _block_failure(plan: Plan, exc: BaseException) -> SimulationError:
     err = plan.run._block_error(bi, what or "outputs", exc, t)
     err.__cause__ = exc                    # (raise err: the traceback into the block's code)
     return err
+
+
+def _xcos_clocks(m, run, ck, cnext, per, off):
+    """The clocks' divisors, queue order and groups (loop.Clocks). Under semantics: xcos a
+    clock imported from Xcos's SampleCLK (``sample_clock``) ticks at offset + (k n) / d, n / d
+    its period as a decimal fraction, as Xcos's M_freq computes it (counter / den), where
+    blocksim's ticks are offset + k * period: 0.05 + 3/10 = 0.35, 0.05 + 3 * 0.1 =
+    0.35000000000000003; all of them are one group (Xcos drives them from one block)."""
+    from fractions import Fraction
+    n = ck.size
+    den = np.ones(n)
+    seq = np.arange(n, dtype=np.int64)
+    grp = np.arange(n, dtype=np.int64)
+    if m.solver.get("semantics") != "xcos":
+        return den, seq, grp
+    first = None
+    for i, (key, period, offset) in enumerate(run.sources):
+        cb = m.blocks[key[0]]
+        if not getattr(cb.params, "sample_clock", False) or not math.isfinite(period):
+            continue
+        if first is None:
+            first = i
+        grp[i] = first
+        f = Fraction(repr(period))
+        if f.denominator < 2 ** 40 and f.numerator < 2 ** 40:
+            per[i], den[i] = float(f.numerator), float(f.denominator)
+            if key in run.k:
+                cnext[i] = off[i] + (ck[i] * per[i]) / den[i]
+    return den, seq, grp

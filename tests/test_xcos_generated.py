@@ -83,7 +83,8 @@ def test_coinciding_ticks_of_two_clocks_are_one_event_in_blocksim():
     the ticks coincide at 0.05 + 0.1 k. blocksim merges them into one event, so the recorder
     sees the new sample at every one; Xcos runs the two clocks' events one after the other,
     and at t = 0.15 and 0.85 its TOWS_c ran first and recorded the previous sample."""
-    r = blocksim.run(load_xcos(HERE / "coinciding.zcos"))
+    r = blocksim.run(load_xcos(HERE / "coinciding.zcos").with_overrides(
+        {}, {"semantics": "exact"}))
     exp = np.loadtxt(HERE / "coinciding.csv", delimiter=",", skiprows=1)
     y = np.asarray(r["Y"])
     held = np.where(r.t >= 0.05 - 1e-12, np.sin(np.floor((r.t - 0.05) / 0.1 + 1e-9) * 0.1
@@ -110,6 +111,21 @@ def test_a_variable_delay_reads_the_current_delay_input_where_xcos_reads_the_pre
     assert np.abs(y[1:, 0] - (r.t[1:] - d[1:])).max() < 1e-12
     assert np.abs(exp[1:, 1] - (r.t[1:] - (d[1:] - 0.01))).max() < 1e-12
     assert np.array_equal(y[:, 1], exp[:, 2])
+
+
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_under_xcos_semantics_coinciding_ticks_run_in_xcos_event_queue_order(engine):
+    """semantics: xcos (the import's default): the two clocks' coinciding ticks are two
+    events, in Xcos's queue order (tick time, then first queued first), the SampleCLK's ticks
+    rounded as Xcos's M_freq computes them (0.05 + 3/10 = 0.35): Xcos's output exactly, the
+    times and the previous sample at 0.15 and 0.85."""
+    d = load_xcos(HERE / "coinciding.zcos")
+    assert d.solver["semantics"] == "xcos"
+    r = blocksim.run(d, engine=engine)
+    exp = np.loadtxt(HERE / "coinciding.csv", delimiter=",", skiprows=1)
+    assert np.array_equal(r.t, exp[:, 0])
+    assert np.array_equal(np.asarray(r["Y"]), exp[:, 1])
+    assert r.stats.events == 101 + 10           # ten ticks of the SampleCLK, each its own
 
 
 @pytest.mark.parametrize("engine", ["compiled", "interpreted"])

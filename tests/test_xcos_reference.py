@@ -216,10 +216,10 @@ def test_delay_of_held_between_buffer_samples():
 def test_delay_of_step_under_xcos_semantics(engine):
     """semantics: xcos: a piecewise-constant history is read as Xcos's TIME_DELAY reads its
     buffer, linearly from the run's last point before a jump (here the 0.01 reader's tick at
-    0.29) to the jump: the Xcos run's two readers in one diagram give Xcos's numbers, the
-    delayed step exactly (0.5 at 0.495) and the delayed held signal to 1.1e-15 (Xcos's
-    rounding of t - T at 0.9); the held signal itself differs at the coinciding ticks 0.3 and
-    0.6 (FIFO_ROWS: coinciding ticks stay one event under both semantics)."""
+    0.29) to the jump, and coinciding ticks run in Xcos's event queue order (FIFO_ROWS): the
+    Xcos run's two readers in one diagram give Xcos's numbers, the delayed step and the held
+    signal exactly (0.5 at 0.495; the old sample at 0.3 and 0.6) and the delayed held signal
+    to 1.1e-15 (Xcos's rounding of t - T at 0.9)."""
     text = (DELAY.replace("READ_PERIOD", "1").replace("READ_OFFSET", "0.495")
             .replace("  rd:", "  ry:   {type: clock, period: 0.01}\n  rd:")
             .replace("on: rd", "on: [ry, rd]")
@@ -233,8 +233,7 @@ def test_delay_of_step_under_xcos_semantics(engine):
     assert r["delay_step"][r.t == 0.495][0] == 0.5
     assert np.abs(r["delay_held"] - ref[:, 4]).max() <= 2e-15
     assert r["delay_held"][r.t == 0.495][0] == pytest.approx(0.25, abs=1e-15)
-    fifo = np.isin(np.round(r.t, 12), FIFO_ROWS)
-    assert np.abs(r["held"][~fifo] - ref[~fifo, 3]).max() <= EXACT
+    assert np.array_equal(r["held"], ref[:, 3])
     # the same diagram under the default (exact) semantics: the jump stays a jump
     r = run(text.replace("semantics: xcos", "semantics: exact"), engine=engine)
     assert r["delay_step"][r.t == 0.495][0] == 0.0

@@ -454,7 +454,8 @@ class _Gen:
         code = METHODS[method] if (method in PYTHON_METHODS or not python) else 3
         cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
-                        int(bool(run.grid_only)), mode, on_src, self.crit], dtype=np.int64)
+                        int(bool(run.grid_only)), mode, on_src, self.crit,
+                        int(self.m.solver.get("semantics") == "xcos")], dtype=np.int64)
         lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
         for li, (dl, _) in enumerate(run.lines):
             lines[li] = (int(dl.piecewise_constant), dl.src.start, dl.size, self.line_act[li])

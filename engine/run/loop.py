@@ -74,7 +74,7 @@ _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SI
 #: the structure of a diagram's run, one record (engine/compiled/codegen.py fills it)
 STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
     "n_zc", "method", "n_stages", "n_sources", "n_lines", "n_cont_lines", "need_step_pass",
-    "grid_only", "rec_mode", "rec_on_source", "critical_mask")], align=True)
+    "grid_only", "rec_mode", "rec_on_source", "critical_mask", "xcos_order")], align=True)
 #: what a run carries from one call of the loop to the next (a pause, a buffer grown): its
 #: progress, flags and counters, one record (field names of the counters are Stats's)
 STATE_DTYPE = np.dtype(
@@ -100,8 +100,11 @@ Structure = collections.namedtuple("Structure", "cfg lines rk_a rk_b rk_c rk_e r
 Arrays = collections.namedtuple("Arrays", "P x z sig dl_last zc_sign dirs")
 #: the recording: times, values (one column per recorded signal entry), signal indices
 Recording = collections.namedtuple("Recording", "t values index")
-#: the clocks: tick counters, next tick times, periods, offsets
-Clocks = collections.namedtuple("Clocks", "count next period offset")
+#: the clocks: tick counters, next tick times, periods, offsets, divisors (tick k at
+#: offset + k * period / divisor; 1, but Xcos's SampleCLK under semantics: xcos), and for
+#: Xcos's event order: when each source's next tick was queued, and its group (sources of
+#: one group fire together)
+Clocks = collections.namedtuple("Clocks", "count next period offset den seq group")
 #: the breakpoint queues of delay lines: times, heads, tails, each line's delay (NaN: none)
 Breaks = collections.namedtuple("Breaks", "queue head tail delay")
 #: the solver's work arrays, owned by the caller so that they survive a pause
@@ -118,7 +121,7 @@ RUN_SIG = types.void(
     types.NamedTuple((_a1, _a1, _a1, _a1, _a2, _a1, _i1), Arrays),
     H_TYPE,
     types.NamedTuple((_a1, _a2, _i1), Recording),
-    types.NamedTuple((_i1, _a1, _a1, _a1), Clocks),
+    types.NamedTuple((_i1, _a1, _a1, _a1, _a1, _i1, _i1), Clocks),
     types.NamedTuple((_a2, _i1, _i1, _a1), Breaks),
     types.NamedTuple((_a2, _a1, _a1, _a1, _a2, _a1, _a1, _a1, _a1, _a1, _a1, _a2, _a2), Work),
     types.NamedTuple((_f8,) * 9 + (types.int64, types.int64, _f8, types.int64, types.int64),
@@ -1117,7 +1120,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
 
 @njit(cache=True, inline='always')
 def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh, bqt,
-           lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec):
+           lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den, last):
     LINES = C.lines
     _pass_cont = FN.pass_cont
     _event_calls = FN.event_calls
@@ -1133,7 +1136,7 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
         if M & (1 << s):
             ck[s] += 1
             if per[s] < np.inf:
-                cnext[s] = off[s] + ck[s] * per[s]
+                cnext[s] = off[s] + (ck[s] * per[s]) / den[s]
             else:
                 cnext[s] = np.inf
     rec_active = rec_idx.size > 0
@@ -1168,11 +1171,54 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
         st.status = NONFINITE
         st.t_fail = t
         return
-    _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0,
-                                 ttol)
+    if last:
+        _sample_point(FN, C, t, sig, rec_idx, rec_t, rec_v, st, rec_dec, rec_every, t0,
+                                     ttol)
     _mark_point(st, t, ttol)
     st.cold = 1 if crit else 0
     return
+
+
+@njit(cache=True)
+def _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
+            bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
+            seq, grp):
+    """The event of the sources in ``M``: one event (blocksim), or under semantics: xcos
+    one event per source (per group) in Xcos's event queue order: by tick time, then
+    first queued first, all at the time of the first (docs/semantics.md)."""
+    N_SRC = C.cfg[0].n_sources
+    xcos = C.cfg[0].xcos_order != 0 and M != 0
+    left = M
+    cold = 0
+    while True:
+        one = left
+        if xcos:
+            best = -1
+            for s in range(N_SRC):
+                if left & (1 << s):
+                    if best < 0 or cnext[s] < cnext[best] or (cnext[s] == cnext[best]
+                                                              and seq[s] < seq[best]):
+                        best = s
+            one = 0
+            for s in range(N_SRC):
+                if (left & (1 << s)) and grp[s] == grp[best]:
+                    one |= 1 << s
+            top = 0
+            for s in range(N_SRC):
+                if seq[s] > top:
+                    top = seq[s]
+            for s in range(N_SRC):
+                if one & (1 << s):
+                    seq[s] = top + 1
+        left &= ~one
+        _event(FN, C, t, one, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
+               bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
+               left == 0)
+        if st.cold:
+            cold = 1
+        if st.status != OK or left == 0:
+            break
+    st.cold = cold
 
 
 # ---- the run -------------------------------------------------------------------------------
@@ -1195,6 +1241,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     rec_t, rec_v, rec_idx = _strip(rec.t), _strip(rec.values), _strip(rec.index)
     ck, cnext = _strip(clocks.count), _strip(clocks.next)
     per, off = _strip(clocks.period), _strip(clocks.offset)
+    den, seq, grp = _strip(clocks.den), _strip(clocks.seq), _strip(clocks.group)
     bq, bqh = _strip(breaks.queue), _strip(breaks.head)
     bqt, lb_delay = _strip(breaks.tail), _strip(breaks.delay)
     K, ynew, tmp, fb = _strip(work.K), _strip(work.ynew), _strip(work.tmp), _strip(work.fb)
@@ -1246,8 +1293,9 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         start_ev = M != 0 and t_ev <= t + ttol and t_ev < t_last
         if start_ev:
-            _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
-                   bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
+            _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq,
+                    bqh, bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every,
+                    rec_dec, den, seq, grp)
             if st.status == BREAK_OVERFLOW:
                 return
         for l in range(N_LINES):
@@ -1523,8 +1571,9 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                          rec_every, t0, ttol)
             st.cold = 1
             continue
-        _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
-               bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec)
+        _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
+                bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
+                seq, grp)
         if st.status != OK:
             return
         events_done += 1

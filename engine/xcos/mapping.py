@@ -600,11 +600,11 @@ def _dollar(b, P):
     return Mapped("unit_delay", {"initial": P.value(0, b.real("dState"))}, ["u"], ["y"], ["in"])
 
 
-@rule("SampleCLK", blocksim="clock", how="period (sample time), offset")
+@rule("SampleCLK", blocksim="clock", how="period (sample time), offset; sample_clock: true")
 def _sampleclk(b, P):
     r = b.real("realParameters")
-    return Mapped("clock", {"period": P.value(0, r[0:1]), "offset": P.value(1, r[1:2])},
-                  [], [], [], ["out"])
+    return Mapped("clock", {"period": P.value(0, r[0:1]), "offset": P.value(1, r[1:2]),
+                            "sample_clock": True}, [], [], [], ["out"])
 
 
 @rule("CLOCK_c", blocksim="clock", how="period, offset (init time) of its inner EVTDLY_c")
