@@ -83,7 +83,8 @@ def test_coinciding_ticks_of_two_clocks_are_one_event_in_blocksim():
     the ticks coincide at 0.05 + 0.1 k. blocksim merges them into one event, so the recorder
     sees the new sample at every one; Xcos runs the two clocks' events one after the other,
     and at t = 0.15 and 0.85 its TOWS_c ran first and recorded the previous sample."""
-    r = blocksim.run(load_xcos(HERE / "coinciding.zcos"))
+    r = blocksim.run(load_xcos(HERE / "coinciding.zcos").with_overrides(
+        {}, {"semantics": "exact"}))
     exp = np.loadtxt(HERE / "coinciding.csv", delimiter=",", skiprows=1)
     y = np.asarray(r["Y"])
     held = np.where(r.t >= 0.05 - 1e-12, np.sin(np.floor((r.t - 0.05) / 0.1 + 1e-9) * 0.1
@@ -101,13 +102,44 @@ def test_a_variable_delay_reads_the_current_delay_input_where_xcos_reads_the_pre
     """u = t through VARIABLE_DELAY, its delay input d = 0.02 + 0.1 t held at the ticks of the
     recording clock (0.1 s): at tick t_k blocksim gives t_k - d(t_k) (the input of this
     instant), Xcos t_k - d(t_{k-1}), 0.01 more."""
-    r = blocksim.run(load_xcos(HERE / "vardelay_events.zcos"))
+    r = blocksim.run(load_xcos(HERE / "vardelay_events.zcos").with_overrides(
+        {}, {"semantics": "exact"}))
     exp = np.loadtxt(HERE / "vardelay_events.csv", delimiter=",", skiprows=1)
     y = np.asarray(r["Y"])
     assert np.array_equal(r.t, exp[:, 0])
     d = 0.02 + 0.1 * r.t
     assert np.abs(y[1:, 0] - (r.t[1:] - d[1:])).max() < 1e-12
     assert np.abs(exp[1:, 1] - (r.t[1:] - (d[1:] - 0.01))).max() < 1e-12
+    assert np.array_equal(y[:, 1], exp[:, 2])
+
+
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_under_xcos_semantics_coinciding_ticks_run_in_xcos_event_queue_order(engine):
+    """semantics: xcos (the import's default): the two clocks' coinciding ticks are two
+    events, in Xcos's queue order (tick time, then first queued first), the SampleCLK's ticks
+    rounded as Xcos's M_freq computes them (0.05 + 3/10 = 0.35): Xcos's output exactly, the
+    times and the previous sample at 0.15 and 0.85."""
+    d = load_xcos(HERE / "coinciding.zcos")
+    assert d.solver["semantics"] == "xcos"
+    r = blocksim.run(d, engine=engine)
+    exp = np.loadtxt(HERE / "coinciding.csv", delimiter=",", skiprows=1)
+    assert np.array_equal(r.t, exp[:, 0])
+    assert np.array_equal(np.asarray(r["Y"]), exp[:, 1])
+    assert r.stats.events == 101 + 10           # ten ticks of the SampleCLK, each its own
+
+
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_under_xcos_semantics_the_variable_delay_reads_the_delay_before_the_event(engine):
+    """semantics: xcos (the import's default): the delay input as it was before the event,
+    as Xcos's VARIABLE_DELAY (no direct feedthrough) reads it: Xcos's numbers, measured
+    1.1e-16 (its buffer's linear interpolation of u = t against blocksim's cubic)."""
+    d = load_xcos(HERE / "vardelay_events.zcos")
+    assert d.solver["semantics"] == "xcos"
+    r = blocksim.run(d, engine=engine)
+    exp = np.loadtxt(HERE / "vardelay_events.csv", delimiter=",", skiprows=1)
+    y = np.asarray(r["Y"])
+    assert np.array_equal(r.t, exp[:, 0])
+    assert np.abs(y[:, 0] - exp[:, 1]).max() < 1e-15
     assert np.array_equal(y[:, 1], exp[:, 2])
 
 
