@@ -154,6 +154,14 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--out", metavar="XCOS", required=True, help="the .xcos file to write")
     add_set(ex)
     add_trust(ex)
+    ex.add_argument("--final-time", type=_number_or_expr, metavar="T",
+                    help="the final time to write (overrides solver.final_time)")
+    ex.add_argument("--solver", metavar="NAME",
+                    help="solver method to write: LSODA (Xcos's LSodar), BDF (CVODE BDF), RK4 "
+                         "(Xcos's fixed-step Runge-Kutta); the others become LSodar")
+    ex.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
+    ex.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
+    ex.add_argument("--max-step", type=_positive, metavar="X", help="largest solver step")
     ex.set_defaults(func=cmd_export)
 
     c = sub.add_parser("cache", help="where the compiled engine keeps its code; --clear",
@@ -434,7 +442,7 @@ def cmd_import(args) -> int:
 
 
 def cmd_export(args) -> int:
-    from blocksim.engine.xcos.export import export_model
+    from blocksim.engine.xcos.export import export_model, xcos_solver
 
     out = Path(args.out)
     if out.suffix.lower() != ".xcos":
@@ -445,7 +453,9 @@ def cmd_export(args) -> int:
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_bytes(data)
     tmp.replace(out)
-    print(f"wrote {out} ({len(model.blocks)} blocks, {len(model.record)} TOWS_c)")
+    solver = xcos_solver(model.solver)[2]
+    print(f"wrote {out} ({len(model.blocks)} blocks, {len(model.record)} TOWS_c; solver: "
+          f"{solver}, rtol {model.solver['rtol']:g}, atol {model.solver['atol']:g})")
     return EXIT_OK
 
 

@@ -100,12 +100,37 @@ def test_exported_diagrams_run_in_xcos_with_the_same_output(tmp_path):
 
 
 def test_export_refuses_blocks_without_an_xcos_form_naming_them(tmp_path, capsys):
-    out = tmp_path / "mrac.xcos"
-    assert main(["export", str(ROOT / "diagrams" / "mrac_master_slave.yaml"),
-                 "--out", str(out)]) == 2
+    diagram = tmp_path / "d.yaml"
+    diagram.write_text("""
+blocksim: 1
+blocks:
+  v: {type: constant, value: [1, 2]}
+  w: {type: constant, value: 1}
+  dahl: {type: dahl_friction}
+  drag: {type: linear_drag}
+links: [w.y -> dahl.qd, v.y -> drag.qd]
+record: {every: 0.1, signals: {Q: dahl.Q, Qd: drag.Q}}
+""")
+    out = tmp_path / "d.xcos"
+    assert main(["export", str(diagram), "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "has no Xcos equivalent" in err and "dc_motor" in err and "Traceback" not in err
+    assert "has no Xcos equivalent" in err and "dahl_friction" in err and "Traceback" not in err
+    assert "drag" in err and "size 2" in err          # a domain block's group is scalar
     assert not out.exists()
+
+
+def test_the_papers_diagram_exports_its_domain_blocks_as_groups(tmp_path, capsys):
+    out = tmp_path / "mrac.xcos"
+    assert main(["export", str(ROOT / "diagrams" / "mrac_master_slave.yaml"), "--out",
+                 str(out), "--set", "dt=1e-3", "--solver", "LSODA", "--rtol", "1e-10",
+                 "--atol", "1e-10"]) == 0
+    assert "solver: LSodar, rtol 1e-10, atol 1e-10" in capsys.readouterr().out
+    text = out.read_text()
+    assert 'solver="0.0"' in text and 'integratorRelativeTolerance="1e-10"' in text
+    for label in ("motor/qdd", "motor/Qe", "master/q", "rfpt/sigma", "tissue/Q", "record_every"):
+        assert f'value="{label}"' in text, label
+    model = blocksim.run(load_xcos(out))           # and blocksim reads its own export back
+    assert model.ok
 
 
 def test_export_needs_a_recording_clock(tmp_path):

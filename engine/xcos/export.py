@@ -5,13 +5,15 @@ then each leaf block is written as the Xcos block it mirrors, with its dialog va
 (``exprs``) as Scilab text of the evaluated numbers. The block elements are copies of
 templates written by Xcos itself (``templates.xml``, engine/xcos/templates.py); Xcos's
 ``scicos_simulate`` re-evaluates every model from its ``exprs``. Fan-out becomes SPLIT_f /
-CLKSPLIT_f blocks, each recorded signal a TOWS_c (named after it) on the recording clock.
+CLKSPLIT_f blocks, each recorded signal a TOWS_c (named after it) on the recording clock
+(``record: every: P``: a CLOCK_c of its own). The paper's domain blocks, which Xcos has no
+block for, become groups of palette blocks (EXPRESSION, INTEGRAL_m, SATURATION, TIME_f:
+engine/xcos/groups.py). The solver is written as the Xcos solver nearest it (xcos_solver).
 A block type without an Xcos equivalent, or a value Xcos cannot take, is an error naming the
 block; nothing is written then.
 """
 from __future__ import annotations
 
-import ast
 import copy
 import itertools
 import math
@@ -20,101 +22,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from blocksim.engine.errors import DiagramError, Problem, Where
+from blocksim.engine.xcos.groups import GROUPS, Group
+from blocksim.engine.xcos.scitext import (  # noqa: F401  (scilab_expr: the export's API)
+    ExportError, _mat, _num, _poly, _vec, scilab_expr)
 from blocksim.engine.xcos.templates import load as load_templates
-
-
-class ExportError(Exception):
-    pass
-
-
-def _num(v) -> str:
-    v = float(v)
-    if math.isinf(v):
-        return "%inf" if v > 0 else "-%inf"
-    if v.is_integer() and abs(v) < 1e15:
-        return str(int(v))
-    return repr(v)
-
-
-def _vec(a, column=True) -> str:
-    a = np.atleast_1d(np.asarray(a, dtype=float)).flatten()
-    if a.size == 1:
-        return _num(a[0])
-    return "[" + (";" if column else " ").join(_num(x) for x in a) + "]"
-
-
-def _mat(a) -> str:
-    a = np.atleast_2d(np.asarray(a, dtype=float))
-    return "[" + ";".join(" ".join(_num(x) for x in row) for row in a) + "]"
-
-
-def _poly(coefs, var="s") -> str:
-    """Descending coefficients -> Scilab polynomial text."""
-    c = [float(x) for x in np.atleast_1d(coefs)]
-    n = len(c) - 1
-    terms = []
-    for i, a in enumerate(c):
-        p = n - i
-        if a == 0:
-            continue
-        t = _num(a) if p == 0 else (f"{_num(a)}*{var}" + (f"^{p}" if p > 1 else ""))
-        terms.append(t)
-    return "+".join(terms).replace("+-", "-") or "0"
-
-
-_SCI_OPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "^"}
-_SCI_CMP = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==",
-            ast.NotEq: "~="}
-#: the functions Xcos's EXPRESSION compiles (no sqrt: write u^0.5)
-_SCI_FUN = {"sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "exp", "log",
-            "log10", "abs", "sign", "floor", "ceil", "round", "min", "max"}
-
-
-def scilab_expr(text: str, context: dict) -> str:
-    """A blocksim expression (u1..un, context names) as Scilab text (context values inlined)."""
-    def go(n):
-        if isinstance(n, ast.Expression):
-            return go(n.body)
-        if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)):
-            return _num(n.value)
-        if isinstance(n, ast.Name):
-            if n.id in ("pi", "e", "inf"):
-                return "%" + n.id
-            if n.id in context:
-                v = np.asarray(context[n.id], dtype=float)
-                if v.size != 1:
-                    raise ExportError(f"context value '{n.id}' is not a number")
-                return f"({_num(v.flatten()[0])})"
-            return n.id
-        if isinstance(n, ast.BinOp) and type(n.op) in _SCI_OPS:
-            return f"({go(n.left)}{_SCI_OPS[type(n.op)]}{go(n.right)})"
-        if isinstance(n, ast.UnaryOp) and isinstance(n.op, (ast.USub, ast.UAdd)):
-            return f"({'-' if isinstance(n.op, ast.USub) else ''}{go(n.operand)})"
-        if isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.Not):
-            return f"(~({go(n.operand)}))"
-        if isinstance(n, ast.Compare) and len(n.ops) == 1 and type(n.ops[0]) in _SCI_CMP:
-            return f"({go(n.left)}{_SCI_CMP[type(n.ops[0])]}{go(n.comparators[0])})"
-        if isinstance(n, ast.BoolOp):
-            op = "&" if isinstance(n.op, ast.And) else "|"
-            return "(" + op.join(go(v) for v in n.values) + ")"
-        if isinstance(n, ast.IfExp):
-            # a if c else b, c a condition (1 or 0): the same value as Scilab arithmetic
-            c = go(n.test)
-            if not isinstance(n.test, (ast.Compare, ast.BoolOp, ast.UnaryOp)):
-                c = f"({c}~=0)"
-            return f"({c}*{go(n.body)}+(1-{c})*{go(n.orelse)})"
-        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id == "sqrt" \
-                and len(n.args) == 1 and not n.keywords:
-            return f"(({go(n.args[0])})^0.5)"
-        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in _SCI_FUN \
-                and not n.keywords:
-            return f"{n.func.id}({','.join(go(a) for a in n.args)})"
-        raise ExportError(f"expression {text!r}: '{ast.unparse(n)}' has no Scilab form here")
-    try:
-        tree = ast.parse(text, mode="eval")
-    except SyntaxError as exc:
-        raise ExportError(f"expression {text!r}: {exc.msg}") from None
-    return go(tree)
 
 
 def _block_exprs(cb, model) -> tuple[str, list[str]]:
@@ -219,7 +130,10 @@ class _Writer:
         return f"blocksim:{next(self.ids)}"
 
     def block(self, gui: str, exprs: list[str], label: str, n_in: int, n_out: int,
-              n_evin: int, n_evout: int) -> dict:
+              n_evin: int, n_evout: int, size: int = -1) -> dict:
+        """A block from its template; its data ports of ``size`` rows (-1: inherited, the
+        size Xcos finds; a TIME_f feeding a one-input EXPRESSION needs 1, as neither
+        says)."""
         t = self.templates.get(gui)
         if t is None:
             raise ExportError(f"no template for Xcos block {gui}")
@@ -261,7 +175,7 @@ class _Writer:
                     for a in ("dataLines", "dataColumns", "dataType"):
                         p.attrib.pop(a, None)
                     p.set("dataType", "REAL_MATRIX")
-                    p.set("dataLines", "-1")
+                    p.set("dataLines", str(size))
                     p.set("dataColumns", "1")
                 self.root.append(p)
                 ports[kind].append(pid)
@@ -325,31 +239,77 @@ class _Writer:
         self.fan(kind, sp["evout"][1], dsts[1:])
 
 
+def xcos_solver(solver) -> tuple[int, float, str]:
+    """(Xcos solver number, its maximum step size, what it is) for blocksim's solver settings:
+    LSODA -> LSodar (0), BDF -> CVODE BDF/Newton (1), RK4 -> Xcos's fixed-step Runge-Kutta 4
+    (6: its step is the maximum step size, so the RK4 step); the adaptive Runge-Kutta and
+    implicit methods (RK45, DOP853, Radau) and RK8 have no adaptive counterpart in Xcos (its
+    Dormand-Prince and implicit RK are fixed-step): LSodar at the diagram's tolerances."""
+    method = str(solver.get("method") or "LSODA")
+    hmax = float(solver.get("max_step") or 0.0)
+    hmax = hmax if math.isfinite(hmax) else 0.0
+    if method == "RK4":
+        step = solver.get("step")
+        if step is None or not math.isfinite(float(step)):
+            step = hmax
+        return 6, float(step), f"Runge-Kutta 4(5) (fixed step {float(step):g})"
+    if method == "BDF":
+        return 1, hmax, "CVODE BDF/Newton"
+    if method == "LSODA":
+        return 0, hmax, "LSodar"
+    return 0, hmax, f"LSodar (Xcos has no adaptive {method})"
+
+
+def _used_outputs(model) -> dict[int, set[str]]:
+    idx = model.by_name
+    used: dict[int, set[str]] = {}
+    for ln in model.links:
+        sb = model.blocks[idx[ln.src.block]]
+        used.setdefault(sb.index, set()).add(ln.src.port or sb.block.outputs_[0].name)
+    for spec in model.record:
+        cb = model.blocks[spec.block]
+        used.setdefault(cb.index, set()).add(cb.block.outputs_[spec.port].name)
+    return used
+
+
 def export_model(model) -> bytes:
     """The .xcos XML of a compiled model (raises DiagramError naming every block that cannot
     be exported)."""
     w = _Writer()
     probs = []
     path = model.diagram.path
+    # ports[block index]: "in" the Xcos input ports each blocksim input feeds (a list: a
+    # group may read an input in several blocks), "out" the Xcos port of each output
     ports = {}
+    data: dict[str, list[str]] = {}
+    shared: dict = {}
+    used = _used_outputs(model)
     rm = dict(model.record_mode)
     for cb in model.blocks:
+        blk = cb.block
         try:
+            build = GROUPS.get(blk.type_name)
+            if build is not None:
+                g = Group(w, cb, used.get(cb.index, set()), data, shared)
+                build(g, model)
+                ports[cb.index] = g.ports()
+                continue
             gui, exprs = _block_exprs(cb, model)
         except ExportError as exc:
             probs.append(Problem(Where(path, cb.line, cb.name), f"export: {exc}"))
             continue
-        blk = cb.block
-        ports[cb.index] = w.block(gui, exprs, cb.name, len(blk.inputs), len(blk.outputs_),
-                                  len(blk.event_inputs), len(blk.event_outputs))
-    if rm.get("on") is None:
+        p = w.block(gui, exprs, cb.name, len(blk.inputs), len(blk.outputs_),
+                    len(blk.event_inputs), len(blk.event_outputs))
+        p["in"] = [[x] for x in p["in"]]
+        ports[cb.index] = p
+    if rm.get("on") is None and not rm.get("every"):
         probs.append(Problem(Where(path, model.diagram.record_line),
-                             "export: the recorded signals need a clock (record: on: CLOCK), "
-                             "which the TOWS_c blocks Xcos records with are activated by"))
+                             "export: the recorded signals need a clock (record: on: CLOCK, "
+                             "or every: PERIOD), which the TOWS_c blocks Xcos records with "
+                             "are activated by"))
     if probs:
         raise DiagramError(probs)
     idx = model.by_name
-    data: dict[str, list[str]] = {}
     for ln in model.links:
         sb = model.blocks[idx[ln.src.block]]
         so = [o.name for o in sb.block.outputs_].index(ln.src.port) if ln.src.port else 0
@@ -357,7 +317,7 @@ def export_model(model) -> bytes:
         for d in ln.dsts:
             db = model.blocks[idx[d.block]]
             di = list(_names(db.block.inputs)).index(d.port) if d.port else 0
-            data.setdefault(src, []).append(ports[db.index]["in"][di])
+            data.setdefault(src, []).extend(ports[db.index]["in"][di])
     ev: dict[str, list[str]] = {}
     for ln in model.events:
         sb = model.blocks[idx[ln.src.block]]
@@ -371,38 +331,52 @@ def export_model(model) -> bytes:
     tf = float(model.solver["final_time"])
     t0 = float(model.solver.get("start_time") or 0.0)
     several = len(rm.get("on_all", ())) > 1
+    every_clock = None
+    if rm.get("on") is None:            # record: every: P -> a CLOCK_c(P, start time)
+        if int(rm.get("decimate", 1)) != 1:
+            raise DiagramError([Problem(Where(path, model.diagram.record_line),
+                                        "export: record: every with decimate has no TOWS_c "
+                                        "form: record every (decimate x period) instead")])
+        per = float(rm["every"])
+        every_clock = (w.block("CLOCK_c", [_num(per), _num(t0)], "record_every", 0, 0, 0, 1)
+                       ["evout"][0], per, t0)
     for spec in model.record:
         if several and getattr(spec, "on", None) is None:
             raise DiagramError([Problem(Where(path, model.diagram.record_line),
                                         f"export: recorded signal '{spec.name}' is sampled on "
                                         "several clocks; a TOWS_c has one: give it its own "
                                         "({from: ..., on: CLOCK})")])
-        clock_block, clock_out = spec.on if getattr(spec, "on", None) else rm["on"]
-        per = off = None
-        cb = model.blocks[clock_block]
-        for eo, period, offset in cb.block.schedule(cb.params):
-            if eo == clock_out:
-                per, off = period, offset
+        if every_clock is not None:
+            csrc, per, off = every_clock
+        else:
+            clock_block, clock_out = spec.on if getattr(spec, "on", None) else rm["on"]
+            per = off = None
+            cb = model.blocks[clock_block]
+            for eo, period, offset in cb.block.schedule(cb.params):
+                if eo == clock_out:
+                    per, off = period, offset
+            csrc = ports[clock_block]["evout"][clock_out]
         n_ticks = int((tf - max(off, t0)) / per) + 2 if per and math.isfinite(per) else 2
-        csrc = ports[clock_block]["evout"][clock_out]
         tw = w.block("TOWS_c", [str(n_ticks), spec.name.replace(".", "_"), "0"], spec.name,
                      1, 0, 1, 0)
         src = ports[spec.block]["out"][spec.port]
         data.setdefault(src, []).append(tw["in"][0])
         ev.setdefault(csrc, []).append(tw["evin"][0])
     for src, dsts in data.items():
-        w.fan("data", src, dsts)
+        if dsts:
+            w.fan("data", src, dsts)
     for src, dsts in ev.items():
         w.fan("event", src, dsts)
     s = model.solver
+    code, hmax, _ = xcos_solver(s)
     top = ET.Element("XcosDiagram", {
         "debugLevel": "0", "finalIntegrationTime": repr(tf),
         "integratorAbsoluteTolerance": repr(float(s["atol"])),
         "integratorRelativeTolerance": repr(float(s["rtol"])),
         "toleranceOnTime": repr(float(s.get("time_tolerance") or 1e-10)),
         "maxIntegrationTimeInterval": "100001.0",
-        "maximumStepSize": repr(float(s["max_step"]) if math.isfinite(s["max_step"]) else 0.0),
-        "realTimeScaling": "0.0", "solver": "0.0", "background": "-1", "gridEnabled": "1",
+        "maximumStepSize": repr(hmax),
+        "realTimeScaling": "0.0", "solver": repr(float(code)), "background": "-1", "gridEnabled": "1",
         "title": model.diagram.title or "blocksim"})
     ET.SubElement(top, "Array", {"as": "context", "scilabClass": "String[]"})
     g = ET.SubElement(top, "mxGraphModel", {"as": "model"})
