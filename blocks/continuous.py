@@ -275,7 +275,12 @@ class StateSpace(Block):
     )
 
     def setup(self, p):
-        A, B, C, D = self._matrices(p)
+        self._setup_ports(p)
+
+    def _setup_ports(self, p):
+        """The sizes from (A, B, C, D) and x0, the ports u and y (shared with the discrete
+        state space, blocks/discrete.py)."""
+        A, B, C, D = StateSpace._matrices(p)
         n, m, q = A.shape[0], B.shape[1], C.shape[0]
         if np.size(p.x0) not in (1, n):
             raise ParameterError("x0", f"x0 must have {n} entries (the size of A) or 1, got "

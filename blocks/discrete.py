@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.errors import ParameterError
+from blocksim.blocks.continuous import StateSpace
 
 
 class Clock(Block):
@@ -150,37 +150,20 @@ class DiscreteStateSpace(Block):
     type_name = "discrete_state_space"
     category = "discrete"
     xcos = "DLSS"
-    parameters = (
-        Param("A", "matrix", doc="state matrix (n x n)"),
-        Param("B", "matrix", doc="input matrix (n x m)"),
-        Param("C", "matrix", doc="output matrix (p x n)"),
-        Param("D", "matrix", 0.0, "feedthrough matrix (p x m), 0 for none"),
-        Param("x0", "vector", 0.0, "initial state"),
-    )
+    parameters = StateSpace.parameters
 
     def setup(self, p):
-        from blocksim.blocks.continuous import StateSpace
-        A, B, C, D = StateSpace._matrices(p)
-        n, m, q = A.shape[0], B.shape[1], C.shape[0]
-        if np.size(p.x0) not in (1, n):
-            raise ParameterError("x0", f"x0 must have {n} entries (the size of A) or 1, got "
-                                       f"{np.size(p.x0)}")
-        self.n, self.m, self.p = n, m, q
-        self.feedthrough = bool(np.any(D))
-        self.add_input("u", size=m)
-        self.add_output("y", size=q, depends_on=None if self.feedthrough else ())
+        StateSpace._setup_ports(self, p)
         self.add_event_input("in")
 
     def initial_discrete_state(self, p):
         return np.broadcast_to(np.asarray(p.x0, dtype=float), (self.n,)).copy()
 
     def initial_outputs(self, p):
-        from blocksim.blocks.continuous import StateSpace
         C = StateSpace._matrices(p)[2]
         return [C @ self.initial_discrete_state(p)]
 
     def derived(self, p):
-        from blocksim.blocks.continuous import StateSpace
         A, B, C, D = StateSpace._matrices(p)
         return {"A": A, "B": B, "C": C, "D": D, "feedthrough": self.feedthrough}
 
