@@ -1,4 +1,5 @@
-"""Discrete: clock, one-shot event, sample-and-hold, unit delay, discrete state space."""
+"""Discrete: clock, one-shot event, sample-and-hold, unit delay, square wave, discrete state
+space."""
 from __future__ import annotations
 
 import numpy as np
@@ -130,6 +131,43 @@ class UnitDelay(Block):
         for i in range(z.size):
             z[i] = u.u[i]
 
+
+class SquareWave(Block):
+    """Square wave driven by events: the output flips sign at each activation.
+
+    Equation: z_0 = amplitude; at activation k: y_k = z_k, then z_(k+1) = -z_k. Between
+    activations y holds; before the first one y = amplitude. So y = A up to the second
+    activation, -A up to the third, and so on.
+    Inputs: none. Outputs: y (size of ``amplitude``). Parameters: amplitude.
+    Events: event input ``in``.
+    Xcos: GENSQR_f (the same order: output, then update; its output before the first
+    activation is the amplitude too).
+    """
+
+    type_name = "square_wave"
+    category = "discrete"
+    xcos = "GENSQR_f"
+    parameters = (Param("amplitude", "vector", 1.0, "the value of the first half-wave"),)
+
+    def setup(self, p):
+        self.add_output("y", size=np.size(p.amplitude), depends_on=())
+        self.add_event_input("in")
+
+    def initial_discrete_state(self, p):
+        return np.atleast_1d(np.asarray(p.amplitude, dtype=float)).copy()
+
+    def initial_outputs(self, p):
+        return [self.initial_discrete_state(p)]
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        for i in range(y.y.size):
+            y.y[i] = z[i]
+
+    @staticmethod
+    def update(t, x, z, u, p, fired):
+        for i in range(z.size):
+            z[i] = -z[i]
 
 
 class DiscreteStateSpace(Block):

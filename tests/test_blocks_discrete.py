@@ -4,6 +4,8 @@ block's one compute function run as Python and compiled by numba (``engine.testi
 import numpy as np
 import pytest
 
+import blocksim
+
 from blocksim.blocks.discrete import Clock, SampleHold, UnitDelay
 from blocksim.blocks.sinks import Scope
 from blocksim.engine.block.api import FUNCTION_NAMES
@@ -127,3 +129,22 @@ def test_discrete_state_space_without_feedthrough_breaks_a_loop():
     blk, _ = instantiate(DiscreteStateSpace, {"u": 1, "y": 1}, A=[[0.5]], B=[[1.0]],
                          C=[[1.0]])
     assert blk.outputs_[0].depends_on == ()
+
+
+@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+def test_square_wave_flips_at_each_activation(engine):
+    """y = A before the second tick, -A up to the third, ... (output, then update; Xcos's
+    GENSQR_f: tests/test_xcos_generated.py)."""
+    d = blocksim.loads("""
+blocksim: 1
+blocks:
+  clk: {type: clock, period: 0.1, offset: 0.05}
+  sq:  {type: square_wave, amplitude: [2.5, -1]}
+events: [clk -> sq]
+solver: {final_time: 1}
+record: {every: 0.01, signals: {y: sq.y}}
+""", "sq.yaml")
+    r = blocksim.run(d, engine=engine)
+    k = np.floor((r.t - 0.05) / 0.1 + 1e-9)          # ticks so far (-1 before the first)
+    sign = np.where(k < 1, 1.0, np.where(k % 2 == 1, -1.0, 1.0))
+    np.testing.assert_array_equal(r["y"], sign[:, None] * np.array([2.5, -1.0]))

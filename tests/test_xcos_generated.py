@@ -30,6 +30,7 @@ CASES = {
     "superblocks": [1e-7, 0.0, 1e-15],                 # 3.4e-8, 0, 1.1e-16
     "events": [0.0, 0.0, 1e-15],                       # 0, 0, 2.2e-16
     "masked": [2e-7],                                  # 8.3e-8 (Xcos is 8.3e-8 from exact)
+    "gensqr": [0.0],                                   # 0: GENSQR_f (square_wave)
 }
 
 

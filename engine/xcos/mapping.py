@@ -600,6 +600,14 @@ def _dollar(b, P):
     return Mapped("unit_delay", {"initial": P.value(0, b.real("dState"))}, ["u"], ["y"], ["in"])
 
 
+@rule("GENSQR_f", blocksim="square_wave", how="Amplitude (its output flips at each activation)")
+def _gensqr(b, P):
+    if not b.port_list("evin"):
+        raise Unmapped("a square wave without an event input is not mapped")
+    return Mapped("square_wave", {"amplitude": P.value(0, b.real("dState"))}, [], ["y"],
+                  ["in"])
+
+
 @rule("SampleCLK", blocksim="clock", how="period (sample time), offset; sample_clock: true")
 def _sampleclk(b, P):
     r = b.real("realParameters")
