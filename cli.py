@@ -444,7 +444,6 @@ def _warm(files) -> int:
 
 def cmd_validate(args) -> int:
     model, _ = _load_model(args)
-    d = model.diagram
     n_links = sum(len(link.dsts) for link in model.links)
     n_events = sum(len(link.dsts) for link in model.events)
     clocks = []

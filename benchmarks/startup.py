@@ -31,7 +31,6 @@ prints the load average before and after.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import shutil
 import subprocess
@@ -104,7 +103,6 @@ PHASE_NAMES = ("numpy + numba imports", "blocksim imports", "loop: cached code l
 def phases(env, out: str, fast: bool) -> list[float]:
     code = (f"DIAGRAM = {str(DIAGRAM)!r}\nOUT = {out!r}\nEXIT_FAST = {fast}\n" + _PHASES)
     t0 = time.perf_counter()
-    w0 = time.time()
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                        check=True)
     wall = time.perf_counter() - t0

@@ -62,7 +62,6 @@ def main() -> None:
 
     mc_figures = ""
     if a.mc:
-        import time
         import blocksim
         from blocksim.engine.simulate import simulate
         from blocksim.engine.study import parse_dist

@@ -3,7 +3,6 @@ tests/xcos_files/shared (copied from ../shared/xcos-files, README there) and the
 safety limits."""
 from __future__ import annotations
 
-import io
 import zipfile
 from pathlib import Path
 

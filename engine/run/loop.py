@@ -1267,7 +1267,6 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     FN = Glue(f0, f1, f2, f3, f4, f5, f6, f7, f8)
     _pass_init = FN.pass_init
     _pass_cont = FN.pass_cont
-    _rhs = FN.rhs
     _surf = FN.surf
     N_ZC = C.cfg[0].n_zc
     METHOD = C.cfg[0].method

@@ -11,7 +11,6 @@ class. Past any limit the reader stops with :class:`XcosError`, one line naming 
 """
 from __future__ import annotations
 
-import io
 import os
 import xml.etree.ElementTree as ET
 import zipfile
