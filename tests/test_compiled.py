@@ -236,14 +236,16 @@ def test_a_failure_keeps_what_was_computed():
 def test_every_adaptive_method_runs_compiled_without_a_notice(method):
     # issue 12: no solver falls back to the interpreted run; the compiled methods are the
     # loop's own, the plain-Python run's are scipy's (the reference), to the tolerance
-    m = model_of(PLANT.replace("METHOD", method) + "record: {signals: {x: integ.y}}\n")
+    m = model_of(PLANT.replace("METHOD", method)
+                 + "record: {every: 0.01, signals: {x: integ.y}}\n")
     notes = []
     rc = simulate(m, engine="compiled", notice=notes.append)
     assert rc.ok and rc.solver["engine"] == "compiled" and notes == []
     ri = simulate(m, engine="interpreted")
-    ref = np.interp(rc.t, ri.t, ri["x"])
-    # (the reference's own linear interpolation between its points is the coarser part)
-    assert np.abs(rc["x"] - ref).max() < 1e-3 * np.abs(ri["x"]).max()
+    assert np.array_equal(rc.t, ri.t)                  # the grid: times the code sets
+    # rtol 1e-8, atol 1e-10 on |x| <= 0.3 with zero crossings and delays: measured 3.4e-8
+    # (LSODA), 3.0e-8 (BDF), 3.6e-12 (Radau), 5e-16 (DOP853), 0 (RK45: the same code)
+    assert np.abs(rc["x"] - ri["x"]).max() < 1e-6
     assert rc.stats.steps > 0
 
 
