@@ -293,6 +293,10 @@ def cmd_run(args) -> int:
     status = result.status if result.ok else f"{result.status} at t = {result.t_end:.9g}"
     print(f"{status}: {st.recorded_samples} samples, {st.steps} steps, {st.events} events, "
           f"{st.wall_time:.3g} s ({result.solver.get('engine', 'interpreted')}) -> {out_dir}/ ({', '.join(written)})")
+    if result.solver.get("machine_code") == "numba":
+        # this structure's library, for its next run (engine/compiled/aot.py; detached)
+        from blocksim.engine.compiled import aot
+        aot.build_in_background(result.solver["structure"])
     if result.status == "interrupted":
         _err(f"interrupted at t = {result.t_end:.9g}; partial results written")
         return _interrupted_code()
@@ -392,10 +396,13 @@ def cmd_cache(args) -> int:
     if args.clear:
         if d.exists():
             shutil.rmtree(d / "kernels", ignore_errors=True)
+            shutil.rmtree(d / "aot", ignore_errors=True)
         print(f"cleared {d} ({len(files)} files, {size / 1e6:.1f} MB)")
     else:
         n = len([p for p in files if p.suffix == ".py"])
-        print(f"{d}: {n} compiled diagram structures, {len(files)} files, {size / 1e6:.1f} MB")
+        n_aot = len([p for p in files if p.suffix == ".so" and p.parent.name == "aot"])
+        print(f"{d}: {n} compiled diagram structures ({n_aot} with ahead-of-time machine code), "
+              f"{len(files)} files, {size / 1e6:.1f} MB")
     return EXIT_OK
 
 
@@ -410,16 +417,22 @@ def _warm(files) -> int:
     """``blocksim cache --warm [FILE ...]``: compile the engine's loop (numba caches it next
     to engine/run/loop.py, once per installation) and each diagram's structure (its glue, and
     the blocks' functions it calls), so that their first run only loads machine code."""
+    from blocksim.engine.compiled import aot
     from blocksim.engine.errors import BlocksimError, DiagramError
 
     t0 = time.perf_counter()
+    files = list(files) if files else shipped_diagrams()
+    # the ahead-of-time libraries (engine/compiled/aot.py), built by a second process on the
+    # other core meanwhile: a warm run of these diagrams then loads them without numba
+    builder = aot.build_in_subprocess([f for f in files if Path(f).exists()], block=False) \
+        if aot.enabled() else None
     from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
     print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import Unsupported, cache_dir, generate, load_module
     from blocksim.engine.diagram.reader import load
     code = EXIT_OK
-    for f in (files if files else shipped_diagrams()):
+    for f in files:
         t1 = time.perf_counter()
         try:
             if not Path(f).exists():
@@ -438,6 +451,13 @@ def _warm(files) -> int:
             print(f"{f}: not compiled ({exc}; it runs interpreted)", flush=True)
             continue
         print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
+    if builder is not None:
+        rc = aot.wait(builder)
+        print(f"ahead-of-time libraries: {time.perf_counter() - t0:.1f} s"
+              + ("" if rc == 0 else " (some not built: those runs load through numba)"),
+              flush=True)
+    elif aot.enabled():
+        print("ahead-of-time libraries: not built (no C compiler: runs load through numba)")
     print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
     return code
 

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import math
 import os
 import shutil
@@ -139,22 +140,35 @@ def paper(quick, figures):
         cmd = [sys.executable, "-m", "blocksim.cli", "run", str(yaml), "--set", f"dt={dt}",
                "--solver", "LSODA", "--rtol", "1e-10", "--atol", "1e-10", "--out",
                f"/tmp/blocksim_bench_solvers_{os.getpid()}"]
-        subprocess.run(cmd, capture_output=True)            # (warm the cache)
-        t0 = time.perf_counter()
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        e2e = time.perf_counter() - t0
-        assert p.returncode == 0, p.stderr
-        figures[f"paper_{tag}_e2e_s"] = round(e2e, 2)
-        print(f"  blocksim run end to end: {e2e:.2f} s")
+        # (warm the caches as the README's install line does: the structure's library too)
+        subprocess.run([sys.executable, "-m", "blocksim.cli", "cache", "--warm", str(yaml)],
+                       capture_output=True)
+        subprocess.run(cmd, capture_output=True)
         sce = ROOT / "tests" / "xcos" / "mrac.sce"
         scilab = shutil.which("scilab-cli")
-        if scilab and sce.exists():
-            env = dict(os.environ, MRAC_DT=f"{dt:.0e}".replace("e-0", "e-"), MRAC_LOG="1e-3")
+        xcos = scilab and sce.exists()
+        env = dict(os.environ, MRAC_DT=f"{dt:.0e}".replace("e-0", "e-"), MRAC_LOG="1e-3")
+        runs, xruns = [], []
+        for _ in range(1 if quick else 3):      # (alternately, best of each: side by side)
             t0 = time.perf_counter()
-            q = subprocess.run([scilab, "-nb", "-f", str(sce), "-quit"], capture_output=True,
-                               text=True, env=env, stdin=subprocess.DEVNULL, cwd=sce.parent)
-            xw = time.perf_counter() - t0
-            print(f"  Xcos 6.1 (LSodar) end to end: {xw:.2f} s (exit {q.returncode}); "
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            runs.append(time.perf_counter() - t0)
+            assert p.returncode == 0, p.stderr
+            if xcos:
+                t0 = time.perf_counter()
+                q = subprocess.run([scilab, "-nb", "-f", str(sce), "-quit"], capture_output=True,
+                                   text=True, env=env, stdin=subprocess.DEVNULL, cwd=sce.parent)
+                xruns.append(time.perf_counter() - t0)
+        e2e = min(runs)
+        loaded = json.loads((Path(cmd[-1]) / "run.json").read_text())["solver"].get(
+            "machine_code", "numba")
+        figures[f"paper_{tag}_e2e_s"] = round(e2e, 2)
+        print(f"  blocksim run end to end: {e2e:.2f} s (runs: "
+              f"{', '.join(f'{v:.2f}' for v in runs)}; machine code: {loaded})")
+        if xcos:
+            xw = min(xruns)
+            print(f"  Xcos 6.1 (LSodar) end to end: {xw:.2f} s (runs: "
+                  f"{', '.join(f'{v:.2f}' for v in xruns)}; exit {q.returncode}); "
                   f"blocksim / Xcos = {e2e / xw:.2f}")
             figures[f"paper_{tag}_xcos_s"] = round(xw, 2)
             figures[f"paper_{tag}_over_xcos"] = round(e2e / xw, 2)

@@ -20,8 +20,10 @@ command line), measured here from the parent:
 - ``xcos_s``: ``scilab-cli -nb -f tests/xcos/mrac.sce`` (the paper's diagram in scicos, LSodar,
   dt = 1e-4, logged every 1e-3 s as the YAML diagram records), best of ``--repeat``, when
   ``scilab-cli`` is installed;
-- the breakdown of one warm run in one process: interpreter and imports, loading the loop's
-  cached machine code, reading and compiling the diagram, loading its glue, the kernel,
+- ``warm_numba_s``: the same with ``BLOCKSIM_AOT=0``: the machine code loaded by numba from
+  its cache instead of the ahead-of-time library (engine/compiled/aot.py);
+- the breakdown of one warm run in one process: interpreter and imports, reading and
+  compiling the diagram, loading the machine code (the library, or numba's cache), the kernel,
   writing the results, and the interpreter's exit (``blocksim`` skips its teardown,
   ``cli.entry``).
 
@@ -70,19 +72,20 @@ import time
 T = [time.perf_counter()]
 import sys
 sys.argv = ["blocksim"]
-import numpy, numba
+import numpy
 T.append(time.perf_counter())
 import blocksim.cli, blocksim.engine.simulate, blocksim.engine.output.results
 T.append(time.perf_counter())
-from blocksim.engine.run import loop
-T.append(time.perf_counter())
 from blocksim.engine.compile.model import compile_diagram
 from blocksim.engine.diagram.reader import load
-from blocksim.engine.compiled import codegen
+from blocksim.engine.compiled import aot, codegen
 m = compile_diagram(load(DIAGRAM))
 plan = codegen.generate(m)
 T.append(time.perf_counter())
-codegen.load_module(plan)
+lib = aot.load(plan.key)
+if lib is None:                  # (no ahead-of-time library: numba loads its cache)
+    from blocksim.engine.run import loop
+    codegen.load_module(plan)
 T.append(time.perf_counter())
 from blocksim.engine.simulate import simulate_compiled
 r = simulate_compiled(m, plan=plan)
@@ -92,12 +95,12 @@ write_results(OUT, r, m)
 T.append(time.perf_counter())
 import os
 print("PHASES", *[b - a for a, b in zip(T, T[1:])], time.time(), flush=True)
+print("LOADER", "aot" if lib is not None else "numba", "numba" in sys.modules, flush=True)
 if EXIT_FAST:
     os._exit(0)
 """
-PHASE_NAMES = ("numpy + numba imports", "blocksim imports", "loop: cached code loaded",
-               "diagram read + compiled", "glue: cached code loaded", "kernel (the run)",
-               "results written")
+PHASE_NAMES = ("numpy import", "blocksim imports", "diagram read + compiled",
+               "machine code loaded", "kernel (the run)", "results written")
 
 
 def phases(env, out: str, fast: bool) -> list[float]:
@@ -108,6 +111,7 @@ def phases(env, out: str, fast: bool) -> list[float]:
     wall = time.perf_counter() - t0
     end = time.time()
     line = [ln for ln in r.stdout.splitlines() if ln.startswith("PHASES")][-1].split()[1:]
+    phases.loader = [ln for ln in r.stdout.splitlines() if ln.startswith("LOADER")][-1]
     vals = [float(v) for v in line[:-1]]
     t_done = float(line[-1])
     startup = wall - sum(vals) - (end - t_done)
@@ -159,8 +163,8 @@ def main() -> None:
                 res["first_run_s"] = timed(run, fresh, cwd=ROOT)
                 print(f"first run (both caches empty, no --warm)  : "
                       f"{res['first_run_s']:7.2f} s   target < 15 s")
-        else:
-            timed(run, fresh, cwd=ROOT)           # (the caches filled by a first run)
+        else:                     # (the caches filled as the README's install line does)
+            timed(bs + ["cache", "--warm", str(DIAGRAM)], fresh, cwd=ROOT)
         # -- a new structure: the loop and the blocks cached, the diagram's glue not
         news = []
         for i in range(max(1, min(args.repeat, 3))):
@@ -174,6 +178,12 @@ def main() -> None:
         res["warm_s"] = min(warm)
         print(f"warm, end to end                          : {min(warm):7.2f} s   "
               f"(runs: {', '.join(f'{v:.2f}' for v in warm)})   target < 1 s")
+        # the same, the machine code loaded by numba (no ahead-of-time library)
+        jit = [timed(run, {**fresh, "BLOCKSIM_AOT": "0"}, cwd=ROOT)
+               for _ in range(max(1, min(args.repeat, 3)))]
+        res["warm_numba_s"] = min(jit)
+        print(f"warm, loaded by numba (BLOCKSIM_AOT=0)    : {min(jit):7.2f} s   "
+              f"(runs: {', '.join(f'{v:.2f}' for v in jit)})")
         # -- Xcos
         scilab = None if args.no_xcos else shutil.which("scilab-cli")
         if scilab:
@@ -195,13 +205,13 @@ def main() -> None:
         slow = [phases(fresh, out, fast=False) for _ in range(max(1, min(args.repeat, 3)))]
         best = [min(r[i] for r in rows) for i in range(len(rows[0]))]
         names = ("interpreter start",) + PHASE_NAMES + ("exit (os._exit)", "total")
-        print("one warm run, phase by phase (best of each):")
+        print(f"one warm run, phase by phase (best of each; {phases.loader}):")
         for n, v in zip(names, best):
             print(f"  {n:28s} {v:6.3f} s")
         teardown = min(r[-2] for r in slow)
         print(f"  {'exit with the teardown':28s} {teardown:6.3f} s   (a plain sys.exit)")
-        keys = ("start_s", "imports_s", "blocksim_imports_s", "loop_load_s", "diagram_s",
-                "glue_load_s", "kernel_s", "write_s", "exit_s", "phases_total_s")
+        keys = ("start_s", "imports_s", "blocksim_imports_s", "diagram_s", "code_load_s",
+                "kernel_s", "write_s", "exit_s", "phases_total_s")
         res.update(dict(zip(keys, best)))
         res["teardown_s"] = teardown
     finally:

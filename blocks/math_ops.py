@@ -2,16 +2,15 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from blocksim.engine.block.api import Block, Param
-from blocksim.engine.block.helpers import bc
+from blocksim.engine.block.helpers import bc, compiled
 from blocksim.engine.diagram.expr import (KernelName, compile_expression, context_kernel_names,
                                           expression_functions, translate_expression)
 from blocksim.engine.errors import ExpressionError, ParameterError
 
 
-@njit(cache=True, error_model="numpy")
+@compiled(error_model="numpy")
 def _divide(a, b):
     """a / b with numpy's semantics (inf or nan for b = 0) in both runs: compiled code's
     default error model would raise ZeroDivisionError."""

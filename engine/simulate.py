@@ -13,7 +13,7 @@ from blocksim.engine.compiled import codegen
 from blocksim.engine.compiled.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
 from blocksim.engine.errors import SimulationError
-from blocksim.engine.run import pymode
+from blocksim.engine.run import abi, pymode
 from blocksim.engine.run.result import Result, Stats
 from blocksim.engine.run.schedule import Schedule
 
@@ -135,12 +135,16 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     wall0 = _time.perf_counter()
     if plan is None:
         plan = generate(model, final_time, python=python)
+    lib = None
     if python:
         mod = load_python(plan)
         loop = pymode.loop()
     else:
-        mod = load_module(plan)
-        from blocksim.engine.run import loop as loop
+        from blocksim.engine.compiled import aot
+        lib = aot.load(plan.key)        # (a library built ahead of time: no numba)
+        if lib is None:
+            mod = load_module(plan)
+            from blocksim.engine.run import loop as loop
     run = plan.run
     m = model
     s = m.solver
@@ -201,8 +205,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         ncap = rec.clock_capacity(t0, tf)
     else:
         ncap = codegen.REC_CAP
-    # (the "every" grid and a clock's ticks fit from the start; loop.ROOM is kept free)
-    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * loop.ROOM)
+    # (the "every" grid and a clock's ticks fit from the start; abi.ROOM is kept free)
+    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * abi.ROOM)
     need = ncap * (rec_idx.size + 1) * 8
     if need > MAX_RECORDING_BYTES:
         raise SimulationError(
@@ -212,7 +216,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     rec_t = np.zeros(ncap)
     rec_v = np.zeros((ncap, rec_idx.size))
     # the state carried across the loop's returns (its progress, flags, counters): a record
-    S = np.zeros(1, loop.STATE_DTYPE)
+    S = np.zeros(1, abi.STATE_DTYPE)
     state = S.view(np.recarray)[0]          # (the same memory, read by name here)
     state.t = t0
     state.t_last_crossing = np.nan
@@ -233,34 +237,38 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     budget = _BUDGETS.get(plan.key, 20_000)
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
-    # the solver's work arrays (loop.Work), kept across pauses
+    # the solver's work arrays (abi.Work), kept across pauses
     n, nz = m.n_x, run.n_zc
     mx = max([dl.size for dl, _ in run.lines] or [1])
-    work = loop.Work(np.zeros((plan.C[0][2] + 4, n)), np.zeros(n), np.zeros(n), np.zeros(n),
+    work = abi.Work(np.zeros((plan.C[0][2] + 4, n)), np.zeros(n), np.zeros(n), np.zeros(n),
                       np.zeros((n, 7)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
                       np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
                       np.zeros((max(L, 1), mx)))
-    cfg = np.zeros(1, loop.STRUCTURE_DTYPE)
-    for name, v in zip(loop.STRUCTURE_DTYPE.names, plan.C[0]):
+    cfg = np.zeros(1, abi.STRUCTURE_DTYPE)
+    for name, v in zip(abi.STRUCTURE_DTYPE.names, plan.C[0]):
         cfg[name] = v
-    structure = loop.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
+    structure = abi.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
     dirs = np.zeros(nz, dtype=np.int64)
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
-    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else loop.none_ext
-    arrays = loop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
+    ext = (_external(plan, m, z, sig, P, holder, state, h_fixed) if python
+           else None if lib is not None else loop.none_ext)
+    arrays = abi.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
     den, seq, grp = _xcos_clocks(m, run, ck, cnext, per, off)
-    clocks = loop.Clocks(ck, cnext, per, off, den, seq, grp)
-    breaks = loop.Breaks(bq, bqh, bqt, lb)
-    settings = loop.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
+    clocks = abi.Clocks(ck, cnext, per, off, den, seq, grp)
+    breaks = abi.Breaks(bq, bqh, bqt, lb)
+    settings = abi.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
                               max_step, first_step, every, int(max(rec.decimate, 1)),
                               codegen.CHUNK_EVENTS, chatter_window,
                               int(s.get("chatter_count") or 100), budget)
     # the implicit kernels' work arrays and scalars (engine/run/implicit.py), kept across pauses
-    IW = loop.implicit.make_work(n)
-    IS = np.zeros(1, loop.implicit.STATE_DTYPE)
+    IW = abi.make_implicit_work(n)
+    IS = np.zeros(1, abi.IMPLICIT_STATE_DTYPE)
     IS_loop = IS.view(np.recarray) if python else IS
     # (the plain-Python loop reads the state by name through the record view)
     S_loop = S.view(np.recarray) if python else S
+    glue = ((None,) * 8 if lib is not None else
+            (mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
+             mod._select_crossed, mod._event_calls, mod._event_updates))
     status, error = "ok", None
     last_progress = _time.monotonic()
     if progress is not None:
@@ -272,22 +280,20 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     try:
         while True:
             c0 = _time.perf_counter()
-            loop.run_kernel(
-                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-                mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
-                arrays, H, loop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
-                settings, S_loop, IW, IS_loop)
+            (lib.run if lib is not None else loop.run_kernel)(
+                *glue, ext, structure, arrays, H, abi.Recording(rec_t, rec_v, rec_idx), clocks,
+                breaks, work, settings, S_loop, IW, IS_loop)
             code = int(state.status)
             if state.overflow:     # (never seen; run_model reruns it interpreted)
                 raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
                                                      else "history") + " buffer overflowed")
-            if code == loop.GROW:  # a history line or the recording is full: double it
-                state.status = loop.OK
+            if code == abi.GROW:  # a history line or the recording is full: double it
+                state.status = abi.OK
                 H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
                 holder[0] = H
                 continue
-            if code == loop.PAUSED:  # report progress, then go on
-                state.status = loop.OK
+            if code == abi.PAUSED:  # report progress, then go on
+                state.status = abi.OK
                 spent = _time.perf_counter() - c0
                 if spent < 0.02 and budget < 1 << 40:
                     budget *= 2
@@ -323,7 +329,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         if python:
             mod._unbind(sig)
     _BUDGETS[plan.key] = budget
-    st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
+    st = Stats(**{k: int(getattr(state, k)) for k in abi.COUNTERS})
     n = int(state.n_rec)
     t = rec_t[:n].copy()
     data = rec_v[:n]
@@ -340,14 +346,16 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     return Result(t=t, signals=out, stats=st, status=status, error=error,
                   t_end=float(state.t) if status != "ok" else tf,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
-                          "engine": "interpreted" if python else "compiled"},
+                          "engine": "interpreted" if python else "compiled",
+                          **({} if python else {"machine_code": "numba" if lib is None
+                                                else "ahead-of-time", "structure": plan.key})},
                   context=dict(m.context))
 
 
 def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
     """Double what is short of room (loop._room): the history arrays, keeping their
     entries, or the recording buffers, keeping the samples taken."""
-    from blocksim.engine.run.loop import ROOM
+    from blocksim.engine.run.abi import ROOM
     t0, t1, vals, meta, fmeta = H
     cap = t0.shape[1]
     if n_lines and (cap - meta[:n_lines, 1]).min() < ROOM:
@@ -482,7 +490,7 @@ def _block_failure(plan: Plan, exc: BaseException) -> SimulationError:
 
 
 def _xcos_clocks(m, run, ck, cnext, per, off):
-    """The clocks' divisors, queue order and groups (loop.Clocks). Under semantics: xcos a
+    """The clocks' divisors, queue order and groups (abi.Clocks). Under semantics: xcos a
     clock imported from Xcos's SampleCLK (``sample_clock``) ticks at offset + (k n) / d, n / d
     its period as a decimal fraction, as Xcos's M_freq computes it (counter / den), where
     blocksim's ticks are offset + k * period: 0.05 + 3/10 = 0.35, 0.05 + 3 * 0.1 =

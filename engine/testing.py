@@ -60,6 +60,8 @@ def function(blk, name: str, compiled: bool = False):
     j = _JIT.get(key)
     if j is None:
         from numba import njit
+        from blocksim.engine.block.helpers import register_numba
+        register_numba()
         if fns.source:      # generated source: compiled as the compiled engine does
             import math
             from blocksim.engine.block.helpers import bc, history_at, history_span

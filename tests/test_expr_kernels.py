@@ -98,6 +98,7 @@ def size_of(tr):
 
 
 #: every helper, compiled once for the whole module (generated functions share them)
+helpers.register_numba()     # (bc's numba implementation, as the compiled engine registers it)
 _NS = {"np": np, "math": math, "njit": njit, "bc": helpers.bc}
 exec(kernel_helpers_source(set(_K_HELPERS)), _NS)
 CHUNK = 10

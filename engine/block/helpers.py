@@ -16,8 +16,60 @@ function of your own that several blocks share):
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
-from numba.extending import overload
+
+# numba is imported when the compiled engine first compiles or loads through numba
+# (:func:`register_numba`, called by engine/compiled/jit.py), not when a block module is
+# imported: a warm run from ahead-of-time machine code (engine/compiled/aot.py), a validation
+# or the interpreted run do not import it. Until then a helper is the plain function, and
+# :func:`compiled` functions are too; registering makes them numba's.
+_NUMBA = False
+_PENDING_HELPERS: list = []
+_PENDING_JIT: list = []
+
+
+def register_numba() -> None:
+    """Give numba the helpers: their overloads and the compiled functions (once)."""
+    global _NUMBA
+    if _NUMBA:
+        return
+    _NUMBA = True
+    for fn in _PENDING_HELPERS:
+        _overload(fn)
+    _PENDING_HELPERS.clear()
+    from numba import njit
+    for g, name, fn, opts in _PENDING_JIT:
+        g[name] = njit(cache=True, **opts)(fn)
+    _PENDING_JIT.clear()
+    from numba.extending import overload
+    overload(history_is_piecewise)(lambda H, line: _history_is_piecewise_arrays)
+    overload(history_at)(lambda H, line, tq, out: _history_at_arrays)
+    overload(history_span)(lambda H, line: _history_span_arrays)
+
+
+def _overload(fn):
+    import inspect
+    from numba.extending import overload
+    names = ", ".join(inspect.signature(fn).parameters)
+    ns = {"_impl": fn}       # (numba wants the typing function's arguments by name)
+    exec(f"def _typing({names}):\n    return _impl\n", ns)
+    overload(fn)(ns["_typing"])
+
+
+def compiled(**opts):
+    """``fn`` as a plain function until numba is registered, then (the module's global of the
+    same name) ``njit(cache=True, **opts)(fn)``: for a function block code calls that must
+    be numba's own when compiled (a numpy error model, say)::
+
+        @compiled(error_model="numpy")
+        def _divide(a, b): ...
+    """
+    def decorate(fn):
+        if _NUMBA:
+            from numba import njit
+            return njit(cache=True, **opts)(fn)
+        _PENDING_JIT.append((fn.__globals__, fn.__name__, fn, opts))
+        return fn
+    return decorate
 
 
 # ---- the compiled engine's histories ------------------------------------------------------
@@ -29,11 +81,10 @@ def helper(fn):
         @helper
         def piece(v, hi, lo): ...
     """
-    import inspect
-    names = ", ".join(inspect.signature(fn).parameters)
-    ns = {"_impl": fn}       # (numba wants the typing function's arguments by name)
-    exec(f"def _typing({names}):\n    return _impl\n", ns)
-    overload(fn)(ns["_typing"])
+    if _NUMBA:
+        _overload(fn)
+    else:
+        _PENDING_HELPERS.append(fn)
     return fn
 
 
@@ -51,7 +102,7 @@ def bc(a, i):
 #   (``semantics: xcos``: linear from the run's last point before a jump, its t1, to it).
 # The engine writes them; blocks only read through history_at (the same rules as
 # engine.history.History.at, which is the reference).
-@njit(cache=True)
+@compiled()
 def _hist_find(t0, meta, line, ts):
     start = meta[line, 0]
     n = meta[line, 1]
@@ -102,21 +153,6 @@ def history_is_piecewise(H, line):
 
 def _history_is_piecewise_arrays(H, line):
     return H[3][line, 4] != 0
-
-
-@overload(history_is_piecewise)
-def _history_is_piecewise_numba(H, line):
-    return _history_is_piecewise_arrays
-
-
-@overload(history_at)
-def _history_at_numba(H, line, tq, out):
-    return _history_at_arrays
-
-
-@overload(history_span)
-def _history_span_numba(H, line):
-    return _history_span_arrays
 
 
 def _history_at_arrays(H, line, tq, out):

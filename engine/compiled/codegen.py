@@ -36,6 +36,7 @@ deleting the directory) empties it.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -79,12 +80,7 @@ class Unsupported(Exception):
     """The diagram cannot run compiled (the message says why, in one line)."""
 
 
-def cache_dir() -> Path:
-    d = os.environ.get("BLOCKSIM_CACHE_DIR")
-    if d:
-        return Path(d)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "blocksim"
+from blocksim.engine.compiled.paths import cache_dir  # noqa: E402,F401  (where, for all)
 
 
 # ---------------------------------------------------------------------------------------
@@ -512,6 +508,14 @@ class _Gen:
         return (cfg, lines, f(A, 2), f(B, 1), f(Cc, 1), f(E, 1), f(Pm, 2))
 
 
+@functools.lru_cache(maxsize=None)
+def _numba_version() -> str:
+    """numba's version, read from its installation's metadata (importing numba costs 0.2 s,
+    which a run loaded from ahead-of-time code does not pay)."""
+    from importlib.metadata import version
+    return version("numba")
+
+
 def _module_hash(mod: str) -> str:
     """Hash of a module's file, found without importing it (engine.cloop compiles when
     imported): the key must not depend on what this process has imported so far."""
@@ -605,7 +609,6 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
     text = "\n".join(head[:2] + _HEAD_COMPILED + head[2:]) + "\n\n" + body
     def python_text():
         return "\n".join(head[:2] + _HEAD_PYTHON + head[2:]) + "\n\n" + _bound(body)
-    import numba
     h = hashlib.sha256()
     h.update(text.encode())
     for mod in sorted(g.modules | {"blocksim.engine.block.helpers", "blocksim.engine.compiled.views",
@@ -613,7 +616,7 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
                                      "blocksim.engine.compiled.jit",
                                      "blocksim.engine.run.loop"}):
         h.update(_module_hash(mod).encode())
-    h.update(f"{numba.__version__} {np.__version__} {sys.version}".encode())
+    h.update(f"{_numba_version()} {np.__version__} {sys.version}".encode())
     return Plan(run=run, source=text, key=h.hexdigest()[:24], P=g.P, method=method,
                 C=g.constants(method, python),
                 python_text=python_text() if python else python_text,
@@ -827,6 +830,9 @@ def _numba_cache_of(py_file: Path) -> Path:
 def is_cached(plan: Plan) -> bool:
     """Whether the module's machine code is on disk already (a warm start)."""
     if plan.key in _LOADED:
+        return True
+    from blocksim.engine.compiled import aot
+    if aot.enabled() and aot.library_path(plan.key).exists():
         return True
     d = _numba_cache_of(cache_dir() / "kernels" / f"bsk_{plan.key}.py")
     return d.is_dir() and any(p.name.startswith(f"bsk_{plan.key}") and p.suffix == ".nbi"

@@ -15,6 +15,10 @@ from __future__ import annotations
 
 from numba import njit
 
+from blocksim.engine.block.helpers import register_numba
+
+register_numba()          # (the helpers' overloads: before anything here compiles block code)
+
 _JITTED: dict = {}
 
 

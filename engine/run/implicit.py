@@ -35,7 +35,6 @@ Conventions
   scipy), ``n_newton`` Newton iterations, ``n_rejected`` rejected step attempts (error test or
   Newton failure), ``n_steps`` accepted steps.
 """
-import collections
 import math
 
 import numpy as np
@@ -50,57 +49,15 @@ else:
     from numba import njit
 
 EPS = 2.220446049250313e-16
-MAX_ORDER = 5               # BDF
 BDF_NEWTON_MAXITER = 4
 RADAU_NEWTON_MAXITER = 6
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
-STATE_DTYPE = np.dtype(
-    [(n, np.float64) for n in ("t", "t_old", "h_abs", "h_abs_old", "error_norm_old", "rtol",
-                               "atol", "h_last", "lu_c")]
-    + [(n, np.int64) for n in ("order", "n_equal_steps", "jac_current", "lu_valid",
-                               "have_jac", "have_old", "sol_valid", "first_step", "lu_kind",
-                               "lu_njev", "nfev", "njev", "nlu", "n_newton", "n_rejected",
-                               "n_steps")],
-    align=True)
-"""The solver's scalars. ``t``/``t_old``: end/start of the last accepted step (the dense
-output's interval); ``h_abs``: the step to try next; ``h_last``: the last accepted step;
-``h_abs_old``/``error_norm_old``/``have_old``: Radau's step-controller memory (valid when
-``have_old``); ``rtol``/``atol``: the tolerances of the last call (the Jacobian's increment uses
-them); ``order``/``n_equal_steps``: BDF; ``jac_current``: W.J was evaluated within the current
-step attempt (BDF) / at the current point (Radau); ``lu_valid``: the stored LU(s) match the
-method's current matrix; ``have_jac``: W.J holds a Jacobian at all (the first ``*_start``
-evaluates one); ``sol_valid``: Radau's last dense output can extrapolate the Newton start;
-``first_step``: the first Radau step after a start (error re-estimate as Hairer's RADAU5);
-``lu_kind``/``lu_c``/``lu_njev``: what W.LU (and W.LUc) factorise: kind 1 = BDF's I - c J with
-c = lu_c, kind 2 = Radau's MU/h I - J with h = lu_c, 0 = nothing, of the Jacobian number
-lu_njev: a factorisation is redone only when its matrix differs (so a restart that keeps the
-step size keeps the LU too). Whoever writes W.J other than through :func:`jacobian` (an
-analytic Jacobian) must count it (``njev += 1``) or set ``lu_kind = 0``."""
-
-Work = collections.namedtuple("Work", (
-    "D", "J", "J2", "LU", "piv", "LUc", "pivc",
-    "yp", "psi", "dd", "fv", "dy", "scale", "ytmp", "yj", "fj",
-    "f0", "yc", "y_old", "err", "cv",
-    "Z", "F", "Wt", "Q",
-    "R", "U", "RU", "dtmp", "sv1", "sv2"))
-
-
-def make_work(n):
-    """Every array both methods need for ``n`` states (allocated once, by the caller)."""
-    m = MAX_ORDER + 1
-    return Work(
-        D=np.zeros((MAX_ORDER + 3, n)), J=np.zeros((n, n)), J2=np.zeros((n, n)),
-        LU=np.zeros((n, n)), piv=np.zeros(n, np.int64),
-        LUc=np.zeros((n, n), np.complex128), pivc=np.zeros(n, np.int64),
-        yp=np.zeros(n), psi=np.zeros(n), dd=np.zeros(n), fv=np.zeros(n), dy=np.zeros(n),
-        scale=np.zeros(n), ytmp=np.zeros(n), yj=np.zeros(n), fj=np.zeros(n),
-        f0=np.zeros(n), yc=np.zeros(n), y_old=np.zeros(n), err=np.zeros(n),
-        cv=np.zeros(n, np.complex128),
-        Z=np.zeros((3, n)), F=np.zeros((3, n)), Wt=np.zeros((3, n)), Q=np.zeros((3, n)),
-        R=np.zeros((m, m)), U=np.zeros((m, m)), RU=np.zeros((m, m)), dtmp=np.zeros(m),
-        sv1=np.zeros(n), sv2=np.zeros(n))
+# the records (numba-free, for engine/simulate.py): STATE_DTYPE, Work, make_work
+from blocksim.engine.run.abi import (  # noqa: E402,F401
+    MAX_ORDER, IMPLICIT_STATE_DTYPE as STATE_DTYPE, ImplicitWork as Work,
+    make_implicit_work as make_work)
 
 
 # ---- BDF / NDF coefficients (Shampine & Reichelt; scipy's kappa) -----------------------------

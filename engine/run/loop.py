@@ -24,8 +24,6 @@ method (LSODA, DOP853, Radau, BDF) is scipy's, reached through ``FN[8]``, the *e
 solver* seam (``EXT_*`` operations: restart, extend, step, dense output); only the plain
 Python run has one (engine/simulate.py), the compiled run refuses those methods beforehand.
 """
-import collections
-import enum
 import math
 import warnings
 
@@ -44,6 +42,11 @@ try:
 except NameError:
     PYTHON = False
 from blocksim.engine.run import implicit
+from blocksim.engine.run.abi import (  # noqa: F401  (the loop's records and codes)
+    AUTO, AUTO_STIFF, BDF, BREAK_OVERFLOW, CHATTER, COUNTERS, DOP853, EXT_DENSE, EXT_EXTEND,
+    EXT_RESTART, EXT_STEP, EXTERNAL, GROW, NONFINITE, OK, PAUSED, RADAU, RK4, RK45, RK8, ROOM,
+    STATE_DTYPE, STEP_UNDERFLOW, STRUCTURE_DTYPE, Arrays, Breaks, Clocks, Glue, Recording,
+    Settings, Status, Structure, Work)
 if PYTHON:
     from blocksim.engine.run.pymode import njit, row as _row, strip as _strip
 else:
@@ -70,49 +73,6 @@ SIG_EXT = types.float64(types.int64, _f8, _a1, _f8, _a1)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
                                         SIG_SELECT, SIG_EVENT_CALLS, SIG_EVENT_UPDATES,
                                         SIG_EXT)]
-# ---- the loop's arguments, by name ---------------------------------------------------------
-#: the structure of a diagram's run, one record (engine/compiled/codegen.py fills it)
-STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
-    "n_zc", "method", "n_stages", "n_sources", "n_lines", "n_cont_lines", "need_step_pass",
-    "grid_only", "rec_mode", "rec_on_source", "critical_mask", "xcos_order")], align=True)
-#: what a run carries from one call of the loop to the next (a pause, a buffer grown): its
-#: progress, flags and counters, one record (field names of the counters are Stats's)
-STATE_DTYPE = np.dtype(
-    [(n, np.int64) for n in ("phase", "cold", "f_valid", "n_rec", "rec_count", "rec_k",
-                             "n_same", "status", "fresh_start", "resume", "overflow",
-                             "stiff", "n_stiff", "n_nonstiff")]
-    + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail", "h_window",
-                                 "t_point", "t_point_prev")]
-    + [(n, np.int64) for n in ("steps", "rhs_evaluations", "output_passes", "events",
-                               "restarts", "continuations", "zero_crossings", "breakpoints",
-                               "root_find_evaluations", "jacobians", "lu_decompositions",
-                               "method_switches")], align=True)
-COUNTERS = STATE_DTYPE.names[-12:]
-#: the diagram's generated functions (FN); the loop receives them one by one (numba passes
-#: first-class functions as arguments, not inside a tuple) and names them here
-Glue = collections.namedtuple("Glue", "pass_init pass_cont pass_cont_fresh rhs surf "
-                                      "select_crossed event_calls event_updates external")
-#: the structure: its record, the delay lines (piecewise constant, source, size, clocks'
-#: mask), the Runge-Kutta tableau (A, B, C, E, and P, RK45's dense output)
-Structure = collections.namedtuple("Structure", "cfg lines rk_a rk_b rk_c rk_e rk_p")
-#: the arrays of the run: parameters, states, signals, delay lines' last values,
-#: zero-crossing signs and directions
-Arrays = collections.namedtuple("Arrays", "P x z sig dl_last zc_sign dirs")
-#: the recording: times, values (one column per recorded signal entry), signal indices
-Recording = collections.namedtuple("Recording", "t values index")
-#: the clocks: tick counters, next tick times, periods, offsets, divisors (tick k at
-#: offset + k * period / divisor; 1, but Xcos's SampleCLK under semantics: xcos), and for
-#: Xcos's event order: when each source's next tick was queued, and its group (sources of
-#: one group fire together)
-Clocks = collections.namedtuple("Clocks", "count next period offset den seq group")
-#: the breakpoint queues of delay lines: times, heads, tails, each line's delay (NaN: none)
-Breaks = collections.namedtuple("Breaks", "queue head tail delay")
-#: the solver's work arrays, owned by the caller so that they survive a pause
-Work = collections.namedtuple("Work", "K ynew tmp fb Q xa xq g gq sg zb node1 node2")
-#: the numbers of a run
-Settings = collections.namedtuple("Settings", "t0 tf ttol h_fixed rtol atol max_step "
-                                              "first_step rec_every rec_decimate max_events "
-                                              "chatter_window chatter_count max_work")
 _rec = types.Array(numba.from_dtype(STRUCTURE_DTYPE), 1, "C")
 _state = types.Array(numba.from_dtype(STATE_DTYPE), 1, "C")
 RUN_SIG = types.void(
@@ -129,10 +89,6 @@ RUN_SIG = types.void(
     _state,
     numba.typeof(implicit.make_work(2)),
     types.Array(numba.from_dtype(implicit.STATE_DTYPE), 1, "C"))
-#: free entries a history line and the recording keep between two checks (a step appends
-#: at most one entry per line and records at most two samples outside the "every" grid,
-#: whose buffer is sized for the whole run; an event appends one and records two)
-ROOM = 8
 
 
 
@@ -157,33 +113,6 @@ def none_updates(M, t, x, z, sig, P, H):
 def none_ext(op, t, y, t_bound, out):
     """No external solver (the compiled run: its methods are the loop's own)."""
     return np.nan
-
-
-#: the external solver's operations: restart cold at (t, y) with the bound t_bound; extend
-#: the bound; take one step (the new state into ``out``, returns the new time, NaN if the
-#: solver failed); write the last step's dense output at ``t`` into ``out``
-EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
-#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]; AUTO: the automatic
-#: non-stiff/stiff method that runs for LSODA (Dormand-Prince 5(4) <-> BDF)
-RK4, RK8, RK45, EXTERNAL, DOP853, BDF, RADAU, AUTO = 0, 1, 2, 3, 4, 5, 6, 7
-#: the automatic method's stiff member (docs/solvers.md: why Radau IIA rather than BDF)
-AUTO_STIFF = RADAU
-
-
-# status codes (the state's ``status``; Status names them for Python)
-OK, NONFINITE, STEP_UNDERFLOW, CHATTER, PAUSED, BREAK_OVERFLOW, GROW = 0, 1, 2, 3, 4, 5, 6
-
-
-class Status(enum.IntEnum):
-    """Why the loop returned: done, a failure, a pause, or a buffer to grow."""
-
-    OK = OK
-    NONFINITE = NONFINITE
-    STEP_UNDERFLOW = STEP_UNDERFLOW
-    CHATTER = CHATTER
-    PAUSED = PAUSED
-    BREAK_OVERFLOW = BREAK_OVERFLOW
-    GROW = GROW
 
 
 @njit(cache=True, inline='always')
@@ -1222,7 +1151,13 @@ def _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off,
 
 
 # ---- the run -------------------------------------------------------------------------------
-@njit(RUN_SIG, cache=True)
+#: compiled when this module is imported (with its signature), unless BLOCKSIM_LOOP_EAGER=0:
+#: the process that builds the ahead-of-time library (engine/compiled/aot.py) compiles it
+#: there, for itself
+_EAGER = PYTHON or __import__("os").environ.get("BLOCKSIM_LOOP_EAGER", "1") != "0"
+
+
+@(njit(RUN_SIG, cache=True) if _EAGER else njit(cache=True))
 def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, breaks, work,
                settings, S, IW, IS):
     """Run from the state in the arguments until the end, a failure, ``max_events`` events

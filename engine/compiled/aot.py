@@ -1,0 +1,260 @@
+"""Ahead-of-time machine code for warm runs: the loop and a structure's glue in one shared library.
+
+A warm run loaded through numba (its cache) pays for numba itself before the first tick: the
+import (~0.2 s), and the refresh of every typing and lowering registry it does before it
+loads a cached function (~0.3 s; it imports scipy.linalg among others), although the cached
+machine code needs none of them. This module writes the same machine code as a shared library
+once, and a warm run then loads it with ``ctypes`` without importing numba.
+
+- **The loop** (``run_kernel``, engine/run/loop.py) is compiled once into an object file by
+  numba's own ahead-of-time code generator (position-independent code for the host CPU),
+  behind an entry point ``bsk_entry(table_i, table_f)`` that rebuilds the loop's arguments
+  from two flat tables: addresses and sizes of the caller's arrays, and the settings.
+- **A structure's glue** (engine/compiled/codegen.py's generated functions) is compiled into
+  a second object, its functions exported under fixed names, and linked with the loop's
+  object into ``bsk_<key>.so`` by the system's C compiler (``cc -shared``).
+- The run (engine/simulate.py) passes the glue's addresses in the table: the loop calls them
+  through numba's first-class function values, as it calls the JIT-compiled glue.
+
+Both objects are compiled by engine/compiled/aot_build.py in a separate process whose numba
+cache is an empty directory (numba links what a function calls as LLVM IR, which a cached
+function no longer has). Without a C compiler the libraries are not built and runs load
+through numba as before.
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from blocksim.engine.compiled.paths import cache_dir
+
+#: the files whose text the loop's machine code depends on (a change rebuilds it)
+_SOURCES = ("engine/run/loop.py", "engine/run/implicit.py", "engine/run/abi.py",
+            "engine/compiled/views.py", "engine/compiled/aot_build.py")
+_ROOT = Path(__file__).resolve().parents[2]
+#: the glue functions, in the loop's order (loop.Glue), and their exported names
+GLUE = ("_pass_init", "_pass_cont", "_pass_cont_fresh", "_rhs", "_surf", "_select_crossed",
+        "_event_calls", "_event_updates", "_external")
+
+
+# ---- names and places (numba-free) ----------------------------------------------------------
+def enabled() -> bool:
+    """Whether runs may use ahead-of-time libraries (``BLOCKSIM_AOT=0`` turns them off)."""
+    return os.environ.get("BLOCKSIM_AOT", "1") != "0"
+
+
+def _cpu() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            for line in fh:
+                if line.startswith(("flags", "Features")):
+                    return hashlib.sha1(line.encode()).hexdigest()[:12]
+    except OSError:
+        pass
+    import platform
+    return platform.machine() + platform.processor()
+
+
+_KEY = None
+
+
+def kernel_key() -> str:
+    """What the loop's machine code depends on: its sources, numba's version, this Python,
+    this CPU's features (the code is compiled for the host CPU)."""
+    global _KEY
+    if _KEY is None:
+        from importlib.metadata import version
+        h = hashlib.sha256()
+        for rel in _SOURCES:
+            h.update((_ROOT / rel).read_bytes())
+        h.update(f"{version('numba')} {sys.version_info[:2]} {_cpu()}".encode())
+        _KEY = h.hexdigest()[:16]
+    return _KEY
+
+
+def directory() -> Path:
+    return cache_dir() / "aot"
+
+
+def library_path(plan_key: str) -> Path:
+    return directory() / f"bsk_{plan_key}_{kernel_key()}.so"
+
+
+def compiler() -> list[str] | None:
+    """The C compiler that links the objects (``cc``, ``gcc`` or Python's own), or None."""
+    for c in (os.environ.get("CC"), "cc", "gcc", (sysconfig.get_config_var("CC") or "").split()[0:1]):
+        if isinstance(c, list):
+            c = c[0] if c else None
+        if c and shutil.which(c):
+            return [shutil.which(c)]
+    return None
+
+
+def build_in_subprocess(files, block: bool = True):
+    """Build the loop's object and ``files``' libraries in a new process whose numba cache is
+    empty (numba links callees as LLVM IR, which cached functions no longer have)."""
+    if compiler() is None:
+        return None
+    tmp = tempfile.mkdtemp(prefix="blocksim-aot-")
+    env = dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
+               BLOCKSIM_SPLIT_COMPILE="0")
+    cmd = [sys.executable, "-m", "blocksim.engine.compiled.aot_build", *map(str, files)]
+    p = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
+    p.blocksim_tmp = tmp
+    return wait(p) if block else p
+
+
+#: a background build whose lock is older than this is taken to have died
+LOCK_AGE_S = 900.0
+
+
+def build_in_background(plan_key: str) -> bool:
+    """Start building the library of a structure a run just compiled through numba (its glue
+    is in the cache), in a detached process at low priority, so that the next run of it
+    loads without numba; a no-op when there is one, one is being built, or
+    ``BLOCKSIM_AOT_BACKGROUND=0``. Returns whether a build started."""
+    import time
+    if (not enabled() or os.environ.get("BLOCKSIM_AOT_BACKGROUND", "1") == "0"
+            or compiler() is None or library_path(plan_key).exists()
+            or not (cache_dir() / "kernels" / f"bsk_{plan_key}.py").exists()):
+        return False
+    d = directory()
+    d.mkdir(parents=True, exist_ok=True)
+    lock = d / f"bsk_{plan_key}.lock"
+    for _ in range(2):
+        try:
+            os.close(os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+            break
+        except FileExistsError:
+            try:
+                if time.time() - lock.stat().st_mtime < LOCK_AGE_S:
+                    return False
+                lock.unlink()
+            except OSError:
+                return False
+    else:
+        return False
+    tmp = tempfile.mkdtemp(prefix="blocksim-aot-")
+    env = dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
+               BLOCKSIM_SPLIT_COMPILE="0", BLOCKSIM_AOT_TMP=tmp, BLOCKSIM_AOT_LOCK=str(lock))
+    try:
+        subprocess.Popen([sys.executable, "-m", "blocksim.engine.compiled.aot_build", "--key",
+                          plan_key], env=env, stdin=subprocess.DEVNULL,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True, preexec_fn=lambda: os.nice(10))
+    except OSError:
+        lock.unlink(missing_ok=True)
+        shutil.rmtree(tmp, ignore_errors=True)
+        return False
+    return True
+
+
+def wait(p) -> int:
+    """Wait for a build started by :func:`build_in_subprocess` (its exit code)."""
+    try:
+        return p.wait()
+    finally:
+        shutil.rmtree(p.blocksim_tmp, ignore_errors=True)
+
+
+# ---- running (numba-free) -------------------------------------------------------------------
+class Library:
+    """A structure's ahead-of-time library: ``run(*loop_args)`` is ``loop.run_kernel``."""
+
+    def __init__(self, path: Path):
+        key = kernel_key()
+        meta = json.loads((path.parent / f"layout_{key}.json").read_text())
+        self.layout = meta["layout"]
+        self.lib = ctypes.CDLL(str(path))
+        self.entry = self.lib.bsk_entry
+        self.entry.restype = ctypes.c_int32
+        self.entry.argtypes = [ctypes.POINTER(ctypes.c_int64), ctypes.POINTER(ctypes.c_void_p),
+                               ctypes.c_int64, ctypes.c_int64]
+        self.glue = [ctypes.cast(getattr(self.lib, f"bsk_g{i}"), ctypes.c_void_p).value
+                     for i in range(len(GLUE))]
+        self.I = np.zeros(meta["n_i"], np.int64)
+        self.F = np.zeros(meta["n_f"], np.float64)
+        self._ret = ctypes.c_int64(0)
+        self._exc = ctypes.c_void_p(None)
+
+    def run(self, *args) -> None:
+        """The loop on ``args`` (run_kernel's, the glue functions' places holding anything):
+        the tables filled from them, checked against the loop's signature, then the call."""
+        I, F, lay = self.I, self.F, self.layout
+        ii = fi = li = 0
+        keep = []
+        stack = list(reversed(args[len(GLUE):]))
+        for g in self.glue:
+            I[ii] = g
+            ii += 1
+            li += 1
+        while stack:
+            v = stack.pop()
+            if isinstance(v, tuple):
+                stack.extend(reversed(v))
+                continue
+            kind = lay[li]
+            li += 1
+            if kind[0] == "arr":
+                a = v
+                if (not isinstance(a, np.ndarray) or a.ndim != kind[2]
+                        or not a.flags.c_contiguous or _text(a.dtype) != kind[1]):
+                    raise TypeError(f"aot: argument {li} is not a {kind[1]} array of "
+                                    f"{kind[2]} dimension(s), C order")
+                keep.append(a)
+                I[ii] = a.ctypes.data
+                I[ii + 1:ii + 1 + a.ndim] = a.shape
+                ii += 1 + a.ndim
+            elif kind[0] == "f8":
+                F[fi] = v
+                fi += 1
+            else:
+                I[ii] = v
+                ii += 1
+        if li != len(lay):
+            raise TypeError("aot: the loop's arguments do not match its signature")
+        status = self.entry(ctypes.byref(self._ret), ctypes.byref(self._exc),
+                            I.ctypes.data, F.ctypes.data)
+        if status != 0:
+            raise RuntimeError("the ahead-of-time loop raised")
+
+
+_TEXTS: dict = {}
+
+
+def _text(dt) -> str:
+    t = _TEXTS.get(dt)
+    if t is None:
+        t = _TEXTS[dt] = dt.str if dt.fields is None else str(dt.descr)
+    return t
+
+
+_LOADED: dict = {}
+
+
+def load(plan_key: str):
+    """The ahead-of-time library of a structure, or None (none built, or turned off)."""
+    if not enabled():
+        return None
+    lib = _LOADED.get(plan_key)
+    if lib is None:
+        path = library_path(plan_key)
+        if not path.exists():
+            return None
+        try:
+            lib = _LOADED[plan_key] = Library(path)
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+    return lib
+
+

@@ -1,0 +1,397 @@
+"""Building the ahead-of-time objects and libraries (numba; see engine/compiled/aot.py).
+
+Run as ``python -m blocksim.engine.compiled.aot_build [DIAGRAM ...]`` by
+:func:`engine.compiled.aot.build_in_subprocess`, in a process whose numba cache is empty:
+numba links what a function calls as LLVM IR, which a function loaded from its cache no
+longer has. The loop (``run_kernel``) gets an entry point, ``bsk_entry(table_i, table_f)``,
+that rebuilds its arguments from two flat tables (:func:`entry_source`); numba's own
+ahead-of-time code generator compiles it (position-independent code for the host CPU), and a
+structure's glue functions, one wrapper each, exported as ``bsk_g0`` ... ``bsk_g8``; the
+system's C compiler links them with a shim of the few runtime functions numba's code calls.
+"""
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+from blocksim.engine.compiled.aot import (GLUE, _text, compiler, directory, kernel_key,
+                                          library_path)
+
+
+def entry_source() -> str:
+    """The text of ``bsk_entry``: the tables read back into the loop's arguments."""
+    from numba.core import types
+    from blocksim.engine.run import loop
+    lines = ["def bsk_entry(pi, pf):",
+             "    I = _a_i8(pi, I_N)",
+             "    F = _a_f8(pf, F_N)"]
+    ptr_types = {}
+    fn_types = {}
+    counters = {"i": 0, "f": 0, "v": 0}
+
+    def new_var():
+        counters["v"] += 1
+        return f"v{counters['v']}"
+
+    def build(t):
+        if isinstance(t, types.FunctionType):
+            k = fn_types.setdefault(str(t), (len(fn_types), t))[0]
+            v = new_var()
+            lines.append(f"    {v} = _fn{k}(I[{counters['i']}])")
+            counters["i"] += 1
+            return v
+        if isinstance(t, types.Array):
+            k = ptr_types.setdefault(str(t), (len(ptr_types), t))[0]
+            i = counters["i"]
+            shape = ", ".join(f"I[{i + 1 + d}]" for d in range(t.ndim))
+            v = new_var()
+            lines.append(f"    {v} = _a{k}(I[{i}], {shape})")
+            counters["i"] += 1 + t.ndim
+            return v
+        if isinstance(t, types.NamedTuple):
+            parts = [build(e) for e in t.types]
+            v = new_var()
+            cls = t.instance_class
+            key = f"_nt{len(names)}_{cls.__name__}"
+            key = next((k for k, c in names.items() if c is cls), key)
+            lines.append(f"    {v} = {key}({', '.join(parts)})")
+            names[key] = cls
+            return v
+        if isinstance(t, types.BaseTuple):
+            parts = [build(e) for e in t.types]
+            v = new_var()
+            lines.append(f"    {v} = ({', '.join(parts)},)")
+            return v
+        if t == types.float64:
+            v = f"F[{counters['f']}]"
+            counters["f"] += 1
+            return v
+        if t == types.int64:
+            v = f"I[{counters['i']}]"
+            counters["i"] += 1
+            return v
+        raise TypeError(f"aot: no table entry for {t}")
+
+    names: dict = {}
+    args = [build(a) for a in loop.RUN_SIG.args]
+    lines.append(f"    run_kernel({', '.join(args)})")
+    lines.append("    return 0")
+    return "\n".join(lines) + "\n", names, ptr_types, fn_types, counters["i"], counters["f"]
+
+
+def _intrinsics(ptr_types, fn_types):
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+    ns = {}
+
+    def array_of(aty):
+        """``aty`` (a C-contiguous array type) over the memory at an address, with the given
+        shape and no owner (no reference counting, as views.strip)."""
+        from numba.np.arrayobj import make_array, populate_array
+
+        def typer(typingctx, addr, *shape):
+            def codegen(context, builder, sig, args):
+                intp = context.get_value_type(types.intp)
+                itemsize = context.get_abi_sizeof(context.get_data_type(aty.dtype))
+                data_t = context.get_data_type(aty.dtype).as_pointer()
+                out = make_array(aty)(context, builder)
+                dims = [context.cast(builder, v, ty, types.intp)
+                        for v, ty in zip(args[1:], sig.args[1:])]
+                strides = []
+                acc = intp(itemsize)
+                for d in reversed(dims):
+                    strides.insert(0, acc)
+                    acc = builder.mul(acc, d)
+                populate_array(out, data=builder.inttoptr(args[0], data_t), shape=dims,
+                               strides=strides, itemsize=intp(itemsize), meminfo=None)
+                return out._getvalue()
+            return aty(types.int64, *shape), codegen
+        # (numba's intrinsics take a fixed number of arguments: one per dimension)
+        if aty.ndim == 1:
+            a = intrinsic(lambda typingctx, addr, n0: typer(typingctx, addr, n0))
+        elif aty.ndim == 2:
+            a = intrinsic(lambda typingctx, addr, n0, n1: typer(typingctx, addr, n0, n1))
+        else:
+            a = intrinsic(lambda typingctx, addr, n0, n1, n2:
+                          typer(typingctx, addr, n0, n1, n2))
+        return a
+
+    def fn_of(fty):
+        @intrinsic
+        def f(typingctx, addr):
+            def codegen(context, builder, sig, args):
+                s = cgutils.create_struct_proxy(fty)(context, builder)
+                vp = context.get_value_type(types.voidptr)
+                null = vp(None)
+                s.c_addr = null
+                s.py_addr = null
+                s.jit_addr = builder.inttoptr(args[0], vp)
+                return s._getvalue()
+            return fty(types.int64), codegen
+        return f
+
+    ns["_a_i8"] = array_of(types.int64[::1])
+    ns["_a_f8"] = array_of(types.float64[::1])
+    for _, (k, aty) in ptr_types.items():
+        ns[f"_a{k}"] = array_of(aty)
+    for _, (k, fty) in fn_types.items():
+        ns[f"_fn{k}"] = fn_of(fty)
+    return ns
+
+
+def _aot_library(name: str):
+    from numba.core.registry import cpu_target
+    ctx = cpu_target.target_context.with_aot_codegen(name, cpu_name="host")
+    return ctx, ctx.codegen().create_library(name)
+
+
+def _flags():
+    from numba.core.compiler import Flags
+    flags = Flags()
+    flags.no_compile = True
+    flags.no_cpython_wrapper = True
+    flags.no_cfunc_wrapper = True
+    return flags
+
+
+def _export(library, cres, symbol, exports):
+    fn = cres.library.get_function(cres.fndesc.llvm_func_name)
+    fn.name = symbol
+    exports.append(symbol)
+
+
+def _finish(library, exports) -> bytes:
+    from llvmlite.binding import Linkage
+    library.finalize()
+    for fn in library.get_defined_functions():
+        if fn.name not in exports:
+            if fn.linkage in {Linkage.private, Linkage.internal}:
+                fn.visibility = "default"
+            else:
+                fn.visibility = "hidden"
+    return library.emit_native_object()
+
+
+_SHIM = r"""
+/* What numba's runtime gives its JIT code, for the ahead-of-time objects: the GIL and
+   nextafter helpers, and the part of NRT (numba/core/runtime/nrt.cpp) that the inline
+   reference counting of an array a block allocates calls: a MemInfo with its data in the
+   same allocation, and its destruction at the last reference. */
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+typedef void (*dtor_t)(void *ptr, size_t size, void *info);
+typedef struct { size_t refct; dtor_t dtor; void *dtor_info; void *data; size_t size;
+                 void *external_allocator; } MemInfo;       /* NRT's layout */
+void numba_gil_ensure(PyGILState_STATE *state) { *state = PyGILState_Ensure(); }
+void numba_gil_release(PyGILState_STATE *state) { PyGILState_Release(*state); }
+double numba_nextafter(double a, double b) { return nextafter(a, b); }
+float numba_nextafterf(float a, float b) { return nextafterf(a, b); }
+PyObject *numba_unpickle(const char *data, int n, const char *hashed) {
+    (void)data; (void)n; (void)hashed;   /* an exception's details: the caller reruns the
+                                            run through numba, which reports it */
+    Py_INCREF(Py_None);
+    return Py_None;
+}
+static void no_dtor(void *ptr, size_t size, void *info) { (void)ptr; (void)size; (void)info; }
+void *NRT_MemInfo_alloc_aligned(size_t size, unsigned align) {
+    if (align < 16) align = 16;
+    char *base = (char *)malloc(sizeof(MemInfo) + size + align);
+    if (!base) return NULL;
+    MemInfo *mi = (MemInfo *)base;
+    uintptr_t data = ((uintptr_t)(base + sizeof(MemInfo)) + align - 1) & ~(uintptr_t)(align - 1);
+    mi->refct = 1; mi->dtor = no_dtor; mi->dtor_info = NULL; mi->data = (void *)data;
+    mi->size = size; mi->external_allocator = NULL;
+    return mi;
+}
+void *NRT_MemInfo_alloc_safe_aligned(size_t size, unsigned align) {
+    return NRT_MemInfo_alloc_aligned(size, align);
+}
+void NRT_MemInfo_call_dtor(MemInfo *mi) {
+    if (mi->dtor) mi->dtor(mi->data, mi->size, mi->dtor_info);
+    free(mi);
+}
+"""
+
+
+# ---- building (numba) ---------------------------------------------------------------------
+def _walk_types(t, out):
+    from numba.core import types
+    if isinstance(t, types.FunctionType):
+        out.append(["fn"])
+    elif isinstance(t, types.Array):
+        out.append(["arr", _dtype_text(t.dtype), t.ndim])
+    elif isinstance(t, types.BaseTuple):
+        for e in t.types:
+            _walk_types(e, out)
+    elif t == types.float64:
+        out.append(["f8"])
+    elif t == types.int64:
+        out.append(["i8"])
+    else:
+        raise TypeError(f"aot: no table entry for {t}")
+
+
+def _dtype_text(dt) -> str:
+    from numba.np.numpy_support import as_dtype
+    return _text(as_dtype(dt))
+
+
+def layout() -> list:
+    from blocksim.engine.run import loop
+    out: list = []
+    for a in loop.RUN_SIG.args:
+        _walk_types(a, out)
+    return out
+
+
+def build_kernel(d: Path) -> Path:
+    """The loop's object file and the runtime shim's, in ``d`` (returns the object's path)."""
+    from numba.core import types
+    from numba.core.compiler import compile_extra
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.registry import cpu_target
+    from blocksim.engine.run import loop
+    src, names, ptr_types, fn_types, n_i, n_f = entry_source()
+    ns = dict(names)
+    ns.update(_intrinsics(ptr_types, fn_types))
+    ns.update(run_kernel=loop.run_kernel, I_N=n_i, F_N=n_f)
+    exec(compile(src, "<bsk_entry>", "exec"), ns)
+    key = kernel_key()
+    obj = d / f"kernel_{key}.o"
+    with global_compiler_lock:
+        ctx, library = _aot_library("bsk_kernel")
+        exports: list = []
+        cres = compile_extra(cpu_target.typing_context, ctx, ns["bsk_entry"],
+                             (types.int64, types.int64), types.int64, _flags(), locals={},
+                             library=library)
+        _export(library, cres, "bsk_entry", exports)
+        _write(obj, _finish(library, exports))
+    c = d / "shim.c"
+    c.write_text(_SHIM)
+    cc = compiler()
+    subprocess.run(cc + ["-c", "-fPIC", "-O2", "-I", sysconfig.get_paths()["include"], str(c),
+                         "-o", str(d / f"shim_{key}.o")], check=True, capture_output=True)
+    _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())
+    return obj
+
+
+def build_glue(plan, d: Path) -> Path:
+    """The shared library of ``plan``'s structure (see :func:`link_glue`)."""
+    from blocksim.engine.compiled import codegen
+    return link_glue(plan.key, codegen.load_module(plan), d)
+
+
+def build_glue_of_key(key: str, d: Path) -> Path:
+    """The shared library of the structure whose glue module the cache holds under ``key``
+    (a run through numba wrote it: kernels/bsk_<key>.py)."""
+    from blocksim.engine.compiled import codegen
+    path = codegen.cache_dir() / "kernels" / f"bsk_{key}.py"
+    return link_glue(key, codegen._exec(f"bsk_{key}", path), d)
+
+
+def link_glue(key: str, mod, d: Path) -> Path:
+    """The glue functions of ``mod`` compiled into an object, linked with the loop's (built
+    first if missing) into the structure's library."""
+    from numba.core.compiler import compile_extra
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.registry import cpu_target
+    from blocksim.engine.run import loop
+    kkey = kernel_key()
+    kobj = d / f"kernel_{kkey}.o"
+    if not kobj.exists():
+        build_kernel(d)
+    sigs = (loop.SIG_PASS, loop.SIG_PASS, loop.SIG_PASS, loop.SIG_RHS, loop.SIG_SURF,
+            loop.SIG_SELECT, loop.SIG_EVENT_CALLS, loop.SIG_EVENT_UPDATES, loop.SIG_EXT)
+    with global_compiler_lock:
+        ctx, library = _aot_library(f"bsk_{key}")
+        exports: list = []
+        for i, (name, sig) in enumerate(zip(GLUE, sigs)):
+            fn = loop.none_ext if name == "_external" else getattr(mod, name)
+            args = ", ".join(f"a{j}" for j in range(len(sig.args)))
+            ns = {"_d": fn}
+            exec(f"def _w({args}):\n    return _d({args})\n", ns)
+            cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
+                                 sig.return_type, _flags(), locals={}, library=library)
+            _export(library, cres, f"bsk_g{i}", exports)
+        gobj = d / f"glue_{key}_{kkey}.o"
+        _write(gobj, _finish(library, exports))
+    out = library_path(key)
+    tmp = out.with_name(out.stem + f".tmp{os.getpid()}.so")
+    try:
+        subprocess.run(compiler() + ["-shared", "-o", str(tmp), str(kobj), str(gobj),
+                                     str(d / f"shim_{kkey}.o"), "-lm"],
+                       check=True, capture_output=True)
+        ctypes.CDLL(str(tmp))       # (every symbol resolves: or this raises, and no library)
+        os.replace(tmp, out)
+    finally:
+        for f in (tmp, gobj):
+            try:
+                f.unlink()
+            except OSError:
+                pass
+    return out
+
+
+def _prune(d: Path) -> None:
+    """Remove what belongs to another version of the loop (its objects and libraries)."""
+    key = kernel_key()
+    for p in d.iterdir():
+        stem = p.name.rsplit(".", 1)[0]
+        if p.suffix in (".o", ".so", ".json") and not stem.endswith(key):
+            try:
+                p.unlink()
+            except OSError:
+                pass
+
+
+def _write(path: Path, data: bytes) -> None:
+    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+def _main(argv) -> int:
+    """``python -m blocksim.engine.compiled.aot_build [DIAGRAM ...] [--key KEY ...]``: the
+    loop's object, and a library per diagram's structure, or per structure key whose glue the
+    cache holds (run by engine/compiled/aot.py in a process with an empty numba cache)."""
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.compiled.codegen import Unsupported, generate
+    from blocksim.engine.diagram.reader import load
+    d = directory()
+    d.mkdir(parents=True, exist_ok=True)
+    code = 0
+    try:
+        if not (d / f"kernel_{kernel_key()}.o").exists():
+            build_kernel(d)
+            _prune(d)
+        it = iter(argv)
+        for f in it:
+            try:
+                if f == "--key":
+                    build_glue_of_key(next(it), d)
+                else:
+                    build_glue(generate(compile_diagram(load(f))), d)
+            except Unsupported:         # (it runs interpreted: nothing to build)
+                continue
+            except Exception as exc:    # (a structure that cannot be built loads through numba)
+                print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+                code = 1
+    finally:                            # (a background build cleans up after itself)
+        import shutil
+        for var in ("BLOCKSIM_AOT_LOCK", "BLOCKSIM_AOT_TMP"):
+            p = os.environ.get(var)
+            if p:
+                shutil.rmtree(p, ignore_errors=True) if os.path.isdir(p) else \
+                    Path(p).unlink(missing_ok=True)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1:]))

@@ -1,0 +1,180 @@
+"""Ahead-of-time libraries (engine/compiled/aot.py): a warm run loads the loop's and the
+diagram's machine code with ctypes instead of numba, and computes exactly what the run
+loaded by numba computes.
+
+The libraries are built here into a temporary cache (the loop's object copied from this
+installation's cache when ``blocksim cache --warm`` made one, else built: about a minute).
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import blocksim
+from blocksim.engine.compiled import aot, codegen
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "diagrams" / "mrac_master_slave.yaml"
+BELT = ROOT / "diagrams" / "examples" / "belt_stick_slip.yaml"
+
+pytestmark = pytest.mark.skipif(aot.compiler() is None, reason="no C compiler to link with")
+
+# Van der Pol, mu = 1, no clock: a long compiled run without events (Ctrl-C below)
+VDP = """
+blocksim: 1
+blocks:
+  x1: {type: integrator, initial: 2}
+  x2: {type: integrator, initial: 0}
+  f:  {type: expression, inputs: 2, expr: "(1 - u1**2)*u2 - u1"}
+links: [x2.y -> x1.u, x1.y -> f.u1, x2.y -> f.u2, f.y -> x2.u]
+solver: {method: RK45, rtol: 1e-9, atol: 1e-12, final_time: FINAL}
+record: {every: 10, signals: {x1: x1.y}}
+"""
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    """A blocksim cache holding the libraries of the diagrams used here."""
+    d = tmp_path_factory.mktemp("aotcache")
+    own = codegen.cache_dir() / "aot"
+    old = os.environ.get("BLOCKSIM_CACHE_DIR")
+    os.environ["BLOCKSIM_CACHE_DIR"] = str(d)
+    try:
+        (d / "aot").mkdir()
+        key = aot.kernel_key()
+        for name in (f"kernel_{key}.o", f"layout_{key}.json", f"shim_{key}.o"):
+            if (own / name).exists():
+                shutil.copy(own / name, d / "aot" / name)
+        vdp = d / "vdp.yaml"
+        vdp.write_text(VDP.replace("FINAL", "1e6"))
+        assert aot.build_in_subprocess([PAPER, BELT, vdp]) == 0
+        yield d
+    finally:
+        if old is None:
+            os.environ.pop("BLOCKSIM_CACHE_DIR", None)
+        else:
+            os.environ["BLOCKSIM_CACHE_DIR"] = old
+
+
+def _run(path, monkeypatch, aot_on: bool, **kw):
+    monkeypatch.setenv("BLOCKSIM_AOT", "1" if aot_on else "0")
+    return blocksim.run(blocksim.load(path), engine="compiled", **kw)
+
+
+def _same(a, b):
+    assert a.status == b.status
+    assert a.t.shape == b.t.shape and np.array_equal(a.t, b.t)
+    assert a.signals.keys() == b.signals.keys()
+    for k in a.signals:
+        assert np.array_equal(a.signals[k], b.signals[k], equal_nan=True), k
+    da, db = a.stats.as_dict(), b.stats.as_dict()
+    da.pop("wall_time"), db.pop("wall_time")
+    assert da == db
+
+
+@pytest.mark.parametrize("method", ["RK4", "LSODA", "Radau", "BDF", "DOP853", "RK45"])
+def test_the_paper_computes_the_same_loaded_ahead_of_time(cache, monkeypatch, method):
+    kw = dict(final_time=1.0, solver={"method": method} if method == "RK4" else
+              {"method": method, "rtol": 1e-8, "atol": 1e-8})
+    a = _run(PAPER, monkeypatch, True, **kw)
+    b = _run(PAPER, monkeypatch, False, **kw)
+    assert a.solver["machine_code"] == "ahead-of-time"
+    assert b.solver["machine_code"] == "numba"
+    assert a.ok and a.stats.events > 1000
+    _same(a, b)
+
+
+def test_zero_crossings_and_stuck_modes_compute_the_same(cache, monkeypatch):
+    a = _run(BELT, monkeypatch, True)
+    b = _run(BELT, monkeypatch, False)
+    assert a.solver["machine_code"] == "ahead-of-time"
+    assert a.ok and a.stats.zero_crossings > 10
+    _same(a, b)
+
+
+def test_a_warm_run_imports_no_numba(cache, tmp_path):
+    code = ("import sys\nsys.argv = ['blocksim', 'run', %r, '--out', %r]\n"
+            "from blocksim import cli\n"
+            "try:\n    cli.main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
+            "print('NUMBA', 'numba' in sys.modules)\n") % (str(PAPER), str(tmp_path / "o"))
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env={**os.environ, "BLOCKSIM_AOT": "1"}, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "NUMBA False" in r.stdout
+    info = json.loads((tmp_path / "o" / "run.json").read_text())
+    assert info["status"] == "ok" and info["solver"]["machine_code"] == "ahead-of-time"
+
+
+def test_ctrl_c_stops_a_run_loaded_ahead_of_time(cache, tmp_path):
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(cache / "vdp.yaml"),
+                          "--engine", "compiled", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "BLOCKSIM_AOT": "1"})
+    deadline = time.monotonic() + 120
+    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(2.0)                                     # well into the kernel
+    assert p.poll() is None
+    t0 = time.monotonic()
+    os.kill(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    took = time.monotonic() - t0
+    print(f"exit {took:.3f} s after the signal")
+    assert p.returncode == 130, err
+    assert took < 5.0
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and info["solver"]["machine_code"] == "ahead-of-time"
+    assert 10 < info["t_end"] < 1e6
+
+
+def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
+    path = tmp_path / "n.yaml"
+    path.write_text(VDP.replace("FINAL", "5").replace('- u1"', '- u1**5"'))  # (a new one)
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1"}
+
+    def run(out):
+        r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
+                            "compiled", "--out", str(out)], env=env, capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        return json.loads((out / "run.json").read_text())["solver"]
+
+    first = run(tmp_path / "o1")
+    assert first["machine_code"] == "numba"
+    lib = aot.library_path(first["structure"])
+    deadline = time.monotonic() + 600
+    while not lib.exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert lib.exists()
+    assert run(tmp_path / "o2")["machine_code"] == "ahead-of-time"
+    a, b = np.load(tmp_path / "o1" / "signals.npz"), np.load(tmp_path / "o2" / "signals.npz")
+    assert all(np.array_equal(a[k], b[k]) for k in a.files)
+    assert not list(aot.directory().glob("*.lock"))        # (the build cleaned up)
+
+
+def test_the_table_refuses_arrays_that_do_not_match_the_loop(cache):
+    from blocksim.engine.compile.model import compile_diagram
+    plan = codegen.generate(compile_diagram(blocksim.load(PAPER)))
+    lib = aot.load(plan.key)
+    assert lib is not None
+    args = [None] * 9 + [np.zeros(3, np.float32)] + [0] * 200
+    with pytest.raises(TypeError, match="not a"):
+        lib.run(*args)
+
+
+def test_no_library_without_a_build(cache, monkeypatch):
+    from blocksim.engine.compile.model import compile_diagram
+    other = VDP.replace("FINAL", "1").replace('- u1"', '- u1**3"')     # (another structure)
+    m = compile_diagram(blocksim.loads(other, "x.yaml"))
+    plan = codegen.generate(m)
+    assert aot.load(plan.key) is None
+    monkeypatch.setenv("BLOCKSIM_AOT", "0")
+    assert aot.load(codegen.generate(compile_diagram(blocksim.load(PAPER))).key) is None
