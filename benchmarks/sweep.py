@@ -41,6 +41,9 @@ def main() -> None:
     ap.add_argument("--tiny-runs", type=int, default=200, help="near-empty runs")
     ap.add_argument("--mc", type=int, default=200,
                     help="Monte Carlo runs of the full paper at dt = 1e-3 (0: skip)")
+    ap.add_argument("--mc-only", action="store_true", help="only the Monte Carlo part")
+    ap.add_argument("--no-batch", action="store_true",
+                    help="the Monte Carlo runs each compiled and run alone (as before batching)")
     a = ap.parse_args()
     cores = local_cores()
     print(f"machine: {platform.processor() or platform.machine()}, {cores} cores, "
@@ -54,36 +57,19 @@ def main() -> None:
                  grid=(parse_values("f", f"1:10:{a.tiny_runs}"),),
                  metrics=(("peak", "max(abs(held))"),))
 
-    def measure(study, backend):
+    def measure(study, backend, batch=not a.no_batch):
         with tempfile.TemporaryDirectory() as d:
-            rep = run_study(study, Path(d) / "out", backend, progress=lambda *_: None)
+            rep = run_study(study, Path(d) / "out", backend, progress=lambda *_: None,
+                            batch=batch)
         assert rep.executed == study.n_runs and rep.failed == 0, rep.table
         return rep
 
     mc_figures = ""
     if a.mc:
-        import blocksim
-        from blocksim.engine.simulate import simulate
-        from blocksim.engine.study import parse_dist
-        mc = Study(str(ROOT / "diagrams" / "mrac_master_slave.yaml"), sets=(("dt", 1e-3),),
-                   dists=(parse_dist("Aw", "uniform(25, 35)"), parse_dist("Cw", "uniform(25, 35)")),
-                   samples=a.mc, seed=1, metrics=(("e", "max(abs(qM - qS))"),))
-        m = blocksim.compile(ROOT / "diagrams" / "mrac_master_slave.yaml", set={"dt": "1e-3"})
-        simulate(m, engine="compiled")
-        single = min(_timed(lambda: simulate(m, engine="compiled")) for _ in range(5))
-        rep = measure(mc, ProcessBackend(cores))
-        rate = mc.n_runs / rep.loop_time
-        limit = cores / single
-        print(f"\n0. Monte Carlo: {mc.n_runs} runs of the paper (dt = 1e-3, 30 s), {cores} "
-              f"worker processes")
-        print(f"   {rate:6.2f} runs/s; the limit (one warm run {single * 1e3:.1f} ms x runs / "
-              f"cores) {limit:6.2f} runs/s: {rate / limit:.2f} of it; 10,000 runs would take "
-              f"{10_000 / rate:.0f} s (+ {rep.startup_time:.1f} s start-up); per-run overhead "
-              f"{(cores / rate - single) * 1e3:.1f} ms = {(cores / rate - single) / single:.0%} "
-              f"of the run")
-        mc_figures = (f"mc_runs={mc.n_runs} mc_runs_per_s={rate:.3f} mc_limit_runs_per_s="
-                      f"{limit:.3f} mc_of_limit={rate / limit:.3f} mc_10000_s={10_000 / rate:.0f} "
-                      f"mc_single_ms={single * 1e3:.2f} ")
+        mc_figures = monte_carlo(a.mc, cores, measure)
+        if a.mc_only:
+            print(f"RESULT {mc_figures}cores={cores} load={os.getloadavg()[0]:.2f}")
+            return
 
     print(f"\n1. speed-up: {mrac.n_runs} MRAC runs (dt = 1e-3, final_time = 1 s)")
     r_ser = measure(mrac, SerialBackend())
@@ -130,6 +116,72 @@ def main() -> None:
           f"serial_ms_per_run={per['serial'] * 1e3:.3f} pool_ms_per_run={per['pool'] * 1e3:.3f} "
           f"dask_ms_per_run={per['dask'] * 1e3:.3f} "
           f"dask_overhead_ms_per_run={(per['dask'] - per['pool']) * 1e3:.3f}")
+
+
+def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
+    """Part 0: ``n`` runs of the paper at dt = 1e-3 for 30 s on a process per core, against
+    the limit measured here: the loop's time for one run of the structure the study runs
+    (its payload's diagram, which records the metric's two signals) x runs / cores."""
+    import time
+
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.compiled.codegen import generate
+    from blocksim.engine.run import loop
+    from blocksim.engine.simulate import simulate, simulate_compiled
+    from blocksim.engine.study import ProcessBackend, Study, parse_dist
+    from blocksim.engine.study.runner import prepare
+
+    mc = Study(str(ROOT / "diagrams" / "mrac_master_slave.yaml"), sets=(("dt", 1e-3),),
+               dists=(parse_dist("Aw", "uniform(25, 35)"), parse_dist("Cw", "uniform(25, 35)")),
+               samples=n, seed=1, metrics=(("e", "max(abs(qM - qS))"),))
+    full, payload = prepare(mc)
+    m = compile_diagram(payload.diagram)
+    plan = generate(m)
+    simulate(m, engine="compiled")
+    simulate(full, engine="compiled")
+    # the kernel's time alone: the loop's calls within one run (run_kernel wrapped here)
+    spent = [0.0]
+    inner = loop.run_kernel
+
+    def timed_kernel(*args):
+        t0 = time.perf_counter()
+        inner(*args)
+        spent[0] += time.perf_counter() - t0
+
+    kernel = run_time = full_time = float("inf")
+    loop.run_kernel = timed_kernel
+    try:
+        for _ in range(5):
+            spent[0] = 0.0
+            run_time = min(run_time, _timed(lambda: simulate_compiled(m, plan=plan)))
+            kernel = min(kernel, spent[0])
+    finally:
+        loop.run_kernel = inner
+    for _ in range(3):
+        full_time = min(full_time, _timed(lambda: simulate(full, engine="compiled")))
+    rep = measure(mc, ProcessBackend(cores), batch=batch)
+    rate = mc.n_runs / rep.loop_time
+    limit = cores / kernel
+    overhead = cores / rate - kernel
+    t10k = 10_000 / rate
+    tab = rep.table
+    print(f"\n0. Monte Carlo: {mc.n_runs} runs of the paper (dt = 1e-3, 30 s), {cores} "
+          f"worker processes{'' if batch else ', each run compiled and run alone'}")
+    print(f"   one run of the study's structure (records qM, qS): the loop {kernel * 1e3:.2f} ms, "
+          f"simulate_compiled {run_time * 1e3:.2f} ms; the diagram as written (13 signals "
+          f"recorded) through simulate: {full_time * 1e3:.2f} ms")
+    print(f"   {rate:6.2f} runs/s; the limit (the loop's {kernel * 1e3:.2f} ms x runs / cores) "
+          f"{limit:6.2f} runs/s: {rate / limit:.3f} of it")
+    print(f"   per-run overhead {overhead * 1e3:.2f} ms = {overhead / kernel:.1%} of the "
+          f"kernel's time; per run on its worker: {tab['wall_time'].mean() * 1e3:.2f} ms, of "
+          f"which binding its parameters {tab['compile_time'].median() * 1e3:.3f} ms (median)")
+    print(f"   10,000 runs would take {t10k:.0f} s (+ {rep.startup_time:.1f} s start-up); "
+          f"load average {os.getloadavg()[0]:.2f}")
+    return (f"mc_runs={mc.n_runs} mc_runs_per_s={rate:.3f} mc_limit_runs_per_s={limit:.3f} "
+            f"mc_of_limit={rate / limit:.3f} mc_overhead_ms={overhead * 1e3:.3f} "
+            f"mc_overhead_frac={overhead / kernel:.4f} mc_10000_s={t10k:.0f} "
+            f"mc_kernel_ms={kernel * 1e3:.2f} mc_single_ms={full_time * 1e3:.2f} "
+            f"mc_startup_s={rep.startup_time:.2f} ")
 
 
 def _timed(fn):

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import math
 import time as _time
+from types import SimpleNamespace
 from typing import Callable
 
 import numpy as np
 
-from blocksim.engine.compile.model import CHATTER_WINDOW, DISC, Model
+from blocksim.engine.compile.model import CHATTER_WINDOW, Model
+from blocksim.engine.compile.rebind import initial_signals
 from blocksim.engine.compiled import codegen
 from blocksim.engine.compiled.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
@@ -141,19 +143,109 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     else:
         mod = load_module(plan)
         from blocksim.engine.run import loop as loop
+    r = prepare_run(model, plan, python, loop=loop)
+    run, m, t0, tf = r.run, r.m, r.t0, r.tf
+    x, z, sig, P, H, L = r.x, r.z, r.sig, r.P, r.H, r.L
+    rec, rec_t, rec_v, rec_idx = r.rec, r.rec_t, r.rec_v, r.rec_idx
+    state, S_loop, IW, IS_loop = r.state, r.S_loop, r.IW, r.IS_loop
+    structure, arrays, clocks, breaks, dirs = r.structure, r.arrays, r.clocks, r.breaks, r.dirs
+    work = r.work
+    settings, budget, max_step, h_fixed = r.settings, r.budget, r.max_step, r.h_fixed
+    holder = [H]          # the history arrays the external solver's f reads (they may grow)
+    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else loop.none_ext
+    status, error = "ok", None
+    last_progress = _time.monotonic()
+    if progress is not None:
+        progress(t0, tf)
+    if python:
+        mod._bind(z, sig, P)                # (engine/compiled/codegen.py: _bound)
+    quiet = np.errstate(all="ignore")   # (nan and inf are checked for, as in numba)
+    quiet.__enter__()
+    try:
+        while True:
+            c0 = _time.perf_counter()
+            loop.run_kernel(
+                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
+                mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
+                arrays, H, loop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
+                settings, S_loop, IW, IS_loop)
+            code = int(state.status)
+            if state.overflow:     # (never seen; run_model reruns it interpreted)
+                raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
+                                                     else "history") + " buffer overflowed")
+            if code == loop.GROW:  # a history line or the recording is full: double it
+                state.status = loop.OK
+                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
+                holder[0] = H
+                continue
+            if code == loop.PAUSED:  # report progress, then go on
+                state.status = loop.OK
+                spent = _time.perf_counter() - c0
+                if spent < 0.02 and budget < 1 << 40:
+                    budget *= 2
+                elif spent > 0.1 and budget > 1000:
+                    budget //= 2
+                settings = settings._replace(max_work=budget)
+                if progress is not None and _time.monotonic() - last_progress > 0.1:
+                    progress(float(state.t), tf)
+                    last_progress = _time.monotonic()
+                continue
+            if code != 0:
+                run.H = H
+                error = _failure(run, code, float(state.t_fail), x, z, sig, plan.method, dirs,
+                                 getattr(ext, "failure", None),
+                                 (settings.chatter_count, settings.chatter_window))
+                status = "failed"
+            break
+    except KeyboardInterrupt:
+        status = "interrupted"
+        if state.n_rec:       # (as Python the state's time moves only at the loop's returns)
+            state.t = max(float(state.t), float(rec_t[int(state.n_rec) - 1]))
+        error = SimulationError("interrupted", float(state.t))
+    except SimulationError as exc:        # (the external solver's f, blamed by the run)
+        status, error = "failed", exc
+    except Exception as exc:
+        if not python:
+            raise                          # (the caller reruns it as Python, naming the block)
+        status, error = "failed", _block_failure(plan, exc)
+        if error.time is not None:
+            state.t = error.time           # (the state's time moves at the loop's returns)
+    finally:
+        quiet.__exit__(None, None, None)
+        if python:
+            mod._unbind(sig)
+    _BUDGETS[plan.key] = budget
+    st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
+    n = int(state.n_rec)
+    t = rec_t[:n].copy()
+    out = recorded(rec, t, rec_v[:n])
+    st.recorded_samples = n
+    st.wall_time = _time.perf_counter() - wall0
+    if progress is not None and status == "ok":
+        progress(tf, tf)
+    return Result(t=t, signals=out, stats=st, status=status, error=error,
+                  t_end=float(state.t) if status != "ok" else tf,
+                  solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
+                          "engine": "interpreted" if python else "compiled"},
+                  context=dict(m.context))
+
+
+def prepare_run(model: Model, plan: Plan, python: bool = False, budget: int | None = None,
+                loop=None) -> SimpleNamespace:
+    """The arrays and records of one run of ``model`` in the loop (engine/run/loop.py),
+    made as the loop expects them: states, signals, histories, clocks, breakpoint queues,
+    recording buffers, the solver's work arrays, the settings and the state record.
+    simulate_compiled runs one; engine/run/batch.py runs many rows of one structure on
+    copies of them."""
+    if loop is None:
+        from blocksim.engine.run import loop
     run = plan.run
     m = model
     s = m.solver
     t0, tf, ttol = run.t0, run.tf, run.ttol
     x = m.x0.astype(float).copy()
     z = m.z0.astype(float).copy()
-    sig = np.zeros(max(m.n_sig, 0))
-    for cb in m.blocks:
-        if cb.rate == DISC:
-            init = cb.block.initial_outputs(cb.params)
-            if init is not None:
-                for j, v in enumerate(init):
-                    sig[cb.out[j]] = np.asarray(v, dtype=float).reshape(-1)
+    sig = initial_signals(m)
     # histories
     L = len(run.lines)
     width = 4 * max([dl.size for dl, _ in run.lines] or [1])
@@ -230,7 +322,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     # call lasts 20-100 ms whatever a pass costs; a structure run again (a sweep) starts
     # with the budget its last run ended with (each call of the loop costs ~1 ms of numba
     # resolving the glue's function addresses)
-    budget = _BUDGETS.get(plan.key, 20_000)
+    budget = _BUDGETS.get(plan.key, 20_000) if budget is None else budget
     first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
     # the solver's work arrays (loop.Work), kept across pauses
@@ -245,8 +337,6 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         cfg[name] = v
     structure = loop.Structure(cfg.view(np.recarray) if python else cfg, *plan.C[1:])
     dirs = np.zeros(nz, dtype=np.int64)
-    holder = [H]          # the history arrays the external solver's f reads (they may grow)
-    ext = _external(plan, m, z, sig, P, holder, state, h_fixed) if python else loop.none_ext
     arrays = loop.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
     den, seq, grp = _xcos_clocks(m, run, ck, cnext, per, off)
     clocks = loop.Clocks(ck, cnext, per, off, den, seq, grp)
@@ -261,87 +351,20 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     IS_loop = IS.view(np.recarray) if python else IS
     # (the plain-Python loop reads the state by name through the record view)
     S_loop = S.view(np.recarray) if python else S
-    status, error = "ok", None
-    last_progress = _time.monotonic()
-    if progress is not None:
-        progress(t0, tf)
-    if python:
-        mod._bind(z, sig, P)                # (engine/compiled/codegen.py: _bound)
-    quiet = np.errstate(all="ignore")   # (nan and inf are checked for, as in numba)
-    quiet.__enter__()
-    try:
-        while True:
-            c0 = _time.perf_counter()
-            loop.run_kernel(
-                mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-                mod._select_crossed, mod._event_calls, mod._event_updates, ext, structure,
-                arrays, H, loop.Recording(rec_t, rec_v, rec_idx), clocks, breaks, work,
-                settings, S_loop, IW, IS_loop)
-            code = int(state.status)
-            if state.overflow:     # (never seen; run_model reruns it interpreted)
-                raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
-                                                     else "history") + " buffer overflowed")
-            if code == loop.GROW:  # a history line or the recording is full: double it
-                state.status = loop.OK
-                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
-                holder[0] = H
-                continue
-            if code == loop.PAUSED:  # report progress, then go on
-                state.status = loop.OK
-                spent = _time.perf_counter() - c0
-                if spent < 0.02 and budget < 1 << 40:
-                    budget *= 2
-                elif spent > 0.1 and budget > 1000:
-                    budget //= 2
-                settings = settings._replace(max_work=budget)
-                if progress is not None and _time.monotonic() - last_progress > 0.1:
-                    progress(float(state.t), tf)
-                    last_progress = _time.monotonic()
-                continue
-            if code != 0:
-                run.H = H
-                error = _failure(run, code, float(state.t_fail), x, z, sig, plan.method, dirs,
-                                 getattr(ext, "failure", None),
-                                 (settings.chatter_count, settings.chatter_window))
-                status = "failed"
-            break
-    except KeyboardInterrupt:
-        status = "interrupted"
-        if state.n_rec:       # (as Python the state's time moves only at the loop's returns)
-            state.t = max(float(state.t), float(rec_t[int(state.n_rec) - 1]))
-        error = SimulationError("interrupted", float(state.t))
-    except SimulationError as exc:        # (the external solver's f, blamed by the run)
-        status, error = "failed", exc
-    except Exception as exc:
-        if not python:
-            raise                          # (the caller reruns it as Python, naming the block)
-        status, error = "failed", _block_failure(plan, exc)
-        if error.time is not None:
-            state.t = error.time           # (the state's time moves at the loop's returns)
-    finally:
-        quiet.__exit__(None, None, None)
-        if python:
-            mod._unbind(sig)
-    _BUDGETS[plan.key] = budget
-    st = Stats(**{k: int(getattr(state, k)) for k in loop.COUNTERS})
-    n = int(state.n_rec)
-    t = rec_t[:n].copy()
-    data = rec_v[:n]
+    return SimpleNamespace(**{k: v for k, v in locals().items() if k not in ("model", "python")})
+
+
+def recorded(rec, t: np.ndarray, data: np.ndarray, copy: bool = True) -> dict:
+    """The recorded signals by name from the recording's columns (``data``, one row per
+    sample at the times ``t``); a signal of one clock among several is NaN at the others'
+    ticks. ``copy=False``: views of ``data`` where no NaN is written (a study's metrics)."""
     out, col = {}, 0
     for spec in rec.specs:
         blk = data[:, col:col + spec.size]
-        out[spec.name] = blk[:, 0].copy() if spec.size == 1 else blk.copy()
+        v = blk[:, 0] if spec.size == 1 else blk
+        out[spec.name] = v.copy() if copy else v
         col += spec.size
-    out = rec.by_clock(t, out)         # signals of one clock among several: NaN at the others
-    st.recorded_samples = n
-    st.wall_time = _time.perf_counter() - wall0
-    if progress is not None and status == "ok":
-        progress(tf, tf)
-    return Result(t=t, signals=out, stats=st, status=status, error=error,
-                  t_end=float(state.t) if status != "ok" else tf,
-                  solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
-                          "engine": "interpreted" if python else "compiled"},
-                  context=dict(m.context))
+    return rec.by_clock(t, out)
 
 
 def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):

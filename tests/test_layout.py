@@ -134,3 +134,14 @@ def test_the_loops_cache_knows_its_dependencies():
     assert loop._cache_is_stale(None, want, cache_hits=1)           # loaded, no record
     assert not loop._cache_is_stale(want, want, cache_hits=1)       # loaded, the same
     assert not loop._cache_is_stale("0" * 24, want, cache_hits=0)   # compiled just now
+
+
+def test_the_rows_cache_knows_the_loop_it_contains():
+    """engine/run/batch.py's run_rows contains the loop's machine code (numba links it in):
+    it records the hash of loop.py, implicit.py and views.py next to its cache, as the loop
+    does for its own dependencies, and compiles again when they changed."""
+    from blocksim.engine.run import batch
+    import os
+    stamp = os.path.join(batch.run_rows._cache._cache_path, "batch.dependencies")
+    with open(stamp, encoding="ascii") as fh:
+        assert fh.read().strip() == batch._dependencies_hash()

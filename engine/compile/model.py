@@ -216,6 +216,86 @@ def _eval_param(q, raw, context):
     return fn(context)
 
 
+def build_block(fb, semantics: str, report) -> tuple[Block, Any] | None:
+    """One leaf block of a flattened diagram: its parameters evaluated in its scope, converted
+    and range-checked, the instance built (``setup``). ``report(line, message)`` receives
+    each problem; None when there was one. The compile step calls it for every block, a
+    study's rebinding (engine/compile/rebind.py) for the blocks a parameter set changes."""
+    spec, cls, scope = fb.spec, fb.cls, fb.scope
+    P = report
+    values, ok = {}, True
+    declared = {q.name for q in cls.parameters}
+    for k in spec.params:
+        if k not in declared:
+            from difflib import get_close_matches
+            close = get_close_matches(k, list(declared), n=2, cutoff=0.5)
+            hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close \
+                else ""
+            plist = ", ".join(q.name for q in cls.parameters) or "none"
+            P(spec.param_lines.get(k, spec.line),
+              f"unknown parameter '{k}' for type '{spec.type}'{hint}; its "
+              f"parameters are: {plist}")
+            ok = False
+    for q in cls.parameters:
+        line = spec.param_lines.get(q.name, spec.line)
+        if q.name not in spec.params:
+            if q.required:
+                P(spec.line, f"missing parameter '{q.name}' ({q.doc or q.kind})")
+                ok = False
+                continue
+            raw = q.default
+            if isinstance(raw, (list, tuple)):
+                raw = tuple(raw)
+        else:
+            raw = spec.params[q.name]
+        try:
+            v = _eval_param(q, raw, scope)
+            v = convert_param(q, v)
+        except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
+            if isinstance(exc, ExpressionError) and isinstance(raw, str) and \
+                    q.kind in ("float", "vector", "matrix", "int"):
+                P(line, f"parameter '{q.name}' must be a number (or an expression of "
+                        f"context names), got the text '{raw}': {exc}")
+            else:
+                P(line, f"parameter '{q.name}': {exc}")
+            ok = False
+            continue
+        err = q.check_value(v)
+        if err:
+            P(line, f"parameter '{q.name}' {err}")
+            ok = False
+            continue
+        values[q.name] = v
+    if not ok:
+        return None
+    params = make_params(cls, values)
+    try:
+        blk = cls(fb.name, params, scope)
+    except ParameterError as exc:
+        P(spec.param_lines.get(exc.param, spec.line),
+          (f"parameter '{exc.param}': " if exc.param else "") + str(exc))
+        return None
+    except (ExpressionError, ValueError) as exc:
+        P(spec.line, str(exc))
+        return None
+    except Exception as exc:  # a user block's bug: a clear message, not a traceback
+        where = f" (class {cls.__name__} from {fb.plugin or cls.__module__})"
+        P(spec.line, f"{cls.type_name}: setup() raised {type(exc).__name__}: {exc}{where}")
+        return None
+    msg = _api_problem(blk, cls)
+    if msg:
+        P(spec.line, f"{msg} (class {cls.__name__} from {fb.plugin or cls.__module__})")
+        return None
+    # solver.semantics: a block whose Xcos counterpart reads an input as it was before
+    # the event (the variable delay's delay input) keeps that input's history too
+    blk.semantics = semantics
+    for name in (getattr(blk, "xcos_history_inputs", ()) if blk.semantics == "xcos"
+                 else ()):
+        if name not in blk.history_inputs:
+            blk.history_inputs = list(blk.history_inputs) + [name]
+    return blk, params
+
+
 # -------------------------------------------------------------------------------------------
 def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
     """Check and compile a diagram. Raises :class:`DiagramError` with every problem found.
@@ -244,86 +324,14 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
 
     instances: list[tuple[Any, Block, Any]] = []   # (flat block, block, params)
     for fb in flat.blocks:
-        spec, cls, scope, origin = fb.spec, fb.cls, fb.scope, fb.origin
-
-        def P(line, msg, port=None, fb=fb):
-            fb.origin.add(probs, line, msg, fb.name, port)
-
-        values, ok = {}, True
-        if fb.failed and any(_names_used(v) & fb.failed for v in spec.params.values()):
+        if fb.failed and any(_names_used(v) & fb.failed for v in fb.spec.params.values()):
             # uses a context entry whose problem is reported: nothing more to say here
             # (and no "unknown name" for a name the context does have)
             continue
-        declared = {q.name for q in cls.parameters}
-        for k in spec.params:
-            if k not in declared:
-                from difflib import get_close_matches
-                close = get_close_matches(k, list(declared), n=2, cutoff=0.5)
-                hint = f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close \
-                    else ""
-                plist = ", ".join(q.name for q in cls.parameters) or "none"
-                P(spec.param_lines.get(k, spec.line),
-                  f"unknown parameter '{k}' for type '{spec.type}'{hint}; its "
-                  f"parameters are: {plist}")
-                ok = False
-        for q in cls.parameters:
-            line = spec.param_lines.get(q.name, spec.line)
-            if q.name not in spec.params:
-                if q.required:
-                    P(spec.line, f"missing parameter '{q.name}' ({q.doc or q.kind})")
-                    ok = False
-                    continue
-                raw = q.default
-                if isinstance(raw, (list, tuple)):
-                    raw = tuple(raw)
-            else:
-                raw = spec.params[q.name]
-            try:
-                v = _eval_param(q, raw, scope)
-                v = convert_param(q, v)
-            except (ExpressionError, ValueError, TypeError, ArithmeticError) as exc:
-                if isinstance(exc, ExpressionError) and isinstance(raw, str) and \
-                        q.kind in ("float", "vector", "matrix", "int"):
-                    P(line, f"parameter '{q.name}' must be a number (or an expression of "
-                            f"context names), got the text '{raw}': {exc}")
-                else:
-                    P(line, f"parameter '{q.name}': {exc}")
-                ok = False
-                continue
-            err = q.check_value(v)
-            if err:
-                P(line, f"parameter '{q.name}' {err}")
-                ok = False
-                continue
-            values[q.name] = v
-        if not ok:
-            continue
-        params = make_params(cls, values)
-        try:
-            blk = cls(fb.name, params, scope)
-        except ParameterError as exc:
-            P(spec.param_lines.get(exc.param, spec.line),
-              (f"parameter '{exc.param}': " if exc.param else "") + str(exc))
-            continue
-        except (ExpressionError, ValueError) as exc:
-            P(spec.line, str(exc))
-            continue
-        except Exception as exc:  # a user block's bug: a clear message, not a traceback
-            where = f" (class {cls.__name__} from {fb.plugin or cls.__module__})"
-            P(spec.line, f"{cls.type_name}: setup() raised {type(exc).__name__}: {exc}{where}")
-            continue
-        msg = _api_problem(blk, cls)
-        if msg:
-            P(spec.line, f"{msg} (class {cls.__name__} from {fb.plugin or cls.__module__})")
-            continue
-        # solver.semantics: a block whose Xcos counterpart reads an input as it was before
-        # the event (the variable delay's delay input) keeps that input's history too
-        blk.semantics = solver["semantics"]
-        for name in (getattr(blk, "xcos_history_inputs", ()) if blk.semantics == "xcos"
-                     else ()):
-            if name not in blk.history_inputs:
-                blk.history_inputs = list(blk.history_inputs) + [name]
-        instances.append((fb, blk, params))
+        built = build_block(fb, solver["semantics"],
+                            lambda line, msg, fb=fb: fb.origin.add(probs, line, msg, fb.name))
+        if built is not None:
+            instances.append((fb, *built))
 
     index = {fb.name: i for i, (fb, _, _) in enumerate(instances)}
 

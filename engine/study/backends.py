@@ -1,11 +1,12 @@
 """Where the runs execute: in this process, a local process pool, or a Dask cluster.
 
 Every backend has the same small protocol, driven by :func:`engine.study.runner.run_study`:
-``start(payload)`` ships the study to the workers once; ``submit(task)`` queues one run;
-``wait()`` blocks until at least one run has finished and returns the finished rows;
+``start(payload)`` ships the study to the workers once; ``submit(task)`` queues a chunk of
+runs (a list of ``(index, parameters)``); ``wait()`` blocks until at least one chunk has
+finished and returns the finished chunks (each the list of its runs' rows);
 ``close(abort)`` releases the workers (with ``abort``, at once: running tasks are killed).
-The runner keeps only ``slots`` tasks in flight, so Ctrl-C loses at most those, and a study of
-100,000 runs never holds 100,000 futures.
+The runner keeps only ``slots`` chunks in flight, so Ctrl-C loses at most those, and a study
+of 100,000 runs never holds 100,000 futures.
 """
 from __future__ import annotations
 
@@ -40,9 +41,9 @@ class SerialBackend:
     def submit(self, task) -> None:
         self._q.append(task)
 
-    def wait(self) -> list[dict]:
-        from blocksim.engine.study.worker import run_task
-        return [run_task(self._q.popleft(), self._payload)]
+    def wait(self) -> list[list[dict]]:
+        from blocksim.engine.study.worker import run_tasks
+        return [run_tasks(self._q.popleft(), self._payload)]
 
     def close(self, abort: bool = False) -> None:
         self._q.clear()
@@ -79,10 +80,10 @@ class ProcessBackend:
             f.result()
 
     def submit(self, task) -> None:
-        from blocksim.engine.study.worker import run_task
-        self._futs.add(self._ex.submit(run_task, task))
+        from blocksim.engine.study.worker import run_tasks
+        self._futs.add(self._ex.submit(run_tasks, task))
 
-    def wait(self) -> list[dict]:
+    def wait(self) -> list[list[dict]]:
         from concurrent.futures import FIRST_COMPLETED, wait
         done, self._futs = wait(self._futs, return_when=FIRST_COMPLETED)
         return [f.result() for f in done]   # a dead worker raises BrokenProcessPool here
@@ -155,10 +156,10 @@ class DaskBackend:
         self._ac = as_completed()
 
     def submit(self, task) -> None:
-        from blocksim.engine.study.worker import run_task
-        self._ac.add(self._client.submit(run_task, task, self._payload, pure=False))
+        from blocksim.engine.study.worker import run_tasks
+        self._ac.add(self._client.submit(run_tasks, task, self._payload, pure=False))
 
-    def wait(self) -> list[dict]:
+    def wait(self) -> list[list[dict]]:
         first = next(self._ac)
         batch = [first] + list(self._ac.next_batch(block=False))
         return [f.result() for f in batch]

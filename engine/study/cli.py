@@ -5,6 +5,7 @@
                    [--metric NAME=EXPR ...] [--keep-signals [--every H]] [--out DIR]
                    [--workers N | --scheduler tcp://HOST:PORT | --dask-local N]
                    [--set NAME=EXPR ...] [--final-time T] [--overwrite] [--retry-failed]
+                   [--no-batch]
     blocksim plot-sweep DIR [--metric M] [--x NAME] [--y NAME] [--by NAME] [--out PNG]
 
 Given a study file, the options add to it (a ``--grid``/``--dist``/``--metric`` of a name the
@@ -96,6 +97,9 @@ def register(sub, add_set) -> None:
                         "a study resumed on the other engine keeps its finished runs")
     s.add_argument("--overwrite", action="store_true",
                    help="discard the results of a different study in DIR")
+    s.add_argument("--no-batch", action="store_true",
+                   help="compile and run each run alone (default: runs of one structure are "
+                        "rebound and run as rows in one compiled call; the same numbers)")
     s.add_argument("--retry-failed", action="store_true",
                    help="when resuming, run the failed runs again too")
     s.set_defaults(func=cmd_sweep)
@@ -175,7 +179,8 @@ def cmd_sweep(args) -> int:
     out = Path(args.out or study.out or Path("runs") / study.name)
     backend = make_backend(args.workers, args.scheduler, args.dask_local)
     rep = run_study(study, out, backend, overwrite=args.overwrite,
-                    retry_failed=args.retry_failed, engine=args.engine)
+                    retry_failed=args.retry_failed, engine=args.engine,
+                    batch=not args.no_batch)
     df = rep.table
     n_ok = int((df["status"] == "ok").sum())
     n_failed = int((df["status"] == "failed").sum())

@@ -190,6 +190,29 @@ def check_metrics(metrics, model) -> None:
             raise StudyError(str(exc)) from None
 
 
+def for_metrics(diagram, metrics):
+    """``diagram`` recording only the signals the metrics name, and without figures (which
+    name recorded signals): a study's run records what it reduces and nothing else. On the
+    paper's diagram at dt = 1e-3, recording its 13 signals at every tick takes 27-29 ms a
+    run, the two of ``max(abs(qM - qS))`` 24 ms, none 22.7 ms (docs/performance.md). A
+    recording on several clocks is left as it is (which clocks tick the recording would
+    change with it), and one signal is kept when the metrics name none (``t`` is the
+    recording's times)."""
+    import dataclasses
+    from blocksim.engine.frozen import FrozenDict
+    if diagram.record_clocks or not diagram.record:
+        return diagram
+    names = set()
+    for _, text in metrics:
+        try:
+            names |= set(compile_expression(text, None, functions=functions_for(np.zeros(1))).names)
+        except ExpressionError:
+            return diagram            # (check_metrics has reported it)
+    kept = tuple(r for r in diagram.record if r[0] in names) or diagram.record[:1]
+    return dataclasses.replace(diagram, record=kept, figures=FrozenDict({}),
+                               figure_lines=FrozenDict({}))
+
+
 def decimate(t, signals: Mapping[str, np.ndarray], every: float | None):
     """Keep the first sample at or after each multiple of ``every`` (from the first time)."""
     t = _arr(t)
@@ -201,5 +224,6 @@ def decimate(t, signals: Mapping[str, np.ndarray], every: float | None):
     return t[idx], {k: np.asarray(v)[idx] for k, v in signals.items()}
 
 
-__all__ = ["evaluate_metric", "check_metrics", "functions_for", "decimate", "MetricError",
+__all__ = ["evaluate_metric", "check_metrics", "functions_for", "decimate", "for_metrics",
+           "MetricError",
            "METRIC_FUNCTIONS"]

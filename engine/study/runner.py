@@ -6,9 +6,11 @@
    every definition problem is reported before a worker starts;
 2. open the output directory: a directory holding the same study (same hash) is resumed,
    its finished runs skipped;
-3. ship the study to the backend once and keep ``backend.slots`` runs in flight; each
-   finished run is appended to the journal at once, the table rewritten at most every
-   ``table_every`` seconds and at the end;
+3. ship the study to the backend once and keep ``backend.slots`` chunks of runs in flight
+   (:func:`chunk_size`: about half a second of work each, one run each until a run's time
+   is known); each finished run is appended to the journal at once, the table rewritten
+   at most every ``table_every`` seconds (less often when rewriting it would take more
+   than ~5 % of the time) and at the end;
 4. on Ctrl-C (``KeyboardInterrupt``), stop the workers, write the table of the finished runs
    and return with ``interrupted`` set: the directory is consistent and the same command
    resumes it.
@@ -92,33 +94,56 @@ def _hms(s: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
-def prepare(study: Study, engine: str = "auto"):
-    """Check the study and compile its base diagram once; returns (model, payload)."""
+def prepare(study: Study, engine: str = "auto", batch: bool = True):
+    """Check the study and compile its base diagram once; returns (model, payload). The
+    payload's diagram records only the signals the metrics read (all of them with kept
+    signals), and has no figures: a run records nothing it does not use."""
     from blocksim.engine.compile.model import compile_diagram
-    from blocksim.engine.study.metrics import check_metrics
+    from blocksim.engine.study.metrics import check_metrics, for_metrics
     study.check()
     model = compile_diagram(study.load_diagram())
     check_metrics(study.metrics, model)
-    payload = Payload(study.hash(), study.load_diagram(), tuple(study.metrics),
-                      study.keep_signals, study.every, engine)
+    diagram = study.load_diagram()
+    if not study.keep_signals:
+        diagram = for_metrics(diagram, study.metrics)
+    payload = Payload(study.hash(), diagram, tuple(study.metrics), study.keep_signals,
+                      study.every, engine, tuple(study.params), batch)
     return model, payload
+
+
+#: a chunk of runs (one task) aims at this much work on its worker, and holds at most
+#: CHUNK_MAX runs; the first chunks hold one run each, until a run's time is known
+CHUNK_SECONDS = 0.5
+CHUNK_MAX = 256
+
+
+def chunk_size(mean_run: float | None, left: int, workers: int) -> int:
+    """Runs per task: about CHUNK_SECONDS of work, and never so many that the last chunks
+    leave workers idle (at most a quarter of each worker's share of what is left)."""
+    if not mean_run or mean_run <= 0:
+        return 1
+    n = int(CHUNK_SECONDS / mean_run)
+    return max(1, min(CHUNK_MAX, n, left // (4 * max(1, workers))))
 
 
 def run_study(study: Study, out_dir, backend=None, *, overwrite: bool = False,
               retry_failed: bool = False, progress: Callable[[int, int], None] | None = None,
-              only=None, table_every: float = 2.0, engine: str = "auto") -> Report:
+              only=None, table_every: float = 2.0, engine: str = "auto",
+              batch: bool = True) -> Report:
     """Run the study's missing runs into ``out_dir`` (see the module docstring).
 
     ``backend``: from :mod:`engine.study.backends` (default: a process per local core);
     ``progress(done, failed)`` is called after each finished run (default: the TTY bar);
     ``only``: run indices to consider (the others are left for later);
     ``engine``: as ``blocksim run --engine`` (``auto``: compiled when the runs are long
-    enough, one compiled module shared by every run).
+    enough, one compiled module shared by every run);
+    ``batch``: runs of one structure rebound and run as rows in one compiled call
+    (engine/study/batched.py; off: each run compiled and run alone, as before).
     """
     from blocksim.engine.study.backends import make_backend
 
     wall0 = time.perf_counter()
-    _, payload = prepare(study, engine)
+    _, payload = prepare(study, engine, batch)
     backend = backend if backend is not None else make_backend()
     store = Store(out_dir, study)
     store.open(overwrite=overwrite, retry_failed=retry_failed)
@@ -142,32 +167,45 @@ def run_study(study: Study, out_dir, backend=None, *, overwrite: bool = False,
             rep.startup_time = time.perf_counter() - t0
             rep.backend = backend.describe()
             t1 = time.perf_counter()
-            it = iter(todo)
+            queue = list(reversed(todo))        # (popped from the end: in order)
             in_flight = 0
-            for i in it:
-                backend.submit((i, study.run_params(i)))
+            timed = [0.0, 0]                    # the finished runs' wall time, and count
+
+            def submit_next() -> bool:
+                if not queue:
+                    return False
+                mean = timed[0] / timed[1] if timed[1] else None
+                n = chunk_size(mean, len(queue), backend.workers)
+                chunk = [queue.pop() for _ in range(min(n, len(queue)))]
+                backend.submit([(i, study.run_params(i)) for i in chunk])
+                return True
+
+            while in_flight < backend.slots and submit_next():
                 in_flight += 1
-                if in_flight >= backend.slots:
-                    break
             while in_flight:
                 for res in backend.wait():
                     in_flight -= 1
-                    if res["status"] == "interrupted":     # Ctrl-C reached the run itself
-                        raise KeyboardInterrupt
-                    store.add(res)
-                    rep.executed += 1
-                    rep.executed_runs.append(res["run"])
-                    if res["status"] == "failed":
-                        rep.failed += 1
-                        n_failed += 1
-                    progress(len(store.rows), n_failed)
-                    nxt = next(it, None)
-                    if nxt is not None:
-                        backend.submit((nxt, study.run_params(nxt)))
+                    for row in res:
+                        if row["status"] == "interrupted":   # Ctrl-C reached the run itself
+                            raise KeyboardInterrupt
+                        store.add(row)
+                        rep.executed += 1
+                        rep.executed_runs.append(row["run"])
+                        timed[0] += float(row.get("wall_time") or 0.0)
+                        timed[1] += 1
+                        if row["status"] == "failed":
+                            rep.failed += 1
+                            n_failed += 1
+                        progress(len(store.rows), n_failed)
+                    if submit_next():
                         in_flight += 1
                 if time.monotonic() - last_table > table_every:
+                    t_tab = time.monotonic()
                     store.write_table()
                     last_table = time.monotonic()
+                    # (the table grows with the runs: rewriting it takes at most ~5 % of
+                    # the sweep's time, whatever the interval asked)
+                    table_every = max(table_every, 20 * (last_table - t_tab))
             rep.loop_time = time.perf_counter() - t1
         aborted = False
     except KeyboardInterrupt:
@@ -186,4 +224,4 @@ def run_study(study: Study, out_dir, backend=None, *, overwrite: bool = False,
     return rep
 
 
-__all__ = ["run_study", "prepare", "Report", "ProgressBar"]
+__all__ = ["run_study", "prepare", "chunk_size", "Report", "ProgressBar"]

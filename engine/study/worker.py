@@ -2,9 +2,10 @@
 
 The study is shipped to each worker once, as a :class:`Payload` (the base :class:`Diagram`
 with its ``--set`` overrides applied, the metric texts and what to keep), pickled to bytes;
-a task is only ``(run index, varied parameters)``. The worker keeps the unpickled payload,
-keyed by the study's hash, and compiles the diagram once per distinct parameter set (the
-last few compiled models are cached), never re-reading the YAML file.
+a task is a chunk of ``(run index, varied parameters)``. The worker keeps the unpickled
+payload, keyed by the study's hash, and never re-reads the YAML file. Runs of a structure
+it has compiled are rebound and run as rows (engine/study/batched.py); any other run is
+compiled from the diagram (the last few compiled models are cached) and run alone.
 """
 from __future__ import annotations
 
@@ -33,12 +34,32 @@ class Payload:
     #: the engine of every run (``blocksim run --engine``); not part of the study's hash:
     #: both engines give the same results to their stated tolerance
     engine: str = "auto"
+    #: the varied context names (a run's parameters); with ``batch``, runs of one structure
+    #: are rebound and run as rows (engine/study/batched.py), else each is compiled and run
+    varied: tuple[str, ...] = ()
+    batch: bool = True
 
 
 class _WorkerState:
     def __init__(self, payload: Payload):
         self.p = payload
         self.models: OrderedDict = OrderedDict()
+        self._batcher = None              # engine.study.batched.Batcher, made on first use
+        self._no_batcher = not (payload.batch and payload.varied and
+                                payload.engine != "interpreted")
+
+    def batcher(self):
+        """The worker's rebinding and groups, or None (a diagram that is not rebound: every
+        run is compiled)."""
+        if self._batcher is None and not self._no_batcher:
+            from blocksim.engine.compile.rebind import Unbindable
+            from blocksim.engine.study.batched import Batcher
+            try:
+                base, _ = self.model({})
+                self._batcher = Batcher(self.p, base, self.p.varied)
+            except (Unbindable, Exception):   # (the base diagram alone fails: runs say why)
+                self._no_batcher = True
+        return self._batcher
 
     def model(self, params: dict[str, float]):
         from blocksim.engine.compile.model import compile_diagram
@@ -120,6 +141,9 @@ def warm_up(payload: Packed) -> float:
         simulate(m, final_time=float(s["start_time"]) + 1e-9 * max(
             1.0, float(s["final_time"]) - float(s["start_time"])),
             engine="compiled" if st.p.engine == "auto" else st.p.engine)
+        b = st.batcher()
+        if b is not None:           # the base structure's group: its module and run arrays
+            b.warm_up()
     except Exception:       # a base diagram that does not compile alone: runs will say why
         pass
     return os.getpid()
@@ -129,6 +153,17 @@ def pack(payload: Payload) -> Packed:
     # (a worker keeps one state per key: the same study on the other engine is another one)
     return Packed(f"{payload.key}:{payload.engine}",
                   pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def run_tasks(tasks: list[tuple[int, dict[str, float]]], payload=None) -> list[dict[str, Any]]:
+    """A chunk of runs: rebound and run as rows of their structures where the rebinding
+    takes them (engine/study/batched.py), each compiled and run by :func:`run_task`
+    otherwise. One row per run."""
+    st = _state(payload)
+    b = st.batcher()
+    if b is None:
+        return [run_task(t, payload) for t in tasks]
+    return b.run(list(tasks), run_task)
 
 
 def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]:
@@ -179,4 +214,4 @@ def run_task(task: tuple[int, dict[str, float]], payload=None) -> dict[str, Any]
     return row
 
 
-__all__ = ["Payload", "Packed", "run_task", "init_pool", "pack"]
+__all__ = ["Payload", "Packed", "run_task", "run_tasks", "init_pool", "pack"]
