@@ -6,16 +6,18 @@
    the start-up of the workers; their ratio is the speed-up.
 0. Monte Carlo at the limit (issue 15): ``--mc N`` runs of the paper at dt = 1e-3 for its
    full 30 s, the tissue's A_w and C_w drawn at random, one metric, on a process per core;
-   runs per second against the limit, the single run's warm compiled time x runs / cores,
-   measured in this process (so the per-run overhead of the sweep is what the ratio shows),
-   and the 10,000-run time it extrapolates to.
+   runs per second against the limit, the loop's time for one run of the study's structure
+   x runs / cores, measured in this invocation alone and with every core running one
+   (this VM's two vCPUs can give one core's worth: the busy figure is what the sweep can
+   reach), the per-run overhead as a fraction of the kernel's time, and the 10,000-run
+   time it extrapolates to. ``--mc-only`` stops there, ``--no-batch`` runs each run alone.
 2. Overhead: a study of near-empty runs (the skeleton diagram for 10 ms, ~2 ms a run) through
    the serial loop, the process pool and a Dask LocalCluster, each with as many workers as
    cores: time per run beyond the serial loop's, and the Dask backend's extra cost per run
    against the process pool's. Start-up (starting workers, shipping the study) is reported
    apart.
 
-    python benchmarks/sweep.py [--runs N] [--tiny-runs N]
+    python benchmarks/sweep.py [--runs N] [--tiny-runs N] [--mc N [--mc-only] [--no-batch]]
 
 Ends with one line ``RESULT key=value ...``.
 """
@@ -66,7 +68,7 @@ def main() -> None:
 
     mc_figures = ""
     if a.mc:
-        mc_figures = monte_carlo(a.mc, cores, measure)
+        mc_figures = monte_carlo(a.mc, cores, measure, batch=not a.no_batch)
         if a.mc_only:
             print(f"RESULT {mc_figures}cores={cores} load={os.getloadavg()[0]:.2f}")
             return
@@ -118,6 +120,59 @@ def main() -> None:
           f"dask_overhead_ms_per_run={(per['dask'] - per['pool']) * 1e3:.3f}")
 
 
+def _kernel_times(q, go, diagram, seconds):
+    """(in a process of its own) the loop's time of one run of ``diagram``, run again and
+    again for ``seconds``: the median and the least."""
+    import time
+
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.compiled.codegen import generate
+    from blocksim.engine.run import loop
+    from blocksim.engine.simulate import simulate_compiled
+    m = compile_diagram(diagram)
+    plan = generate(m)
+    simulate_compiled(m, plan=plan)
+    spent = [0.0]
+    inner = loop.run_kernel
+
+    def timed_kernel(*args):
+        t0 = time.perf_counter()
+        inner(*args)
+        spent[0] += time.perf_counter() - t0
+    loop.run_kernel = timed_kernel
+    q.put("ready")
+    go.wait()                   # (all start together)
+    ts = []
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        spent[0] = 0.0
+        simulate_compiled(m, plan=plan)
+        ts.append(spent[0])
+    ts.sort()
+    q.put((ts[len(ts) // 2], ts[0]))
+
+
+def kernel_on_every_core(diagram, cores: int, seconds: float = 3.0):
+    """The loop's time of one run while every core runs one (a process each, started
+    together): what a run costs when the machine is as busy as a sweep makes it (two vCPUs
+    that share a core, or other work on the machine, show here, not as the sweep's
+    overhead). Returns (median, least) over the processes' medians and least times."""
+    import multiprocessing as mp
+    ctx = mp.get_context("forkserver")
+    qs = [ctx.Queue() for _ in range(cores)]
+    go = ctx.Event()
+    ps = [ctx.Process(target=_kernel_times, args=(q, go, diagram, seconds)) for q in qs]
+    for p in ps:
+        p.start()
+    for q in qs:
+        assert q.get() == "ready"
+    go.set()
+    res = [q.get() for q in qs]
+    for p in ps:
+        p.join()
+    return sum(r[0] for r in res) / cores, min(r[1] for r in res)
+
+
 def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
     """Part 0: ``n`` runs of the paper at dt = 1e-3 for 30 s on a process per core, against
     the limit measured here: the loop's time for one run of the structure the study runs
@@ -159,27 +214,38 @@ def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
         loop.run_kernel = inner
     for _ in range(3):
         full_time = min(full_time, _timed(lambda: simulate(full, engine="compiled")))
+    busy0 = kernel_on_every_core(payload.diagram, cores)[0]
     rep = measure(mc, ProcessBackend(cores), batch=batch)
+    busy1 = kernel_on_every_core(payload.diagram, cores)[0]
+    busy = (busy0 + busy1) / 2
     rate = mc.n_runs / rep.loop_time
     limit = cores / kernel
-    overhead = cores / rate - kernel
+    limit_busy = cores / busy
+    overhead = cores / rate - busy
     t10k = 10_000 / rate
     tab = rep.table
     print(f"\n0. Monte Carlo: {mc.n_runs} runs of the paper (dt = 1e-3, 30 s), {cores} "
           f"worker processes{'' if batch else ', each run compiled and run alone'}")
-    print(f"   one run of the study's structure (records qM, qS): the loop {kernel * 1e3:.2f} ms, "
-          f"simulate_compiled {run_time * 1e3:.2f} ms; the diagram as written (13 signals "
-          f"recorded) through simulate: {full_time * 1e3:.2f} ms")
-    print(f"   {rate:6.2f} runs/s; the limit (the loop's {kernel * 1e3:.2f} ms x runs / cores) "
-          f"{limit:6.2f} runs/s: {rate / limit:.3f} of it")
-    print(f"   per-run overhead {overhead * 1e3:.2f} ms = {overhead / kernel:.1%} of the "
-          f"kernel's time; per run on its worker: {tab['wall_time'].mean() * 1e3:.2f} ms, of "
-          f"which binding its parameters {tab['compile_time'].median() * 1e3:.3f} ms (median)")
+    print(f"   one run of the study's structure (records qM, qS): the loop {kernel * 1e3:.2f} ms "
+          f"alone, {busy * 1e3:.2f} ms with every core running one ({busy0 * 1e3:.2f} before "
+          f"the sweep, {busy1 * 1e3:.2f} after); simulate_compiled {run_time * 1e3:.2f} ms; "
+          f"the diagram as written (13 signals recorded) through simulate: "
+          f"{full_time * 1e3:.2f} ms")
+    print(f"   {rate:6.2f} runs/s; the limit (the loop alone, {kernel * 1e3:.2f} ms x runs / "
+          f"cores) {limit:6.2f} runs/s: {rate / limit:.3f} of it; with every core busy "
+          f"({busy * 1e3:.2f} ms x runs / cores) {limit_busy:6.2f} runs/s: "
+          f"{rate / limit_busy:.3f} of it")
+    print(f"   per-run overhead {overhead * 1e3:.2f} ms = {overhead / busy:.1%} of the "
+          f"kernel's time (every core busy); per run on its worker: "
+          f"{tab['wall_time'].mean() * 1e3:.2f} ms, of which binding its parameters "
+          f"{tab['compile_time'].median() * 1e3:.3f} ms (median)")
     print(f"   10,000 runs would take {t10k:.0f} s (+ {rep.startup_time:.1f} s start-up); "
           f"load average {os.getloadavg()[0]:.2f}")
     return (f"mc_runs={mc.n_runs} mc_runs_per_s={rate:.3f} mc_limit_runs_per_s={limit:.3f} "
-            f"mc_of_limit={rate / limit:.3f} mc_overhead_ms={overhead * 1e3:.3f} "
-            f"mc_overhead_frac={overhead / kernel:.4f} mc_10000_s={t10k:.0f} "
+            f"mc_of_limit={rate / limit:.3f} mc_limit_busy_runs_per_s={limit_busy:.3f} "
+            f"mc_of_limit_busy={rate / limit_busy:.3f} mc_overhead_ms={overhead * 1e3:.3f} "
+            f"mc_overhead_frac={overhead / busy:.4f} mc_10000_s={t10k:.0f} "
+            f"mc_kernel_busy_ms={busy * 1e3:.2f} "
             f"mc_kernel_ms={kernel * 1e3:.2f} mc_single_ms={full_time * 1e3:.2f} "
             f"mc_startup_s={rep.startup_time:.2f} ")
 
