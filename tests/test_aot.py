@@ -160,6 +160,17 @@ def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
     assert not list(aot.directory().glob("*.lock"))        # (the build cleaned up)
 
 
+def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, capsys):
+    from blocksim import cli
+    from blocksim.engine.compile.model import compile_diagram
+    skeleton = ROOT / "diagrams" / "skeleton.yaml"
+    plan = codegen.generate(compile_diagram(blocksim.load(skeleton)))
+    assert not aot.library_path(plan.key).exists()
+    assert cli.main(["cache", "--warm", str(skeleton)]) == 0
+    assert "ahead-of-time libraries: " in capsys.readouterr().out
+    assert aot.library_path(plan.key).exists() and aot.load(plan.key) is not None
+
+
 def test_the_table_refuses_arrays_that_do_not_match_the_loop(cache):
     from blocksim.engine.compile.model import compile_diagram
     plan = codegen.generate(compile_diagram(blocksim.load(PAPER)))

@@ -149,6 +149,8 @@ def test_cache_warm_compiles_the_diagrams_it_is_given(tmp_path, monkeypatch, cap
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.diagram.reader import load
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
+    # (numba's part here; the ahead-of-time libraries it also builds: tests/test_aot.py)
+    monkeypatch.setenv("BLOCKSIM_AOT", "0")
     diagram = ROOT / "diagrams" / "skeleton.yaml"
     plan = codegen.generate(compile_diagram(load(diagram)))
     codegen._LOADED.pop(plan.key, None)

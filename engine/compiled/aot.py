@@ -246,13 +246,13 @@ def load(plan_key: str):
     """The ahead-of-time library of a structure, or None (none built, or turned off)."""
     if not enabled():
         return None
-    lib = _LOADED.get(plan_key)
+    path = library_path(plan_key)          # (memo by file: the cache folder may change)
+    lib = _LOADED.get(path)
     if lib is None:
-        path = library_path(plan_key)
         if not path.exists():
             return None
         try:
-            lib = _LOADED[plan_key] = Library(path)
+            lib = _LOADED[path] = Library(path)
         except (OSError, ValueError, KeyError, TypeError):
             return None
     return lib
