@@ -183,7 +183,7 @@ def restarts(figures):
         t = 0.0
         for k in range(n_ticks):
             P[0] = 2000.0 * (1.0 - y[0]) - 200.0 * y[1]
-            rhs(t, y, z, sig, P, H, f)
+            implicit.call_f(rhs, t, y, z, sig, P, H, f)
             if cold:
                 S[0]["have_jac"] = 0                 # a new Jacobian and LU, a new first step
                 S[0]["lu_kind"] = 0
@@ -219,7 +219,7 @@ def restarts(figures):
         t = 0.0
         for k in range(n_ticks):
             P[0] = math.cos(100.0 * t)           # a held input, new at every tick
-            chain(t, y, z, sig, P, H, f)
+            implicit.call_f(chain, t, y, z, sig, P, H, f)
             if cold:
                 S[0]["have_jac"] = 0
                 S[0]["lu_kind"] = 0

@@ -31,6 +31,8 @@ def dummies():
 
 
 # ---- problems -------------------------------------------------------------------------------
+# (compiled with the glue's signature, whose vectors are pointers: the kernels call them
+# through I.call_f, Python through their py_func)
 @numba.njit(SIG_RHS)
 def rober(t, y, z, sig, P, H, out):
     out[0] = -0.04 * y[0] + 1e4 * y[1] * y[2]
@@ -88,7 +90,7 @@ def integrate(rhs, method, t0, y0, tf, rtol, atol, period, z, sig, P, H, W, S, t
     y = y0.copy()
     f = np.empty(n)
     ynew = np.empty(n)
-    rhs(t0, y, z, sig, P, H, f)
+    I.call_f(rhs, t0, y, z, sig, P, H, f)
     S[0]['nfev'] += 1
     order = 1 if method == 0 else 3
     h = I.initial_step(rhs, t0, y, f, tf, np.inf, rtol, atol, order, z, sig, P, H, W, S)
@@ -126,7 +128,7 @@ def integrate(rhs, method, t0, y0, tf, rtol, atol, period, z, sig, P, H, W, S, t
         if period > 0.0 and t == tb and t < tf:
             seg += 1
             n_restarts += 1
-            rhs(t, y, z, sig, P, H, f)
+            I.call_f(rhs, t, y, z, sig, P, H, f)
             S[0]['nfev'] += 1
             if method == 0:
                 I.bdf_start(rhs, t, y, f, S[0]['h_abs'], z, sig, P, H, W, S)
@@ -155,7 +157,7 @@ def python_rhs(rhs, P=None):
 
     def f(t, y):
         out = np.empty(y.shape[0])
-        rhs(t, np.ascontiguousarray(y), z, sig, P, H, out)
+        rhs.py_func(t, np.ascontiguousarray(y), z, sig, P, H, out)
         return out
     return f
 
@@ -224,7 +226,7 @@ def test_jacobian_finite_differences():
     S[0]['rtol'], S[0]['atol'] = 1e-6, 1e-10
     y = np.array([0.9, 2e-5, 0.1])
     f = np.empty(3)
-    rober(0.0, y, z, sig, P, H, f)
+    rober.py_func(0.0, y, z, sig, P, H, f)
     I.jacobian(rober, 0.0, y, f, z, sig, P, H, W, S)
     Jx = np.array([[-0.04, 1e4 * y[2], 1e4 * y[1]],
                    [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
@@ -253,7 +255,7 @@ def test_kernels_allocate_nothing():
         W = M.make_work(1)
         S = np.zeros(1, M.STATE_DTYPE)
         y, f, ynew, out = np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1)
-        scalar(0.0, y, z, sig, P, H, f)
+        scalar.py_func(0.0, y, z, sig, P, H, f)
         h = M.initial_step(scalar, 0.0, y, f, 1.0, np.inf, 1e-6, 1e-6, 1, z, sig, P, H, W, S)
         if method == BDF:
             M.bdf_start(scalar, 0.0, y, f, h, z, sig, P, H, W, S)
@@ -383,7 +385,7 @@ def test_dense_output_midpoints_and_ends(method):
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array(p["y0"])
     f = np.empty(2)
-    vdp(0.0, y, z, sig, P, H, f)
+    vdp.py_func(0.0, y, z, sig, P, H, f)
     h = I.initial_step(vdp, 0.0, y, f, 100.0, np.inf, rtol, atol, 1 if method == BDF else 3,
                        z, sig, P, H, W, S)
     (I.bdf_start if method == BDF else I.radau_start)(vdp, 0.0, y, f, h, z, sig, P, H, W, S)
@@ -498,7 +500,7 @@ def test_restart_keeps_jacobian_and_resets_state():
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([1.0, 0.0, 0.0])
     f = np.empty(3)
-    rober(0.0, y, z, sig, P, H, f)
+    rober.py_func(0.0, y, z, sig, P, H, f)
     S[0]["rtol"], S[0]["atol"] = 1e-6, 1e-10
     I.bdf_start(rober, 0.0, y, f, 1e-4, z, sig, P, H, W, S)
     assert S[0]["njev"] == 1 and S[0]["jac_current"] == 1    # the first start evaluates J
@@ -510,7 +512,7 @@ def test_restart_keeps_jacobian_and_resets_state():
         y[:] = ynew
     assert S[0]["order"] > 1
     J1 = W.J.copy()
-    rober(t, y, z, sig, P, H, f)
+    rober.py_func(t, y, z, sig, P, H, f)
     I.bdf_start(rober, t, y, f, 2e-3, z, sig, P, H, W, S)
     s = S[0]
     assert s["order"] == 1 and s["n_equal_steps"] == 0 and s["lu_valid"] == 0
@@ -534,7 +536,7 @@ def test_never_past_t_bound(method):
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([0.0])
     f = np.empty(1)
-    scalar(0.0, y, z, sig, P, H, f)
+    scalar.py_func(0.0, y, z, sig, P, H, f)
     start(scalar, 0.0, y, f, 1e-3, z, sig, P, H, W, S)
     ynew = np.empty(1)
     t = 0.0
@@ -566,7 +568,7 @@ def test_failure_returns_t(method):
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([1.0])
     f = np.empty(1)
-    nan_after_half(0.5, y, z, sig, P, H, f)
+    nan_after_half.py_func(0.5, y, z, sig, P, H, f)
     start(nan_after_half, 0.5, y, f, 0.1, z, sig, P, H, W, S)
     ynew = np.array([-7.0])
     assert step(nan_after_half, 0.5, y, 0.5, np.inf, 1e-6, 1e-6, z, sig, P, H, W, S,
@@ -580,7 +582,7 @@ def test_failure_returns_t(method):
     # integrating towards it from below stops short of 0.5, by failure, not by a NaN state
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([1.0])
-    nan_after_half(0.0, y, z, sig, P, H, f)
+    nan_after_half.py_func(0.0, y, z, sig, P, H, f)
     start(nan_after_half, 0.0, y, f, 0.01, z, sig, P, H, W, S)
     t = 0.0
     for _ in range(100000):
@@ -606,7 +608,7 @@ def test_plain_python_run_matches_compiled(method):
         S = np.zeros(1, M.STATE_DTYPE)
         y = np.array([0.0])
         f = np.empty(1)
-        rhs(0.0, y, z, sig, P, H, f)
+        getattr(rhs, "py_func", rhs)(0.0, y, z, sig, P, H, f)
         h = M.initial_step(rhs, 0.0, y, f, 1.0, np.inf, 1e-8, 1e-8, 1 if method == BDF else 3,
                            z, sig, P, H, W, S)
         (M.bdf_start if method == BDF else M.radau_start)(rhs, 0.0, y, f, h, z, sig, P, H,
@@ -644,7 +646,7 @@ def test_kernels_with_first_class_rhs():
         y = np.array([2.0, 0.0])
         f = np.empty(2)
         ynew = np.empty(2)
-        rhs(0.0, y, z, z, z, H, f)
+        I.call_f(rhs, 0.0, y, z, z, z, H, f)
         h = I.initial_step(rhs, 0.0, y, f, 10.0, np.inf, 1e-6, 1e-6, 1 + 2 * method, z, z, z,
                            H, W, S)
         if method == 0:

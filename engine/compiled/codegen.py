@@ -211,6 +211,7 @@ class _Gen:
         self.rec_y: list[str] = []
         self.records: dict[str, str] = {}   # record class name -> local alias
         self.checked: set[str] = set()      # locals compiled with bounds checking
+        self.has_updates = True             # (set by _events: whether a block updates)
         off = 0
         for cb in model.blocks:
             blk = cb.block
@@ -324,7 +325,10 @@ class _Gen:
         body = [b for b in body if b]
         name, params = header.split("(", 1)
         none = _NONE.get(sig)
-        if none is not None and len(body) <= (1 if ret else 0):
+        empty = len(body) <= (1 if ret else 0)
+        if sig == "SIG_EVENT_UPDATES":
+            self.has_updates = not empty
+        if none is not None and empty:
             self.lines += [f"{name} = {none}", "", ""]  # compiled once, in engine.run.loop
             return
         flag = ret is not None
@@ -353,7 +357,11 @@ class _Gen:
                 self.lines += ["", ""]
                 calls.append(f"{part}({params})")
             stmts = [[f"{ret} = {c} or {ret}" if flag else c] for c in calls]
-        self.lines.append(f"@_glue({sig})")
+            # (a function that only calls its parts allocates nothing: without reference
+            # counting, which would incref and decref each array of H around each call)
+            self.lines.append(f"@_glue({sig}, nrt=False)")
+        else:
+            self.lines.append(f"@_glue({sig})")
         self.lines.append(f"def {header}:")
         if flag:
             self.lines.append(f"    {ret} = False")
@@ -503,7 +511,8 @@ class _Gen:
         cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit,
-                        int(self.m.solver.get("semantics") == "xcos")], dtype=np.int64)
+                        int(self.m.solver.get("semantics") == "xcos"),
+                        int(self.has_updates)], dtype=np.int64)
         lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
         for li, (dl, _) in enumerate(run.lines):
             lines[li] = (int(dl.piecewise_constant), dl.src.start, dl.size, self.line_act[li])

@@ -50,14 +50,16 @@ class Split:
 SPLIT: Split | None = None
 
 
-def glue(sig):
+def glue(sig, nrt: bool = True):
     """``@njit(sig, cache=True)`` for a generated glue function: compiled now, unless a
     shared compile (:class:`Split`) leaves it to the other process (then compiled later, from
-    the cache)."""
+    the cache). ``nrt=False``: without numba's reference counting (a function that calls the
+    parts of a split one and allocates nothing)."""
     def decorate(fn):
+        opts = {} if nrt else {"_nrt": False}
         if SPLIT is not None and not SPLIT.compiles(fn.__name__):
-            d = njit(cache=True)(fn)
+            d = njit(cache=True, **opts)(fn)
             SPLIT.deferred.append((d, sig))
             return d
-        return njit(sig, cache=True)(fn)
+        return njit(sig, cache=True, **opts)(fn)
     return decorate

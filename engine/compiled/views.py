@@ -4,24 +4,50 @@ from numba import types as _types  # noqa: E402
 from numba.extending import intrinsic as _intrinsic  # noqa: E402
 
 
+def _data(context, builder, typ, value):
+    """The data pointer of an array, or the pointer itself (the glue's arguments)."""
+    from numba.np.arrayobj import make_array
+    if isinstance(typ, _types.CPointer):
+        return value
+    return make_array(typ)(context, builder, value).data
+
+
 @_intrinsic
 def view(typingctx, arr, start, stop):
-    """``arr[start:stop]`` of a 1-D float64 array, without a reference to the parent (no
-    atomic reference counting per call) and without bounds clipping: only for the generated
-    glue, whose bounds are checked when it is written and whose arrays outlive the call."""
+    """``arr[start:stop]`` of a 1-D float64 array (or of the data behind a pointer, the glue's
+    arguments: :func:`ptr`), without a reference to the parent (no atomic reference counting
+    per call) and without bounds clipping: only for the generated glue, whose bounds are
+    checked when it is written and whose arrays outlive the call."""
     from numba.np.arrayobj import make_array, populate_array
     ret = _types.Array(_types.float64, 1, "C")
     sig = ret(arr, start, stop)
 
     def codegen(context, builder, signature, args):
-        a = make_array(signature.args[0])(context, builder, args[0])
+        data = _data(context, builder, signature.args[0], args[0])
         out = make_array(ret)(context, builder)
         lo = context.cast(builder, args[1], signature.args[1], _types.intp)
         hi = context.cast(builder, args[2], signature.args[2], _types.intp)
         itemsize = context.get_constant(_types.intp, 8)
-        populate_array(out, data=builder.gep(a.data, [lo]), shape=[builder.sub(hi, lo)],
+        populate_array(out, data=builder.gep(data, [lo]), shape=[builder.sub(hi, lo)],
                        strides=[itemsize], itemsize=itemsize, meminfo=None)
         return out._getvalue()
+    return sig, codegen
+
+
+@_intrinsic
+def ptr(typingctx, arr):
+    """The data pointer of a C-contiguous array, as numba's ``CPointer`` of its type: how the
+    loop passes the state, signal, parameter and derivative vectors to the generated glue
+    (one word instead of an array's seven: measured, a call through a function pointer with
+    the glue's arrays took 13 ns, with pointers 9 ns; the glue indexes them (``P[3]``) and
+    takes views (:func:`view`)). In the plain-Python run, the array itself."""
+    if not isinstance(arr, _types.Array):
+        return None
+    ret = _types.CPointer(arr.dtype)
+    sig = ret(arr)
+
+    def codegen(context, builder, signature, args):
+        return _data(context, builder, signature.args[0], args[0])
     return sig, codegen
 
 
@@ -68,20 +94,21 @@ def strip(typingctx, arr):
 
 @_intrinsic
 def view2(typingctx, arr, start, rows, cols):
-    """``arr[start:start + rows*cols].reshape(rows, cols)`` of a 1-D float64 array, C order,
-    without a reference to the parent (a block's matrix parameter in the glue)."""
+    """``arr[start:start + rows*cols].reshape(rows, cols)`` of a 1-D float64 array (or of the
+    data behind a pointer), C order, without a reference to the parent (a block's matrix
+    parameter in the glue)."""
     from numba.np.arrayobj import make_array, populate_array
     ret = _types.Array(_types.float64, 2, "C")
     sig = ret(arr, start, rows, cols)
 
     def codegen(context, builder, signature, args):
-        a = make_array(signature.args[0])(context, builder, args[0])
+        data = _data(context, builder, signature.args[0], args[0])
         out = make_array(ret)(context, builder)
         lo = context.cast(builder, args[1], signature.args[1], _types.intp)
         r = context.cast(builder, args[2], signature.args[2], _types.intp)
         c = context.cast(builder, args[3], signature.args[3], _types.intp)
         itemsize = context.get_constant(_types.intp, 8)
-        populate_array(out, data=builder.gep(a.data, [lo]), shape=[r, c],
+        populate_array(out, data=builder.gep(data, [lo]), shape=[r, c],
                        strides=[builder.mul(c, itemsize), itemsize], itemsize=itemsize,
                        meminfo=None)
         return out._getvalue()

@@ -23,7 +23,7 @@ Conventions
   first step after a start (Hairer's RADAU5 FIRST), not only of a rejected one; Radau's
   y_new is the collocation polynomial at the step's end (y + Z[2] to rounding), so that the
   dense output there returns it exactly.
-- ``rhs(t, y, z, sig, P, H, out)`` (loop.SIG_RHS) writes f(t, y) into ``out``; ``z, sig, P, H``
+- ``call_f(rhs, t, y, z, sig, P, H, out)`` (loop.SIG_RHS) writes f(t, y) into ``out``; ``z, sig, P, H``
   are passed through untouched.
 - The BDF state is the difference array ``W.D`` (``D[0]`` is y); the argument ``y`` of
   :func:`bdf_step` is not read (it is there for a common step signature). Radau's state is the
@@ -45,9 +45,14 @@ try:
 except NameError:
     PYTHON = False
 if PYTHON:
-    from blocksim.engine.run.pymode import njit
+    from blocksim.engine.run.pymode import njit, ptr as _ptr
 else:
-    from numba import njit
+    import functools
+    import numba
+    from blocksim.engine.compiled.views import ptr as _ptr
+    # without reference counting, as the loop (engine/run/loop.py): every array is the
+    # caller's, and nothing here allocates (numba refuses to compile an allocation then)
+    njit = functools.partial(numba.njit, _nrt=False)
 
 EPS = 2.220446049250313e-16
 MAX_ORDER = 5               # BDF
@@ -136,6 +141,14 @@ _PD = np.array([
 
 
 # ---- small helpers --------------------------------------------------------------------------
+@njit(cache=True, inline='always')
+def call_f(f, t, y, z, sig, P, H, out):
+    """``f(t, y, z, sig, P, H, out)`` for ``f`` of the glue's derivatives' signature
+    (loop.SIG_RHS; the surfaces' is the same), its vectors passed as pointers
+    (engine.compiled.views.ptr; the arrays themselves in the plain-Python run)."""
+    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), H, _ptr(out))
+
+
 @njit(cache=True)
 def _rms(x, scale):
     """RMS norm of x / scale."""
@@ -256,7 +269,7 @@ def initial_step(rhs, t, y, f, t_bound, max_step, rtol, atol, order, z, sig, P, 
     for j in range(n):
         y1[j] = y[j] + h0 * f[j]
     f1 = W.fv
-    rhs(t + h0, y1, z, sig, P, H, f1)
+    call_f(rhs, t + h0, y1, z, sig, P, H, f1)
     st['nfev'] += 1
     s = 0.0
     for j in range(n):
@@ -300,7 +313,7 @@ def jacobian(rhs, t, y, f, z, sig, P, H, W, S):
             delta = -delta
         yj[j] = yv + delta
         delta = yj[j] - yv
-        rhs(t, yj, z, sig, P, H, fj)
+        call_f(rhs, t, yj, z, sig, P, H, fj)
         inv = 1.0 / delta
         for i in range(n):
             v = (fj[i] - f[i]) * inv
@@ -451,7 +464,7 @@ def _bdf_newton(rhs, t_new, c, tol, z, sig, P, H, W, S):
     converged = False
     k = 0
     for k in range(BDF_NEWTON_MAXITER):
-        rhs(t_new, y, z, sig, P, H, fv)
+        call_f(rhs, t_new, y, z, sig, P, H, fv)
         st['nfev'] += 1
         st['n_newton'] += 1
         finite = True
@@ -563,7 +576,7 @@ def bdf_step(rhs, t, y, t_bound, max_step, rtol, atol, z, sig, P, H, W, S, ynew)
             if not converged:
                 if st['jac_current'] == 1:
                     break
-                rhs(t_new, yp, z, sig, P, H, W.fv)
+                call_f(rhs, t_new, yp, z, sig, P, H, W.fv)
                 st['nfev'] += 1
                 st['jac_current'] = 1      # (also when f or J is undefined there: then the
                 finite = True              #  old J stays and the step size is halved)
@@ -755,7 +768,7 @@ def _radau_newton(rhs, t, h, tol, z, sig, P, H, W, S):
         for i in range(3):
             for j in range(n):
                 ytmp[j] = yc[j] + Z[i, j]
-            rhs(t + h * _C[i], ytmp, z, sig, P, H, fv)
+            call_f(rhs, t + h * _C[i], ytmp, z, sig, P, H, fv)
             for j in range(n):
                 F[i, j] = fv[j]
                 if not math.isfinite(fv[j]):
@@ -930,7 +943,7 @@ def radau_step(rhs, t, y, t_bound, max_step, rtol, atol, z, sig, P, H, W, S, yne
             ytmp = W.ytmp
             for j in range(n):
                 ytmp[j] = yc[j] + err[j]
-            rhs(t, ytmp, z, sig, P, H, fv)
+            call_f(rhs, t, ytmp, z, sig, P, H, fv)
             st['nfev'] += 1
             for j in range(n):
                 err[j] = fv[j] + ZE[j]
@@ -964,7 +977,7 @@ def radau_step(rhs, t, y, t_bound, max_step, rtol, atol, z, sig, P, H, W, S, yne
     # y_new: the polynomial at x = 1 (= y + Z[2] up to rounding; this way radau_dense(t_new)
     # returns exactly ynew)
     radau_dense(t_new, W, S, ynew)
-    rhs(t_new, ynew, z, sig, P, H, f0)
+    call_f(rhs, t_new, ynew, z, sig, P, H, f0)
     st['nfev'] += 1
     if recompute_jac:
         st['jac_current'] = 1 if jacobian(rhs, t_new, ynew, f0, z, sig, P, H, W, S) else 0

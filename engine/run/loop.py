@@ -26,7 +26,6 @@ Python run has one (engine/simulate.py), the compiled run refuses those methods 
 """
 import collections
 import enum
-import math
 import warnings
 
 import numba
@@ -45,10 +44,16 @@ except NameError:
     PYTHON = False
 from blocksim.engine.run import implicit
 if PYTHON:
-    from blocksim.engine.run.pymode import njit, row as _row, strip as _strip
+    from blocksim.engine.run.pymode import njit, ptr as _ptr, row as _row, strip as _strip
 else:
-    from numba import njit
-    from blocksim.engine.compiled.views import row as _row, strip as _strip
+    import functools
+    from blocksim.engine.compiled.views import ptr as _ptr, row as _row, strip as _strip
+    # no reference counting: every array the loop touches is its caller's (run_kernel), and
+    # nothing here allocates (numba refuses to compile an allocation then). With it, every
+    # call of a function that is not inlined increfs and decrefs each array it is passed
+    # (a call of NRT_incref even for the stripped arrays, which have no owner): measured
+    # on the paper's diagram, 793 -> 500 ns a tick
+    njit = functools.partial(numba.njit, _nrt=False)
 
 _f8 = types.float64
 _a1 = types.float64[::1]
@@ -56,15 +61,18 @@ _i1 = types.int64[::1]
 _a2 = types.float64[:, ::1]
 _a3 = types.float64[:, :, ::1]
 _i2 = types.int64[:, ::1]
+_p = types.CPointer(types.float64)
 #: the histories: (t0, t1, vals, meta, fmeta), see engine/block/helpers.py
 H_TYPE = types.Tuple((_a2, _a2, _a3, _i2, _a2))
-#: signatures of the generated functions (engine/compiled/codegen.py)
-SIG_PASS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE)
-SIG_RHS = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
-SIG_SURF = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _a1)
-SIG_SELECT = types.void(_f8, _a1, _a1, _a1, _a1, H_TYPE, _i1)
-SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _a1, _a1, _a1, _a1, H_TYPE)
-SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _a1, _a1, _a1, _a1, H_TYPE)
+#: signatures of the generated functions (engine/compiled/codegen.py): the vectors (the
+#: state x or y, z, the signals, the parameters, dx, g) as pointers to their data
+#: (engine.compiled.views.ptr; the _call_* functions below pass them so)
+SIG_PASS = types.void(_f8, _p, _p, _p, _p, H_TYPE)
+SIG_RHS = types.void(_f8, _p, _p, _p, _p, H_TYPE, _p)
+SIG_SURF = types.void(_f8, _p, _p, _p, _p, H_TYPE, _p)
+SIG_SELECT = types.void(_f8, _p, _p, _p, _p, H_TYPE, _i1)
+SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _p, _p, _p, _p, H_TYPE)
+SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _p, _p, _p, _p, H_TYPE)
 #: the external solver: ``ext(op, t, y, t_bound, out) -> float`` (EXT_* below)
 SIG_EXT = types.float64(types.int64, _f8, _a1, _f8, _a1)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
@@ -74,7 +82,8 @@ _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SI
 #: the structure of a diagram's run, one record (engine/compiled/codegen.py fills it)
 STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
     "n_zc", "method", "n_stages", "n_sources", "n_lines", "n_cont_lines", "need_step_pass",
-    "grid_only", "rec_mode", "rec_on_source", "critical_mask", "xcos_order")], align=True)
+    "grid_only", "rec_mode", "rec_on_source", "critical_mask", "xcos_order", "has_updates")],
+    align=True)
 #: what a run carries from one call of the loop to the next (a pause, a buffer grown): its
 #: progress, flags and counters, one record (field names of the counters are Stats's)
 STATE_DTYPE = np.dtype(
@@ -186,6 +195,34 @@ class Status(enum.IntEnum):
     GROW = GROW
 
 
+# the calls of the generated functions, their vectors as pointers (views.ptr: one word each
+# instead of an array's seven; the arrays themselves in the plain-Python run)
+@njit(cache=True, inline='always')
+def _call_pass(f, t, x, z, sig, P, H):
+    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+
+
+@njit(cache=True, inline='always')
+def _call_f(f, t, y, z, sig, P, H, out):
+    """The derivatives (out = dx) or the surfaces (out = g)."""
+    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), H, _ptr(out))
+
+
+@njit(cache=True, inline='always')
+def _call_select(f, t, x, z, sig, P, H, dirs):
+    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H, dirs)
+
+
+@njit(cache=True, inline='always')
+def _call_event(f, M, rec, t, x, z, sig, P, H):
+    f(M, rec, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+
+
+@njit(cache=True, inline='always')
+def _call_updates(f, M, t, x, z, sig, P, H):
+    return f(M, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+
+
 @njit(cache=True, inline='always')
 def _sgn(v):
     return 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
@@ -193,15 +230,16 @@ def _sgn(v):
 
 @njit(cache=True, inline='always')
 def _finite(x, sig):
-    """Whether x and sig are all finite (element tests: a sum's chain of dependent adds
-    cost 50 ns for the paper's 40 values, measured, at every event)."""
+    """Whether x and sig are all finite: an or of element tests, without an early exit, which
+    LLVM vectorises (a sum's chain of dependent adds cost 50 ns for the paper's 40 values at
+    every event; element tests with an early exit 17 ns a tick on it, and these about half of
+    that in a micro-benchmark)."""
+    bad = False
     for i in range(x.size):
-        if not math.isfinite(x[i]):
-            return False
+        bad |= not abs(x[i]) < np.inf
     for i in range(sig.size):
-        if not math.isfinite(sig[i]):
-            return False
-    return True
+        bad |= not abs(sig[i]) < np.inf
+    return not bad
 
 
 #: the implicit kernels' work arrays, by name (engine/run/implicit.py's Work; checked below)
@@ -410,7 +448,7 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     h0 = min(h0, interval)
     for i in range(y0.size):
         tmp[i] = y0[i] + h0 * f0[i]
-    _rhs(t0 + h0, tmp, z, sig, P, H, f1)
+    _call_f(_rhs, t0 + h0, tmp, z, sig, P, H, f1)
     st.rhs_evaluations += 1
     d2 = 0.0
     for i in range(y0.size):
@@ -476,7 +514,7 @@ def _restart(FN, C, t, x, t_target, K, st, z, sig, P, H, tmp, fb, fresh, rtol, a
         return
     if METHOD == RK4 or METHOD == RK8:
         return
-    _rhs(t, x, z, sig, P, H, _row(K, 0))
+    _call_f(_rhs, t, x, z, sig, P, H, _row(K, 0))
     st.rhs_evaluations += 1
     st.f_valid = 1
     if fresh:
@@ -532,7 +570,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
         return _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step,
                               z, sig, P, H, IW, IS, Q)
     if st.f_valid == 0:
-        _rhs(t, y, z, sig, P, H, _row(K, 0))
+        _call_f(_rhs, t, y, z, sig, P, H, _row(K, 0))
         st.rhs_evaluations += 1
         st.f_valid = 1
     if METHOD == RK4 or METHOD == RK8:     # fixed step: RK4 (classic) or RK8 (DOP853's 8th)
@@ -547,13 +585,13 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
             k1 = _row(K, 0)
             for i in range(n):
                 tmp[i] = y[i] + 0.5 * h * k1[i]
-            _rhs(t + 0.5 * h, tmp, z, sig, P, H, _row(K, 1))
+            _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 1))
             for i in range(n):
                 tmp[i] = y[i] + 0.5 * h * K[1, i]
-            _rhs(t + 0.5 * h, tmp, z, sig, P, H, _row(K, 2))
+            _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 2))
             for i in range(n):
                 tmp[i] = y[i] + h * K[2, i]
-            _rhs(t_new, tmp, z, sig, P, H, _row(K, 3))
+            _call_f(_rhs, t_new, tmp, z, sig, P, H, _row(K, 3))
             st.rhs_evaluations += 3
             for i in range(n):
                 ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
@@ -564,7 +602,7 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
                     for j in range(s):
                         acc += RK_A[s, j] * K[j, i]
                     tmp[i] = y[i] + h * acc
-                _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
+                _call_f(_rhs, t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
             st.rhs_evaluations += NSTAGES - 1
             for i in range(n):
                 acc = 0.0
@@ -616,13 +654,13 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                 for j in range(s):
                     acc += RK_A[s, j] * K[j, i]
                 tmp[i] = y[i] + acc * h
-            _rhs(t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
+            _call_f(_rhs, t + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
         for i in range(n):
             acc = 0.0
             for j in range(NSTAGES):
                 acc += K[j, i] * RK_B[j]
             ynew[i] = y[i] + h * acc
-        _rhs(t + h, ynew, z, sig, P, H, _row(K, NSTAGES))
+        _call_f(_rhs, t + h, ynew, z, sig, P, H, _row(K, NSTAGES))
         st.rhs_evaluations += NSTAGES
         if is853:
             e5 = 0.0
@@ -708,7 +746,7 @@ def _step_implicit(FN, C, t, y, t_bound, K, ynew, st, rtol, atol, max_step, z, s
         st.h_window = max(st.h_window, t_new - t)
         if st.n_stiff >= 50:
             if IS[0].njev == njev0:         # a Jacobian at the new point, for the test
-                _rhs(t_new, ynew, z, sig, P, H, _row(K, 1))
+                _call_f(_rhs, t_new, ynew, z, sig, P, H, _row(K, 1))
                 IS[0].nfev += 1
                 implicit.jacobian(_rhs, t_new, ynew, _row(K, 1), z, sig, P, H, IW, IS)
             st.n_stiff = 0
@@ -834,7 +872,7 @@ def _prepare_dense(FN, C, a, b, ya, yb, K, fb, Q, st, z, sig, P, H, tmp):
                 for j in range(s):
                     acc += K[j, i] * RK_A[s, j]
                 tmp[i] = ya[i] + acc * h
-            _rhs(a + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
+            _call_f(_rhs, a + RK_C[s] * h, tmp, z, sig, P, H, _row(K, s))
         st.rhs_evaluations += 3
         for i in range(n):
             dy = yb[i] - ya[i]
@@ -848,11 +886,11 @@ def _prepare_dense(FN, C, a, b, ya, yb, K, fb, Q, st, z, sig, P, H, tmp):
                 Q[i, 3 + r] = h * acc
         # the extra stages left the signals at an interior point: back to the step's end,
         # where the loop expects them (the embedded pairs' last f is at the end)
-        FN.pass_cont(b, yb, z, sig, P, H)
+        _call_pass(FN.pass_cont, b, yb, z, sig, P, H)
         st.output_passes += 1
         return
     if st.f_valid == 0:
-        _rhs(b, yb, z, sig, P, H, fb)
+        _call_f(_rhs, b, yb, z, sig, P, H, fb)
         st.rhs_evaluations += 1
         st.f_valid = 2      # fb is f(b): the next step takes it as its first stage
 
@@ -944,9 +982,9 @@ def _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st):
     N_ZC = C.cfg[0].n_zc
     if N_ZC == 0:
         return
-    _pass_cont_fresh(t, x, z, sig, P, H)
+    _call_pass(_pass_cont_fresh, t, x, z, sig, P, H)
     st.output_passes += 1
-    _surf(t, x, z, sig, P, H, g)
+    _call_f(_surf, t, x, z, sig, P, H, g)
     for i in range(N_ZC):
         zc_sign[i] = _sgn(g[i])
 
@@ -955,17 +993,17 @@ def _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st):
 def _switch(FN, C, t, x, z, sig, P, H, dirs, zb, st):
     _pass_cont = FN.pass_cont
     _select_crossed = FN.select_crossed
-    _pass_cont(t, x, z, sig, P, H)
+    _call_pass(_pass_cont, t, x, z, sig, P, H)
     st.output_passes += 1
     for i in range(z.size):
         zb[i] = z[i]
-    _select_crossed(t, x, z, sig, P, H, dirs)
+    _call_select(_select_crossed, t, x, z, sig, P, H, dirs)
     changed = False
     for i in range(z.size):
         if zb[i] != z[i]:
             changed = True
     if changed:
-        _pass_cont(t, x, z, sig, P, H)
+        _call_pass(_pass_cont, t, x, z, sig, P, H)
         st.output_passes += 1
     return changed
 
@@ -976,9 +1014,9 @@ def _g_at(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, z, sig, P, H, st, gq, IS):
     _surf = FN.surf
     st.root_find_evaluations += 1
     _dense(FN, C, tq, xq, a, b, xa, yb, K, fb, Q, st, IS)
-    _pass_cont(tq, xq, z, sig, P, H)
+    _call_pass(_pass_cont, tq, xq, z, sig, P, H)
     st.output_passes += 1
-    _surf(tq, xq, z, sig, P, H, gq)
+    _call_f(_surf, tq, xq, z, sig, P, H, gq)
 
 
 @njit(cache=True)
@@ -1028,9 +1066,9 @@ def _locate(FN, C, a, b_loc, g_b, dirs, xq, xa, yb, K, fb, Q, b_step, zc_sign, z
                 side = 1
         t_c = hi
     _dense(FN, C, t_c, xq, a, b_step, xa, yb, K, fb, Q, st, IS)
-    _pass_cont(t_c, xq, z, sig, P, H)
+    _call_pass(_pass_cont, t_c, xq, z, sig, P, H)
     st.output_passes += 1
-    _surf(t_c, xq, z, sig, P, H, gq)
+    _call_f(_surf, t_c, xq, z, sig, P, H, gq)
     for i in range(N_ZC):
         dirs[i] = 0
         if zc_sign[i] != 0 and _sgn(gq[i]) != zc_sign[i]:
@@ -1054,7 +1092,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         for which in range(2):
             tm = a + (1 / 3 if which == 0 else 2 / 3) * h
             _dense(FN, C, tm, tmp, a, b_step, xa, yb, K, fb, Q, st, IS)
-            _pass_cont(tm, tmp, z, sig, P, H)
+            _call_pass(_pass_cont, tm, tmp, z, sig, P, H)
             st.output_passes += 1
             for l in range(N_LINES):
                 if not LINES[l, 0]:
@@ -1084,7 +1122,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         for kk in range(k_first, k):
             tg = min(max(t0 + kk * rec_every, a), b)
             _dense(FN, C, tg, tmp, a, b_step, xa, yb, K, fb, Q, st, IS)
-            _pass_cont(tg, tmp, z, sig, P, H)
+            _call_pass(_pass_cont, tg, tmp, z, sig, P, H)
             st.output_passes += 1
             _take(tg, sig, rec_idx, rec_t, rec_v, st, rec_dec)
             if not _finite(tmp, sig):
@@ -1096,7 +1134,7 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
         for i in range(yb.size):
             tmp[i] = yb[i]
     if interior:
-        _pass_cont(b, tmp, z, sig, P, H)
+        _call_pass(_pass_cont, b, tmp, z, sig, P, H)
         st.output_passes += 1
     if N_CONT_LINES and b > a:
         for l in range(N_LINES):
@@ -1119,8 +1157,9 @@ def _per_step(FN, C, a, b, b_step, xa, yb, K, fb, Q, end_is_event, z, sig, P, H,
 
 
 @njit(cache=True, inline='always')
-def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh, bqt,
-           lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den, last):
+def _event(FN, C, t, M, A, H, R, CK, B, g, settings, st, last):
+    """The event of the sources in ``M`` at ``t`` (docs/semantics.md, "At an event, in
+    order"); ``last``: the last of the instant's events (its default sample is taken)."""
     LINES = C.lines
     _pass_cont = FN.pass_cont
     _event_calls = FN.event_calls
@@ -1131,6 +1170,14 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
     REC_MODE = C.cfg[0].rec_mode
     REC_ON_SRC = C.cfg[0].rec_on_source
     CRITICAL_MASK = C.cfg[0].critical_mask
+    HAS_UPDATES = C.cfg[0].has_updates
+    x, z, sig, P = A.x, A.z, A.sig, A.P
+    dl_last, zc_sign = A.dl_last, A.zc_sign
+    rec_t, rec_v, rec_idx = R.t, R.values, R.index
+    ck, cnext, per, off, den = CK.count, CK.next, CK.period, CK.offset, CK.den
+    bq, bqh, bqt, lb_delay = B.queue, B.head, B.tail, B.delay
+    ttol, t0 = settings.ttol, settings.t0
+    rec_every, rec_dec = settings.rec_every, settings.rec_decimate
     st.events += 1
     for s in range(N_SRC):
         if M & (1 << s):
@@ -1145,15 +1192,17 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
     recording = rec_active and keeps and (
         take_on or REC_MODE == 0 or
         (REC_MODE == 1 and _is_grid_point(t, st, rec_every, t0, ttol, False)))
-    _event_calls(M, recording, t, x, z, sig, P, H)
+    _call_event(_event_calls, M, recording, t, x, z, sig, P, H)
     st.output_passes += 1
     if take_on:
         _take(t, sig, rec_idx, rec_t, rec_v, st, rec_dec)
-    has_upd = _event_updates(M, t, x, z, sig, P, H)
+    has_upd = False
+    if HAS_UPDATES:         # (a call of an empty function costs ~10 ns: not at every tick)
+        has_upd = _call_updates(_event_updates, M, t, x, z, sig, P, H)
     crit = (M & CRITICAL_MASK) != 0
     if crit and (has_upd or N_ZC):
         _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st)
-        _pass_cont(t, x, z, sig, P, H)
+        _call_pass(_pass_cont, t, x, z, sig, P, H)
         st.output_passes += 1
     for l in range(N_LINES):
         if LINES[l, 0] and (M & LINES[l, 3]) != 0:
@@ -1179,13 +1228,13 @@ def _event(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, 
     return
 
 
-@njit(cache=True)
-def _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
-            bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
-            seq, grp):
+@njit(cache=True, inline='always')
+def _events(FN, C, t, M, A, H, R, CK, B, g, settings, st):
     """The event of the sources in ``M``: one event (blocksim), or under semantics: xcos
     one event per source (per group) in Xcos's event queue order: by tick time, then
-    first queued first, all at the time of the first (docs/semantics.md)."""
+    first queued first, all at the time of the first (docs/semantics.md). The arrays come
+    in their records (loop.Arrays, Recording, Clocks, Breaks), the numbers in Settings."""
+    cnext, seq, grp = CK.next, CK.seq, CK.group
     N_SRC = C.cfg[0].n_sources
     xcos = C.cfg[0].xcos_order != 0 and M != 0
     left = M
@@ -1211,9 +1260,7 @@ def _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off,
                 if one & (1 << s):
                     seq[s] = top + 1
         left &= ~one
-        _event(FN, C, t, one, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
-               bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
-               left == 0)
+        _event(FN, C, t, one, A, H, R, CK, B, g, settings, st, left == 0)
         if st.cold:
             cold = 1
         if st.status != OK or left == 0:
@@ -1248,6 +1295,11 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     Q, xa, xq, g = _strip(work.Q), _strip(work.xa), _strip(work.xq), _strip(work.g)
     gq, sg, zb = _strip(work.gq), _strip(work.sg), _strip(work.zb)
     node1, node2 = _strip(work.node1), _strip(work.node2)
+    # the same arrays, stripped, in their records (for the functions that take them so)
+    A = Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
+    R = Recording(rec_t, rec_v, rec_idx)
+    CK = Clocks(ck, cnext, per, off, den, seq, grp)
+    B = Breaks(bq, bqh, bqt, lb_delay)
     t0, tf, ttol = settings.t0, settings.tf, settings.ttol
     h_fixed, rtol, atol = settings.h_fixed, settings.rtol, settings.atol
     max_step, first_step = settings.max_step, settings.first_step
@@ -1283,18 +1335,16 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
 
     if st.phase == 0:
         # -- the start (Run._run before its loop) --
-        _pass_init(t, x, z, sig, P, H)
+        _call_pass(_pass_init, t, x, z, sig, P, H)
         st.output_passes += 1
         if N_ZC:
-            _surf(t, x, z, sig, P, H, g)
+            _call_f(_surf, t, x, z, sig, P, H, g)
             for i in range(N_ZC):
                 zc_sign[i] = _sgn(g[i])
         t_ev, M = _next_event(FN, C, ck, cnext, bq, bqh, bqt, ttol)
         start_ev = M != 0 and t_ev <= t + ttol and t_ev < t_last
         if start_ev:
-            _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq,
-                    bqh, bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every,
-                    rec_dec, den, seq, grp)
+            _events(FN, C, t, M, A, H, R, CK, B, g, settings, st)
             if st.status == BREAK_OVERFLOW:
                 return
         for l in range(N_LINES):
@@ -1378,10 +1428,10 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                         _hist_prune(H, l, b)
                 elif NEED_STEP_PASS and not (GRID_ONLY and
                                              t0 + st.rec_k * rec_every > b + ttol):
-                    _pass_cont(b, ynew, z, sig, P, H)
+                    _call_pass(_pass_cont, b, ynew, z, sig, P, H)
                     st.output_passes += 1
                     if N_ZC:
-                        _surf(b, ynew, z, sig, P, H, g)
+                        _call_f(_surf, b, ynew, z, sig, P, H, g)
                         any_left = False
                         for i in range(N_ZC):
                             sg[i] = _sgn(g[i])
@@ -1393,13 +1443,13 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                             if b > a:
                                 tq = a + 1e-3 * (b - a)
                                 _dense(FN, C, tq, xq, a, b, xa, ynew, K, fb, Q, st, IS)
-                                _pass_cont(tq, xq, z, sig, P, H)
-                                _surf(tq, xq, z, sig, P, H, gq)
+                                _call_pass(_pass_cont, tq, xq, z, sig, P, H)
+                                _call_f(_surf, tq, xq, z, sig, P, H, gq)
                                 st.output_passes += 1
                                 for i in range(N_ZC):
                                     if zc_sign[i] == 0 and _sgn(g[i]) != 0 and _sgn(gq[i]) != 0:
                                         sg[i] = _sgn(gq[i])
-                                _pass_cont(b, ynew, z, sig, P, H)
+                                _call_pass(_pass_cont, b, ynew, z, sig, P, H)
                                 st.output_passes += 1
                             for i in range(N_ZC):
                                 left = zc_sign[i] == 0 and _sgn(g[i]) != 0
@@ -1414,7 +1464,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                                       IS, max_step)
                                 st.restarts += 1
                                 continue
-                            _pass_cont(b, ynew, z, sig, P, H)
+                            _call_pass(_pass_cont, b, ynew, z, sig, P, H)
                             st.output_passes += 1
                         crossed = False
                         for i in range(N_ZC):
@@ -1427,8 +1477,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 dense_ready = True
                             tm = 0.5 * (a + b)
                             _dense(FN, C, tm, xq, a, b, xa, ynew, K, fb, Q, st, IS)
-                            _pass_cont(tm, xq, z, sig, P, H)
-                            _surf(tm, xq, z, sig, P, H, gq)
+                            _call_pass(_pass_cont, tm, xq, z, sig, P, H)
+                            _call_f(_surf, tm, xq, z, sig, P, H, gq)
                             st.output_passes += 1
                             for i in range(N_ZC):
                                 if zc_sign[i] != 0 and _sgn(gq[i]) != zc_sign[i]:
@@ -1438,7 +1488,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                 for i in range(N_ZC):
                                     g[i] = gq[i]
                             else:
-                                _pass_cont(b, ynew, z, sig, P, H)
+                                _call_pass(_pass_cont, b, ynew, z, sig, P, H)
                                 st.output_passes += 1
                         if crossed:
                             if not dense_ready:
@@ -1474,7 +1524,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                             # x_c: the state at t_c (the interpreted engine's dense(t_c))
                             _dense(FN, C, t_c, xq, a, b, xa, ynew, K, fb, Q, st, IS)
                             _switch(FN, C, t_c, xq, z, sig, P, H, dirs, zb, st)
-                            _surf(t_c, xq, z, sig, P, H, g)
+                            _call_f(_surf, t_c, xq, z, sig, P, H, g)
                             for i in range(N_ZC):
                                 zc_sign[i] = _sgn(g[i])
                             for i in range(n):
@@ -1560,7 +1610,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                 bqh[l] += 1
             st.breakpoints += 1
             _reselect_all(FN, C, t, x, z, sig, P, H, g, zc_sign, st)
-            _pass_cont(t, x, z, sig, P, H)
+            _call_pass(_pass_cont, t, x, z, sig, P, H)
             st.output_passes += 1
             if not _after_point(FN, C, t, x, sig, H, dl_last):
                 st.status = NONFINITE
@@ -1570,9 +1620,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                                          rec_every, t0, ttol)
             st.cold = 1
             continue
-        _events(FN, C, t, M, x, z, sig, P, H, rec_t, rec_v, st, ck, cnext, per, off, bq, bqh,
-                bqt, lb_delay, dl_last, zc_sign, g, ttol, t0, rec_idx, rec_every, rec_dec, den,
-                seq, grp)
+        _events(FN, C, t, M, A, H, R, CK, B, g, settings, st)
         if st.status != OK:
             return
         events_done += 1
@@ -1582,7 +1630,7 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
     t = tf
     st.t = tf
     if rec_on and REC_MODE == 0 and (st.n_rec == 0 or rec_t[st.n_rec - 1] < tf):
-        _pass_cont(tf, x, z, sig, P, H)
+        _call_pass(_pass_cont, tf, x, z, sig, P, H)
         st.output_passes += 1
         _take(tf, sig, rec_idx, rec_t, rec_v, st, rec_dec)
     st.phase = 2

@@ -2,8 +2,9 @@
 as Python, with the numba-only pieces replaced by what they mean.
 
 ``njit`` leaves a function as it is, ``jitted`` returns a block's own function, ``view``,
-``view2``, ``row`` and ``strip`` are numpy slices. Nothing else changes: the text that runs
-is the text numba compiles, so both runs follow one implementation of the step semantics.
+``view2``, ``row`` and ``strip`` are numpy slices, ``ptr`` is the array itself. Nothing else
+changes: the text that runs is the text numba compiles, so both runs follow one
+implementation of the step semantics.
 """
 from __future__ import annotations
 
@@ -47,6 +48,10 @@ def row(a, i):
 
 
 def strip(a):
+    return a
+
+
+def ptr(a):
     return a
 
 
