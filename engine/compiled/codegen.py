@@ -69,8 +69,11 @@ MAX_SOURCES = 62
 #: samples is not known beforehand; both double when full (_grow)
 HIST_CAP = 256
 REC_CAP = 4096
-#: the loop returns to Python after this many events (progress bar, Ctrl-C)
-CHUNK_EVENTS = 20_000
+#: the loop returns to Python after this many events (progress bar, Ctrl-C), or earlier after
+#: its work budget (engine/simulate.py: adapted so that a call lasts 20-100 ms); each call
+#: costs ~0.4 ms of numba finding the glue's nine functions' addresses, so not too often:
+#: 100,000 events of the paper's diagram take ~30 ms (at 20,000 its 15 calls cost 20 ns a tick)
+CHUNK_EVENTS = 100_000
 _FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes",
            "state_outputs")
 
@@ -187,6 +190,13 @@ def _arr(a) -> str:
 #: the empty generated functions, compiled once in engine.run.loop
 _NONE = {"SIG_SURF": "none_surf", "SIG_SELECT": "none_select",
          "SIG_EVENT_UPDATES": "none_updates"}
+
+
+def _histories(lines: list[str]) -> list[str]:
+    """The first line of a glue function whose calls read histories (``, H, (``: a block
+    with history inputs): the histories' arrays made from the descriptor the loop passes
+    (engine.compiled.views.hist; the arrays themselves in the plain-Python run)."""
+    return ["    H = _H(Hd)"] if any(", H, (" in ln for ln in lines) else []
 
 
 def _sl(name: str, s: slice) -> str:
@@ -349,6 +359,7 @@ class _Gen:
                 lines = [ln for st in stmts[i:i + CHUNK] for ln in st]
                 self.lines.append("@njit(cache=True)")
                 self.lines.append(f"def {part}({params}):")
+                self.lines += _histories(lines)
                 if flag:
                     self.lines.append(f"    {ret} = False")
                 self.lines += ["    " + ln for ln in lines]
@@ -363,6 +374,7 @@ class _Gen:
         else:
             self.lines.append(f"@_glue({sig})")
         self.lines.append(f"def {header}:")
+        self.lines += _histories([ln for st in stmts for ln in st])
         if flag:
             self.lines.append(f"    {ret} = False")
         for st in stmts:
@@ -391,7 +403,7 @@ class _Gen:
 
     def generate(self) -> str:
         run, m = self.run, self.m
-        sig = "(t, x, z, sig, P, H)"
+        sig = "(t, x, z, sig, P, Hd)"
         init, cont = self.calls_body(run.init_calls, fresh=True), self.calls_body(run.cont_calls)
         self.fn(f"_pass_cont{sig}", cont)
         if init == cont:    # (no modes to choose, no held outputs): one function less
@@ -419,7 +431,7 @@ class _Gen:
                 body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})  # b{bi}")
             else:
                 body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})  # b{bi}")
-        self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
+        self.fn("_rhs(t, y, z, sig, P, Hd, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs, _ in run.zc_blocks:
             fz = self.kernels[bi]["zero_crossings"]
@@ -430,8 +442,8 @@ class _Gen:
             body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})  # b{bi}")
             body2.append(f"if np.any(dirs[{gs.start}:{gs.stop}] != 0):")
             body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)  # b{bi}")
-        self.fn("_surf(t, x, z, sig, P, H, g)", body, sig="SIG_SURF")
-        self.fn("_select_crossed(t, x, z, sig, P, H, dirs)", body2, sig="SIG_SELECT")
+        self.fn("_surf(t, x, z, sig, P, Hd, g)", body, sig="SIG_SURF")
+        self.fn("_select_crossed(t, x, z, sig, P, Hd, dirs)", body2, sig="SIG_SELECT")
         self._events()
         return "\n".join(self.lines)
 
@@ -468,7 +480,7 @@ class _Gen:
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
             body += [f"if {cond}:", f"    {call}"]
-        self.fn("_event_calls(M, rec, t, x, z, sig, P, H)", body, sig="SIG_EVENT_CALLS")
+        self.fn("_event_calls(M, rec, t, x, z, sig, P, Hd)", body, sig="SIG_EVENT_CALLS")
         order = {}
         for i, c in enumerate(m.calls):
             order.setdefault(c.block, i)
@@ -489,7 +501,7 @@ class _Gen:
             fl = "(" + "".join(flags) + ")" if flags else "()"
             body += [f"if (M & {act_mask[cb.index]}) != 0:",
                      f"    {fn}({self.args(cb.index)}, {fl})  # b{cb.index}", "    has = True"]
-        self.fn("_event_updates(M, t, x, z, sig, P, H)", body, ret="has",
+        self.fn("_event_updates(M, t, x, z, sig, P, Hd)", body, ret="has",
                 sig="SIG_EVENT_UPDATES")
         self.crit = crit
         self.line_act = []
@@ -552,7 +564,7 @@ _HEAD_COMPILED = [
     "import math", "import numpy as np", "from numba import njit",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
     "from blocksim.engine.compiled.jit import glue as _glue, jitted",
-    "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
+    "from blocksim.engine.compiled.views import hist as _H, view as _V, view2 as _V2",
     "from blocksim.engine.run.loop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                      SIG_EVENT_CALLS, SIG_EVENT_UPDATES, none_surf,",
     "                                      none_select, none_updates)", ""]
@@ -563,15 +575,36 @@ _HEAD_PYTHON = [
     "from blocksim.engine.block.helpers import _NUMPY_MATH as math",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
     "from blocksim.engine.run.pymode import jitted, njit, njit as _glue, view as _V, view2 as _V2",
+    "from blocksim.engine.run.pymode import hist as _H",
     "from blocksim.engine.run.pymode import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                        SIG_EVENT_CALLS, SIG_EVENT_UPDATES, loop as _loop)",
     "none_surf, none_select, none_updates = (_loop().none_surf, _loop().none_select,",
     "                                        _loop().none_updates)", ""]
 
 
+#: the plans of this process, by model (a Model does not change): generating one takes ~2 ms,
+#: 7 ns a tick of the paper's run, which a run of a model again (a benchmark, a rerun) skips
+_PLANS: dict[tuple, tuple] = {}
+
+
 def generate(model: Model, final_time: float | None = None, python: bool = False) -> Plan:
     """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be
-    (``python``: for the plain-Python run, which takes every solver method)."""
+    (``python``: for the plain-Python run, which takes every solver method). The same
+    arguments give the same plan (kept while the model lives)."""
+    import weakref
+    key = (id(model), final_time, python, _check_all())
+    hit = _PLANS.get(key)
+    if hit is not None and hit[0]() is model:
+        return hit[1]
+    plan = _generate(model, final_time, python)
+    if len(_PLANS) > 64:
+        for k in [k for k, (ref, _) in _PLANS.items() if ref() is None]:
+            del _PLANS[k]
+    _PLANS[key] = (weakref.ref(model), plan)
+    return plan
+
+
+def _generate(model: Model, final_time: float | None, python: bool) -> Plan:
     s = model.solver
     run = Schedule(model, final_time)
     method = s["method"]
@@ -630,6 +663,7 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
 
 
 _LOADED: dict[str, Any] = {}
+
 
 
 def load_module(plan: Plan):

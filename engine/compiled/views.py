@@ -113,3 +113,86 @@ def view2(typingctx, arr, start, rows, cols):
                        meminfo=None)
         return out._getvalue()
     return sig, codegen
+
+
+@_intrinsic
+def fresh(typingctx, arr, i):
+    """``arr[i]`` of a 1-D array, read by a volatile load, which LLVM does not vectorise:
+    for values just written by a call (the derivatives' output, the signals after the event's
+    pass). A vector load of values that separate scalar stores have just written cannot be
+    taken from the store buffer and waits until they reach the cache: measured, a stage of
+    RK4 on the paper's 6 states took 33 ns with vector loads, 16 ns with these."""
+    from numba.np.arrayobj import make_array
+    if not isinstance(arr, _types.Array) or arr.ndim != 1:
+        return None
+    sig = arr.dtype(arr, i)
+
+    def codegen(context, builder, signature, args):
+        a = make_array(signature.args[0])(context, builder, args[0])
+        k = context.cast(builder, args[1], signature.args[1], _types.intp)
+        v = builder.load(builder.gep(a.data, [k]))
+        v.volatile = True
+        return v
+    return sig, codegen
+
+
+#: the histories' arrays (t0, t1, vals, meta, fmeta: engine/block/helpers.py) and their
+#: descriptor (the five data addresses, then lines, capacity, width, meta's and fmeta's
+#: columns), which the glue's calls pass instead (10 words instead of 47)
+_H_ARRAYS = (_types.float64[:, ::1], _types.float64[:, ::1], _types.float64[:, :, ::1],
+             _types.int64[:, ::1], _types.float64[:, ::1])
+H_DESC = _types.UniTuple(_types.intp, 10)
+
+
+@_intrinsic
+def hdesc(typingctx, H):
+    """The descriptor of the histories ``H`` (a tuple of their five arrays): see
+    :func:`hist`."""
+    from numba.core import cgutils
+    from numba.np.arrayobj import make_array
+    if not (isinstance(H, _types.BaseTuple) and tuple(H.types) == _H_ARRAYS):
+        return None
+    sig = H_DESC(H)
+
+    def codegen(context, builder, signature, args):
+        intp = context.get_value_type(_types.intp)
+        arrs = [make_array(t)(context, builder, v)
+                for t, v in zip(_H_ARRAYS, cgutils.unpack_tuple(builder, args[0], 5))]
+        vals = cgutils.unpack_tuple(builder, arrs[2].shape, 3)
+        words = [builder.ptrtoint(a.data, intp) for a in arrs] + list(vals) + [
+            cgutils.unpack_tuple(builder, arrs[3].shape, 2)[1],
+            cgutils.unpack_tuple(builder, arrs[4].shape, 2)[1]]
+        return context.make_tuple(builder, H_DESC, words)
+    return sig, codegen
+
+
+@_intrinsic
+def hist(typingctx, d):
+    """The histories' five arrays again from their descriptor (:func:`hdesc`), without
+    owners (the loop's caller keeps them alive): how a glue function that reads a history
+    gets them."""
+    from numba.core import cgutils
+    from numba.np.arrayobj import make_array, populate_array
+    if d != H_DESC:
+        return None
+    ret = _types.Tuple(_H_ARRAYS)
+    sig = ret(d)
+
+    def codegen(context, builder, signature, args):
+        w = cgutils.unpack_tuple(builder, args[0], 10)
+        lines, cap, width, mcols, fcols = w[5:]
+        item = context.get_constant(_types.intp, 8)
+        shapes = ([lines, cap], [lines, cap], [lines, cap, width], [lines, mcols],
+                  [lines, fcols])
+        out = []
+        for k, (t, shape) in enumerate(zip(_H_ARRAYS, shapes)):
+            a = make_array(t)(context, builder)
+            strides = [item]
+            for dim in reversed(shape[1:]):
+                strides.insert(0, builder.mul(strides[0], dim))
+            ptr_t = context.get_value_type(t.dtype).as_pointer()
+            populate_array(a, data=builder.inttoptr(w[k], ptr_t), shape=shape,
+                           strides=strides, itemsize=item, meminfo=None)
+            out.append(a._getvalue())
+        return context.make_tuple(builder, ret, out)
+    return sig, codegen

@@ -45,11 +45,11 @@ try:
 except NameError:
     PYTHON = False
 if PYTHON:
-    from blocksim.engine.run.pymode import njit, ptr as _ptr
+    from blocksim.engine.run.pymode import njit, hdesc as _hdesc, ptr as _ptr
 else:
     import functools
     import numba
-    from blocksim.engine.compiled.views import ptr as _ptr
+    from blocksim.engine.compiled.views import hdesc as _hdesc, ptr as _ptr
     # without reference counting, as the loop (engine/run/loop.py): every array is the
     # caller's, and nothing here allocates (numba refuses to compile an allocation then)
     njit = functools.partial(numba.njit, _nrt=False)
@@ -145,8 +145,9 @@ _PD = np.array([
 def call_f(f, t, y, z, sig, P, H, out):
     """``f(t, y, z, sig, P, H, out)`` for ``f`` of the glue's derivatives' signature
     (loop.SIG_RHS; the surfaces' is the same), its vectors passed as pointers
-    (engine.compiled.views.ptr; the arrays themselves in the plain-Python run)."""
-    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), H, _ptr(out))
+    (engine.compiled.views.ptr) and the histories as their descriptor (views.hdesc); the
+    arguments themselves in the plain-Python run."""
+    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H), _ptr(out))
 
 
 @njit(cache=True)

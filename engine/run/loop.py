@@ -44,10 +44,12 @@ except NameError:
     PYTHON = False
 from blocksim.engine.run import implicit
 if PYTHON:
-    from blocksim.engine.run.pymode import njit, ptr as _ptr, row as _row, strip as _strip
+    from blocksim.engine.run.pymode import (njit, fresh as _fresh, hdesc as _hdesc,
+                                            ptr as _ptr, row as _row, strip as _strip)
 else:
     import functools
-    from blocksim.engine.compiled.views import ptr as _ptr, row as _row, strip as _strip
+    from blocksim.engine.compiled.views import (fresh as _fresh, hdesc as _hdesc,
+                                                ptr as _ptr, row as _row, strip as _strip)
     # no reference counting: every array the loop touches is its caller's (run_kernel), and
     # nothing here allocates (numba refuses to compile an allocation then). With it, every
     # call of a function that is not inlined increfs and decrefs each array it is passed
@@ -64,15 +66,18 @@ _i2 = types.int64[:, ::1]
 _p = types.CPointer(types.float64)
 #: the histories: (t0, t1, vals, meta, fmeta), see engine/block/helpers.py
 H_TYPE = types.Tuple((_a2, _a2, _a3, _i2, _a2))
+_hd = types.UniTuple(types.intp, 10)
 #: signatures of the generated functions (engine/compiled/codegen.py): the vectors (the
 #: state x or y, z, the signals, the parameters, dx, g) as pointers to their data
-#: (engine.compiled.views.ptr; the _call_* functions below pass them so)
-SIG_PASS = types.void(_f8, _p, _p, _p, _p, H_TYPE)
-SIG_RHS = types.void(_f8, _p, _p, _p, _p, H_TYPE, _p)
-SIG_SURF = types.void(_f8, _p, _p, _p, _p, H_TYPE, _p)
-SIG_SELECT = types.void(_f8, _p, _p, _p, _p, H_TYPE, _i1)
-SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _p, _p, _p, _p, H_TYPE)
-SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _p, _p, _p, _p, H_TYPE)
+#: (engine.compiled.views.ptr), the histories as their descriptor (views.hdesc; the glue
+#: makes the arrays again where it reads them, views.hist); the _call_* functions below
+#: pass them so
+SIG_PASS = types.void(_f8, _p, _p, _p, _p, _hd)
+SIG_RHS = types.void(_f8, _p, _p, _p, _p, _hd, _p)
+SIG_SURF = types.void(_f8, _p, _p, _p, _p, _hd, _p)
+SIG_SELECT = types.void(_f8, _p, _p, _p, _p, _hd, _i1)
+SIG_EVENT_CALLS = types.void(types.int64, types.boolean, _f8, _p, _p, _p, _p, _hd)
+SIG_EVENT_UPDATES = types.boolean(types.int64, _f8, _p, _p, _p, _p, _hd)
 #: the external solver: ``ext(op, t, y, t_bound, out) -> float`` (EXT_* below)
 SIG_EXT = types.float64(types.int64, _f8, _a1, _f8, _a1)
 _FT = [types.FunctionType(s) for s in (SIG_PASS, SIG_PASS, SIG_PASS, SIG_RHS, SIG_SURF,
@@ -195,32 +200,47 @@ class Status(enum.IntEnum):
     GROW = GROW
 
 
-# the calls of the generated functions, their vectors as pointers (views.ptr: one word each
-# instead of an array's seven; the arrays themselves in the plain-Python run)
+# the calls of the generated functions: their vectors as pointers (views.ptr: one word each
+# instead of an array's seven), the histories as their descriptor (views.hdesc: 10 words
+# instead of 47); the arrays themselves in the plain-Python run
 @njit(cache=True, inline='always')
 def _call_pass(f, t, x, z, sig, P, H):
-    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H))
 
 
 @njit(cache=True, inline='always')
 def _call_f(f, t, y, z, sig, P, H, out):
     """The derivatives (out = dx) or the surfaces (out = g)."""
-    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), H, _ptr(out))
+    f(t, _ptr(y), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H), _ptr(out))
 
 
 @njit(cache=True, inline='always')
 def _call_select(f, t, x, z, sig, P, H, dirs):
-    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H, dirs)
+    f(t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H), dirs)
 
 
 @njit(cache=True, inline='always')
 def _call_event(f, M, rec, t, x, z, sig, P, H):
-    f(M, rec, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+    f(M, rec, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H))
 
 
 @njit(cache=True, inline='always')
 def _call_updates(f, M, t, x, z, sig, P, H):
-    return f(M, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), H)
+    return f(M, t, _ptr(x), _ptr(z), _ptr(sig), _ptr(P), _hdesc(H))
+
+
+@njit(cache=True, inline='always')
+def _axpy(out, y, a, k):
+    """out = y + a k, for k the derivatives just computed: with few states (a typical
+    diagram's) by scalar loads of k (views.fresh: a vector load of them waited for the
+    derivatives' stores, 16 ns a stage of RK4 on the paper's 6 states), with many vectorised."""
+    n = y.size
+    if n <= 16:
+        for i in range(n):
+            out[i] = y[i] + a * _fresh(k, i)
+    else:
+        for i in range(n):
+            out[i] = y[i] + a * k[i]
 
 
 @njit(cache=True, inline='always')
@@ -230,15 +250,14 @@ def _sgn(v):
 
 @njit(cache=True, inline='always')
 def _finite(x, sig):
-    """Whether x and sig are all finite: an or of element tests, without an early exit, which
-    LLVM vectorises (a sum's chain of dependent adds cost 50 ns for the paper's 40 values at
-    every event; element tests with an early exit 17 ns a tick on it, and these about half of
-    that in a micro-benchmark)."""
+    """Whether x and sig are all finite: an or of element tests without an early exit (a
+    sum's chain of dependent adds cost 50 ns for the paper's 40 values at every event,
+    element tests with an early exit 17 ns a tick, these about half of that)."""
     bad = False
     for i in range(x.size):
         bad |= not abs(x[i]) < np.inf
-    for i in range(sig.size):
-        bad |= not abs(sig[i]) < np.inf
+    for i in range(sig.size):       # (just written by a pass: scalar loads, see _axpy)
+        bad |= not abs(_fresh(sig, i)) < np.inf
     return not bad
 
 
@@ -583,18 +602,22 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
             t_new = t + h
         if METHOD == RK4:
             k1 = _row(K, 0)
-            for i in range(n):
-                tmp[i] = y[i] + 0.5 * h * k1[i]
+            k4 = _row(K, 3)
+            _axpy(tmp, y, 0.5 * h, k1)
             _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 1))
-            for i in range(n):
-                tmp[i] = y[i] + 0.5 * h * K[1, i]
+            _axpy(tmp, y, 0.5 * h, _row(K, 1))
             _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 2))
-            for i in range(n):
-                tmp[i] = y[i] + h * K[2, i]
-            _call_f(_rhs, t_new, tmp, z, sig, P, H, _row(K, 3))
+            _axpy(tmp, y, h, _row(K, 2))
+            _call_f(_rhs, t_new, tmp, z, sig, P, H, k4)
             st.rhs_evaluations += 3
-            for i in range(n):
-                ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
+            if n <= 16:         # (k4 just written: scalar loads, see _axpy)
+                for i in range(n):
+                    ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i]
+                                                  + _fresh(k4, i))
+            else:
+                for i in range(n):
+                    ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i]
+                                                  + k4[i])
         else:
             for s in range(1, NSTAGES):
                 for i in range(n):
