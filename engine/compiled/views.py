@@ -115,27 +115,6 @@ def view2(typingctx, arr, start, rows, cols):
     return sig, codegen
 
 
-@_intrinsic
-def fresh(typingctx, arr, i):
-    """``arr[i]`` of a 1-D array, read by a volatile load, which LLVM does not vectorise:
-    for values just written by a call (the derivatives' output, the signals after the event's
-    pass). A vector load of values that separate scalar stores have just written cannot be
-    taken from the store buffer and waits until they reach the cache: measured, a stage of
-    RK4 on the paper's 6 states took 33 ns with vector loads, 16 ns with these."""
-    from numba.np.arrayobj import make_array
-    if not isinstance(arr, _types.Array) or arr.ndim != 1:
-        return None
-    sig = arr.dtype(arr, i)
-
-    def codegen(context, builder, signature, args):
-        a = make_array(signature.args[0])(context, builder, args[0])
-        k = context.cast(builder, args[1], signature.args[1], _types.intp)
-        v = builder.load(builder.gep(a.data, [k]))
-        v.volatile = True
-        return v
-    return sig, codegen
-
-
 #: the histories' arrays (t0, t1, vals, meta, fmeta: engine/block/helpers.py) and their
 #: descriptor (the five data addresses, then lines, capacity, width, meta's and fmeta's
 #: columns), which the glue's calls pass instead (10 words instead of 47)

@@ -44,12 +44,12 @@ except NameError:
     PYTHON = False
 from blocksim.engine.run import implicit
 if PYTHON:
-    from blocksim.engine.run.pymode import (njit, fresh as _fresh, hdesc as _hdesc,
-                                            ptr as _ptr, row as _row, strip as _strip)
+    from blocksim.engine.run.pymode import (njit, hdesc as _hdesc, ptr as _ptr, row as _row,
+                                            strip as _strip)
 else:
     import functools
-    from blocksim.engine.compiled.views import (fresh as _fresh, hdesc as _hdesc,
-                                                ptr as _ptr, row as _row, strip as _strip)
+    from blocksim.engine.compiled.views import (hdesc as _hdesc, ptr as _ptr, row as _row,
+                                                strip as _strip)
     # no reference counting: every array the loop touches is its caller's (run_kernel), and
     # nothing here allocates (numba refuses to compile an allocation then). With it, every
     # call of a function that is not inlined increfs and decrefs each array it is passed
@@ -230,20 +230,6 @@ def _call_updates(f, M, t, x, z, sig, P, H):
 
 
 @njit(cache=True, inline='always')
-def _axpy(out, y, a, k):
-    """out = y + a k, for k the derivatives just computed: with few states (a typical
-    diagram's) by scalar loads of k (views.fresh: a vector load of them waited for the
-    derivatives' stores, 16 ns a stage of RK4 on the paper's 6 states), with many vectorised."""
-    n = y.size
-    if n <= 16:
-        for i in range(n):
-            out[i] = y[i] + a * _fresh(k, i)
-    else:
-        for i in range(n):
-            out[i] = y[i] + a * k[i]
-
-
-@njit(cache=True, inline='always')
 def _sgn(v):
     return 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
 
@@ -251,13 +237,14 @@ def _sgn(v):
 @njit(cache=True, inline='always')
 def _finite(x, sig):
     """Whether x and sig are all finite: an or of element tests without an early exit (a
-    sum's chain of dependent adds cost 50 ns for the paper's 40 values at every event,
-    element tests with an early exit 17 ns a tick, these about half of that)."""
+    sum's chain of dependent adds cost 50 ns for the paper's 40 values at every event;
+    element tests with an early exit took 18-28 ns for 34 values in a micro-benchmark,
+    these 11-16 ns)."""
     bad = False
     for i in range(x.size):
         bad |= not abs(x[i]) < np.inf
-    for i in range(sig.size):       # (just written by a pass: scalar loads, see _axpy)
-        bad |= not abs(_fresh(sig, i)) < np.inf
+    for i in range(sig.size):
+        bad |= not abs(sig[i]) < np.inf
     return not bad
 
 
@@ -602,22 +589,18 @@ def _step(FN, C, t, y, t_bound, K, ynew, tmp, st, h_fixed, rtol, atol, max_step,
             t_new = t + h
         if METHOD == RK4:
             k1 = _row(K, 0)
-            k4 = _row(K, 3)
-            _axpy(tmp, y, 0.5 * h, k1)
+            for i in range(n):
+                tmp[i] = y[i] + 0.5 * h * k1[i]
             _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 1))
-            _axpy(tmp, y, 0.5 * h, _row(K, 1))
+            for i in range(n):
+                tmp[i] = y[i] + 0.5 * h * K[1, i]
             _call_f(_rhs, t + 0.5 * h, tmp, z, sig, P, H, _row(K, 2))
-            _axpy(tmp, y, h, _row(K, 2))
-            _call_f(_rhs, t_new, tmp, z, sig, P, H, k4)
+            for i in range(n):
+                tmp[i] = y[i] + h * K[2, i]
+            _call_f(_rhs, t_new, tmp, z, sig, P, H, _row(K, 3))
             st.rhs_evaluations += 3
-            if n <= 16:         # (k4 just written: scalar loads, see _axpy)
-                for i in range(n):
-                    ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i]
-                                                  + _fresh(k4, i))
-            else:
-                for i in range(n):
-                    ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i]
-                                                  + k4[i])
+            for i in range(n):
+                ynew[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
         else:
             for s in range(1, NSTAGES):
                 for i in range(n):
@@ -1398,6 +1381,8 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
         t_target = t_ev if executes else tf
         if t_target > t:
             # -- _integrate_to --
+            # (the first step has the room checked above: nothing is appended in between)
+            room_checked = st.resume == 0
             if st.resume:     # back from growing a buffer in the middle of the steps
                 st.resume = 0
             elif st.cold:
@@ -1413,11 +1398,12 @@ def run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, br
                 if METHOD == EXTERNAL and n:
                     FN.external(EXT_EXTEND, t, x, t_target, x)
             while t < t_target:
-                if not _room(H, N_LINES, st, rec_t, rec_on):
+                if not room_checked and not _room(H, N_LINES, st, rec_t, rec_on):
                     st.t = t
                     st.resume = 1
                     st.status = GROW
                     return
+                room_checked = False
                 a = t
                 if n:
                     _mark_point(st, a, ttol)

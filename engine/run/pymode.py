@@ -3,8 +3,8 @@ as Python, with the numba-only pieces replaced by what they mean.
 
 ``njit`` leaves a function as it is, ``jitted`` returns a block's own function, ``view``,
 ``view2``, ``row`` and ``strip`` are numpy slices, ``ptr``, ``hdesc`` and ``hist`` give their
-argument back, ``fresh`` is ``a[i]``. Nothing else changes: the text that runs is the text
-numba compiles, so both runs follow one implementation of the step semantics.
+argument back. Nothing else changes: the text that runs is the text numba compiles, so both
+runs follow one implementation of the step semantics.
 """
 from __future__ import annotations
 
@@ -54,9 +54,6 @@ def strip(a):
 def ptr(a):
     return a
 
-
-def fresh(a, i):
-    return a[i]
 
 
 def hdesc(H):
