@@ -70,8 +70,11 @@ MAX_SOURCES = 62
 #: samples is not known beforehand; both double when full (_grow)
 HIST_CAP = 256
 REC_CAP = 4096
-#: the loop returns to Python after this many events (progress bar, Ctrl-C)
-CHUNK_EVENTS = 20_000
+#: the loop returns to Python after this many events (progress bar, Ctrl-C), or earlier after
+#: its work budget (engine/simulate.py: adapted so that a call lasts 20-100 ms); each call
+#: costs ~0.4 ms of numba finding the glue's nine functions' addresses, so not too often:
+#: 100,000 events of the paper's diagram take ~30 ms (at 20,000 its 15 calls cost 20 ns a tick)
+CHUNK_EVENTS = 100_000
 _FIELDS = ("outputs", "derivatives", "update", "zero_crossings", "select_modes",
            "state_outputs")
 
@@ -185,6 +188,13 @@ _NONE = {"SIG_SURF": "none_surf", "SIG_SELECT": "none_select",
          "SIG_EVENT_UPDATES": "none_updates"}
 
 
+def _histories(lines: list[str]) -> list[str]:
+    """The first line of a glue function whose calls read histories (``, H, (``: a block
+    with history inputs): the histories' arrays made from the descriptor the loop passes
+    (engine.compiled.views.hist; the arrays themselves in the plain-Python run)."""
+    return ["    H = _H(Hd)"] if any(", H, (" in ln for ln in lines) else []
+
+
 def _sl(name: str, s: slice) -> str:
     """A view of a float64 array: engine.compiled.views.view, without reference counting."""
     return f"_V({name}, {s.start}, {s.stop})"
@@ -207,6 +217,7 @@ class _Gen:
         self.rec_y: list[str] = []
         self.records: dict[str, str] = {}   # record class name -> local alias
         self.checked: set[str] = set()      # locals compiled with bounds checking
+        self.has_updates = True             # (set by _events: whether a block updates)
         off = 0
         for cb in model.blocks:
             blk = cb.block
@@ -320,7 +331,10 @@ class _Gen:
         body = [b for b in body if b]
         name, params = header.split("(", 1)
         none = _NONE.get(sig)
-        if none is not None and len(body) <= (1 if ret else 0):
+        empty = len(body) <= (1 if ret else 0)
+        if sig == "SIG_EVENT_UPDATES":
+            self.has_updates = not empty
+        if none is not None and empty:
             self.lines += [f"{name} = {none}", "", ""]  # compiled once, in engine.run.loop
             return
         flag = ret is not None
@@ -341,6 +355,7 @@ class _Gen:
                 lines = [ln for st in stmts[i:i + CHUNK] for ln in st]
                 self.lines.append("@njit(cache=True)")
                 self.lines.append(f"def {part}({params}):")
+                self.lines += _histories(lines)
                 if flag:
                     self.lines.append(f"    {ret} = False")
                 self.lines += ["    " + ln for ln in lines]
@@ -349,8 +364,13 @@ class _Gen:
                 self.lines += ["", ""]
                 calls.append(f"{part}({params})")
             stmts = [[f"{ret} = {c} or {ret}" if flag else c] for c in calls]
-        self.lines.append(f"@_glue({sig})")
+            # (a function that only calls its parts allocates nothing: without reference
+            # counting, which would incref and decref each array of H around each call)
+            self.lines.append(f"@_glue({sig}, nrt=False)")
+        else:
+            self.lines.append(f"@_glue({sig})")
         self.lines.append(f"def {header}:")
+        self.lines += _histories([ln for st in stmts for ln in st])
         if flag:
             self.lines.append(f"    {ret} = False")
         for st in stmts:
@@ -379,7 +399,7 @@ class _Gen:
 
     def generate(self) -> str:
         run, m = self.run, self.m
-        sig = "(t, x, z, sig, P, H)"
+        sig = "(t, x, z, sig, P, Hd)"
         init, cont = self.calls_body(run.init_calls, fresh=True), self.calls_body(run.cont_calls)
         self.fn(f"_pass_cont{sig}", cont)
         if init == cont:    # (no modes to choose, no held outputs): one function less
@@ -407,7 +427,7 @@ class _Gen:
                 body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})  # b{bi}")
             else:
                 body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})  # b{bi}")
-        self.fn("_rhs(t, y, z, sig, P, H, dx)", body, sig="SIG_RHS")
+        self.fn("_rhs(t, y, z, sig, P, Hd, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs, _ in run.zc_blocks:
             fz = self.kernels[bi]["zero_crossings"]
@@ -418,8 +438,8 @@ class _Gen:
             body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})  # b{bi}")
             body2.append(f"if np.any(dirs[{gs.start}:{gs.stop}] != 0):")
             body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)  # b{bi}")
-        self.fn("_surf(t, x, z, sig, P, H, g)", body, sig="SIG_SURF")
-        self.fn("_select_crossed(t, x, z, sig, P, H, dirs)", body2, sig="SIG_SELECT")
+        self.fn("_surf(t, x, z, sig, P, Hd, g)", body, sig="SIG_SURF")
+        self.fn("_select_crossed(t, x, z, sig, P, Hd, dirs)", body2, sig="SIG_SELECT")
         self._events()
         return "\n".join(self.lines)
 
@@ -456,7 +476,7 @@ class _Gen:
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
             body += [f"if {cond}:", f"    {call}"]
-        self.fn("_event_calls(M, rec, t, x, z, sig, P, H)", body, sig="SIG_EVENT_CALLS")
+        self.fn("_event_calls(M, rec, t, x, z, sig, P, Hd)", body, sig="SIG_EVENT_CALLS")
         order = {}
         for i, c in enumerate(m.calls):
             order.setdefault(c.block, i)
@@ -477,7 +497,7 @@ class _Gen:
             fl = "(" + "".join(flags) + ")" if flags else "()"
             body += [f"if (M & {act_mask[cb.index]}) != 0:",
                      f"    {fn}({self.args(cb.index)}, {fl})  # b{cb.index}", "    has = True"]
-        self.fn("_event_updates(M, t, x, z, sig, P, H)", body, ret="has",
+        self.fn("_event_updates(M, t, x, z, sig, P, Hd)", body, ret="has",
                 sig="SIG_EVENT_UPDATES")
         self.crit = crit
         self.line_act = []
@@ -499,7 +519,8 @@ class _Gen:
         cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit,
-                        int(self.m.solver.get("semantics") == "xcos")], dtype=np.int64)
+                        int(self.m.solver.get("semantics") == "xcos"),
+                        int(self.has_updates)], dtype=np.int64)
         lines = np.zeros((max(len(run.lines), 1), 4), dtype=np.int64)
         for li, (dl, _) in enumerate(run.lines):
             lines[li] = (int(dl.piecewise_constant), dl.src.start, dl.size, self.line_act[li])
@@ -547,7 +568,7 @@ _HEAD_COMPILED = [
     "import math", "import numpy as np", "from numba import njit",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
     "from blocksim.engine.compiled.jit import glue as _glue, jitted",
-    "from blocksim.engine.compiled.views import view as _V, view2 as _V2",
+    "from blocksim.engine.compiled.views import hist as _H, view as _V, view2 as _V2",
     "from blocksim.engine.run.loop import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                      SIG_EVENT_CALLS, SIG_EVENT_UPDATES, none_surf,",
     "                                      none_select, none_updates)", ""]
@@ -558,15 +579,36 @@ _HEAD_PYTHON = [
     "from blocksim.engine.block.helpers import _NUMPY_MATH as math",
     "from blocksim.engine.block.helpers import bc, history_at, history_span",
     "from blocksim.engine.run.pymode import jitted, njit, njit as _glue, view as _V, view2 as _V2",
+    "from blocksim.engine.run.pymode import hist as _H",
     "from blocksim.engine.run.pymode import (SIG_PASS, SIG_RHS, SIG_SURF, SIG_SELECT,",
     "                                        SIG_EVENT_CALLS, SIG_EVENT_UPDATES, loop as _loop)",
     "none_surf, none_select, none_updates = (_loop().none_surf, _loop().none_select,",
     "                                        _loop().none_updates)", ""]
 
 
+#: the plans of this process, by model (a Model does not change): generating one takes ~2 ms,
+#: 7 ns a tick of the paper's run, which a run of a model again (a benchmark, a rerun) skips
+_PLANS: dict[tuple, tuple] = {}
+
+
 def generate(model: Model, final_time: float | None = None, python: bool = False) -> Plan:
     """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be
-    (``python``: for the plain-Python run, which takes every solver method)."""
+    (``python``: for the plain-Python run, which takes every solver method). The same
+    arguments give the same plan (kept while the model lives)."""
+    import weakref
+    key = (id(model), final_time, python, _check_all())
+    hit = _PLANS.get(key)
+    if hit is not None and hit[0]() is model:
+        return hit[1]
+    plan = _generate(model, final_time, python)
+    if len(_PLANS) > 64:
+        for k in [k for k, (ref, _) in _PLANS.items() if ref() is None]:
+            del _PLANS[k]
+    _PLANS[key] = (weakref.ref(model), plan)
+    return plan
+
+
+def _generate(model: Model, final_time: float | None, python: bool) -> Plan:
     s = model.solver
     run = Schedule(model, final_time)
     method = s["method"]
@@ -624,6 +666,7 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
 
 
 _LOADED: dict[str, Any] = {}
+
 
 
 def load_module(plan: Plan):
