@@ -117,6 +117,14 @@ def examples(T, quick, figures):
                   f"{ec:9.1e} {ep:9.1e}")
 
 
+def _wait_for_background_builds(limit_s: float = 600.0) -> None:
+    """Until no ahead-of-time library is being built (engine/compiled/aot.py's locks)."""
+    from blocksim.engine.compiled import aot
+    t0 = time.perf_counter()
+    while list(aot.directory().glob("*.lock")) and time.perf_counter() - t0 < limit_s:
+        time.sleep(0.5)
+
+
 def paper(quick, figures):
     yaml = ROOT / "diagrams" / "mrac_master_slave.yaml"
     d = blocksim.load(yaml)
@@ -144,6 +152,7 @@ def paper(quick, figures):
         subprocess.run([sys.executable, "-m", "blocksim.cli", "cache", "--warm", str(yaml)],
                        capture_output=True)
         subprocess.run(cmd, capture_output=True)
+        _wait_for_background_builds()      # (a structure --set made: its library, built now)
         sce = ROOT / "tests" / "xcos" / "mrac.sce"
         scilab = shutil.which("scilab-cli")
         xcos = scilab and sce.exists()

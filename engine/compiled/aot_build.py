@@ -375,9 +375,13 @@ def _main(argv) -> int:
         for f in it:
             try:
                 if f == "--key":
-                    build_glue_of_key(next(it), d)
+                    key = next(it)
+                    if not library_path(key).exists():
+                        build_glue_of_key(key, d)
                 else:
-                    build_glue(generate(compile_diagram(load(f))), d)
+                    plan = generate(compile_diagram(load(f)))
+                    if not library_path(plan.key).exists():     # (one is never stale: its
+                        build_glue(plan, d)                      # name holds both keys)
             except Unsupported:         # (it runs interpreted: nothing to build)
                 continue
             except Exception as exc:    # (a structure that cannot be built loads through numba)
