@@ -1,6 +1,13 @@
-"""One sampled-data diagram in blocksim, bdsim and PathSim: wall times and trajectories.
+"""blocksim against bdsim and PathSim on two diagrams: wall times and trajectories.
 
-The diagram (benchmarks/peers_diagram.yaml, 15 blocks) is built block for block in each
+``--model paper`` is the paper's MRAC master-slave diagram (diagrams/mrac_master_slave.yaml)
+at dt = 1e-3 over 30 s, built from each peer's blocks in benchmarks/peers_paper.py (whose
+docstring says which blocks, which custom ones, and how each peer's holds and delay are
+timed); ``--model msd`` is the mass-spring-damper described here; ``--model all`` (default)
+runs both, msd first (about 4 minutes in all, most of it the peers). The RESULT line carries
+the msd keys below and the paper's ``paper_*`` ones.
+
+The msd diagram (benchmarks/peers_diagram.yaml, 15 blocks) is built block for block in each
 simulator: a mass-spring-damper m x'' = u - c x' - k x (two integrators, three gains, a sum)
 under a discrete PD law. The error e = r - x, r = sin(2 pi f t), is sampled every T = 1e-4 s,
 a unit delay keeps the previous sample, and u_k = Kp e_k + Kd (e_k - e_{k-1}) / T is held
@@ -39,8 +46,9 @@ within 1e-12 over 1 s and 5e-11 over 10 s, because PathSim accumulates its clock
 ~1e-12 s of drift after 100,000 steps) and reads the sine at those times: rounding, not
 semantics (its ticks themselves land on the exact schedule).
 
-    python benchmarks/peers.py --final-time 1                  # quick: 10,000 ticks
-    python benchmarks/peers.py                                 # 10 s (bdsim takes minutes)
+    python benchmarks/peers.py                                 # both models (~4 minutes)
+    python benchmarks/peers.py --model paper                   # the paper's model, 30 s
+    python benchmarks/peers.py --model msd --final-time 1      # quick: 10,000 ticks
     python benchmarks/peers.py --engine interpreted --venv /tmp/peers-venv
 
 The peers are installed from PyPI (``pip install bdsim pathsim``) into a venv of their own
@@ -51,7 +59,9 @@ proper, without imports and diagram building; steps; the trajectory on the grid)
 code is copied here. A peer that fails to install or run is reported and skipped (``nan``).
 Ends with ``RESULT bdsim_ratio=... pathsim_ratio=... bdsim_maxdiff=... pathsim_maxdiff=...
 blocksim_s=... bdsim_s=... pathsim_s=...`` (ratio = peer time / blocksim time; maxdiff = the
-largest |difference| of x and x' from blocksim's over the grid).
+largest |difference| of x and x' from blocksim's over the grid), then, for the paper's
+model, ``paper_blocksim_s paper_{bdsim,pathsim}_{ratio,s,maxdiff,maxdiff_U}`` (maxdiff: of
+q^M and q^S [rad]; maxdiff_U: of the held voltage [V]).
 """
 from __future__ import annotations
 
@@ -302,11 +312,12 @@ def ensure_peers(venv: Path, peers: list[str], install: bool) -> tuple[Path | No
     return py, failed
 
 
-def run_peer(py: Path, peer: str, params: dict, timeout: float) -> dict:
-    """Run a driver in a subprocess; returns its JSON, or {"error": why}."""
+def run_peer(py: Path, peer: str, params: dict, timeout: float, drivers: dict | None = None) -> dict:
+    """Run a driver (of ``drivers``, default this module's) in a subprocess; returns its JSON,
+    or {"error": why}."""
     with tempfile.TemporaryDirectory(prefix=f"peers-{peer}-") as tmp:
         tmp = Path(tmp)
-        (tmp / "driver.py").write_text(DRIVERS[peer])
+        (tmp / "driver.py").write_text((drivers or DRIVERS)[peer])
         (tmp / "params.json").write_text(json.dumps(params))
         out = tmp / "out.json"
         t0 = time.perf_counter()
@@ -363,23 +374,48 @@ def _fmt(v: float, spec: str = ".4g") -> str:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--final-time", type=float, default=FULL_TIME,
-                    help="simulated time for everyone [s] (default 10)")
-    ap.add_argument("--engine", choices=("compiled", "interpreted"), default="compiled")
+    ap.add_argument("--model", choices=("paper", "msd", "all"), default="all",
+                    help="paper: the MRAC master-slave diagram (benchmarks/peers_paper.py); "
+                         "msd: the mass-spring-damper; all (default): both, msd first")
+    ap.add_argument("--final-time", type=float, default=None,
+                    help="simulated time for everyone [s] (default 10 for msd, 30 for paper)")
+    ap.add_argument("--engine", choices=("compiled", "interpreted"), default="compiled",
+                    help="blocksim's engine for msd (the paper's model: compiled)")
     ap.add_argument("--venv", type=Path, default=Path(__file__).resolve().parent / ".peers-venv",
                     help="the peers' venv (created and filled if needed)")
     ap.add_argument("--no-install", action="store_true", help="never create or pip-install")
     ap.add_argument("--peers", default="bdsim,pathsim", help="comma-separated subset")
     ap.add_argument("--bdsim-method", default="RK4",
-                    help="RK4 (fixed step, default) or a solve_ivp method name, e.g. RK45")
+                    help="msd: RK4 (fixed step, default) or a solve_ivp method name, e.g. RK45")
+    ap.add_argument("--repeats", type=int, default=5,
+                    help="paper: blocksim's warm runs, the best is the reference (default 5)")
+    ap.add_argument("--pathsim-delay", choices=("tau", "early"), default="tau",
+                    help="paper: PathSim's Delay(tau = dt) as the diagram says (default), or "
+                         "the 'early' diagnostic (tau = dt (1 - 1e-9); peers_paper.py)")
     ap.add_argument("--timeout", type=float, default=None,
                     help="per peer [s] (default 600 + 120 per simulated second)")
     args = ap.parse_args(argv)
-    tf = args.final_time
     peers = [p.strip() for p in args.peers.split(",") if p.strip()]
     for p in peers:
         if p not in DRIVERS:
             ap.error(f"unknown peer {p!r} (bdsim, pathsim)")
+    fields: dict = {}
+    if args.model in ("msd", "all"):
+        fields.update(main_msd(args, peers, args.final_time or FULL_TIME))
+    if args.model in ("paper", "all"):
+        import peers_paper
+
+        tf = args.final_time or peers_paper.FULL_TIME
+        py, failed = ensure_peers(args.venv, peers, not args.no_install)
+        fields.update(peers_paper.main_paper(
+            py, failed, peers, tf, run_peer, args.timeout or 600 + 120 * tf, args.repeats,
+            args.pathsim_delay))
+    print("RESULT " + " ".join(f"{k}={_fmt(v, '.3g' if 'maxdiff' in k else '.4g')}"
+                               for k, v in fields.items()))
+
+
+def main_msd(args, peers: list[str], tf: float) -> dict:
+    """The mass-spring-damper comparison; prints its table, returns its RESULT fields."""
     timeout = args.timeout or 600 + 120 * tf
     scale = FULL_TIME / tf
 
@@ -398,7 +434,7 @@ def main(argv=None):
         params = {n: float(ctx[n]) for n in PARAMS}
         grid = np.arange(int(round(tf / GRID_DT)) + 1) * GRID_DT
     n_ticks = int(round(tf / params["T"]))
-    print(f"diagram {DIAGRAM.name}: {tf:g} s, {n_ticks:,} ticks of T = {params['T']:g} s, "
+    print(f"=== the mass-spring-damper, diagram {DIAGRAM.name}: {tf:g} s, {n_ticks:,} ticks of T = {params['T']:g} s, "
           f"{grid.size} compared samples (every {GRID_DT:g} s)")
 
     py, failed = ensure_peers(args.venv, peers, not args.no_install)
@@ -461,9 +497,8 @@ def main(argv=None):
               f"{bs['v'][-1]:.12g}")
 
     b, p = summary.get("bdsim", (float("nan"),) * 3), summary.get("pathsim", (float("nan"),) * 3)
-    print(f"RESULT bdsim_ratio={_fmt(b[0])} pathsim_ratio={_fmt(p[0])} "
-          f"bdsim_maxdiff={_fmt(b[1], '.3g')} pathsim_maxdiff={_fmt(p[1], '.3g')} "
-          f"blocksim_s={_fmt(bs_s)} bdsim_s={_fmt(b[2])} pathsim_s={_fmt(p[2])}")
+    return {"bdsim_ratio": b[0], "pathsim_ratio": p[0], "bdsim_maxdiff": b[1],
+            "pathsim_maxdiff": p[1], "blocksim_s": bs_s, "bdsim_s": b[2], "pathsim_s": p[2]}
 
 
 if __name__ == "__main__":
