@@ -109,11 +109,9 @@ def finish(name, version, solver, build_s, wall_s, t, x, v, steps, rhs=None):
     json.dump(out, open(out_path, "w"))
 '''
 
-BDSIM_DRIVER = _COMMON + r'''
-from importlib.metadata import version
-import bdsim
-from scipy.integrate import OdeSolver, DenseOutput
-
+#: a fixed-step RK4 for bdsim, in scipy's OdeSolver form (bdsim integrates with solve_ivp);
+#: the paper's driver (peers_paper.py) uses it too
+BDSIM_RK4 = r'''
 class RK4(OdeSolver):
     """Classical RK4 with a fixed step max_step; the last step of an interval lands on
     t_bound exactly (bdsim integrates from tick to tick, so one step per tick)."""
@@ -153,7 +151,14 @@ class _Linear(DenseOutput):
         if np.ndim(s):
             return self.y0[:, None] * (1 - s) + self.y1[:, None] * s
         return self.y0 * (1 - s) + self.y1 * s
+'''
 
+BDSIM_DRIVER = _COMMON + r'''
+from importlib.metadata import version
+import bdsim
+from scipy.integrate import OdeSolver, DenseOutput
+
+''' + BDSIM_RK4 + r'''
 method = P["bdsim_method"]
 t0 = time.perf_counter()
 sim = bdsim.BDSim(banner=False, graphics=False, animation=False, progress=False, quiet=True)

@@ -70,6 +70,8 @@ from pathlib import Path
 
 import numpy as np
 
+from peers import BDSIM_RK4  # (benchmarks/ is on the path: scripts run from it, the test adds it)
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 DIAGRAM = ROOT / "diagrams" / "mrac_master_slave.yaml"
@@ -209,46 +211,7 @@ from importlib.metadata import version
 import bdsim
 from scipy.integrate import OdeSolver, DenseOutput
 
-class RK4(OdeSolver):
-    """Classical RK4 with a fixed step max_step; the last step of an interval lands on
-    t_bound exactly (bdsim integrates from tick to tick, so one step per tick)."""
-    nfev_total = 0
-
-    def __init__(self, fun, t0, y0, t_bound, vectorized=False, max_step=np.inf, **extra):
-        super().__init__(fun, t0, y0, t_bound, vectorized)
-        self.hmax = float(max_step)
-        self.t_old = self.y_old = None
-
-    def _step_impl(self):
-        t, y = self.t, self.y
-        rem = self.t_bound - t
-        if rem <= self.hmax * (1 + 1e-9):
-            h, tn = rem, self.t_bound
-        else:
-            h, tn = self.hmax, t + self.hmax
-        k1 = self.fun(t, y)
-        k2 = self.fun(t + 0.5 * h, y + 0.5 * h * k1)
-        k3 = self.fun(t + 0.5 * h, y + 0.5 * h * k2)
-        k4 = self.fun(tn, y + h * k3)
-        RK4.nfev_total += 4
-        self.t_old, self.y_old = t, y
-        self.t, self.y = tn, y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        return True, None
-
-    def _dense_output_impl(self):
-        return _Linear(self.t_old, self.t, self.y_old, self.y)
-
-class _Linear(DenseOutput):
-    def __init__(self, t0, t1, y0, y1):
-        super().__init__(t0, t1)
-        self.y0, self.y1 = y0, y1
-
-    def _call_impl(self, t):
-        s = (np.asarray(t) - self.t_old) / (self.t - self.t_old)
-        if np.ndim(s):
-            return self.y0[:, None] * (1 - s) + self.y1[:, None] * s
-        return self.y0 * (1 - s) + self.y1 * s
-
+''' + BDSIM_RK4 + r'''
 from bisect import bisect_right
 
 def time_delay(u, t, mem):

@@ -120,6 +120,39 @@ def main() -> None:
           f"dask_overhead_ms_per_run={(per['dask'] - per['pool']) * 1e3:.3f}")
 
 
+class _Spent(list):
+    """The seconds the loop's calls took, summed (``[0]``); ``undo()`` unwraps them."""
+
+
+def _time_the_loop() -> _Spent:
+    """Wrap the loop's entry points, loaded by numba (loop.run_kernel) or from an
+    ahead-of-time library (aot.Library.run), so that their calls' time adds up in the
+    returned ``[0]``."""
+    import time
+
+    from blocksim.engine.compiled import aot
+    from blocksim.engine.run import loop
+    spent = _Spent([0.0])
+    inner, inner_lib = loop.run_kernel, aot.Library.run
+
+    def timed(*args):
+        t0 = time.perf_counter()
+        inner(*args)
+        spent[0] += time.perf_counter() - t0
+
+    def timed_lib(self, *args):
+        t0 = time.perf_counter()
+        inner_lib(self, *args)
+        spent[0] += time.perf_counter() - t0
+
+    loop.run_kernel, aot.Library.run = timed, timed_lib
+
+    def undo():
+        loop.run_kernel, aot.Library.run = inner, inner_lib
+    spent.undo = undo
+    return spent
+
+
 def _kernel_times(q, go, diagram, seconds):
     """(in a process of its own) the loop's time of one run of ``diagram``, run again and
     again for ``seconds``: the median and the least."""
@@ -127,19 +160,11 @@ def _kernel_times(q, go, diagram, seconds):
 
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import generate
-    from blocksim.engine.run import loop
     from blocksim.engine.simulate import simulate_compiled
     m = compile_diagram(diagram)
     plan = generate(m)
     simulate_compiled(m, plan=plan)
-    spent = [0.0]
-    inner = loop.run_kernel
-
-    def timed_kernel(*args):
-        t0 = time.perf_counter()
-        inner(*args)
-        spent[0] += time.perf_counter() - t0
-    loop.run_kernel = timed_kernel
+    spent = _time_the_loop()
     q.put("ready")
     go.wait()                   # (all start together)
     ts = []
@@ -177,11 +202,8 @@ def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
     """Part 0: ``n`` runs of the paper at dt = 1e-3 for 30 s on a process per core, against
     the limit measured here: the loop's time for one run of the structure the study runs
     (its payload's diagram, which records the metric's two signals) x runs / cores."""
-    import time
-
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import generate
-    from blocksim.engine.run import loop
     from blocksim.engine.simulate import simulate, simulate_compiled
     from blocksim.engine.study import ProcessBackend, Study, parse_dist
     from blocksim.engine.study.runner import prepare
@@ -194,24 +216,16 @@ def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
     plan = generate(m)
     simulate(m, engine="compiled")
     simulate(full, engine="compiled")
-    # the kernel's time alone: the loop's calls within one run (run_kernel wrapped here)
-    spent = [0.0]
-    inner = loop.run_kernel
-
-    def timed_kernel(*args):
-        t0 = time.perf_counter()
-        inner(*args)
-        spent[0] += time.perf_counter() - t0
-
+    # the kernel's time alone: the loop's calls within one run
     kernel = run_time = full_time = float("inf")
-    loop.run_kernel = timed_kernel
+    spent = _time_the_loop()
     try:
         for _ in range(5):
             spent[0] = 0.0
             run_time = min(run_time, _timed(lambda: simulate_compiled(m, plan=plan)))
             kernel = min(kernel, spent[0])
     finally:
-        loop.run_kernel = inner
+        spent.undo()
     for _ in range(3):
         full_time = min(full_time, _timed(lambda: simulate(full, engine="compiled")))
     busy0 = kernel_on_every_core(payload.diagram, cores)[0]

@@ -2,6 +2,10 @@
 diagram's machine code with ctypes instead of numba, and computes exactly what the run
 loaded by numba computes.
 
+The comparisons are exact: both runs execute numba's code for the same functions compiled
+for this CPU from the same IR, in the same process, on the same inputs; a difference would be
+a wrong table (an array in the wrong slot) or a miscompile, never rounding.
+
 The libraries are built here into a temporary cache (the loop's object copied from this
 installation's cache when ``blocksim cache --warm`` made one, else built: about a minute).
 """
