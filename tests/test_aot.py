@@ -175,6 +175,41 @@ def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, caps
     assert aot.library_path(plan.key).exists() and aot.load(plan.key) is not None
 
 
+def test_a_block_that_raises_in_a_library_reruns_interpreted(cache, tmp_path, monkeypatch):
+    """numba's error status comes back through the library's entry: the run is redone
+    interpreted, which names the block (as tests/test_compiled.py's numba-loaded case)."""
+    (tmp_path / "raiser.py").write_text(
+        "from blocksim.engine.block import Block\n\n"
+        "class Raiser(Block):\n"
+        "    type_name = 'raiser'\n"
+        "    def setup(self, p):\n"
+        "        self.add_input('u', size=1)\n"
+        "        self.add_output('y', size=1)\n"
+        "    @staticmethod\n"
+        "    def outputs(t, x, z, u, p, y):\n"
+        "        if t > 0.5:\n"
+        "            raise ValueError('refuses')\n"
+        "        y.y[0] = u.u[0]\n")
+    d = tmp_path / "d.yaml"
+    d.write_text("blocksim: 1\nplugins: [raiser.py]\nblocks:\n  s: {type: sine}\n"
+                 "  r: {type: raiser}\n  i: {type: integrator}\n"
+                 "links: [s.y -> r.u, r.y -> i.u]\n"
+                 "solver: {method: RK4, step: 0.01, final_time: 1}\n"
+                 "record: {signals: {y: i.y}}\n")
+    assert aot.build_in_subprocess([d]) == 0
+    from blocksim.engine.compile.model import compile_diagram
+    m = compile_diagram(blocksim.load(d))
+    assert aot.load(codegen.generate(m).key) is not None
+    monkeypatch.setenv("BLOCKSIM_AOT", "1")
+    from blocksim.engine.simulate import simulate
+    notes = []
+    res = simulate(m, engine="compiled", notice=notes.append)
+    assert len(notes) == 1 and "raised in the compiled run" in notes[0], notes
+    assert "interpreted" in notes[0]
+    assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
+    assert res.t.size > 40 and res.t[-1] <= 0.51
+
+
 def test_the_table_refuses_arrays_that_do_not_match_the_loop(cache):
     from blocksim.engine.compile.model import compile_diagram
     plan = codegen.generate(compile_diagram(blocksim.load(PAPER)))

@@ -229,8 +229,9 @@ class Library:
             raise TypeError("aot: the loop's arguments do not match its signature")
         status = self.entry(ctypes.byref(self._ret), ctypes.byref(self._exc),
                             I.ctypes.data, F.ctypes.data)
-        if status != 0:
-            raise RuntimeError("the ahead-of-time loop raised")
+        if status != 0:          # (numba's error status: a block's code raised; the
+            # exception's text stays in the library, the interpreted rerun reports it)
+            raise RuntimeError("a block's code raised in the compiled run")
 
 
 _TEXTS: dict = {}
