@@ -369,7 +369,12 @@ def _main(argv) -> int:
     code = 0
     try:
         if not (d / f"kernel_{kernel_key()}.o").exists():
-            build_kernel(d)
+            try:
+                build_kernel(d)
+            except Exception as exc:    # (no library at all: every run loads through numba)
+                print(f"aot: the loop's object not built ({type(exc).__name__}: {exc})",
+                      file=sys.stderr)
+                return 1
             _prune(d)
         it = iter(argv)
         for f in it:
