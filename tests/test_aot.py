@@ -43,6 +43,13 @@ record: {every: 10, signals: {x1: x1.y}}
 """
 
 
+def _default_sigint():
+    """(in the child, before exec) SIGINT at its default, as in a terminal: a child of a
+    process started from a background shell inherits it ignored, and Python then installs
+    no KeyboardInterrupt handler (tests/test_cli.py does the same)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.fixture(scope="module")
 def cache(tmp_path_factory):
     """A blocksim cache holding the libraries of the diagrams used here."""
@@ -121,7 +128,8 @@ def test_ctrl_c_stops_a_run_loaded_ahead_of_time(cache, tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(cache / "vdp.yaml"),
                           "--engine", "compiled", "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "BLOCKSIM_AOT": "1"})
+                         env={**os.environ, "BLOCKSIM_AOT": "1"},
+                         preexec_fn=_default_sigint)
     deadline = time.monotonic() + 120
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)

@@ -30,6 +30,13 @@ record: {every: 10, signals: {x1: x1.y}}
 """
 
 
+def _default_sigint():
+    """(in the child, before exec) SIGINT at its default, as in a terminal: a child of a
+    process started from a background shell inherits it ignored, and Python then installs
+    no KeyboardInterrupt handler (tests/test_cli.py does the same)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
 def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
     # the structure compiled (and cached on disk) here, so the child only loads it
@@ -40,7 +47,8 @@ def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
     out = tmp_path / "o"
     p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
                           "compiled", "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=_default_sigint)
     deadline = time.monotonic() + 120
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
