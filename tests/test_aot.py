@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from longrun import VDP, default_sigint  # (tests/longrun.py)
 
 import blocksim
 from blocksim.engine.compiled import aot, codegen
@@ -29,25 +30,6 @@ PAPER = ROOT / "diagrams" / "mrac_master_slave.yaml"
 BELT = ROOT / "diagrams" / "examples" / "belt_stick_slip.yaml"
 
 pytestmark = pytest.mark.skipif(aot.compiler() is None, reason="no C compiler to link with")
-
-# Van der Pol, mu = 1, no clock: a long compiled run without events (Ctrl-C below)
-VDP = """
-blocksim: 1
-blocks:
-  x1: {type: integrator, initial: 2}
-  x2: {type: integrator, initial: 0}
-  f:  {type: expression, inputs: 2, expr: "(1 - u1**2)*u2 - u1"}
-links: [x2.y -> x1.u, x1.y -> f.u1, x2.y -> f.u2, f.y -> x2.u]
-solver: {method: RK45, rtol: 1e-9, atol: 1e-12, final_time: FINAL}
-record: {every: 10, signals: {x1: x1.y}}
-"""
-
-
-def _default_sigint():
-    """(in the child, before exec) SIGINT at its default, as in a terminal: a child of a
-    process started from a background shell inherits it ignored, and Python then installs
-    no KeyboardInterrupt handler (tests/test_cli.py does the same)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @pytest.fixture(scope="module")
@@ -129,7 +111,7 @@ def test_ctrl_c_stops_a_run_loaded_ahead_of_time(cache, tmp_path):
                           "--engine", "compiled", "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "BLOCKSIM_AOT": "1"},
-                         preexec_fn=_default_sigint)
+                         preexec_fn=default_sigint)
     deadline = time.monotonic() + 120
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)

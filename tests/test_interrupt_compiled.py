@@ -14,27 +14,9 @@ import sys
 import time
 
 import pytest
+from longrun import VDP, default_sigint  # (tests/longrun.py)
 
 import blocksim
-
-# Van der Pol, mu = 1, no clock, no event: 1e6 s of RK45 at rtol 1e-9 (minutes compiled)
-VDP = """
-blocksim: 1
-blocks:
-  x1: {type: integrator, initial: 2}
-  x2: {type: integrator, initial: 0}
-  f:  {type: expression, inputs: 2, expr: "(1 - u1**2)*u2 - u1"}
-links: [x2.y -> x1.u, x1.y -> f.u1, x2.y -> f.u2, f.y -> x2.u]
-solver: {method: RK45, rtol: 1e-9, atol: 1e-12, final_time: FINAL}
-record: {every: 10, signals: {x1: x1.y}}
-"""
-
-
-def _default_sigint():
-    """(in the child, before exec) SIGINT at its default, as in a terminal: a child of a
-    process started from a background shell inherits it ignored, and Python then installs
-    no KeyboardInterrupt handler (tests/test_cli.py does the same)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 @pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
@@ -48,7 +30,7 @@ def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
     p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
                           "compiled", "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         preexec_fn=_default_sigint)
+                         preexec_fn=default_sigint)
     deadline = time.monotonic() + 120
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
