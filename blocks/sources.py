@@ -131,6 +131,7 @@ class Sine(Block):
                                        "compatible sizes") from None
         self.add_output("y", size=int(np.prod(n)) if n else 1)
         self.time_dependent = True
+        self.pure_time = True
 
     def derived(self, p):
         n = self.sizes["y"]
@@ -167,6 +168,7 @@ class Signal(Block):
             raise ParameterError("expr", str(exc)) from None
         self.add_output("y", size=p.size)
         self.time_dependent = True
+        self.pure_time = True          # (the expression language has no randomness)
         # context lists become arrays: ``k * 2`` must not repeat a Python list
         self.env = {k: _as_value(self.context[k]) for k in self.expr.names if k != "t"}
         self._gen = None

@@ -395,7 +395,7 @@ def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
 def _failure(run: Schedule, code: int, t: float, x, z, sig, method: str, dirs,
              solver_message: str | None, chatter=(100, 0.0)) -> SimulationError:
     """The error for the loop's failure ``code``, blamed on a block (engine.run.schedule)."""
-    run.sig[:] = sig
+    run.sig[:] = sig[:run.m.n_sig]     # (past them: the time stamps, codegen's)
     run.z[:] = z
     if code == 1:
         try:

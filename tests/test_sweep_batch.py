@@ -82,6 +82,25 @@ def test_a_random_design_batched_keeps_the_same_signals_to_the_bit(tmp_path, per
                 assert np.array_equal(fa[k], fb[k]), k
 
 
+def test_rows_recompute_the_pure_functions_of_time(tmp_path, per_run_calls):
+    """The nominal trajectory's signal blocks reuse their outputs at a repeated time (their
+    stamps, tests/test_time_stamps.py): each row starts from fresh stamps, so a row with
+    another amplitude has its own qN, not the row before's."""
+    s = _study(grid=(parse_values("qN_amp", "10, 5, 7.5"),), keep_signals=True, every=0.01)
+    a, b, alone = _both(s, tmp_path, per_run_calls)
+    assert alone == []
+    _assert_same_metrics(a, b)
+    q = []
+    for run in range(3):
+        with np.load(tmp_path / "rows" / "signals" / f"run_{run:06d}.npz") as fa, \
+                np.load(tmp_path / "alone" / "signals" / f"run_{run:06d}.npz") as fb:
+            for k in fa.files:
+                assert np.array_equal(fa[k], fb[k]), k
+            q.append(fa["qN"])
+    np.testing.assert_allclose(q[1], q[0] * 0.5, rtol=1e-15, atol=0)   # (qN = A sin(wt))
+    np.testing.assert_allclose(q[2], q[0] * 0.75, rtol=1e-15, atol=0)
+
+
 @pytest.mark.parametrize("params", [{"Aw": 21.5, "Cw": 37.25},
                                     {"nu": 0.12, "R": 1.3, "Aw": 30.0},
                                     {"qN_amp": 7.0, "Theta": 0.02, "L": 0.45}])

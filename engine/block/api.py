@@ -213,6 +213,12 @@ class Block:
         self.event_outputs: list[str] = []
         #: outputs depend on ``t`` explicitly (sources, delays): the block is always active
         self.time_dependent: bool = False
+        #: outputs are a function of ``t`` and the parameters alone (no input, no state, no
+        #: randomness, no zero crossing, no event input: a sine, a signal expression): a pass
+        #: that asks again at a time the block was last computed at (the RK4's middle stages
+        #: share t + h/2, an event's pass and the next stage share t) reuses its outputs,
+        #: bit for bit the same (docs/semantics.md, "Pure functions of time")
+        self.pure_time: bool = False
         #: outputs change only at the block's own scheduled events (step, pulse): the engine
         #: computes them at the start and at those events and holds them in between, so a
         #: solver stage at the event time still sees the value before the jump

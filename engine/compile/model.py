@@ -847,6 +847,30 @@ def _state_problem(blk: Block, x0, z0) -> str | None:
     return None
 
 
+#: a time stamp's first value (:func:`time_stamps`): no pass is ever asked for this time
+STAMP_NONE = -1.7976931348623157e308
+
+
+def time_stamps(model: "Model") -> dict[int, int]:
+    """The blocks whose outputs a pass computes only when ``t`` differs from the time they
+    were last computed at (their stamp), with the stamp's index in the signal vector: after
+    the ``n_sig`` signals, one per block, in block order (engine/compiled/codegen.py writes
+    the test; engine/compile/rebind.py's ``initial_signals`` starts them at
+    :data:`STAMP_NONE`). A block qualifies if it declares ``pure_time`` and has no input,
+    no continuous or discrete state, no zero crossing, no event input, no update and no
+    held output: its outputs are then a function of ``t`` and of parameters that stay fixed
+    during a run, so the outputs held in the signal vector are those of the stamp's time."""
+    out = {}
+    for cb in model.blocks:
+        blk = cb.block
+        if (getattr(blk, "pure_time", False) and not blk.inputs and cb.x.stop == cb.x.start
+                and cb.z.stop == cb.z.start and not blk.n_zero_crossings
+                and not blk.event_inputs and not blk.history_inputs and not blk.holds_output
+                and not blk.has_update and cb.rate == CONT):
+            out[cb.index] = model.n_sig + len(out)
+    return out
+
+
 def continuous_upstream(cblocks, seeds) -> set[int]:
     """``seeds`` and every continuous block whose outputs reach one of them through
     continuous blocks (held outputs of discrete blocks stop the walk)."""

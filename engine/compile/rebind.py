@@ -33,7 +33,8 @@ from typing import Any, Mapping
 import numpy as np
 
 from blocksim.engine.block.records import layout
-from blocksim.engine.compile.model import DISC, Model, _solver_settings, build_block
+from blocksim.engine.compile.model import (DISC, STAMP_NONE, Model, _solver_settings, build_block,
+                                           time_stamps)
 from blocksim.engine.compile.values import _compile_value, _names_used
 from blocksim.engine.errors import ExpressionError, ProblemList
 from blocksim.engine.frozen import FrozenDict
@@ -74,6 +75,7 @@ def structure(blk, params) -> tuple:
             tuple((o.name, o.size, o.depends_on) for o in blk.outputs_),
             tuple(sorted(blk.sizes.items())),
             tuple(blk.event_inputs), tuple(blk.event_outputs), bool(blk.time_dependent),
+            bool(getattr(blk, "pure_time", False)),
             bool(blk.holds_output), tuple(blk.history_inputs), blk.max_history,
             blk.min_history, int(blk.n_zero_crossings), bool(blk.has_update),
             getattr(blk, "records_as", None), getattr(blk, "semantics", None),
@@ -261,9 +263,13 @@ def offsets(model: Model) -> list[tuple[int, int]]:
 
 
 def initial_signals(model: Model) -> np.ndarray:
-    """The signal vector a run starts from: zeros, and each discrete block's initial outputs
-    (engine/simulate.py's runs start from it)."""
-    sig = np.zeros(max(model.n_sig, 0))
+    """The signal vector a run starts from: zeros, each discrete block's initial outputs, and
+    after the ``n_sig`` signals the time stamps of the pure functions of time
+    (engine/compile/model.py, ``time_stamps``) at "never" (engine/simulate.py's runs start
+    from it)."""
+    stamps = time_stamps(model)
+    sig = np.zeros(max(model.n_sig, 0) + len(stamps))
+    sig[model.n_sig:] = STAMP_NONE       # (the pure functions of time: not computed yet)
     for cb in model.blocks:
         if cb.rate == DISC:
             init = cb.block.initial_outputs(cb.params)

@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from blocksim.engine.compile.model import CONT, Model, continuous_upstream
+from blocksim.engine.compile.model import CONT, Model, continuous_upstream, time_stamps
 from blocksim.engine.block.records import _encode, glue_record, layout
 from blocksim.engine.run.schedule import Schedule
 
@@ -269,6 +269,8 @@ class _Gen:
             self.hist_lines.setdefault(dl.block, []).append(li)
         # zero-crossing offsets per block
         self.zc = {bi: gs for bi, _, _, _, _, _, gs, _ in run.zc_blocks}
+        # the pure functions of time: computed only when t is not their stamp's
+        self.stamps = time_stamps(model)
 
     def record(self, fields) -> str:
         """The local alias of the record class with these fields (engine.block.records)."""
@@ -314,6 +316,14 @@ class _Gen:
             lines = self.hist_lines.get(bi, [])
             extra = ", H, (" + "".join(f"{li}, " for li in lines) + ")"
         return f"{fn}({self.args(bi, xname)}, {y}{extra})  # b{bi}"
+
+    def stamped(self, bi: int, call: str) -> list[str]:
+        """``call``'s lines: for a pure function of time (engine/compile/model.py,
+        ``time_stamps``), only when ``t`` is not the time its outputs were computed at."""
+        s = self.stamps.get(bi)
+        if s is None or not call:
+            return [call]
+        return [f"if sig[{s}] != t:", f"    {call}", f"    sig[{s}] = t"]
 
     def select_fresh(self, bi: int) -> str:
         fn = self.kernels[bi]["select_modes"]
@@ -394,7 +404,7 @@ class _Gen:
             bi = c[0]
             if fresh and bi in self.zc:
                 body.append(self.select_fresh(bi))
-            body.append(self.out_call(bi, xname, inline, c))
+            body += self.stamped(bi, self.out_call(bi, xname, inline, c))
         return body
 
     def generate(self) -> str:
@@ -475,7 +485,7 @@ class _Gen:
             if not call or (not cm and not rn):
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
-            body += [f"if {cond}:", f"    {call}"]
+            body += [f"if {cond}:"] + ["    " + ln for ln in self.stamped(bi, call)]
         self.fn("_event_calls(M, rec, t, x, z, sig, P, Hd)", body, sig="SIG_EVENT_CALLS")
         order = {}
         for i, c in enumerate(m.calls):
