@@ -299,6 +299,7 @@ def build_glue_of_key(key: str, d: Path) -> Path:
 def link_glue(key: str, mod, d: Path) -> Path:
     """The glue functions of ``mod`` compiled into an object, linked with the loop's (built
     first if missing) into the structure's library."""
+    from numba import njit
     from numba.core.compiler import compile_extra
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.registry import cpu_target
@@ -315,10 +316,21 @@ def link_glue(key: str, mod, d: Path) -> Path:
         for i, (name, sig) in enumerate(zip(GLUE, sigs)):
             fn = loop.none_ext if name == "_external" else getattr(mod, name)
             args = ", ".join(f"a{j}" for j in range(len(sig.args)))
-            ns = {"_d": fn}
-            exec(f"def _w({args}):\n    return _d({args})\n", ns)
-            cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
-                                 sig.return_type, _flags(), locals={}, library=library)
+            # the glue function's body inlined into its exported wrapper (called, it was a
+            # second call per pass, whose by-value arguments were copied again: the paper's
+            # run 252 -> 243 ns a tick); a body that needs numba's runtime (an allocation)
+            # cannot be inlined into this wrapper, which has none: it is called
+            for d_ in (njit(inline="always")(getattr(fn, "py_func", fn)), fn):
+                ns = {"_d": d_}
+                exec(f"def _w({args}):\n    return _d({args})\n", ns)
+                try:
+                    cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
+                                         sig.return_type, _flags(), locals={},
+                                         library=library)
+                    break
+                except Exception:
+                    if d_ is fn:
+                        raise
             _export(library, cres, f"bsk_g{i}", exports)
         gobj = d / f"glue_{key}_{kkey}.o"
         _write(gobj, _finish(library, exports))
