@@ -262,7 +262,8 @@ def cmd_run(args) -> int:
     bar = Progress()
     try:
         result = simulate(model, progress=bar, engine=args.engine,
-                          notice=lambda msg: print(f"notice: {msg}", file=sys.stderr))
+                          notice=lambda msg: print(f"notice: {msg}", file=sys.stderr),
+                          first_tier=True)
     finally:
         bar.clear()
     try:
@@ -367,7 +368,8 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
         bar = Progress()
         try:
             res = simulate(m, progress=bar, engine=args.engine,
-                           notice=lambda msg: print(f"notice: {msg}", file=sys.stderr))
+                           notice=lambda msg: print(f"notice: {msg}", file=sys.stderr),
+                           first_tier=True)
         finally:
             bar.clear()
         write_results(out_dir / name, res, m, overrides={**overrides, **ctx},

@@ -14,8 +14,12 @@ command line), measured here from the parent:
   README's first run after installing);
 - ``cold_first_run_s`` (with ``--cold-first-run``): the same run with both caches empty and
   no warm-up, what the first run cost before ``cache --warm``;
-- ``new_structure_s``: the run with the loop and the blocks' functions cached but not the
-  diagram's own glue (a fresh ``BLOCKSIM_CACHE_DIR``: what a user's edited diagram costs);
+- ``new_structure_s``: what a user's edited diagram costs: the run of a structure not
+  compiled yet (the paper's diagram with more blocks) in the cache ``cache --warm`` filled,
+  so its first tier is compiled (engine/simulate.py) and its library built in the background
+  afterwards (waited for before the next figure);
+- ``new_structure_full_s``: the same run where no library can follow (a fresh
+  ``BLOCKSIM_CACHE_DIR``, without the loop's object): the full glue compiled at once;
 - ``warm_s``: the run with everything cached, best of ``--repeat`` (the spread is printed);
 - ``xcos_s``: ``scilab-cli -nb -f tests/xcos/mrac.sce`` (the paper's diagram in scicos, LSodar,
   dt = 1e-4, logged every 1e-3 s as the YAML diagram records), best of ``--repeat``, when
@@ -59,6 +63,26 @@ def timed(cmd, env=None, cwd=None) -> float:
     if r.returncode != 0:
         raise SystemExit(f"failed ({r.returncode}): {' '.join(map(str, cmd))}\n{r.stderr}")
     return dt
+
+
+def edited_diagram(n: int) -> str:
+    """The paper's diagram with ``n`` more gain blocks on q^S, recorded: a structure of its
+    own for each ``n``, as a user's edit makes one."""
+    text = DIAGRAM.read_text()
+    blocks = "".join(f"  extra{k}: {{type: gain, gain: {k + 2}}}\n" for k in range(n))
+    links = "".join(f"  - motor.q -> extra{k}.u\n" for k in range(n))
+    rec = "".join(f"    extra{k}: extra{k}.y\n" for k in range(n))
+    text = text.replace("\nblocks:\n", "\nblocks:\n" + blocks, 1)
+    text = text.replace("\nlinks:\n", "\nlinks:\n" + links, 1)
+    return text.replace("    qS: motor.q\n", "    qS: motor.q\n" + rec, 1)
+
+
+def wait_for_builds(d: Path, limit_s: float = 300.0) -> None:
+    """Until no ahead-of-time library is being built in ``d`` (engine/compiled/aot.py's
+    locks): a background build would take the other core from the next figure."""
+    t0 = time.perf_counter()
+    while list(d.glob("*.lock")) and time.perf_counter() - t0 < limit_s:
+        time.sleep(0.2)
 
 
 def env_with(**kw) -> dict:
@@ -165,14 +189,29 @@ def main() -> None:
                       f"{res['first_run_s']:7.2f} s   target < 15 s")
         else:                     # (the caches filled as the README's install line does)
             timed(bs + ["cache", "--warm", str(DIAGRAM)], fresh, cwd=ROOT)
-        # -- a new structure: the loop and the blocks cached, the diagram's glue not
+        # -- a new structure: the user's cache (the loop's object built by cache --warm),
+        # a diagram edited into a structure it has not compiled (the paper with i + 1 more
+        # blocks): its first run compiles the first tier, and starts its library's build in
+        # the background, waited for before the next figure
         news = []
         for i in range(max(1, min(args.repeat, 3))):
-            env = env_with(BLOCKSIM_CACHE_DIR=work / f"new{i}", **nbd)
-            news.append(timed(run, env, cwd=ROOT))
+            edited = work / f"edited{i}.yaml"
+            edited.write_text(edited_diagram(i + 1))
+            news.append(timed(bs + ["run", str(edited), "--out", out],
+                              dict(fresh, BLOCKSIM_AOT_BACKGROUND="1"), cwd=ROOT))
+            wait_for_builds(work / "blocksim" / "aot")
         res["new_structure_s"] = min(news)
-        print(f"new structure (glue compiled)             : {min(news):7.2f} s   "
+        print(f"new structure (first tier compiled)       : {min(news):7.2f} s   "
               f"(runs: {', '.join(f'{v:.2f}' for v in news)})   target < 3 s")
+        # -- the same without a library to follow (no loop object: a fresh blocksim cache):
+        # the full glue compiled at once
+        fulls = []
+        for i in range(max(1, min(args.repeat, 3))):
+            env = env_with(BLOCKSIM_CACHE_DIR=work / f"new{i}", **nbd)
+            fulls.append(timed(run, env, cwd=ROOT))
+        res["new_structure_full_s"] = min(fulls)
+        print(f"new structure, no library to follow       : {min(fulls):7.2f} s   "
+              f"(runs: {', '.join(f'{v:.2f}' for v in fulls)})")
         # -- warm: everything cached
         warm = [timed(run, fresh, cwd=ROOT) for _ in range(args.repeat)]
         res["warm_s"] = min(warm)
@@ -217,8 +256,8 @@ def main() -> None:
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"{load_text()} (after)")
-    order = ("first_run_s", "warm_cmd_s", "cold_first_run_s", "new_structure_s", "warm_s",
-             "xcos_s")
+    order = ("first_run_s", "warm_cmd_s", "cold_first_run_s", "new_structure_s",
+             "new_structure_full_s", "warm_s", "xcos_s")
     head = [f"{k}={res[k]:.3g}" for k in order if k in res]
     if "xcos_s" in res:
         head.append(f"xcos_over_warm={res['xcos_s'] / res['warm_s']:.3g}")

@@ -27,16 +27,16 @@ MAX_RECORDING_BYTES = 4 * 2**30
 
 def simulate(model: Model, final_time: float | None = None,
              progress: Callable[[float, float], None] | None = None,
-             engine: str = "interpreted", notice: Callable[[str], None] | None = None
-             ) -> Result:
+             engine: str = "interpreted", notice: Callable[[str], None] | None = None,
+             first_tier: bool = False) -> Result:
     """Run a compiled model once. The model is not changed; run it again for another run.
 
     ``engine``: ``interpreted`` (the reference), ``compiled`` (one numba kernel,
     :mod:`engine.compiled.codegen`; falls back to the interpreted engine with a notice when
     the diagram cannot compile) or ``auto`` (compiled when the run is long enough to pay for
-    compiling, or already cached).
+    compiling, or already cached). ``first_tier``: see :func:`simulate_compiled`.
     """
-    return run_model(model, final_time, progress, engine, notice)
+    return run_model(model, final_time, progress, engine, notice, first_tier)
 
 
 def run_interpreted(model: Model, final_time: float | None = None,
@@ -69,7 +69,8 @@ def expected_work(plan: Plan) -> float:
 
 def run_model(model: Model, final_time: float | None = None,
               progress: Callable[[float, float], None] | None = None, engine: str = "auto",
-              notice: Callable[[str], None] | None = None) -> Result:
+              notice: Callable[[str], None] | None = None,
+              first_tier: bool = False) -> Result:
     """Run on the engine asked for. ``compiled`` falls back to the interpreted engine with a
     one-line notice when the diagram cannot be compiled; ``auto`` compiles when the run is
     long (:data:`AUTO_WORK`) or its code is cached, and says so when it would have compiled
@@ -87,7 +88,8 @@ def run_model(model: Model, final_time: float | None = None,
     if engine == "auto" and not (is_cached(plan) or expected_work(plan) >= AUTO_WORK):
         return run_interpreted(model, final_time, progress)
     try:
-        return simulate_compiled(model, final_time, progress, plan=plan)
+        return simulate_compiled(model, final_time, progress, plan=plan,
+                                 first_tier=first_tier)
     except Exception as exc:  # a block raised, or numba cannot compile its code (numba's
         # errors carry no block): the interpreted engine reruns the diagram from the same
         # functions and names the block, never a wrong answer
@@ -130,14 +132,23 @@ _BUDGETS: dict[str, int] = {}
 
 def simulate_compiled(model: Model, final_time: float | None = None,
                       progress: Callable[[float, float], None] | None = None,
-                      plan: Plan | None = None, python: bool = False) -> Result:
+                      plan: Plan | None = None, python: bool = False,
+                      first_tier: bool = False) -> Result:
     """Run ``model`` in the one event loop (engine/run/loop.py): compiled by numba (raises
     :class:`Unsupported` before running if it cannot), or, with ``python``, the same loop and
-    the same glue as plain Python (the interpreted engine: every solver method)."""
+    the same glue as plain Python (the interpreted engine: every solver method).
+
+    ``first_tier`` (``blocksim run``): a structure whose glue is not compiled yet, when its
+    library can be built in the background (engine/compiled/aot.py, ``background_builds``),
+    runs on a glue that inlines no block's kernel (compiled in 3.3 s instead of 4.1 s for
+    the paper, its kernel 1.6x slower: docs/performance.md); the full glue's text is written
+    for the background build, whose library the structure's next run loads. The same
+    calls, in the same order, on the same values: the same numbers."""
     wall0 = _time.perf_counter()
     if plan is None:
         plan = generate(model, final_time, python=python)
     lib = loop = None
+    tier = None
     if python:
         mod = load_python(plan)
         loop = pymode.loop()
@@ -145,6 +156,10 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         from blocksim.engine.compiled import aot
         lib = aot.load(plan.key)        # (a library built ahead of time: no numba)
         if lib is None:
+            if first_tier and not is_cached(plan) and aot.background_builds():
+                codegen.write_source(plan)          # (what the background build compiles)
+                full, plan = plan, generate(model, final_time, inline=False)
+                tier = full.key
             mod = load_module(plan)
             from blocksim.engine.run import loop as loop
     r = prepare_run(model, plan, python)
@@ -234,7 +249,10 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None
-                                                else "ahead-of-time", "structure": plan.key})},
+                                                else "ahead-of-time",
+                                                "structure": tier or plan.key}),
+                          **({"tier": "first (no block inlined)", "tier_structure": plan.key}
+                             if tier else {})},
                   context=dict(m.context))
 
 

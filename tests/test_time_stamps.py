@@ -38,14 +38,14 @@ class CountedSine(Block):
         y.y[0] = math.sin(t)
 
 
-class PlainSine(Block):
+class PlainSine(CountedSine):
     """The same, not declared pure: computed at every call of a pass."""
 
     type_name = "test_plain_sine"
 
     def setup(self, p):
-        self.add_output("y", size=1)
-        self.time_dependent = True
+        super().setup(p)
+        self.pure_time = False
 
     @staticmethod
     def outputs(t, x, z, u, p, y):

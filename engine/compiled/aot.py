@@ -118,19 +118,25 @@ def build_in_subprocess(files, block: bool = True):
 LOCK_AGE_S = 900.0
 
 
+def background_builds() -> bool:
+    """Whether a run's structure can have its library built in the background: libraries
+    on, ``BLOCKSIM_AOT_BACKGROUND`` not 0, a C compiler, and the loop's object built (the
+    loop's object is `blocksim cache --warm`'s to build, a minute or two of CPU: without
+    it, runs stay on numba rather than pay that unasked)."""
+    return (enabled() and os.environ.get("BLOCKSIM_AOT_BACKGROUND", "1") != "0"
+            and compiler() is not None
+            and (directory() / f"kernel_{kernel_key()}.o").exists())
+
+
 def build_in_background(plan_key: str) -> bool:
     """Start building the library of a structure a run just compiled through numba (its glue
-    is in the cache), in a detached process at low priority, so that the next run of it
-    loads without numba (5-15 s of one core); a no-op when there is one, one is being built,
-    the loop's object is not built (``blocksim cache --warm`` builds it), or
-    ``BLOCKSIM_AOT_BACKGROUND=0``. Returns whether a build started."""
+    is in the cache, or at least its text: engine/simulate.py's first tier), in a detached
+    process at low priority, so that the next run of it loads without numba (5-15 s of one
+    core); a no-op when there is one, one is being built, or :func:`background_builds` is
+    False. Returns whether a build started."""
     import time
-    if (not enabled() or os.environ.get("BLOCKSIM_AOT_BACKGROUND", "1") == "0"
-            or compiler() is None or library_path(plan_key).exists()
-            or not (cache_dir() / "kernels" / f"bsk_{plan_key}.py").exists()
-            # (the loop's object is `blocksim cache --warm`'s to build, a minute or two of
-            # CPU: without it, runs stay on numba rather than pay that unasked)
-            or not (directory() / f"kernel_{kernel_key()}.o").exists()):
+    if (not background_builds() or library_path(plan_key).exists()
+            or not (cache_dir() / "kernels" / f"bsk_{plan_key}.py").exists()):
         return False
     d = directory()
     d.mkdir(parents=True, exist_ok=True)

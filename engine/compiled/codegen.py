@@ -63,8 +63,12 @@ INLINE_MAX_CALLS = 100_000
 #: the event's pass inlines its kernels too (the paper's diagram: 1.5 s more compile, its
 #: warm run 2.6x instead of 3.0-3.4x the hand-written loop; docs/performance.md)
 INLINE_EVENTS = True
-#: glue functions longer than this many statements are split into helpers
+#: glue functions longer than this many statements are split into helpers; the first tier's
+#: (no kernel inlined: each statement a call, quick to compile) only past FIRST_TIER_CHUNK:
+#: the paper's event pass (25 statements) is then one function, not two parts and the
+#: function that calls them (its first run 2.7-3.1 s instead of 3.2-3.3 s)
 CHUNK = 24
+FIRST_TIER_CHUNK = 64
 MAX_SOURCES = 62
 #: first capacity of each history line (entries) and of the recording when the number of
 #: samples is not known beforehand; both double when full (_grow)
@@ -201,9 +205,11 @@ def _sl(name: str, s: slice) -> str:
 
 
 class _Gen:
-    def __init__(self, model: Model, run: Schedule):
+    def __init__(self, model: Model, run: Schedule, inline: bool = True):
         self.m = model
         self.run = run
+        self.inline_ok = inline         # (False: the first tier, engine/simulate.py)
+        self.chunk = CHUNK if inline else FIRST_TIER_CHUNK
         self.lines: list[str] = []
         self.imports: dict[tuple[str, str], str] = {}   # (module, name) -> local name
         self.sources: list[str] = []
@@ -358,11 +364,11 @@ class _Gen:
             else:
                 stmts.append([b])
         params = params.rstrip(")")
-        if len(stmts) > CHUNK:
+        if len(stmts) > self.chunk:
             calls = []
-            for i in range(0, len(stmts), CHUNK):
-                part = f"{name}__{i // CHUNK}"
-                lines = [ln for st in stmts[i:i + CHUNK] for ln in st]
+            for i in range(0, len(stmts), self.chunk):
+                part = f"{name}__{i // self.chunk}"
+                lines = [ln for st in stmts[i:i + self.chunk] for ln in st]
                 self.lines.append("@njit(cache=True)")
                 self.lines.append(f"def {part}({params}):")
                 self.lines += _histories(lines)
@@ -422,7 +428,7 @@ class _Gen:
             self.lines += ["_pass_cont_fresh = _pass_cont", "", ""]
         # inlining is worth its compile time only for a small cone (numba's IR inlining grows
         # faster than linearly: 99 blocks took 69 s, 300 blocks 782 s; benchmarks/scaling.py)
-        inline = len(run.rhs_calls) + len(run.deriv) <= INLINE_MAX_CALLS
+        inline = self.inline_ok and len(run.rhs_calls) + len(run.deriv) <= INLINE_MAX_CALLS
         body = self.calls_body(run.rhs_calls, xname="y", inline=inline)
         full = {c[0] for c in run.rhs_calls if not self.state_only(c[0], c)}
         for bi, _, _, _, xs, *_ in run.deriv:
@@ -481,7 +487,7 @@ class _Gen:
             bi = c[0]
             cm = need_mask[bi]
             rn = bi in rec_need
-            call = self.out_call(bi, inline=INLINE_EVENTS, call=c)
+            call = self.out_call(bi, inline=INLINE_EVENTS and self.inline_ok, call=c)
             if not call or (not cm and not rn):
                 continue
             cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
@@ -601,16 +607,18 @@ _HEAD_PYTHON = [
 _PLANS: dict[tuple, tuple] = {}
 
 
-def generate(model: Model, final_time: float | None = None, python: bool = False) -> Plan:
+def generate(model: Model, final_time: float | None = None, python: bool = False,
+             inline: bool = True) -> Plan:
     """Generate the module text for ``model``; raise :class:`Unsupported` if it cannot be
-    (``python``: for the plain-Python run, which takes every solver method). The same
-    arguments give the same plan (kept while the model lives)."""
+    (``python``: for the plain-Python run, which takes every solver method; ``inline=False``:
+    the first tier, no block's kernel inlined, engine/simulate.py). The same arguments give
+    the same plan (kept while the model lives)."""
     import weakref
-    key = (id(model), final_time, python, _check_all())
+    key = (id(model), final_time, python, _check_all(), inline)
     hit = _PLANS.get(key)
     if hit is not None and hit[0]() is model:
         return hit[1]
-    plan = _generate(model, final_time, python)
+    plan = _generate(model, final_time, python, inline)
     if len(_PLANS) > 64:
         for k in [k for k, (ref, _) in _PLANS.items() if ref() is None]:
             del _PLANS[k]
@@ -618,7 +626,8 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
     return plan
 
 
-def _generate(model: Model, final_time: float | None, python: bool) -> Plan:
+def _generate(model: Model, final_time: float | None, python: bool,
+              inline: bool = True) -> Plan:
     s = model.solver
     run = Schedule(model, final_time)
     method = s["method"]
@@ -629,7 +638,7 @@ def _generate(model: Model, final_time: float | None, python: bool) -> Plan:
                           f"{', '.join(METHODS)})")
     if len(run.sources) > MAX_SOURCES:
         raise Unsupported(f"more than {MAX_SOURCES} event sources")
-    g = _Gen(model, run)
+    g = _Gen(model, run, inline)
     body = g.generate()
     head = ["# generated by blocksim (engine/compiled/codegen.py) for one diagram structure;",
             "# the loop that calls these functions is engine/run/loop.py"]
@@ -679,20 +688,27 @@ _LOADED: dict[str, Any] = {}
 
 
 
+def write_source(plan: Plan) -> Path:
+    """The module's text in the cache (``kernels/bsk_<key>.py``), not compiled: what a
+    background build compiles (engine/compiled/aot.py, ``build_in_background``)."""
+    d = cache_dir() / "kernels"
+    d.mkdir(parents=True, exist_ok=True)
+    path = d / f"bsk_{plan.key}.py"
+    if not path.exists() or path.read_text() != plan.source:
+        tmp = path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(plan.source)
+        os.replace(tmp, path)
+    return path
+
+
 def load_module(plan: Plan):
     """The compiled module for ``plan``: from this process's memo, or the disk cache (numba
     loads the machine code), or written and compiled now."""
     mod = _LOADED.get(plan.key)
     if mod is not None:
         return mod
-    d = cache_dir() / "kernels"
-    d.mkdir(parents=True, exist_ok=True)
-    name = f"bsk_{plan.key}"
-    path = d / f"{name}.py"
-    if not path.exists() or path.read_text() != plan.source:
-        tmp = path.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(plan.source)
-        os.replace(tmp, path)
+    path = write_source(plan)
+    d, name = path.parent, path.stem
     try:
         mod = _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
     except Exception as first:     # an unreadable cache (a crash while it was written, a
