@@ -20,11 +20,28 @@ from blocksim.engine.simulate import simulate_compiled
 PAPER = str(Path(__file__).resolve().parents[1] / "diagrams" / "mrac_master_slave.yaml")
 
 
+def _edited(tmp_path: Path, n: int) -> str:
+    """The paper's diagram with ``n`` more gains on q^S, recorded as ``extra<k>``: a
+    structure no other test compiles (the process keeps what it compiled: a structure
+    compiled before would be "cached" here)."""
+    text = Path(PAPER).read_text()
+    blocks = "".join(f"  extra{k}: {{type: gain, gain: {k + 3}}}\n" for k in range(n))
+    links = "".join(f"  - motor.q -> extra{k}.u\n" for k in range(n))
+    rec = "".join(f"    extra{k}: extra{k}.y\n" for k in range(n))
+    text = text.replace("\nblocks:\n", "\nblocks:\n" + blocks, 1)
+    text = text.replace("\nlinks:\n", "\nlinks:\n" + links, 1)
+    text = text.replace("    qS: motor.q\n", "    qS: motor.q\n" + rec, 1)
+    path = tmp_path / f"edited{n}.yaml"
+    path.write_text(text)
+    return str(path)
+
+
 def test_a_new_structure_runs_first_on_a_glue_without_inlining(tmp_path, monkeypatch):
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(aot, "background_builds", lambda: True)
-    m = blocksim.compile(PAPER, set={"final_time": "0.3", "dt": "1e-3"})
+    m = blocksim.compile(_edited(tmp_path, 2), set={"final_time": "0.3", "dt": "1e-3"})
     full = codegen.generate(m)
+    assert not codegen.is_cached(full)
     first = simulate_compiled(m, first_tier=True)
     assert first.status == "ok" and first.solver["machine_code"] == "numba"
     assert first.solver["tier"].startswith("first")
@@ -52,7 +69,8 @@ def test_no_first_tier_when_no_library_can_follow(tmp_path, monkeypatch):
     compiles the full glue at once: a first-tier glue would stay its code for good."""
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(aot, "background_builds", lambda: False)
-    m = blocksim.compile(PAPER, set={"final_time": "0.1", "dt": "1e-3"})
+    m = blocksim.compile(_edited(tmp_path, 4), set={"final_time": "0.1", "dt": "1e-3"})
+    assert not codegen.is_cached(codegen.generate(m))
     r = simulate_compiled(m, first_tier=True)
     assert "tier" not in r.solver and r.solver["structure"] == codegen.generate(m).key
 
@@ -64,17 +82,11 @@ def test_blocksim_run_takes_the_first_tier_and_builds_the_full_library(tmp_path,
     started = []
     monkeypatch.setattr(aot, "build_in_background", lambda key: started.append(key) or True)
     out = tmp_path / "out"
-    # the paper's diagram with one more block: a structure no other test compiles
-    text = Path(PAPER).read_text()
-    text = text.replace("\nblocks:\n", "\nblocks:\n  extra: {type: gain, gain: 3}\n", 1)
-    text = text.replace("\nlinks:\n", "\nlinks:\n  - motor.q -> extra.u\n", 1)
-    text = text.replace("    qS: motor.q\n", "    qS: motor.q\n    extra: extra.y\n", 1)
-    diagram = tmp_path / "edited.yaml"
-    diagram.write_text(text)
+    diagram = _edited(tmp_path, 1)
     sets = {"final_time": "0.2"}
-    m = blocksim.compile(str(diagram), set=sets)
+    m = blocksim.compile(diagram, set=sets)
     assert not codegen.is_cached(codegen.generate(m))
-    code = cli.main(["run", str(diagram), "--engine", "compiled", "--out", str(out)]
+    code = cli.main(["run", diagram, "--engine", "compiled", "--out", str(out)]
                     + [a for k, v in sets.items() for a in ("--set", f"{k}={v}")])
     assert code == 0, capsys.readouterr().err
     info = json.loads((out / "run.json").read_text())
@@ -82,4 +94,4 @@ def test_blocksim_run_takes_the_first_tier_and_builds_the_full_library(tmp_path,
     assert solver["tier"].startswith("first") and solver["machine_code"] == "numba"
     assert started == [solver["structure"]] == [codegen.generate(m).key]
     got = np.load(out / "signals.npz")
-    np.testing.assert_array_equal(got["extra"], 3 * got["qS"])
+    np.testing.assert_array_equal(got["extra0"], 3 * got["qS"])
