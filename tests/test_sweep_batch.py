@@ -97,7 +97,10 @@ def test_rows_recompute_the_pure_functions_of_time(tmp_path, per_run_calls):
             for k in fa.files:
                 assert np.array_equal(fa[k], fb[k]), k
             q.append(fa["qN"])
-    np.testing.assert_allclose(q[1], q[0] * 0.5, rtol=1e-15, atol=0)   # (qN = A sin(wt))
+    # qN = A sin(wt), the same sine in each row: 5 s against (10 s) / 2 is exact (a power of
+    # two), 7.5 s against 0.75 (10 s) within two roundings (< 4.5e-16 relative) on any
+    # IEEE machine; a row with the first row's stale qN would be off by 50 % and 25 %
+    np.testing.assert_allclose(q[1], q[0] * 0.5, rtol=1e-15, atol=0)
     np.testing.assert_allclose(q[2], q[0] * 0.75, rtol=1e-15, atol=0)
 
 
