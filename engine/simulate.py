@@ -238,8 +238,10 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     _BUDGETS[plan.key] = budget
     st = Stats(**{k: int(getattr(state, k)) for k in abi.COUNTERS})
     n = int(state.n_rec)
-    t = rec_t[:n].copy()
-    out = recorded(rec, t, rec_v[:n])
+    if rec_t.size > n + n // 4 + 64:     # (a buffer much larger than what it holds: trimmed)
+        rec_t, rec_v = rec_t[:n].copy(), np.ascontiguousarray(rec_v[:, :n])
+    t = rec_t[:n]
+    out = recorded(rec, t, rec_v[:, :n])
     st.recorded_samples = n
     st.wall_time = _time.perf_counter() - wall0
     if progress is not None and status == "ok":
@@ -326,7 +328,7 @@ def prepare_run(model: Model, plan: Plan, python: bool = False,
             f"({need / 2**30:.3g} GiB, over blocksim's {MAX_RECORDING_BYTES / 2**30:.3g} GiB): "
             "record less often (record: every: ..., decimate: ...) or a shorter run", t0)
     rec_t = np.zeros(ncap)
-    rec_v = np.zeros((ncap, rec_idx.size))
+    rec_v = np.zeros((rec_idx.size, ncap))      # (a row per entry: engine/run/abi.py)
     # the state carried across the loop's returns (its progress, flags, counters): a record
     S = np.zeros(1, abi.STATE_DTYPE)
     state = S.view(np.recarray)[0]          # (the same memory, read by name here)
@@ -379,19 +381,20 @@ def prepare_run(model: Model, plan: Plan, python: bool = False,
 
 
 def recorded(rec, t: np.ndarray, data: np.ndarray, copy: bool = True) -> dict:
-    """The recorded signals by name from the recording's columns (``data``, one row per
-    sample at the times ``t``); a signal of one clock among several is NaN at the others'
-    ticks. ``copy=False``: views of ``data`` where no NaN is written (a study's metrics)."""
+    """The recorded signals by name from the recording's rows (``data``, one row per
+    recorded entry, a column per sample at the times ``t``); a signal of one clock among
+    several is NaN at the others' ticks. A signal of size 1 is its row, a view (the loop
+    wrote it contiguous: no copy, where a transposing copy took 0.85 ms of the paper's run
+    at dt = 1e-3); a vector signal is ``(samples, size)``, copied contiguous (``copy=False``:
+    a strided view, a study's metrics)."""
     out, col = {}, 0
-    # (copied: one transposing copy of the block, each signal of size 1 then a row of it,
-    # contiguous; a copy per column took 1.6 ms for the paper at dt = 1e-3, this 0.85 ms)
-    rows = np.ascontiguousarray(data.T) if copy else None
     for spec in rec.specs:
-        if rows is None:
-            blk = data[:, col:col + spec.size]
-            v = blk[:, 0] if spec.size == 1 else blk
+        if spec.size == 1:
+            v = data[col]
         else:
-            v = rows[col] if spec.size == 1 else rows[col:col + spec.size].T.copy()
+            v = data[col:col + spec.size].T
+            if copy:
+                v = v.copy()
         out[spec.name] = v
         col += spec.size
     return rec.by_clock(t, out)
@@ -410,8 +413,8 @@ def _grow(H, rec_t, rec_v, nrec: int, n_lines: int):
         H = (nt0, nt1, nv, meta, fmeta)
     if rec_t.size - nrec < ROOM:
         ncap = 2 * rec_t.size + 16
-        nt, nv = np.zeros(ncap), np.zeros((ncap, rec_v.shape[1]))
-        nt[:nrec], nv[:nrec] = rec_t[:nrec], rec_v[:nrec]
+        nt, nv = np.zeros(ncap), np.zeros((rec_v.shape[0], ncap))
+        nt[:nrec], nv[:, :nrec] = rec_t[:nrec], rec_v[:, :nrec]
         rec_t, rec_v = nt, nv
     return H, rec_t, rec_v
 

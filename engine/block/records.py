@@ -99,7 +99,35 @@ def numbers(block) -> dict[str, Any]:
 
 
 def layout(block) -> tuple[list[Field], np.ndarray]:
-    """``(fields, P)``: the block's record layout and its part of the flat parameter array."""
+    """``(fields, P)``: the block's record layout and its part of the flat parameter array
+    (read-only; the one the compile step kept, :func:`freeze`, once the block is built)."""
+    kept = block.__dict__.get("_bsk_frozen")
+    if kept is not None:
+        return kept[0]
+    return _layout(block)
+
+
+def functions_of(block):
+    """``block.functions()``, the one the compile step kept (:func:`freeze`) once the block
+    is built."""
+    kept = block.__dict__.get("_bsk_frozen")
+    if kept is not None:
+        return kept[1]
+    return block.functions()
+
+
+def freeze(block) -> None:
+    """Keep the built block's layout and functions (the compile step, once its sizes are
+    resolved: a compiled model does not change, and its code generation, schedule and
+    rebinding asked for both ~4 times per block, 1.6 ms of the paper's 2.8 ms of generating
+    its plan). ``derived()`` and ``functions()`` are then called once per built block, as
+    engine/block/api.py says they may be."""
+    lay = _layout(block)
+    lay[1].setflags(write=False)
+    block.__dict__["_bsk_frozen"] = ((tuple(lay[0]), lay[1]), block.functions())
+
+
+def _layout(block) -> tuple[list[Field], np.ndarray]:
     fields, parts, off = [], [], 0
     for name, v in numbers(block).items():
         if isinstance(v, (bool, np.bool_)):

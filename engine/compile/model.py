@@ -823,10 +823,10 @@ def _api_problem(blk: Block, cls) -> str | None:
 
 def _state_problem(blk: Block, x0, z0) -> str | None:
     """After sizes are known: the declared states and surfaces have their functions."""
-    from blocksim.engine.block.records import layout
+    from blocksim.engine.block.records import freeze, functions_of
     try:
-        fns = blk.functions()
-        layout(blk)             # derived() and the numbers' kinds
+        freeze(blk)             # derived() and the numbers' kinds, functions(): kept
+        fns = functions_of(blk)
     except Exception as exc:  # noqa: BLE001 - a plugin's bug
         return f"cannot build its compute functions: {type(exc).__name__}: {exc}"
     if type(blk).functions is not Block.functions:

@@ -32,7 +32,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from blocksim.engine.block.records import layout
+from blocksim.engine.block.records import functions_of, layout
 from blocksim.engine.compile.model import (DISC, STAMP_NONE, Model, _solver_settings, build_block,
                                            time_stamps)
 from blocksim.engine.compile.values import _compile_value, _names_used
@@ -60,7 +60,7 @@ def structure(blk, params) -> tuple:
     the initial outputs): equal for two instances means the same generated code and the
     same run arrays apart from those numbers."""
     fields, _ = layout(blk)
-    fns = blk.functions()
+    fns = functions_of(blk)
     kern = tuple((f, fn if isinstance(fn, str) or fn is None
                   else (getattr(getattr(fn, "py_func", fn), "__module__", None),
                         getattr(getattr(fn, "py_func", fn), "__qualname__", repr(fn))))

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from blocksim.engine.compile.model import CONT, Model, continuous_upstream, time_stamps
-from blocksim.engine.block.records import _encode, glue_record, layout
+from blocksim.engine.block.records import _encode, functions_of, glue_record, layout
 from blocksim.engine.run.schedule import Schedule
 
 #: the methods the loop has itself (engine/run/loop.py: its RK4, RK8, RK45 and DOP853, the
@@ -227,7 +227,7 @@ class _Gen:
         off = 0
         for cb in model.blocks:
             blk = cb.block
-            k = blk.functions()
+            k = functions_of(blk)
             fields, p = layout(blk)
             P_parts.append(p)
             self.poff.append((off, off + p.size))

@@ -40,7 +40,8 @@ Structure = collections.namedtuple("Structure", "cfg lines rk_a rk_b rk_c rk_e r
 #: the arrays of the run: parameters, states, signals, delay lines' last values,
 #: zero-crossing signs and directions
 Arrays = collections.namedtuple("Arrays", "P x z sig dl_last zc_sign dirs")
-#: the recording: times, values (one column per recorded signal entry), signal indices
+#: the recording: times, values (one row per recorded signal entry: its samples are
+#: contiguous, what the results hand out without a copy), signal indices
 Recording = collections.namedtuple("Recording", "t values index")
 #: the clocks: tick counters, next tick times, periods, offsets, divisors (tick k at
 #: offset + k * period / divisor; 1, but Xcos's SampleCLK under semantics: xcos), and for

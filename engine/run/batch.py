@@ -193,7 +193,7 @@ class Rows:
         r = self.r
         cols = r.rec_idx.size
         REC_T = np.zeros((n, self.ncap))
-        REC_V = np.zeros((n, self.ncap, cols))
+        REC_V = np.zeros((n, cols, self.ncap))
         out = np.zeros((n, 2), dtype=np.int64)
         t_end = np.full(n, np.nan)
         P, X, Z, SIG = (np.ascontiguousarray(a, dtype=float) for a in (P, X, Z, SIG))
@@ -242,12 +242,12 @@ class Rows:
         if self.ncap - int(st["n_rec"]) < ROOM:
             self.ncap = 2 * self.ncap + 16
             nt = np.zeros((REC_T.shape[0], self.ncap))
-            nv = np.zeros((REC_V.shape[0], self.ncap, REC_V.shape[2]))
+            nv = np.zeros((REC_V.shape[0], REC_V.shape[1], self.ncap))
             nt[:, :REC_T.shape[1]] = REC_T
-            nv[:, :REC_V.shape[1]] = REC_V
+            nv[:, :, :REC_V.shape[2]] = REC_V
             REC_T, REC_V = nt, nv
             r.rec_t = np.zeros(self.ncap)
-            r.rec_v = np.zeros((self.ncap, REC_V.shape[2]))
+            r.rec_v = np.zeros((REC_V.shape[1], self.ncap))
         return REC_T, REC_V
 
 

@@ -344,7 +344,7 @@ def _take(t, sig, rec_idx, rec_t, rec_v, st, dec):
         return
     rec_t[n] = t
     for j in range(rec_idx.size):
-        rec_v[n, j] = sig[rec_idx[j]]
+        rec_v[j, n] = sig[rec_idx[j]]       # (one row per recorded entry)
     st.n_rec = n + 1
 
 

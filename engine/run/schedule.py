@@ -25,7 +25,7 @@ import numpy as np
 from blocksim.engine.compile.model import CONST, CONT, Model, continuous_upstream
 from blocksim.engine.errors import SimulationError
 from blocksim.engine.block.helpers import resolved
-from blocksim.engine.block.records import layout, python_record, record
+from blocksim.engine.block.records import functions_of, layout, python_record, record
 from blocksim.engine.run.recording import Recorder
 
 
@@ -71,7 +71,7 @@ class Schedule:
         # each block's one set of compute functions (engine/block/api.py), called here as
         # Python: p is its numbers, u and y named tuples of views into the signal vector
         # (made once: the signal vector lives as long as the run)
-        self.fns = [resolved(cb.block.functions()) for cb in blocks]
+        self.fns = [resolved(functions_of(cb.block)) for cb in blocks]
         self.p = [python_record(*layout(cb.block)) for cb in blocks]
         self.u = [record(i.name for i in cb.block.inputs)(*[self.sig[sl] for sl in cb.in_src])
                   for cb in blocks]

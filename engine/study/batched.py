@@ -229,7 +229,7 @@ class Batcher:
             t1 = time.perf_counter()
             n = int(samples[k])
             t = REC_T[k, :n]
-            sigs = recorded(rec, t, REC_V[k, :n], copy=False)
+            sigs = recorded(rec, t, REC_V[k, :, :n], copy=False)
             row: dict[str, Any] = {"run": index, "status": "ok", "error": None,
                                    "compile_time": t_bind, "t_end": float(g.setup.tf),
                                    "engine": "compiled"}
