@@ -294,10 +294,13 @@ def cmd_run(args) -> int:
     status = result.status if result.ok else f"{result.status} at t = {result.t_end:.9g}"
     print(f"{status}: {st.recorded_samples} samples, {st.steps} steps, {st.events} events, "
           f"{st.wall_time:.3g} s ({result.solver.get('engine', 'interpreted')}) -> {out_dir}/ ({', '.join(written)})")
-    if result.solver.get("machine_code") == "numba":
-        # this structure's library, for its next run (engine/compiled/aot.py; detached)
+    spec = result.solver.get("loop_specialisation")
+    if result.solver.get("machine_code") == "numba" or (spec and
+                                                       result.solver.get("loop") == "general"):
+        # this structure's library, for its next run, with its loop specialised when it can
+        # be (engine/compiled/aot.py; detached)
         from blocksim.engine.compiled import aot
-        aot.build_in_background(result.solver["structure"])
+        aot.build_in_background(result.solver["structure"], spec)
     if result.status == "interrupted":
         _err(f"interrupted at t = {result.t_end:.9g}; partial results written")
         return _interrupted_code()

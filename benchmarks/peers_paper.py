@@ -314,13 +314,16 @@ def run_blocksim(tf: float, repeats: int = 5) -> dict:
     are: the diagram built (read and compiled: ``blocksim.compile``, the peers' block
     objects and connections) apart from the run (``blocksim.run`` of the compiled model: the
     peers' ``run``); a cold run, then ``repeats`` warm ones, each built and run again; the
-    best warm run is the reference. ``e2e_s`` is the best build + run."""
+    best warm run is the reference. ``e2e_s`` is the best build + run; ``sim_s`` the best
+    kernel time (the run's own wall time, ``Result.stats.wall_time``: its arrays, the loop,
+    its signals; not the plan generated for each new model object, ~1.5 ms), the measure the
+    issue's table was written in ("PathSim ... 505x blocksim's kernel").
     import blocksim
 
     d = blocksim.load(str(DIAGRAM))
     ctx = blocksim.compile(d, set={"dt": DT}).context
     params = {n: float(ctx[n]) for n in PARAMS}
-    builds, runs, res = [], [], None
+    builds, runs, sims, res = [], [], [], None
     for _ in range(1 + repeats):
         t0 = time.perf_counter()
         m = blocksim.compile(d, set={"dt": DT, "final_time": repr(tf)})
@@ -329,18 +332,22 @@ def run_blocksim(tf: float, repeats: int = 5) -> dict:
         t2 = time.perf_counter()
         builds.append(t1 - t0)
         runs.append(t2 - t1)
+        sims.append(res.stats.wall_time)
         if len(runs) == 1 and res.solver.get("machine_code") == "numba":
             # (what `blocksim cache --warm` or a CLI run's background build leaves: the
             # structure's ahead-of-time library, which the warm runs then load)
             from blocksim.engine.compiled import aot
-            aot.build_in_subprocess(["--key", res.solver["structure"]])
+            aot.build_in_subprocess(["--key", res.solver["structure"] + (
+                "-" + res.solver["loop_specialisation"]
+                if res.solver.get("loop_specialisation") else "")])
     e2e = [b + r for b, r in zip(builds[1:], runs[1:])]
     return {"params": params, "cold_s": builds[0] + runs[0], "warm_s": runs[1:],
             "wall_s": min(runs[1:]), "build_s": min(builds[1:]), "e2e_s": min(e2e),
             "t": np.asarray(res.t, float),
             "signals": {k: np.asarray(res[k], float) for k in SIGNALS},
             "steps": res.stats.steps, "rhs_evaluations": res.stats.rhs_evaluations,
-            "sim_s": res.stats.wall_time, "machine_code": res.solver.get("machine_code")}
+            "sim_s": min(sims[1:]), "machine_code": res.solver.get("machine_code"),
+            "loop": res.solver.get("loop")}
 
 
 def compare(bs: dict, peer: dict) -> dict:
@@ -389,9 +396,11 @@ def main_paper(py, failed: dict, peers: list[str], tf: float, run_peer, timeout:
             print(f"{peer}: {results[peer]['error']}")
     print()
     warm = ", ".join(f"{w:.4f}" for w in bs["warm_s"])
-    print(f"blocksim  compiled engine ({bs['machine_code']}): {bs['steps']:,} steps, "
+    print(f"blocksim  compiled engine ({bs['machine_code']}, {bs['loop']} loop): "
+          f"{bs['steps']:,} steps, "
           f"{bs['rhs_evaluations']:,} rhs evaluations; cold {bs['cold_s']:.3f} s, warm runs "
-          f"{warm} s (best {bs['wall_s']:.4f} s; simulate alone {bs['sim_s']:.4f} s); "
+          f"{warm} s (best {bs['wall_s']:.4f} s; the kernel, simulate alone, best "
+          f"{bs['sim_s']:.4f} s); "
           f"diagram built in {bs['build_s']:.4f} s; built and run {bs['e2e_s']:.4f} s")
     for peer in peers:
         r = results[peer]
@@ -409,7 +418,7 @@ def main_paper(py, failed: dict, peers: list[str], tf: float, run_peer, timeout:
     print(f"{'blocksim':<10}{bs_s:>10.4f}{1.0:>12.1f}{'':>11}{'':>11}{'':>11}"
           f"{n_ticks / bs_s:>11,.0f}")
     fields = {"paper_blocksim_s": bs_s, "paper_blocksim_build_s": bs["build_s"],
-              "paper_blocksim_e2e_s": bs["e2e_s"]}
+              "paper_blocksim_e2e_s": bs["e2e_s"], "paper_blocksim_kernel_s": bs["sim_s"]}
     for peer in peers:
         r = results[peer]
         if "error" in r:
@@ -423,6 +432,7 @@ def main_paper(py, failed: dict, peers: list[str], tf: float, run_peer, timeout:
               f"{d['U']:>11.1e}{n_ticks / s:>11,.0f}")
         fields.update({f"paper_{peer}_ratio": s / bs_s, f"paper_{peer}_s": s,
                        f"paper_{peer}_e2e_ratio": (s + r["build_s"]) / bs["e2e_s"],
+                       f"paper_{peer}_kernel_ratio": s / bs["sim_s"],
                        f"paper_{peer}_maxdiff": max(d["qM"], d["qS"]),
                        f"paper_{peer}_maxdiff_U": d["U"]})
         if max(d["qM"], d["qS"]) > TOL_Q or d["U"] > TOL_U:

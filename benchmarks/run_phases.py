@@ -45,16 +45,19 @@ def main(argv=None) -> None:
     over = {"dt": repr(args.dt), "final_time": repr(args.final_time)}
     res = blocksim.run(blocksim.compile(d, set=over), engine="compiled")
     if res.solver.get("machine_code") == "numba":       # (as `blocksim cache --warm` does)
-        aot.build_in_subprocess(["--key", res.solver["structure"]])
+        aot.build_in_subprocess(["--key", res.solver["structure"] + (
+                "-" + res.solver["loop_specialisation"]
+                if res.solver.get("loop_specialisation") else "")])
     load = aot.load
 
-    def load_timed(key):
-        lib = load(key)
+    def load_timed(key, spec=None):
+        lib = load(key, spec)
         if lib is None:
             return None
 
         class Timed:
             run = staticmethod(timed(lib.run, "loop"))
+        Timed.spec = lib.spec
         return Timed
 
     aot.load = load_timed
@@ -68,6 +71,8 @@ def main(argv=None) -> None:
         res = blocksim.run(m, engine="compiled")
         t2 = time.perf_counter()
         code = res.solver.get("machine_code")
+        if code == "ahead-of-time":
+            code += f", {res.solver['loop']} loop"
         spent["build"], spent["run"] = t1 - t0, t2 - t1
         spent["other"] = spent["run"] - sum(spent.get(k, 0.0) for k in
                                             ("generate", "prepare_run", "loop", "recorded"))

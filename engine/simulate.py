@@ -154,7 +154,8 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         loop = pymode.loop()
     else:
         from blocksim.engine.compiled import aot
-        lib = aot.load(plan.key)        # (a library built ahead of time: no numba)
+        spec = aot.specialisation(plan.C[0])
+        lib = aot.load(plan.key, spec)  # (a library built ahead of time: no numba)
         if lib is None:
             if first_tier and not is_cached(plan) and aot.background_builds():
                 codegen.write_source(plan)          # (what the background build compiles)
@@ -252,7 +253,11 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None
                                                 else "ahead-of-time",
-                                                "structure": tier or plan.key}),
+                                                "structure": tier or plan.key,
+                                                "loop": "general" if lib is None or
+                                                lib.spec is None else "specialised",
+                                                **({"loop_specialisation": spec}
+                                                   if spec else {})}),
                           **({"tier": "first (no block inlined)", "tier_structure": plan.key}
                              if tier else {})},
                   context=dict(m.context))

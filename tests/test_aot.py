@@ -6,8 +6,9 @@ The comparisons are exact: both runs execute numba's code for the same functions
 for this CPU from the same IR, in the same process, on the same inputs; a difference would be
 a wrong table (an array in the wrong slot) or a miscompile, never rounding.
 
-The libraries are built here into a temporary cache (the loop's object copied from this
-installation's cache when ``blocksim cache --warm`` made one, else built: about a minute).
+The libraries are built here into a temporary cache (the loop's objects, general and
+specialised, copied from this installation's cache when ``blocksim cache --warm`` made them,
+else built: about a minute each).
 """
 import json
 import os
@@ -45,6 +46,8 @@ def cache(tmp_path_factory):
         for name in (f"kernel_{key}.o", f"layout_{key}.json", f"shim_{key}.o"):
             if (own / name).exists():
                 shutil.copy(own / name, d / "aot" / name)
+        for p in [*own.glob(f"kernel_c*_{key}.o"), *own.glob(f"loop_c*_{key}.py")]:
+            shutil.copy(p, d / "aot" / p.name)
         vdp = d / "vdp.yaml"
         vdp.write_text(VDP.replace("FINAL", "1e6"))
         assert aot.build_in_subprocess([PAPER, BELT, vdp]) == 0
@@ -80,6 +83,10 @@ def test_the_paper_computes_the_same_loaded_ahead_of_time(cache, monkeypatch, me
     b = _run(PAPER, monkeypatch, False, **kw)
     assert a.solver["machine_code"] == "ahead-of-time"
     assert b.solver["machine_code"] == "numba"
+    # the diagram's own configuration (RK4) has its specialised loop; the others run the
+    # structure's library with the general loop (an explicit one names the loop it could get)
+    assert a.solver["loop"] == ("specialised" if method == "RK4" else "general")
+    assert ("loop_specialisation" in a.solver) == (method in ("RK4", "DOP853", "RK45"))
     assert a.ok and a.stats.events > 1000
     _same(a, b)
 
@@ -88,6 +95,7 @@ def test_zero_crossings_and_stuck_modes_compute_the_same(cache, monkeypatch):
     a = _run(BELT, monkeypatch, True)
     b = _run(BELT, monkeypatch, False)
     assert a.solver["machine_code"] == "ahead-of-time"
+    assert a.solver["loop"] == "specialised"            # (RK45, zero crossings)
     assert a.ok and a.stats.zero_crossings > 10
     _same(a, b)
 
@@ -218,3 +226,57 @@ def test_no_library_without_a_build(cache, monkeypatch):
     assert aot.load(plan.key) is None
     monkeypatch.setenv("BLOCKSIM_AOT", "0")
     assert aot.load(codegen.generate(compile_diagram(blocksim.load(PAPER))).key) is None
+
+
+def test_the_specialised_loop_is_the_loops_text_with_its_configuration_as_constants():
+    from blocksim.engine.compiled import aot_build
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.run import abi
+    plan = codegen.generate(compile_diagram(blocksim.load(PAPER)))
+    spec = aot.specialisation(plan.C[0])
+    cfg = aot.parse_specialisation(spec)
+    assert cfg == tuple(int(v) for v in plan.C[0]) and cfg[1] == abi.RK4
+    text = aot_build.specialized_source(cfg)
+    src = (ROOT / "engine" / "run" / "loop.py").read_text(encoding="utf-8").splitlines()
+    out = text.splitlines()
+    assert len(out) == len(src) and "C.cfg[0]." not in text
+    changed = [(a, b) for a, b in zip(src, out) if a != b]
+    assert len(changed) > 20
+    assert all("C.cfg[0]." in a for a, _ in changed)
+    assert "    METHOD = (0)" in out and "    NSTAGES = (4)" in out
+    assert aot.specialisation(np.array([0, abi.AUTO] + [0] * 11)) is None      # (LSODA)
+    with pytest.raises(ValueError):
+        aot_build.specialized_source(cfg[:-1])
+
+
+def test_a_new_explicit_structure_gets_its_specialised_library_in_the_background(cache,
+                                                                               tmp_path):
+    """The paper with one more block (a new structure of the paper's configuration): the
+    first CLI run starts the background build, which links the new glue with the paper's
+    specialised loop; the second run loads it and computes the same numbers."""
+    text = PAPER.read_text(encoding="utf-8").replace(
+        "\nlinks:\n", "\n  extra_gain: {type: gain, gain: 2.0}\nlinks:\n  - qN.y -> extra_gain.u\n", 1)
+    path = tmp_path / "edited.yaml"
+    path.write_text(text)
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1"}
+
+    def run(out):
+        r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(path), "--set",
+                            "final_time=0.5", "--set", "dt=1e-3", "--engine", "compiled",
+                            "--out", str(out)],
+                           env=env, capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        return json.loads((out / "run.json").read_text())["solver"]
+
+    first = run(tmp_path / "o1")
+    assert first["machine_code"] == "numba" and first["loop"] == "general"
+    spec = first["loop_specialisation"]
+    lib = aot.library_path(first["structure"], spec)
+    deadline = time.monotonic() + 600
+    while not lib.exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert lib.exists() and aot.library_path(first["structure"]).exists()
+    second = run(tmp_path / "o2")
+    assert second["machine_code"] == "ahead-of-time" and second["loop"] == "specialised"
+    a, b = np.load(tmp_path / "o1" / "signals.npz"), np.load(tmp_path / "o2" / "signals.npz")
+    assert a.files and all(np.array_equal(a[k], b[k]) for k in a.files)

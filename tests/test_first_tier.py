@@ -80,7 +80,8 @@ def test_blocksim_run_takes_the_first_tier_and_builds_the_full_library(tmp_path,
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(aot, "background_builds", lambda: True)
     started = []
-    monkeypatch.setattr(aot, "build_in_background", lambda key: started.append(key) or True)
+    monkeypatch.setattr(aot, "build_in_background",
+                        lambda key, spec=None: started.append((key, spec)) or True)
     out = tmp_path / "out"
     diagram = _edited(tmp_path, 1)
     sets = {"final_time": "0.2"}
@@ -92,6 +93,8 @@ def test_blocksim_run_takes_the_first_tier_and_builds_the_full_library(tmp_path,
     info = json.loads((out / "run.json").read_text())
     solver = info["solver"]
     assert solver["tier"].startswith("first") and solver["machine_code"] == "numba"
-    assert started == [solver["structure"]] == [codegen.generate(m).key]
+    plan = codegen.generate(m)
+    assert started == [(solver["structure"], solver["loop_specialisation"])] == \
+        [(plan.key, aot.specialisation(plan.C[0]))]
     got = np.load(out / "signals.npz")
     np.testing.assert_array_equal(got["extra0"], 3 * got["qS"])

@@ -16,6 +16,7 @@ the generated text (they are structure).
 from __future__ import annotations
 
 import collections
+import functools
 import keyword
 import sys
 from dataclasses import dataclass
@@ -26,6 +27,7 @@ import numpy as np
 _MODULE = sys.modules[__name__]
 
 
+@functools.lru_cache(maxsize=4096)
 def _encode(fields: tuple[str, ...]) -> str:
     return "R_" + "".join(f"{len(f)}{f}" for f in fields)
 
@@ -54,13 +56,20 @@ def field_problem(name: str) -> str | None:
 def record(fields) -> type:
     """The named-tuple class with these field names (made once per process)."""
     fields = tuple(fields)
+    cls = _BY_FIELDS.get(fields)
+    if cls is not None:
+        return cls
     name = _encode(fields)
     cls = _MODULE.__dict__.get(name)
     if cls is None:
         cls = collections.namedtuple(name, fields)
         cls.__module__ = __name__
         setattr(_MODULE, name, cls)
+    _BY_FIELDS[fields] = cls
     return cls
+
+
+_BY_FIELDS: dict[tuple, type] = {}
 
 
 def __getattr__(name: str):       # a class named in numba's cache, in a fresh process
@@ -114,6 +123,17 @@ def functions_of(block):
     if kept is not None:
         return kept[1]
     return block.functions()
+
+
+def python_record_of(block):
+    """``p`` of a block for the interpreted engine (:func:`python_record` of its layout),
+    made once for a built block (its part of ``P`` is read-only, and so are the views)."""
+    kept = block.__dict__.get("_bsk_frozen")
+    if kept is None:
+        return python_record(*_layout(block))
+    if len(kept) == 2:
+        kept = block.__dict__["_bsk_frozen"] = kept + (python_record(*kept[0]),)
+    return kept[2]
 
 
 def freeze(block) -> None:

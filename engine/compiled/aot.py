@@ -15,6 +15,19 @@ once, and a warm run then loads it with ``ctypes`` without importing numba.
   object into ``bsk_<key>.so`` by the system's C compiler (``cc -shared``).
 - The run (engine/simulate.py) passes the glue's addresses in the table: the loop calls them
   through numba's first-class function values, as it calls the JIT-compiled glue.
+- **The loop specialised to a configuration.** A structure that runs an explicit method
+  (RK4, RK8, RK45, DOP853) also gets a library whose loop is compiled for its configuration
+  (the structure record's numbers, ``abi.STRUCTURE_DTYPE``: the method, the counts of
+  surfaces, sources and delay lines, the recording's mode...) as constants: the same text,
+  engine/run/loop.py, with each ``C.cfg[0].<field>`` replaced by its value
+  (aot_build.specialized_source), so that LLVM drops the branches that configuration never
+  takes and keeps what is left in registers (the paper's loop 11 % faster,
+  docs/performance.md). Its object is shared by every structure of the same configuration
+  (``kernel_<spec>_<key>.o``). A run loads the specialised library when there is one, else
+  the general one: both compute the same numbers (tests/test_aot.py compares them exactly).
+  Implicit methods keep the general loop: their time goes to Newton iterations and
+  factorisations, and their specialised loop would cost about as long to compile as the
+  general one.
 
 Both objects are compiled by engine/compiled/aot_build.py in a separate process whose numba
 cache is an empty directory (numba links what a function calls as LLVM IR, which a cached
@@ -86,8 +99,36 @@ def directory() -> Path:
     return cache_dir() / "aot"
 
 
-def library_path(plan_key: str) -> Path:
-    return directory() / f"bsk_{plan_key}_{kernel_key()}.so"
+#: the methods whose runs get a loop specialised to their configuration (abi's codes: RK4,
+#: RK8, RK45, DOP853)
+SPECIALISED_METHODS = (0, 1, 2, 4)
+
+
+def specialisation(cfg) -> str | None:
+    """The name of the loop specialised to the structure record ``cfg`` (plan.C[0], in
+    ``abi.STRUCTURE_DTYPE``'s order): ``c`` and its numbers, or None (the general loop)."""
+    vals = [int(v) for v in cfg]
+    if vals[1] not in SPECIALISED_METHODS:
+        return None
+    return "c" + ".".join(str(v) for v in vals)
+
+
+def parse_specialisation(spec: str) -> tuple[int, ...]:
+    if not spec.startswith("c"):
+        raise ValueError(f"not a loop specialisation: {spec!r}")
+    return tuple(int(v) for v in spec[1:].split("."))
+
+
+def library_path(plan_key: str, spec: str | None = None) -> Path:
+    """The library of a structure, with the general loop or (``spec``) a specialised one."""
+    name = plan_key if spec is None else f"{plan_key}-{spec}"
+    return directory() / f"bsk_{name}_{kernel_key()}.so"
+
+
+def kernel_path(spec: str | None = None) -> Path:
+    """The loop's object: the general one, or the one specialised to ``spec``."""
+    return directory() / (f"kernel_{kernel_key()}.o" if spec is None
+                          else f"kernel_{spec}_{kernel_key()}.o")
 
 
 def compiler() -> list[str] | None:
@@ -125,17 +166,20 @@ def background_builds() -> bool:
     it, runs stay on numba rather than pay that unasked)."""
     return (enabled() and os.environ.get("BLOCKSIM_AOT_BACKGROUND", "1") != "0"
             and compiler() is not None
-            and (directory() / f"kernel_{kernel_key()}.o").exists())
+            and kernel_path().exists())
 
 
-def build_in_background(plan_key: str) -> bool:
+def build_in_background(plan_key: str, spec: str | None = None) -> bool:
     """Start building the library of a structure a run just compiled through numba (its glue
-    is in the cache, or at least its text: engine/simulate.py's first tier), in a detached
-    process at low priority, so that the next run of it loads without numba (5-15 s of one
-    core); a no-op when there is one, one is being built, or :func:`background_builds` is
-    False. Returns whether a build started."""
+    is in the cache, or at least its text: engine/simulate.py's first tier), or ran on the
+    general loop where a specialised one (``spec``) can be built, in a detached process at
+    low priority, so that the next run of it loads without numba (5-15 s of one core; a
+    configuration's first specialised loop another ~30 s); a no-op when there is one, one is
+    being built, or :func:`background_builds` is False. Returns whether a build started."""
     import time
-    if (not background_builds() or library_path(plan_key).exists()
+    if (not background_builds() or
+            (library_path(plan_key).exists() and
+             (spec is None or library_path(plan_key, spec).exists()))
             or not (cache_dir() / "kernels" / f"bsk_{plan_key}.py").exists()):
         return False
     d = directory()
@@ -159,7 +203,7 @@ def build_in_background(plan_key: str) -> bool:
                BLOCKSIM_SPLIT_COMPILE="0", BLOCKSIM_AOT_TMP=tmp, BLOCKSIM_AOT_LOCK=str(lock))
     try:
         subprocess.Popen([sys.executable, "-m", "blocksim.engine.compiled.aot_build", "--key",
-                          plan_key], env=env, stdin=subprocess.DEVNULL,
+                          plan_key if spec is None else f"{plan_key}-{spec}"], env=env, stdin=subprocess.DEVNULL,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          start_new_session=True, preexec_fn=lambda: os.nice(10))
     except OSError:
@@ -181,8 +225,10 @@ def wait(p) -> int:
 class Library:
     """A structure's ahead-of-time library: ``run(*loop_args)`` is ``loop.run_kernel``."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, spec: str | None = None):
         key = kernel_key()
+        #: the loop's specialisation (None: the general loop)
+        self.spec = spec
         meta = json.loads((path.parent / f"layout_{key}.json").read_text())
         self.layout = meta["layout"]
         self.lib = ctypes.CDLL(str(path))
@@ -253,19 +299,23 @@ def _text(dt) -> str:
 _LOADED: dict = {}
 
 
-def load(plan_key: str):
-    """The ahead-of-time library of a structure, or None (none built, or turned off)."""
+def load(plan_key: str, spec: str | None = None):
+    """The ahead-of-time library of a structure: with the loop specialised to ``spec`` when
+    there is one, else with the general loop; None when neither is built (or libraries are
+    turned off)."""
     if not enabled():
         return None
-    path = library_path(plan_key)          # (memo by file: the cache folder may change)
-    lib = _LOADED.get(path)
-    if lib is None:
-        if not path.exists():
-            return None
-        try:
-            lib = _LOADED[path] = Library(path)
-        except (OSError, ValueError, KeyError, TypeError):
-            return None
-    return lib
+    for s in ((spec, None) if spec is not None else (None,)):
+        path = library_path(plan_key, s)   # (memo by file: the cache folder may change)
+        lib = _LOADED.get(path)
+        if lib is None:
+            if not path.exists():
+                continue
+            try:
+                lib = _LOADED[path] = Library(path, s)
+            except (OSError, ValueError, KeyError, TypeError):
+                continue
+        return lib
+    return None
 
 

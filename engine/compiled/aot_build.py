@@ -20,7 +20,53 @@ import sysconfig
 from pathlib import Path
 
 from blocksim.engine.compiled.aot import (GLUE, _text, compiler, directory, kernel_key,
-                                          library_path)
+                                          kernel_path, library_path, parse_specialisation,
+                                          specialisation)
+
+
+def specialized_source(cfg) -> str:
+    """engine/run/loop.py's text with the structure record's numbers as constants: each
+    ``C.cfg[0].<field>`` replaced by ``cfg``'s value of it (``abi.STRUCTURE_DTYPE``'s order),
+    nothing else changed (the loop reads its configuration through these names only)."""
+    import importlib.util
+    import re
+    from blocksim.engine.run.abi import STRUCTURE_DTYPE
+    names = STRUCTURE_DTYPE.names
+    if len(cfg) != len(names):
+        raise ValueError(f"a configuration of {len(names)} numbers, got {len(cfg)}")
+    path = importlib.util.find_spec("blocksim.engine.run.loop").origin
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    for name, v in zip(names, cfg):
+        text = re.sub(r"\bC\.cfg\[0\]\." + name + r"\b", f"({int(v)})", text)
+    if "C.cfg[0]." in text:
+        raise ValueError("the loop reads a configuration field this does not know")
+    return text
+
+
+_SPECIALIZED: dict = {}
+
+
+def specialized_loop(spec: str):
+    """The loop module specialised to ``spec`` (:func:`specialized_source`), written next to
+    the libraries (``loop_<spec>_<key>.py``: numba's cache and tracebacks need a file) and
+    executed as a module of its own (made once per process)."""
+    import sys
+    import types
+    mod = _SPECIALIZED.get(spec)
+    if mod is not None:
+        return mod
+    text = specialized_source(parse_specialisation(spec))
+    path = directory() / f"loop_{spec}_{kernel_key()}.py"
+    if not path.exists() or path.read_text(encoding="utf-8") != text:
+        _write(path, text.encode())
+    name = "blocksim.engine.run._loop_" + spec.replace(".", "_")
+    mod = types.ModuleType(name)
+    mod.__file__ = str(path)
+    sys.modules[name] = mod
+    exec(compile(text, str(path), "exec"), mod.__dict__)
+    _SPECIALIZED[spec] = mod
+    return mod
 
 
 def entry_source() -> str:
@@ -251,8 +297,9 @@ def layout() -> list:
     return out
 
 
-def build_kernel(d: Path) -> Path:
-    """The loop's object file and the runtime shim's, in ``d`` (returns the object's path)."""
+def build_kernel(d: Path, spec: str | None = None) -> Path:
+    """The loop's object file (the general loop, or the one specialised to ``spec``) and the
+    runtime shim's, in ``d`` (returns the object's path)."""
     from numba.core import types
     from numba.core.compiler import compile_extra
     from numba.core.compiler_lock import global_compiler_lock
@@ -261,10 +308,12 @@ def build_kernel(d: Path) -> Path:
     src, names, ptr_types, fn_types, n_i, n_f = entry_source()
     ns = dict(names)
     ns.update(_intrinsics(ptr_types, fn_types))
-    ns.update(run_kernel=loop.run_kernel, I_N=n_i, F_N=n_f)
+    kernel = loop.run_kernel if spec is None else specialized_loop(spec).run_kernel
+    ns.update(run_kernel=kernel, I_N=n_i, F_N=n_f)
     exec(compile(src, "<bsk_entry>", "exec"), ns)
     key = kernel_key()
-    obj = d / f"kernel_{key}.o"
+    obj = kernel_path(spec)
+    assert obj.parent == d
     with global_compiler_lock:
         ctx, library = _aot_library("bsk_kernel")
         exports: list = []
@@ -282,32 +331,44 @@ def build_kernel(d: Path) -> Path:
     return obj
 
 
-def build_glue(plan, d: Path) -> Path:
-    """The shared library of ``plan``'s structure (see :func:`link_glue`)."""
+def _missing(key: str, specs) -> tuple:
+    return tuple(s for s in dict.fromkeys(specs) if not library_path(key, s).exists())
+
+
+def build_glue(plan, d: Path) -> None:
+    """The shared libraries of ``plan``'s structure: with the general loop, and with the
+    loop specialised to its configuration when it has one (see :func:`link_glue`)."""
     from blocksim.engine.compiled import codegen
-    return link_glue(plan.key, codegen.load_module(plan), d)
+    specs = _missing(plan.key, (None, specialisation(plan.C[0])))
+    if specs:
+        link_glue(plan.key, codegen.load_module(plan), d, specs)
 
 
-def build_glue_of_key(key: str, d: Path) -> Path:
-    """The shared library of the structure whose glue module the cache holds under ``key``
-    (a run through numba wrote it: kernels/bsk_<key>.py)."""
+def build_glue_of_key(key: str, d: Path) -> None:
+    """The shared libraries of the structure whose glue module the cache holds under
+    ``key`` (a run through numba wrote it: kernels/bsk_<key>.py); ``key-spec`` adds the one
+    with the loop specialised to ``spec``."""
     from blocksim.engine.compiled import codegen
-    path = codegen.cache_dir() / "kernels" / f"bsk_{key}.py"
-    return link_glue(key, codegen._exec(f"bsk_{key}", path), d)
+    key, _, spec = key.partition("-")
+    specs = _missing(key, (None, spec or None))
+    if specs:
+        path = codegen.cache_dir() / "kernels" / f"bsk_{key}.py"
+        link_glue(key, codegen._exec(f"bsk_{key}", path), d, specs)
 
 
-def link_glue(key: str, mod, d: Path) -> Path:
+def link_glue(key: str, mod, d: Path, specs=(None,)) -> None:
     """The glue functions of ``mod`` compiled into an object, linked with the loop's (built
-    first if missing) into the structure's library."""
+    first if missing) into the structure's library; one library per entry of ``specs``
+    (None: the general loop; else the loop specialised to it), from the one glue object."""
     from numba import njit
     from numba.core.compiler import compile_extra
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.registry import cpu_target
     from blocksim.engine.run import loop
     kkey = kernel_key()
-    kobj = d / f"kernel_{kkey}.o"
-    if not kobj.exists():
-        build_kernel(d)
+    for spec in specs:
+        if not kernel_path(spec).exists():
+            build_kernel(d, spec)
     sigs = (loop.SIG_PASS, loop.SIG_PASS, loop.SIG_PASS, loop.SIG_RHS, loop.SIG_SURF,
             loop.SIG_SELECT, loop.SIG_EVENT_CALLS, loop.SIG_EVENT_UPDATES, loop.SIG_EXT)
     with global_compiler_lock:
@@ -334,21 +395,26 @@ def link_glue(key: str, mod, d: Path) -> Path:
             _export(library, cres, f"bsk_g{i}", exports)
         gobj = d / f"glue_{key}_{kkey}.o"
         _write(gobj, _finish(library, exports))
-    out = library_path(key)
-    tmp = out.with_name(out.stem + f".tmp{os.getpid()}.so")
     try:
-        subprocess.run(compiler() + ["-shared", "-o", str(tmp), str(kobj), str(gobj),
-                                     str(d / f"shim_{kkey}.o"), "-lm"],
-                       check=True, capture_output=True)
-        ctypes.CDLL(str(tmp))       # (every symbol resolves: or this raises, and no library)
-        os.replace(tmp, out)
-    finally:
-        for f in (tmp, gobj):
+        for spec in specs:
+            out = library_path(key, spec)
+            tmp = out.with_name(out.stem + f".tmp{os.getpid()}.so")
             try:
-                f.unlink()
-            except OSError:
-                pass
-    return out
+                subprocess.run(compiler() + ["-shared", "-o", str(tmp), str(kernel_path(spec)),
+                                             str(gobj), str(d / f"shim_{kkey}.o"), "-lm"],
+                               check=True, capture_output=True)
+                ctypes.CDLL(str(tmp))   # (every symbol resolves: or this raises, no library)
+                os.replace(tmp, out)
+            finally:
+                try:
+                    tmp.unlink()
+                except OSError:
+                    pass
+    finally:
+        try:
+            gobj.unlink()
+        except OSError:
+            pass
 
 
 def _prune(d: Path) -> None:
@@ -356,7 +422,7 @@ def _prune(d: Path) -> None:
     key = kernel_key()
     for p in d.iterdir():
         stem = p.name.rsplit(".", 1)[0]
-        if p.suffix in (".o", ".so", ".json") and not stem.endswith(key):
+        if p.suffix in (".o", ".so", ".json", ".py") and not stem.endswith(key):
             try:
                 p.unlink()
             except OSError:
@@ -380,7 +446,7 @@ def _main(argv) -> int:
     d.mkdir(parents=True, exist_ok=True)
     code = 0
     try:
-        if not (d / f"kernel_{kernel_key()}.o").exists():
+        if not kernel_path().exists():
             try:
                 build_kernel(d)
             except Exception as exc:    # (no library at all: every run loads through numba)
@@ -392,13 +458,9 @@ def _main(argv) -> int:
         for f in it:
             try:
                 if f == "--key":
-                    key = next(it)
-                    if not library_path(key).exists():
-                        build_glue_of_key(key, d)
-                else:
-                    plan = generate(compile_diagram(load(f)))
-                    if not library_path(plan.key).exists():     # (one is never stale: its
-                        build_glue(plan, d)                      # name holds both keys)
+                    build_glue_of_key(next(it), d)
+                else:                   # (a library is never stale: its name holds both keys)
+                    build_glue(generate(compile_diagram(load(f))), d)
             except Unsupported:         # (it runs interpreted: nothing to build)
                 continue
             except Exception as exc:    # (a structure that cannot be built loads through numba)

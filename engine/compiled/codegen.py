@@ -556,11 +556,15 @@ def _numba_version() -> str:
 def _module_hash(mod: str) -> str:
     """Hash of a module's file, found without importing it (engine.cloop compiles when
     imported): the key must not depend on what this process has imported so far."""
-    m = sys.modules.get(mod)
-    f = getattr(m, "__file__", None)
-    if not f:
-        spec = importlib.util.find_spec(mod)
-        f = spec.origin if spec is not None else None
+    f = _MODULE_FILES.get(mod)
+    if f is None:
+        m = sys.modules.get(mod)
+        f = getattr(m, "__file__", None)
+        if not f:
+            spec = importlib.util.find_spec(mod)
+            f = spec.origin if spec is not None else None
+        if f:       # (a module's file does not move within a process: found once)
+            _MODULE_FILES[mod] = f
     if not f:
         raise Unsupported(f"kernel module {mod!r} has no file")
     st = os.stat(f)
@@ -572,6 +576,7 @@ def _module_hash(mod: str) -> str:
 
 
 _FILE_HASHES: dict[tuple, str] = {}
+_MODULE_FILES: dict[str, str] = {}
 
 
 def _check_all() -> bool:

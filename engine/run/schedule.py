@@ -25,7 +25,7 @@ import numpy as np
 from blocksim.engine.compile.model import CONST, CONT, Model, continuous_upstream
 from blocksim.engine.errors import SimulationError
 from blocksim.engine.block.helpers import resolved
-from blocksim.engine.block.records import functions_of, layout, python_record, record
+from blocksim.engine.block.records import functions_of, python_record_of, record
 from blocksim.engine.run.recording import Recorder
 
 
@@ -72,7 +72,7 @@ class Schedule:
         # Python: p is its numbers, u and y named tuples of views into the signal vector
         # (made once: the signal vector lives as long as the run)
         self.fns = [resolved(functions_of(cb.block)) for cb in blocks]
-        self.p = [python_record(*layout(cb.block)) for cb in blocks]
+        self.p = [python_record_of(cb.block) for cb in blocks]
         self.u = [record(i.name for i in cb.block.inputs)(*[self.sig[sl] for sl in cb.in_src])
                   for cb in blocks]
         self.y = [record(o.name for o in cb.block.outputs_)(*[self.sig[sl] for sl in cb.out])
