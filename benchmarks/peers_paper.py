@@ -317,7 +317,7 @@ def run_blocksim(tf: float, repeats: int = 5) -> dict:
     best warm run is the reference. ``e2e_s`` is the best build + run; ``sim_s`` the best
     kernel time (the run's own wall time, ``Result.stats.wall_time``: its arrays, the loop,
     its signals; not the plan generated for each new model object, ~1.5 ms), the measure the
-    issue's table was written in ("PathSim ... 505x blocksim's kernel").
+    issue's table was written in ("PathSim ... 505x blocksim's kernel")."""
     import blocksim
 
     d = blocksim.load(str(DIAGRAM))
