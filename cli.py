@@ -428,9 +428,13 @@ def _warm(files) -> int:
     t0 = time.perf_counter()
     files = list(files) if files else shipped_diagrams()
     # the ahead-of-time libraries (engine/compiled/aot.py), built by a second process on the
-    # other core meanwhile: a warm run of these diagrams then loads them without numba
-    builder = aot.build_in_subprocess([f for f in files if Path(f).exists()], block=False) \
-        if aot.enabled() else None
+    # other core meanwhile: a warm run of these diagrams then loads them without numba; and
+    # a third builds their specialised loops meanwhile, which the second then links
+    # (otherwise compiled one after the other: the general loop, then each specialised one)
+    existing = [f for f in files if Path(f).exists()]
+    builder = aot.build_in_subprocess(existing, block=False) if aot.enabled() else None
+    loops = aot.build_in_subprocess(["--loops", *existing], block=False) \
+        if builder is not None and existing else None
     from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
     print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
     from blocksim.engine.compile.model import compile_diagram
@@ -458,6 +462,8 @@ def _warm(files) -> int:
         print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
     if builder is not None:
         rc = aot.wait(builder)
+        if loops is not None:
+            aot.wait(loops)
         print(f"ahead-of-time libraries: {time.perf_counter() - t0:.1f} s"
               + ("" if rc == 0 else " (some not built: those runs load through numba)"),
               flush=True)

@@ -50,7 +50,11 @@ def cache(tmp_path_factory):
             shutil.copy(p, d / "aot" / p.name)
         vdp = d / "vdp.yaml"
         vdp.write_text(VDP.replace("FINAL", "1e6"))
-        assert aot.build_in_subprocess([PAPER, BELT, vdp]) == 0
+        # (two processes, one per core: the belt's specialised loop, zero crossings and all,
+        # compiles in the second while the first builds the others' glue)
+        first = aot.build_in_subprocess([PAPER, vdp], block=False)
+        second = aot.build_in_subprocess([BELT], block=False)
+        assert aot.wait(first) == 0 and aot.wait(second) == 0
         yield d
     finally:
         if old is None:
@@ -194,6 +198,7 @@ def test_a_block_that_raises_in_a_library_reruns_interpreted(cache, tmp_path, mo
                  "links: [s.y -> r.u, r.y -> i.u]\n"
                  "solver: {method: RK4, step: 0.01, final_time: 1}\n"
                  "record: {signals: {y: i.y}}\n")
+    monkeypatch.setenv("BLOCKSIM_AOT_SPECIALISE", "0")     # (its general library is enough)
     assert aot.build_in_subprocess([d]) == 0
     from blocksim.engine.compile.model import compile_diagram
     m = compile_diagram(blocksim.load(d))
@@ -255,7 +260,8 @@ def test_a_new_explicit_structure_gets_its_specialised_library_in_the_background
     first CLI run starts the background build, which links the new glue with the paper's
     specialised loop; the second run loads it and computes the same numbers."""
     text = PAPER.read_text(encoding="utf-8").replace(
-        "\nlinks:\n", "\n  extra_gain: {type: gain, gain: 2.0}\nlinks:\n  - qN.y -> extra_gain.u\n", 1)
+        "\nlinks:\n",
+        "\n  extra_gain: {type: gain, gain: 2.0}\nlinks:\n  - qN.y -> extra_gain.u\n", 1)
     path = tmp_path / "edited.yaml"
     path.write_text(text)
     env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1"}

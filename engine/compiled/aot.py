@@ -106,9 +106,11 @@ SPECIALISED_METHODS = (0, 1, 2, 4)
 
 def specialisation(cfg) -> str | None:
     """The name of the loop specialised to the structure record ``cfg`` (plan.C[0], in
-    ``abi.STRUCTURE_DTYPE``'s order): ``c`` and its numbers, or None (the general loop)."""
+    ``abi.STRUCTURE_DTYPE``'s order): ``c`` and its numbers, or None (the general loop; also
+    with ``BLOCKSIM_AOT_SPECIALISE=0``, which builds and loads the general libraries only)."""
     vals = [int(v) for v in cfg]
-    if vals[1] not in SPECIALISED_METHODS:
+    if vals[1] not in SPECIALISED_METHODS or \
+            os.environ.get("BLOCKSIM_AOT_SPECIALISE", "1") == "0":
         return None
     return "c" + ".".join(str(v) for v in vals)
 
@@ -174,7 +176,7 @@ def build_in_background(plan_key: str, spec: str | None = None) -> bool:
     is in the cache, or at least its text: engine/simulate.py's first tier), or ran on the
     general loop where a specialised one (``spec``) can be built, in a detached process at
     low priority, so that the next run of it loads without numba (5-15 s of one core; a
-    configuration's first specialised loop another ~30 s); a no-op when there is one, one is
+    configuration's first specialised loop another ~25 s); a no-op when there is one, one is
     being built, or :func:`background_builds` is False. Returns whether a build started."""
     import time
     if (not background_builds() or
@@ -202,10 +204,10 @@ def build_in_background(plan_key: str, spec: str | None = None) -> bool:
     env = dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
                BLOCKSIM_SPLIT_COMPILE="0", BLOCKSIM_AOT_TMP=tmp, BLOCKSIM_AOT_LOCK=str(lock))
     try:
+        what = plan_key if spec is None else f"{plan_key}-{spec}"
         subprocess.Popen([sys.executable, "-m", "blocksim.engine.compiled.aot_build", "--key",
-                          plan_key if spec is None else f"{plan_key}-{spec}"], env=env, stdin=subprocess.DEVNULL,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         start_new_session=True, preexec_fn=lambda: os.nice(10))
+                          what], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True, preexec_fn=lambda: os.nice(10))
     except OSError:
         lock.unlink(missing_ok=True)
         shutil.rmtree(tmp, ignore_errors=True)

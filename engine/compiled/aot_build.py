@@ -312,8 +312,7 @@ def build_kernel(d: Path, spec: str | None = None) -> Path:
     ns.update(run_kernel=kernel, I_N=n_i, F_N=n_f)
     exec(compile(src, "<bsk_entry>", "exec"), ns)
     key = kernel_key()
-    obj = kernel_path(spec)
-    assert obj.parent == d
+    obj = d / kernel_path(spec).name
     with global_compiler_lock:
         ctx, library = _aot_library("bsk_kernel")
         exports: list = []
@@ -322,11 +321,18 @@ def build_kernel(d: Path, spec: str | None = None) -> Path:
                              library=library)
         _export(library, cres, "bsk_entry", exports)
         _write(obj, _finish(library, exports))
-    c = d / "shim.c"
+    # (this process's own copy of the shim's text: `blocksim cache --warm` builds the loops
+    # in two processes at once, and a compiler must not read a half-written file)
+    c = d / f"shim.{os.getpid()}.c"
     c.write_text(_SHIM)
     cc = compiler()
-    subprocess.run(cc + ["-c", "-fPIC", "-O2", "-I", sysconfig.get_paths()["include"], str(c),
-                         "-o", str(d / f"shim_{key}.o")], check=True, capture_output=True)
+    try:
+        subprocess.run(cc + ["-c", "-fPIC", "-O2", "-I", sysconfig.get_paths()["include"],
+                             str(c), "-o", str(d / f"shim_{key}.{os.getpid()}.o")],
+                       check=True, capture_output=True)
+        os.replace(d / f"shim_{key}.{os.getpid()}.o", d / f"shim_{key}.o")
+    finally:
+        c.unlink(missing_ok=True)
     _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())
     return obj
 
@@ -438,13 +444,28 @@ def _write(path: Path, data: bytes) -> None:
 def _main(argv) -> int:
     """``python -m blocksim.engine.compiled.aot_build [DIAGRAM ...] [--key KEY ...]``: the
     loop's object, and a library per diagram's structure, or per structure key whose glue the
-    cache holds (run by engine/compiled/aot.py in a process with an empty numba cache)."""
+    cache holds (run by engine/compiled/aot.py in a process with an empty numba cache).
+    ``--loops DIAGRAM ...``: only the specialised loops' objects of those diagrams (a second
+    process of `blocksim cache --warm`, while the first builds the general loop)."""
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import Unsupported, generate
     from blocksim.engine.diagram.reader import load
     d = directory()
     d.mkdir(parents=True, exist_ok=True)
     code = 0
+    if argv[:1] == ["--loops"]:
+        for f in argv[1:]:
+            try:
+                spec = specialisation(generate(compile_diagram(load(f))).C[0])
+                if spec is not None and not kernel_path(spec).exists():
+                    build_kernel(d, spec)
+            except Unsupported:
+                continue
+            except Exception as exc:    # (the library build compiles it then, or runs stay
+                print(f"aot: {f}: its loop not built ({type(exc).__name__}: {exc})",
+                      file=sys.stderr)  # on the general loop)
+                code = 1
+        return code
     try:
         if not kernel_path().exists():
             try:
