@@ -83,7 +83,14 @@ def main(argv=None) -> None:
     for k in ("build", "run", "generate", "prepare_run", "loop", "recorded", "other"):
         if k in best:
             print(f"  {k:12s} {best[k] * 1e3:8.3f}")
-    print("RESULT " + " ".join(f"{k}_ms={v * 1e3:.4g}" for k, v in best.items()))
+    # each part's share of the run, and the run against its loop alone (the overhead ratio)
+    shares = {f"{k}_share": best[k] / best["run"] for k in
+              ("generate", "prepare_run", "loop", "recorded") if k in best}
+    if "loop" in best:
+        shares["run_over_loop"] = best["run"] / best["loop"]
+        print(f"  the run is {shares['run_over_loop']:.3f}x its loop alone")
+    print("RESULT " + " ".join([f"{k}_ms={v * 1e3:.4g}" for k, v in best.items()] +
+                               [f"{k}={v:.4g}" for k, v in shares.items()]))
 
 
 if __name__ == "__main__":

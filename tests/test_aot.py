@@ -4,7 +4,10 @@ loaded by numba computes.
 
 The comparisons are exact: both runs execute numba's code for the same functions compiled
 for this CPU from the same IR, in the same process, on the same inputs; a difference would be
-a wrong table (an array in the wrong slot) or a miscompile, never rounding.
+a wrong table (an array in the wrong slot) or a miscompile, never rounding. The specialised
+loop is other IR (the same text with the configuration's integers as constants), but numba
+compiles without fast-math flags, so LLVM neither reorders nor fuses a floating-point
+operation: only integer branches and counts fold, and the float operations are the same.
 
 The libraries are built here into a temporary cache (the loop's objects, general and
 specialised, copied from this installation's cache when ``blocksim cache --warm`` made them,
