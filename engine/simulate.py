@@ -237,8 +237,9 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         if python:
             mod._unbind(sig)
     _BUDGETS[plan.key] = budget
-    st = Stats(**{k: int(getattr(state, k)) for k in abi.COUNTERS})
-    n = int(state.n_rec)
+    final = dict(zip(abi.STATE_DTYPE.names, r.S.tolist()[0]))  # (one read: ~3 us a field)
+    st = Stats(**{k: int(final[k]) for k in abi.COUNTERS})
+    n = int(final["n_rec"])
     if rec_t.size > n + n // 4 + 64:     # (a buffer much larger than what it holds: trimmed)
         rec_t, rec_v = rec_t[:n].copy(), np.ascontiguousarray(rec_v[:, :n])
     t = rec_t[:n]
@@ -248,7 +249,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     if progress is not None and status == "ok":
         progress(tf, tf)
     return Result(t=t, signals=out, stats=st, status=status, error=error,
-                  t_end=float(state.t) if status != "ok" else tf,
+                  t_end=float(final["t"]) if status != "ok" else tf,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None

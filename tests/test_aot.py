@@ -226,6 +226,45 @@ def test_the_table_refuses_arrays_that_do_not_match_the_loop(cache):
         lib.run(*args)
 
 
+def test_the_tables_filled_in_c_are_the_ones_filled_in_python(cache, monkeypatch):
+    """Library.run fills the loop's tables in Python on its first call (checking every
+    array's dtype) and in C after it (the shim's bsk_marshal): on a run's own arguments the
+    two give the same integers and floats, and the C filling refuses what the Python one
+    does."""
+    m = blocksim.compile(blocksim.load(PAPER), set={"final_time": "0.05"})
+    plan = codegen.generate(m)
+    lib = aot.load(plan.key, aot.specialisation(plan.C[0]))     # (the library a run loads)
+    assert lib is not None and lib._marshal is not None
+    seen = []
+    inner = lib.run
+    monkeypatch.setattr(lib, "run", lambda *a: (seen.append(a), inner(*a))[1])
+    from blocksim.engine.simulate import simulate_compiled
+    first = simulate_compiled(m, plan=plan)
+    assert lib._leaves is not None and len(lib._leaves) > 50      # (learnt at the first call)
+    args = seen[0]
+    lib.I[:] = -1
+    lib.F[:] = np.nan
+    lib.fill(args)
+    I_py, F_py = lib.I.copy(), lib.F.copy()
+    lib.I[len(aot.GLUE):] = -1
+    lib.F[:] = np.nan
+    lib._marshal(args[len(aot.GLUE):], lib._leaves, lib._Ip, lib._Fp, len(aot.GLUE))
+    assert np.array_equal(lib.I, I_py)
+    assert np.array_equal(lib.F, F_py, equal_nan=True)
+    assert I_py[len(aot.GLUE)] == args[len(aot.GLUE)].cfg.ctypes.data     # (a pointer)
+    # the C filling refuses an array of another dtype, another rank, or one argument more
+    structure = args[len(aot.GLUE)]
+    for bad in (structure._replace(cfg=np.zeros(structure.cfg.shape, np.float64)),
+                structure._replace(cfg=np.zeros((1, 1), structure.cfg.dtype))):
+        with pytest.raises(TypeError, match="not a"):
+            lib.run(*args[:len(aot.GLUE)], bad, *args[len(aot.GLUE) + 1:])
+    with pytest.raises(TypeError, match="arguments"):
+        lib.run(*args, 0)
+    # and the runs it fills are the runs the Python filling gave
+    again = simulate_compiled(m, plan=plan)
+    assert np.array_equal(again["qS"], first["qS"]) and again.t.size == first.t.size > 40
+
+
 def test_no_library_without_a_build(cache, monkeypatch):
     from blocksim.engine.compile.model import compile_diagram
     other = VDP.replace("FINAL", "1").replace('- u1"', '- u1**3"')     # (another structure)

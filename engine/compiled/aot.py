@@ -244,13 +244,39 @@ class Library:
         self.F = np.zeros(meta["n_f"], np.float64)
         self._ret = ctypes.c_int64(0)
         self._exc = ctypes.c_void_p(None)
+        # the tables filled in C (the shim's bsk_marshal, with the GIL held): the first
+        # call fills them in Python, which checks every array's dtype, and gives each array
+        # leaf the buffer format its array had, which the C filling then checks
+        try:
+            self._marshal = ctypes.PyDLL(str(path)).bsk_marshal
+        except AttributeError:
+            self._marshal = None
+        else:
+            self._marshal.restype = ctypes.c_ssize_t
+            self._marshal.argtypes = [ctypes.py_object, ctypes.py_object, ctypes.c_void_p,
+                                      ctypes.c_void_p, ctypes.c_ssize_t]
+        self._leaves = None
+        self._Ip, self._Fp = self.I.ctypes.data, self.F.ctypes.data
 
     def run(self, *args) -> None:
         """The loop on ``args`` (run_kernel's, the glue functions' places holding anything):
         the tables filled from them, checked against the loop's signature, then the call."""
+        if self._leaves is not None:
+            self._marshal(args[len(GLUE):], self._leaves, self._Ip, self._Fp, len(GLUE))
+        else:
+            self.fill(args)
+        status = self.entry(ctypes.byref(self._ret), ctypes.byref(self._exc),
+                            self._Ip, self._Fp)
+        if status != 0:          # (numba's error status: a block's code raised; the
+            # exception's text stays in the library, the interpreted rerun reports it)
+            raise RuntimeError("a block's code raised in the compiled run")
+
+    def fill(self, args) -> None:
+        """The tables from ``args`` in Python (the reference for the C filling: tests/
+        test_aot.py compares them), and the leaves the C filling checks against."""
         I, F, lay = self.I, self.F, self.layout
         ii = fi = li = 0
-        keep = []
+        leaves, learn = [], True
         stack = list(reversed(args[len(GLUE):]))
         for g in self.glue:
             I[ii] = g
@@ -269,23 +295,25 @@ class Library:
                         or not a.flags.c_contiguous or _text(a.dtype) != kind[1]):
                     raise TypeError(f"aot: argument {li} is not a {kind[1]} array of "
                                     f"{kind[2]} dimension(s), C order")
-                keep.append(a)
+                try:
+                    leaves.append((0, a.ndim, a.itemsize, memoryview(a).format.encode()))
+                except (ValueError, TypeError):     # (no buffer format: filled in Python)
+                    learn = False
                 I[ii] = a.ctypes.data
                 I[ii + 1:ii + 1 + a.ndim] = a.shape
                 ii += 1 + a.ndim
             elif kind[0] == "f8":
+                leaves.append((1, 0, 8, b""))
                 F[fi] = v
                 fi += 1
             else:
+                leaves.append((2, 0, 8, b""))
                 I[ii] = v
                 ii += 1
         if li != len(lay):
             raise TypeError("aot: the loop's arguments do not match its signature")
-        status = self.entry(ctypes.byref(self._ret), ctypes.byref(self._exc),
-                            I.ctypes.data, F.ctypes.data)
-        if status != 0:          # (numba's error status: a block's code raised; the
-            # exception's text stays in the library, the interpreted rerun reports it)
-            raise RuntimeError("a block's code raised in the compiled run")
+        if learn and self._marshal is not None and self._leaves is None:
+            self._leaves = tuple(leaves)
 
 
 _TEXTS: dict = {}

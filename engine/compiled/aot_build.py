@@ -232,6 +232,7 @@ _SHIM = r"""
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 typedef void (*dtor_t)(void *ptr, size_t size, void *info);
 typedef struct { size_t refct; dtor_t dtor; void *dtor_info; void *data; size_t size;
                  void *external_allocator; } MemInfo;       /* NRT's layout */
@@ -262,6 +263,73 @@ void *NRT_MemInfo_alloc_safe_aligned(size_t size, unsigned align) {
 void NRT_MemInfo_call_dtor(MemInfo *mi) {
     if (mi->dtor) mi->dtor(mi->data, mi->size, mi->dtor_info);
     free(mi);
+}
+
+/* The loop's tables from its arguments, what engine/compiled/aot.py's Library.run does in
+   Python (numpy's .ctypes.data costs ~2.5 us an array, and the paper's run passes 84):
+   called through ctypes.PyDLL (the GIL held). ``args``: the arguments after the glue's
+   places, tuples flattened in order; ``leaves``: per leaf a tuple (kind, ndim, itemsize,
+   format) with kind 0 an array (its data pointer then its shape into I; checked of that
+   many dimensions, C-contiguous, of that item size and buffer format), 1 a float (into F),
+   2 an integer (into I). Returns the next place in I, or -1 with a Python exception set
+   (a TypeError naming the leaf). */
+static int bsk_fill(PyObject *v, PyObject *leaves, Py_ssize_t *li, int64_t *I, double *F,
+                    Py_ssize_t *ii, Py_ssize_t *fi) {
+    if (PyTuple_Check(v)) {
+        Py_ssize_t n = PyTuple_GET_SIZE(v);
+        for (Py_ssize_t k = 0; k < n; k++)
+            if (bsk_fill(PyTuple_GET_ITEM(v, k), leaves, li, I, F, ii, fi) < 0) return -1;
+        return 0;
+    }
+    if (*li >= PyTuple_GET_SIZE(leaves)) {
+        PyErr_SetString(PyExc_TypeError, "aot: more arguments than the loop's signature");
+        return -1;
+    }
+    PyObject *leaf = PyTuple_GET_ITEM(leaves, *li);
+    long kind = PyLong_AsLong(PyTuple_GET_ITEM(leaf, 0));
+    (*li)++;
+    if (kind == 1) {
+        double d = PyFloat_AsDouble(v);
+        if (d == -1.0 && PyErr_Occurred()) return -1;
+        F[(*fi)++] = d;
+        return 0;
+    }
+    if (kind == 2) {
+        long long q = PyLong_AsLongLong(v);
+        if (q == -1 && PyErr_Occurred()) return -1;
+        I[(*ii)++] = (int64_t)q;
+        return 0;
+    }
+    long ndim = PyLong_AsLong(PyTuple_GET_ITEM(leaf, 1));
+    Py_ssize_t itemsize = PyLong_AsSsize_t(PyTuple_GET_ITEM(leaf, 2));
+    const char *format = PyBytes_AsString(PyTuple_GET_ITEM(leaf, 3));
+    if (format == NULL) return -1;
+    Py_buffer b;
+    if (PyObject_GetBuffer(v, &b, PyBUF_RECORDS_RO) < 0) return -1;
+    int ok = b.ndim == ndim && b.itemsize == itemsize && b.format != NULL &&
+             strcmp(b.format, format) == 0 && PyBuffer_IsContiguous(&b, 'C');
+    if (ok) {
+        I[(*ii)++] = (int64_t)(intptr_t)b.buf;
+        for (int k = 0; k < b.ndim; k++) I[(*ii)++] = (int64_t)b.shape[k];
+    }
+    PyBuffer_Release(&b);
+    if (!ok) {
+        PyErr_Format(PyExc_TypeError, "aot: argument %zd is not a C-order array of %ld "
+                     "dimension(s) and format %s", *li, ndim, format);
+        return -1;
+    }
+    return 0;
+}
+
+Py_ssize_t bsk_marshal(PyObject *args, PyObject *leaves, int64_t *I, double *F,
+                       Py_ssize_t ii) {
+    Py_ssize_t li = 0, fi = 0;
+    if (bsk_fill(args, leaves, &li, I, F, &ii, &fi) < 0) return -1;
+    if (li != PyTuple_GET_SIZE(leaves)) {
+        PyErr_SetString(PyExc_TypeError, "aot: the loop's arguments do not match its signature");
+        return -1;
+    }
+    return ii;
 }
 """
 
