@@ -89,6 +89,29 @@ def main(argv=None) -> None:
     if "loop" in best:
         shares["run_over_loop"] = best["run"] / best["loop"]
         print(f"  the run is {shares['run_over_loop']:.3f}x its loop alone")
+    # the run's own time (Result.stats.wall_time: arrays, loop, signals) with the loop's
+    # tables filled in C, as a library does after its first call, against filled in Python
+    # (the first call's way: numpy's .ctypes.data for each array), alternately
+    aot.load = load
+    lib = load(res.solver["structure"], res.solver.get("loop_specialisation"))
+    if lib is not None and getattr(lib, "_marshal", None) is not None:
+        kern = {"c": float("inf"), "python": float("inf")}
+        for i in range(2 * args.repeat):
+            kind = ("c", "python")[i % 2]
+            m = blocksim.compile(d, set=over)
+            saved = lib._leaves, lib._marshal
+            if kind == "python":
+                lib._leaves = lib._marshal = None
+            try:
+                r = blocksim.run(m, engine="compiled")
+            finally:
+                lib._leaves, lib._marshal = saved
+            kern[kind] = min(kern[kind], r.stats.wall_time)
+        shares["kernel_tables_c_ms"] = kern["c"] * 1e3
+        shares["kernel_tables_python_ms"] = kern["python"] * 1e3
+        shares["tables_python_over_c"] = kern["python"] / kern["c"]
+        print(f"  the run's own time, its tables filled in C {kern['c'] * 1e3:.3f} ms, in "
+              f"Python {kern['python'] * 1e3:.3f} ms: {kern['python'] / kern['c']:.4f}x")
     print("RESULT " + " ".join([f"{k}_ms={v * 1e3:.4g}" for k, v in best.items()] +
                                [f"{k}={v:.4g}" for k, v in shares.items()]))
 

@@ -51,6 +51,14 @@ def cache(tmp_path_factory):
                 shutil.copy(own / name, d / "aot" / name)
         for p in [*own.glob(f"kernel_c*_{key}.o"), *own.glob(f"loop_c*_{key}.py")]:
             shutil.copy(p, d / "aot" / p.name)
+        # (the paper's libraries too, when `cache --warm` built them: the same file names
+        # are the same sources, and its glue is then not compiled again here)
+        from blocksim.engine.compile.model import compile_diagram
+        plan = codegen.generate(compile_diagram(blocksim.load(PAPER)))
+        for spec in (None, aot.specialisation(plan.C[0])):
+            name = aot.library_path(plan.key, spec).name
+            if (own / name).exists():
+                shutil.copy(own / name, d / "aot" / name)
         vdp = d / "vdp.yaml"
         vdp.write_text(VDP.replace("FINAL", "1e6"))
         # (two processes, one per core: the belt's specialised loop, zero crossings and all,
