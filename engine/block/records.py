@@ -18,6 +18,7 @@ from __future__ import annotations
 import collections
 import functools
 import keyword
+import math
 import sys
 from dataclasses import dataclass
 from typing import Any
@@ -93,7 +94,7 @@ class Field:
 
     @property
     def size(self) -> int:
-        return int(np.prod(self.shape)) if self.kind in "vm" else (1 if self.kind == "f" else 0)
+        return math.prod(self.shape) if self.kind in "vm" else (1 if self.kind == "f" else 0)
 
 
 def numbers(block) -> dict[str, Any]:
