@@ -481,16 +481,22 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
     # a child started from a background shell may inherit SIGINT ignored: restore Python's
     code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
             f"import cli; sys.exit(cli.main(['run', {str(p)!r}, '--out', {str(out)!r}]))")
-    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=_env(), cwd=tmp_path)
     # into the run: its output folder is claimed (locked) before the run starts (on a busy
-    # machine start-up alone can take more than a fixed sleep)
-    deadline = time.monotonic() + 120
-    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(1.5)
-    proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=60)
+    # machine start-up alone can take more than a fixed sleep), then the structure's code
+    # loads; a signal that lands before the run (loading took longer than the wait: the
+    # suite on two workers with a build beside them) stops it with nothing written, and the
+    # child is started again with twice the wait
+    for wait in (1.5, 3.0, 6.0, 12.0):
+        proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=_env(), cwd=tmp_path)
+        deadline = time.monotonic() + 120
+        while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(wait)
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=60)
+        if (out / "run.json").exists():
+            break
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr and "interrupted" in stderr
     info = json.loads((out / "run.json").read_text())

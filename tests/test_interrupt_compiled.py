@@ -27,19 +27,25 @@ def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
     path = tmp_path / "vdp.yaml"
     path.write_text(VDP.replace("FINAL", "1e6"))
     out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
-                          "compiled", "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         preexec_fn=default_sigint)
-    deadline = time.monotonic() + 120
-    while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(3.0)                                     # well into the kernel
-    assert p.poll() is None
-    t0 = time.monotonic()
-    os.kill(p.pid, getattr(signal, signame))
-    _, err = p.communicate(timeout=120)
-    took = time.monotonic() - t0
+    # well into the kernel: a signal that lands while the structure's code still loads (a
+    # busy machine: the suite runs on two workers) stops the run with nothing written, and
+    # the child is started again with twice the wait
+    for wait in (3.0, 6.0, 12.0):
+        p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path),
+                              "--engine", "compiled", "--out", str(out)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=default_sigint)
+        deadline = time.monotonic() + 120
+        while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(wait)
+        assert p.poll() is None
+        t0 = time.monotonic()
+        os.kill(p.pid, getattr(signal, signame))
+        _, err = p.communicate(timeout=120)
+        took = time.monotonic() - t0
+        if (out / "run.json").exists():
+            break
     print(f"{signame}: exit {took:.3f} s after the signal")
     assert p.returncode == code, err
     assert took < 5.0

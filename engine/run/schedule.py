@@ -71,12 +71,14 @@ class Schedule:
         # each block's one set of compute functions (engine/block/api.py), called here as
         # Python: p is its numbers, u and y named tuples of views into the signal vector
         # (made once: the signal vector lives as long as the run)
+        # (made when first read: only blame after a failure evaluates the blocks here; a
+        # compiled run's plan needs none of them, a third of a schedule's cost)
         self.fns = [resolved(functions_of(cb.block)) for cb in blocks]
-        self.p = [python_record_of(cb.block) for cb in blocks]
-        self.u = [record(i.name for i in cb.block.inputs)(*[self.sig[sl] for sl in cb.in_src])
-                  for cb in blocks]
-        self.y = [record(o.name for o in cb.block.outputs_)(*[self.sig[sl] for sl in cb.out])
-                  for cb in blocks]
+        self.p = _PerBlock(lambda i: python_record_of(blocks[i].block), len(blocks))
+        self.u = _PerBlock(lambda i: record(j.name for j in blocks[i].block.inputs)(
+            *[self.sig[sl] for sl in blocks[i].in_src]), len(blocks))
+        self.y = _PerBlock(lambda i: record(o.name for o in blocks[i].block.outputs_)(
+            *[self.sig[sl] for sl in blocks[i].out]), len(blocks))
 
         def call_tuple(c):
             cb = blocks[c.block]
@@ -87,9 +89,9 @@ class Schedule:
                     cb.block.outputs_[j].depends_on == () for j in c.ports):
                 fn = fns.state_outputs       # the first of a block's two calls in a loop
                 hist = False
-            return (c.block, fn, self.p[c.block], tuple(cb.in_src),
+            return (c.block, fn, None, tuple(cb.in_src),
                     tuple((j, cb.out[j]) for j in c.ports), _or_none(cb.x), _or_none(cb.z),
-                    hist, self.u[c.block], self.y[c.block])
+                    hist, None, None)          # (p, u, y: self.p, self.u, self.y)
 
         self.all_calls = [call_tuple(c) for c in m.calls]
         rate = [cb.rate for cb in blocks]
@@ -108,17 +110,16 @@ class Schedule:
                 # with derivatives_use_outputs the derivatives read the block's outputs:
                 # computed here when the pass has not (a block with a state_outputs call)
                 pre = f.outputs if f.derivatives_use_outputs and cb.index not in full else None
-                self.deriv.append((cb.index, f.derivatives, self.p[cb.index],
-                                   tuple(cb.in_src), cb.x, cb.z, self.u[cb.index],
-                                   self.y[cb.index] if f.derivatives_use_outputs else None, pre))
+                self.deriv.append((cb.index, f.derivatives, None, tuple(cb.in_src), cb.x,
+                                   cb.z, None, bool(f.derivatives_use_outputs), pre))
         self.zc_blocks = []
         nzc = 0
         for cb in blocks:
             n = cb.block.n_zero_crossings
             if n:
-                self.zc_blocks.append((cb.index, self.fns[cb.index], self.p[cb.index],
+                self.zc_blocks.append((cb.index, self.fns[cb.index], None,
                                        tuple(cb.in_src), cb.x, cb.z, slice(nzc, nzc + n),
-                                       self.u[cb.index]))
+                                       None))
                 nzc += n
         self.n_zc = nzc
         self.zc_sign = np.zeros(nzc)
@@ -177,7 +178,8 @@ class Schedule:
         c = None
         try:
             for c in calls:
-                _, fn, p, ins, outs, xs, zs, hist, u, y = c
+                bi, fn, _, ins, outs, xs, zs, hist, _, _ = c
+                p, u, y = self.p[bi], self.u[bi], self.y[bi]
                 xv = _EMPTY if xs is None else x[xs]   # (most blocks have no state: no view)
                 zv = _EMPTY if zs is None else z[zs]
                 if hist is False:
@@ -205,7 +207,9 @@ class Schedule:
         dx = np.empty(y.size)
         bi = None
         try:
-            for bi, fn, p, ins, xs, zs, u, yb, pre in self.deriv:
+            for bi, fn, _, ins, xs, zs, _, use_y, pre in self.deriv:
+                p, u = self.p[bi], self.u[bi]
+                yb = self.y[bi] if use_y else None
                 if yb is None:
                     fn(t, y[xs], z[zs], u, p, dx[xs])
                 else:
@@ -221,8 +225,8 @@ class Schedule:
         z = self.z
         bi = None
         try:
-            for bi, fns, p, ins, xs, zs, gs, u in self.zc_blocks:
-                fns.zero_crossings(t, x[xs], z[zs], u, p, g[gs])
+            for bi, fns, _, ins, xs, zs, gs, _ in self.zc_blocks:
+                fns.zero_crossings(t, x[xs], z[zs], self.u[bi], self.p[bi], g[gs])
         except Exception as exc:
             raise self._block_error(bi, "zero_crossings", exc, t) from exc
         return g
@@ -301,8 +305,8 @@ class Schedule:
         for cb in sorted((blocks[i] for i in act), key=lambda cb: order.get(cb.index, 1 << 30)):
             if cb.block.has_update:
                 flags = tuple(any(src in fired for src in srcs) for srcs in cb.event_in)
-                upd.append((cb.index, self.fns[cb.index].update, self.p[cb.index],
-                            self.u[cb.index], cb.x, cb.z, flags))
+                upd.append((cb.index, self.fns[cb.index].update, None, None, cb.x, cb.z,
+                            flags))                     # (p, u: self.p, self.u)
         critical = any(i in self.relevant for i in act) or \
             any(src[0] in self.relevant for src in fired)
         if not critical:
@@ -350,6 +354,24 @@ class Schedule:
 
     # -- the run --------------------------------------------------------------------------
 _EMPTY = np.zeros(0)
+
+
+class _PerBlock:
+    """A list of per-block values, each made by ``make(i)`` when first read."""
+
+    __slots__ = ("_make", "_v")
+
+    def __init__(self, make, n: int):
+        self._make, self._v = make, [None] * n
+
+    def __getitem__(self, i: int):
+        v = self._v[i]
+        if v is None:
+            v = self._v[i] = self._make(i)
+        return v
+
+    def __len__(self) -> int:
+        return len(self._v)
 _EMPTY.flags.writeable = False
 
 
