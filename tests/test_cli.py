@@ -41,6 +41,14 @@ def read_csv(path):
     return rows[0], np.array(rows[1:], dtype=float).reshape(len(rows) - 1, len(rows[0]))
 
 
+def _samples(path) -> int:
+    """The rows of a results CSV; 0 when there is none (or it is empty)."""
+    try:
+        return read_csv(path)[1].shape[0]
+    except (OSError, IndexError, ValueError):
+        return 0
+
+
 def write(tmp_path, name, text):
     p = tmp_path / f"{name}.yaml"
     p.write_text(textwrap.dedent(text).lstrip())
@@ -473,20 +481,22 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
         solver: {final_time: 1e5, max_step: 1e-4}
         record: {every: 0.01, signals: {x: i.y}}
         """)
-    out = tmp_path / "o"
     # the structure compiled here first (numba's cache on disk), so that the child's signal
     # lands in its run, not in its compile (which stops with nothing written)
     d = blocksim.loads(p.read_text().replace("final_time: 1e5", "final_time: 1"), "w.yaml")
     blocksim.run(d, engine="compiled")
-    # a child started from a background shell may inherit SIGINT ignored: restore Python's
-    code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
-            f"import cli; sys.exit(cli.main(['run', {str(p)!r}, '--out', {str(out)!r}]))")
+    # (a child started from a background shell may inherit SIGINT ignored: it restores
+    # Python's)
     # into the run: its output folder is claimed (locked) before the run starts (on a busy
     # machine start-up alone can take more than a fixed sleep), then the structure's code
-    # loads; a signal that lands before the run (loading took longer than the wait: the
-    # suite on two workers with a build beside them) stops it with nothing written, and the
-    # child is started again with twice the wait
-    for wait in (1.5, 3.0, 6.0, 12.0):
+    # loads; a signal that lands before the run, or before its second sample (loading took
+    # longer than the wait: the suite on two workers with a build beside them), leaves
+    # nothing or one row written, and a child is started again, into a new folder, with
+    # twice the wait
+    for attempt, wait in enumerate((1.5, 3.0, 6.0, 12.0)):
+        out = tmp_path / f"o{attempt}"
+        code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+                f"import cli; sys.exit(cli.main(['run', {str(p)!r}, '--out', {str(out)!r}]))")
         proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, env=_env(), cwd=tmp_path)
         deadline = time.monotonic() + 120
@@ -495,7 +505,7 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
         time.sleep(wait)
         proc.send_signal(signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=60)
-        if (out / "run.json").exists():
+        if _samples(out / "signals.csv") > 1:
             break
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr and "interrupted" in stderr

@@ -26,11 +26,11 @@ def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
     assert r.ok and r.solver["engine"] == "compiled"
     path = tmp_path / "vdp.yaml"
     path.write_text(VDP.replace("FINAL", "1e6"))
-    out = tmp_path / "o"
-    # well into the kernel: a signal that lands while the structure's code still loads (a
-    # busy machine: the suite runs on two workers) stops the run with nothing written, and
-    # the child is started again with twice the wait
-    for wait in (3.0, 6.0, 12.0):
+    # well into the kernel: a signal that lands while the structure's code still loads, or
+    # early in the run (a busy machine: the suite runs on two workers), leaves nothing or
+    # little written, and a child is started again, into a new folder, with twice the wait
+    for attempt, wait in enumerate((3.0, 6.0, 12.0)):
+        out = tmp_path / f"o{attempt}"
         p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run", str(path),
                               "--engine", "compiled", "--out", str(out)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -44,7 +44,9 @@ def test_a_compiled_run_without_events_stops_at_once(tmp_path, signame, code):
         os.kill(p.pid, getattr(signal, signame))
         _, err = p.communicate(timeout=120)
         took = time.monotonic() - t0
-        if (out / "run.json").exists():
+        if (out / "run.json").exists() and (out / "signals.csv").exists() and \
+                (out / "signals.csv").read_text().count("\n") > 10 and \
+                (json.loads((out / "run.json").read_text()).get("t_end") or 0) > 100:
             break
     print(f"{signame}: exit {took:.3f} s after the signal")
     assert p.returncode == code, err
