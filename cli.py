@@ -446,7 +446,9 @@ def _warm(files) -> int:
         try:
             if not Path(f).exists():
                 raise _InputError(f"{f}: no such file")
-            load_module(generate(compile_diagram(load(f))))
+            model = compile_diagram(load(f))
+            load_module(generate(model))
+            _warm_table(model)
         except DiagramError as exc:
             for p in exc.problems:
                 _err(p)
@@ -471,6 +473,18 @@ def _warm(files) -> int:
         print("ahead-of-time libraries: not built (no C compiler: runs load through numba)")
     print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
     return code
+
+
+def _warm_table(model) -> None:
+    """The table glue and the adapters of ``model``'s calls (engine/compiled/table.py):
+    a diagram edited from this one then runs its first run without compiling, unless it
+    makes a call of a kind none of these diagrams makes."""
+    from blocksim.engine.compiled import table
+    from blocksim.engine.compiled.codegen import Unsupported
+    try:
+        table.load(table.generate(model))
+    except Unsupported:
+        pass                    # (its edits run on the text glue's first tier)
 
 
 def cmd_validate(args) -> int:

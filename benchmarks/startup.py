@@ -16,8 +16,12 @@ command line), measured here from the parent:
   no warm-up, what the first run cost before ``cache --warm``;
 - ``new_structure_s``: what a user's edited diagram costs: the run of a structure not
   compiled yet (the paper's diagram with more blocks) in the cache ``cache --warm`` filled,
-  so its first tier is compiled (engine/simulate.py) and its library built in the background
+  so its first run is on the table glue (engine/compiled/table.py: nothing compiled when
+  its calls are of kinds the paper's are) and its library is built in the background
   afterwards (waited for before the next figure);
+- ``new_structure_text_s``: the same on the text glue's first tier
+  (``BLOCKSIM_TABLE_TIER=0``: that glue compiled, no block's function inlined), on other
+  structures (4 to 6 more blocks);
 - ``new_structure_full_s``: the same run where no library can follow (a fresh
   ``BLOCKSIM_CACHE_DIR``, without the loop's object): the full glue compiled at once;
 - ``warm_s``: the run with everything cached, best of ``--repeat`` (the spread is printed);
@@ -201,8 +205,21 @@ def main() -> None:
                               dict(fresh, BLOCKSIM_AOT_BACKGROUND="1"), cwd=ROOT))
             wait_for_builds(work / "blocksim" / "aot")
         res["new_structure_s"] = min(news)
-        print(f"new structure (first tier compiled)       : {min(news):7.2f} s   "
+        print(f"new structure (first tier: the table)     : {min(news):7.2f} s   "
               f"(runs: {', '.join(f'{v:.2f}' for v in news)})   target < 3 s")
+        # -- the same on the text glue's first tier (BLOCKSIM_TABLE_TIER=0: its glue
+        # compiled, no block inlined), other structures (4 to 6 more blocks)
+        texts = []
+        for i in range(max(1, min(args.repeat, 3))):
+            edited = work / f"edited_text{i}.yaml"
+            edited.write_text(edited_diagram(i + 4))
+            texts.append(timed(bs + ["run", str(edited), "--out", out],
+                               dict(fresh, BLOCKSIM_AOT_BACKGROUND="1",
+                                    BLOCKSIM_TABLE_TIER="0"), cwd=ROOT))
+            wait_for_builds(work / "blocksim" / "aot")
+        res["new_structure_text_s"] = min(texts)
+        print(f"new structure (first tier: the text glue) : {min(texts):7.2f} s   "
+              f"(runs: {', '.join(f'{v:.2f}' for v in texts)})")
         # -- the same without a library to follow (no loop object: a fresh blocksim cache):
         # the full glue compiled at once
         fulls = []
@@ -257,7 +274,7 @@ def main() -> None:
         shutil.rmtree(work, ignore_errors=True)
     print(f"{load_text()} (after)")
     order = ("first_run_s", "warm_cmd_s", "cold_first_run_s", "new_structure_s",
-             "new_structure_full_s", "warm_s", "xcos_s")
+             "new_structure_text_s", "new_structure_full_s", "warm_s", "xcos_s")
     head = [f"{k}={res[k]:.3g}" for k in order if k in res]
     if "xcos_s" in res:
         head.append(f"xcos_over_warm={res['xcos_s'] / res['warm_s']:.3g}")

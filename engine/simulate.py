@@ -3,6 +3,7 @@ as plain Python (the interpreted engine), with the arrays of the run made and re
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 from types import SimpleNamespace
 from typing import Callable
@@ -50,6 +51,13 @@ ENGINES = ("auto", "compiled", "interpreted")
 #: work = calls per pass x (clock ticks + 4 x solver steps); the interpreted engine costs
 #: ~7 µs per unit on the paper's diagram, compiling a new structure ~10-15 s
 AUTO_WORK = 2_000_000
+
+
+#: a first run on the table glue (engine/compiled/table.py) compiles nothing of its
+#: structure but runs its kernel about 3x slower than the full glue, the text glue's first
+#: tier compiles its glue (2-4 s) and runs at about 1.6x: the table is quicker up to about
+#: five times the paper's run (4e7 units of :func:`expected_work`, 0.45 s more kernel)
+TABLE_WORK = 2e8
 
 
 def expected_work(plan: Plan) -> float:
@@ -147,7 +155,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     wall0 = _time.perf_counter()
     if plan is None:
         plan = generate(model, final_time, python=python)
-    lib = loop = None
+    lib = loop = mod = glue = None
     tier = None
     if python:
         mod = load_python(plan)
@@ -159,9 +167,20 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         if lib is None:
             if first_tier and not is_cached(plan) and aot.background_builds():
                 codegen.write_source(plan)          # (what the background build compiles)
-                full, plan = plan, generate(model, final_time, inline=False)
-                tier = full.key
-            mod = load_module(plan)
+                full = plan
+                if (expected_work(full) <= TABLE_WORK
+                        and os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"):
+                    from blocksim.engine.compiled import table
+                    try:                # (the table glue: no compile but new call kinds')
+                        plan = table.load(table.generate(model, final_time))
+                        from blocksim.engine.compiled.table_glue import FUNCTIONS as glue
+                    except Unsupported:
+                        pass
+                if glue is None:        # (the text glue without inlining)
+                    plan = generate(model, final_time, inline=False)
+                tier = ("text" if glue is None else "table", full.key)
+            if glue is None:
+                mod = load_module(plan)
             from blocksim.engine.run import loop as loop
     r = prepare_run(model, plan, python)
     run, m, t0, tf = r.run, r.m, r.t0, r.tf
@@ -174,9 +193,11 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
     ext = (_external(plan, m, z, sig, P, holder, state, h_fixed) if python
            else None if lib is not None else loop.none_ext)
-    glue = ((None,) * 8 if lib is not None else
-            (mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
-             mod._select_crossed, mod._event_calls, mod._event_updates))
+    if lib is not None:
+        glue = (None,) * 8
+    elif glue is None:
+        glue = (mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs, mod._surf,
+                mod._select_crossed, mod._event_calls, mod._event_updates)
     status, error = "ok", None
     last_progress = _time.monotonic()
     if progress is not None:
@@ -254,12 +275,13 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None
                                                 else "ahead-of-time",
-                                                "structure": tier or plan.key,
+                                                "structure": tier[1] if tier else plan.key,
                                                 "loop": "general" if lib is None or
                                                 lib.spec is None else "specialised",
                                                 **({"loop_specialisation": spec}
                                                    if spec else {})}),
-                          **({"tier": "first (no block inlined)", "tier_structure": plan.key}
+                          **({"tier": "first (a table of calls)" if tier[0] == "table"
+                              else "first (no block inlined)", "tier_structure": plan.key}
                              if tier else {})},
                   context=dict(m.context))
 

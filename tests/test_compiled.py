@@ -326,15 +326,13 @@ def test_peers_benchmark_diagram_both_ways():
     assert_same(*both(m))
 
 
-def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
-    """numba's exceptions name no block: the engine says so in one line and reruns the
-    diagram on the interpreted engine, which names it."""
-    plugin = tmp_path / "raiser.py"
-    plugin.write_text(textwrap.dedent("""
+def raiser_diagram(folder: Path, type_name: str = "raiser") -> Path:
+    """A diagram whose plugin block raises past t = 0.5 (in ``folder``)."""
+    (folder / "raiser.py").write_text(textwrap.dedent(f"""
         from blocksim.engine.block import Block
 
         class Raiser(Block):
-            type_name = "raiser"
+            type_name = "{type_name}"
             def setup(self, p):
                 self.add_input("u", size=1)
                 self.add_output("y", size=1)
@@ -344,18 +342,25 @@ def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
                     raise ValueError("refuses")
                 y.y[0] = u.u[0]
     """))
-    d = tmp_path / "d.yaml"
-    d.write_text(textwrap.dedent("""
+    d = folder / "d.yaml"
+    d.write_text(textwrap.dedent(f"""
         blocksim: 1
         plugins: [raiser.py]
         blocks:
-          s: {type: sine}
-          r: {type: raiser}
-          i: {type: integrator}
+          s: {{type: sine}}
+          r: {{type: {type_name}}}
+          i: {{type: integrator}}
         links: [s.y -> r.u, r.y -> i.u]
-        solver: {method: RK4, step: 0.01, final_time: 1}
-        record: {signals: {y: i.y}}
+        solver: {{method: RK4, step: 0.01, final_time: 1}}
+        record: {{signals: {{y: i.y}}}}
     """))
+    return d
+
+
+def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
+    """numba's exceptions name no block: the engine says so in one line and reruns the
+    diagram on the interpreted engine, which names it."""
+    d = raiser_diagram(tmp_path)
     notes = []
     res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
     assert len(notes) == 1 and "refuses" in notes[0] and "interpreted" in notes[0]

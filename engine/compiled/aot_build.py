@@ -131,8 +131,9 @@ def entry_source() -> str:
 
 
 def _intrinsics(ptr_types, fn_types):
-    from numba.core import cgutils, types
+    from numba.core import types
     from numba.extending import intrinsic
+    from blocksim.engine.compiled.views import function_at
     ns = {}
 
     def array_of(aty):
@@ -167,26 +168,12 @@ def _intrinsics(ptr_types, fn_types):
                           typer(typingctx, addr, n0, n1, n2))
         return a
 
-    def fn_of(fty):
-        @intrinsic
-        def f(typingctx, addr):
-            def codegen(context, builder, sig, args):
-                s = cgutils.create_struct_proxy(fty)(context, builder)
-                vp = context.get_value_type(types.voidptr)
-                null = vp(None)
-                s.c_addr = null
-                s.py_addr = null
-                s.jit_addr = builder.inttoptr(args[0], vp)
-                return s._getvalue()
-            return fty(types.int64), codegen
-        return f
-
     ns["_a_i8"] = array_of(types.int64[::1])
     ns["_a_f8"] = array_of(types.float64[::1])
     for _, (k, aty) in ptr_types.items():
         ns[f"_a{k}"] = array_of(aty)
     for _, (k, fty) in fn_types.items():
-        ns[f"_fn{k}"] = fn_of(fty)
+        ns[f"_fn{k}"] = function_at(fty)
     return ns
 
 

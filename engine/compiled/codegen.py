@@ -36,6 +36,7 @@ deleting the directory) empties it.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import importlib.util
@@ -204,6 +205,38 @@ def _sl(name: str, s: slice) -> str:
     return f"_V({name}, {s.start}, {s.stop})"
 
 
+@dataclass(frozen=True)
+class Stmt:
+    """One call of a glue function and when it runs: the text glue writes it as lines
+    (:meth:`lines`), the table glue (engine/compiled/table.py) as an entry of its call table.
+
+    ``stamp``: a pure function of time, called only when ``sig[stamp]`` is not ``t`` (then
+    set to it); ``mask`` / ``rec``: an event's call, when a clock of the mask fires or a
+    sample is due; ``dirs``: a mode choice, when a surface of ``dirs[lo:hi]`` crossed;
+    ``has``: an update (the function returns whether one ran)."""
+
+    call: str
+    stamp: int | None = None
+    event: bool = False
+    mask: int = 0
+    rec: bool = False
+    dirs: tuple[int, int] | None = None
+    has: bool = False
+
+    def lines(self) -> list[str]:
+        inner = [self.call] if self.stamp is None else [
+            f"if sig[{self.stamp}] != t:", f"    {self.call}", f"    sig[{self.stamp}] = t"]
+        if self.dirs is not None:
+            return [f"if np.any(dirs[{self.dirs[0]}:{self.dirs[1]}] != 0):",
+                    *("    " + ln for ln in inner)]
+        if self.event:
+            cond = " or ".join(([f"(M & {self.mask}) != 0"] if self.mask else [])
+                               + (["rec"] if self.rec else []))
+            return [f"if {cond}:", *("    " + ln for ln in inner),
+                    *(["    has = True"] if self.has else [])]
+        return inner
+
+
 class _Gen:
     def __init__(self, model: Model, run: Schedule, inline: bool = True):
         self.m = model
@@ -323,13 +356,11 @@ class _Gen:
             extra = ", H, (" + "".join(f"{li}, " for li in lines) + ")"
         return f"{fn}({self.args(bi, xname)}, {y}{extra})  # b{bi}"
 
-    def stamped(self, bi: int, call: str) -> list[str]:
-        """``call``'s lines: for a pure function of time (engine/compile/model.py,
-        ``time_stamps``), only when ``t`` is not the time its outputs were computed at."""
-        s = self.stamps.get(bi)
-        if s is None or not call:
-            return [call]
-        return [f"if sig[{s}] != t:", f"    {call}", f"    sig[{s}] = t"]
+    def stamped(self, bi: int, call: str, **when) -> list[Stmt]:
+        """``call`` as a statement (none if it is empty): for a pure function of time
+        (engine/compile/model.py, ``time_stamps``), only when ``t`` is not the time its
+        outputs were computed at."""
+        return [Stmt(call, self.stamps.get(bi), **when)] if call else []
 
     def select_fresh(self, bi: int) -> str:
         fn = self.kernels[bi]["select_modes"]
@@ -339,12 +370,12 @@ class _Gen:
         return f"{fn}({self.args(bi)}, _ZI[{gs.start}:{gs.stop}], True)  # b{bi}"
 
     # -- functions ---------------------------------------------------------------------------
-    def fn(self, header: str, body: list[str], ret: str | None = None, sig="SIG_PASS"):
+    def fn(self, header: str, stmts: list[Stmt], ret: str | None = None, sig="SIG_PASS"):
         """Write one glue function. A long body is split into helpers of at most
         :data:`CHUNK` statements, called in order: numba's compile time grows faster than
         linearly with a function's size (benchmarks/scaling.py), so bounded pieces keep a
         large diagram's compile time proportional to its size."""
-        body = [b for b in body if b]
+        body = ([f"{ret} = False"] if ret else []) + [ln for st in stmts for ln in st.lines()]
         name, params = header.split("(", 1)
         none = _NONE.get(sig)
         empty = len(body) <= (1 if ret else 0)
@@ -404,12 +435,12 @@ class _Gen:
         self.inlined.add(local)
         return local + "i"
 
-    def calls_body(self, calls, fresh=False, xname="x", inline=False) -> list[str]:
+    def calls_body(self, calls, fresh=False, xname="x", inline=False) -> list[Stmt]:
         body = []
         for c in calls:
             bi = c[0]
-            if fresh and bi in self.zc:
-                body.append(self.select_fresh(bi))
+            if fresh and bi in self.zc and self.select_fresh(bi):
+                body.append(Stmt(self.select_fresh(bi)))
             body += self.stamped(bi, self.out_call(bi, xname, inline, c))
         return body
 
@@ -438,11 +469,13 @@ class _Gen:
                                   "derivatives kernel")
             fn = self.inline(fn) if inline else fn
             if self.use_y[bi]:
-                if bi not in full:      # its outputs are not in the pass: compute them
-                    body.append(self.out_call(bi, "y", inline))
-                body.append(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, {_sl('dx', xs)})  # b{bi}")
+                if bi not in full and self.out_call(bi, "y", inline):
+                    # (its outputs are not in the pass: computed here)
+                    body.append(Stmt(self.out_call(bi, "y", inline)))
+                body.append(Stmt(f"{fn}({self.args(bi, 'y')}, {self.y(bi)}, "
+                                 f"{_sl('dx', xs)})  # b{bi}"))
             else:
-                body.append(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})  # b{bi}")
+                body.append(Stmt(f"{fn}({self.args(bi, 'y')}, {_sl('dx', xs)})  # b{bi}"))
         self.fn("_rhs(t, y, z, sig, P, Hd, dx)", body, sig="SIG_RHS")
         body, body2 = [], []
         for bi, _, _, _, _, _, gs, _ in run.zc_blocks:
@@ -451,9 +484,9 @@ class _Gen:
             if fz is None or fs is None:
                 raise Unsupported(f"block '{m.blocks[bi].name}' has zero crossings but no "
                                   "zero_crossings/select_modes kernel")
-            body.append(f"{fz}({self.args(bi)}, {_sl('g', gs)})  # b{bi}")
-            body2.append(f"if np.any(dirs[{gs.start}:{gs.stop}] != 0):")
-            body2.append(f"    {fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)  # b{bi}")
+            body.append(Stmt(f"{fz}({self.args(bi)}, {_sl('g', gs)})  # b{bi}"))
+            body2.append(Stmt(f"{fs}({self.args(bi)}, dirs[{gs.start}:{gs.stop}], False)"
+                              f"  # b{bi}", dirs=(gs.start, gs.stop)))
         self.fn("_surf(t, x, z, sig, P, Hd, g)", body, sig="SIG_SURF")
         self.fn("_select_crossed(t, x, z, sig, P, Hd, dirs)", body2, sig="SIG_SELECT")
         self._events()
@@ -490,13 +523,12 @@ class _Gen:
             call = self.out_call(bi, inline=INLINE_EVENTS and self.inline_ok, call=c)
             if not call or (not cm and not rn):
                 continue
-            cond = " or ".join(([f"(M & {cm}) != 0"] if cm else []) + (["rec"] if rn else []))
-            body += [f"if {cond}:"] + ["    " + ln for ln in self.stamped(bi, call)]
+            body += self.stamped(bi, call, event=True, mask=cm, rec=rn)
         self.fn("_event_calls(M, rec, t, x, z, sig, P, Hd)", body, sig="SIG_EVENT_CALLS")
         order = {}
         for i, c in enumerate(m.calls):
             order.setdefault(c.block, i)
-        body = ["has = False"]
+        body = []
         for cb in sorted((b for b in blocks if act_mask[b.index]),
                          key=lambda b: order.get(b.index, 1 << 30)):
             if not cb.block.has_update:
@@ -511,8 +543,8 @@ class _Gen:
                     em |= bit.get(s, 0)
                 flags.append(f"(M & {em}) != 0, ")
             fl = "(" + "".join(flags) + ")" if flags else "()"
-            body += [f"if (M & {act_mask[cb.index]}) != 0:",
-                     f"    {fn}({self.args(cb.index)}, {fl})  # b{cb.index}", "    has = True"]
+            body.append(Stmt(f"{fn}({self.args(cb.index)}, {fl})  # b{cb.index}", event=True,
+                             mask=act_mask[cb.index], has=True))
         self.fn("_event_updates(M, t, x, z, sig, P, Hd)", body, ret="has",
                 sig="SIG_EVENT_UPDATES")
         self.crit = crit
@@ -696,12 +728,16 @@ _LOADED: dict[str, Any] = {}
 def write_source(plan: Plan) -> Path:
     """The module's text in the cache (``kernels/bsk_<key>.py``), not compiled: what a
     background build compiles (engine/compiled/aot.py, ``build_in_background``)."""
-    d = cache_dir() / "kernels"
-    d.mkdir(parents=True, exist_ok=True)
-    path = d / f"bsk_{plan.key}.py"
-    if not path.exists() or path.read_text() != plan.source:
+    return write_text(cache_dir() / "kernels" / f"bsk_{plan.key}.py", plan.source)
+
+
+def write_text(path: Path, text: str) -> Path:
+    """``text`` in ``path`` unless it is there already (written whole, then renamed: a
+    reader in another process never sees a part of it)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
         tmp = path.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(plan.source)
+        tmp.write_text(text)
         os.replace(tmp, path)
     return path
 
@@ -741,11 +777,53 @@ SPLIT_CHILD = ("_event_calls", "_event_updates", "_surf", "_select_crossed")
 SPLIT = True
 
 
-def _split_ok(plan: Plan) -> bool:
+def can_fork() -> bool:
+    """Whether a compile may be shared with a forked copy of this process (two cores or
+    more, no other thread, not turned off by ``BLOCKSIM_SPLIT_COMPILE=0``)."""
     import threading
     return (SPLIT and hasattr(os, "fork") and (os.cpu_count() or 1) > 1
-            and threading.active_count() == 1 and not is_cached(plan)
+            and threading.active_count() == 1
             and os.environ.get("BLOCKSIM_SPLIT_COMPILE", "1") != "0")
+
+
+def _split_ok(plan: Plan) -> bool:
+    return can_fork() and not is_cached(plan)
+
+
+@contextlib.contextmanager
+def beside(work):
+    """``work()`` in a forked copy of this process (its output discarded, out at once when
+    done) while the body runs here; the copy is waited for at the end of the body, and
+    killed if the body fails. Yields whether the copy started (it does not on a failed
+    fork): its errors are this process's to find, by doing the work again."""
+    try:
+        pid = os.fork()
+    except OSError:
+        yield False
+        return
+    if pid == 0:                           # the copy: its work, then out at once
+        code = 1
+        try:
+            import signal
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.dup2(devnull, 2)
+            work()
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        yield True
+        os.waitpid(pid, 0)
+        pid = 0
+    finally:
+        if pid:                                # (an error or Ctrl-C here: no copy left)
+            try:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
 
 
 def _exec_split(name: str, path: Path, plan: Plan):
@@ -754,41 +832,21 @@ def _exec_split(name: str, path: Path, plan: Plan):
     compiled here anyway if the child failed (its errors are this process's to report)."""
     from blocksim.engine.compiled import jit
     child = set(SPLIT_CHILD)
-    try:
-        pid = os.fork()
-    except OSError:
-        return _exec(name, path)
-    if pid == 0:                           # the child: its functions, then out at once
-        code = 1
-        try:
-            import signal
-            signal.signal(signal.SIGINT, signal.SIG_DFL)
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, 1)
-            os.dup2(devnull, 2)
-            jit.SPLIT = jit.Split(compile_only=child)
-            _exec(name, path)
-            code = 0
-        finally:
-            os._exit(code)
-    try:
+
+    def work():
+        jit.SPLIT = jit.Split(compile_only=child)
+        _exec(name, path)
+    with beside(work) as forked:
+        if not forked:
+            return _exec(name, path)
         jit.SPLIT = jit.Split(skip=child)
         try:
             mod = _exec(name, path)
         finally:
             deferred, jit.SPLIT = jit.SPLIT.deferred, None
-        os.waitpid(pid, 0)
-        pid = 0
-        for dispatcher, sig in deferred:       # (from the cache the child wrote)
-            dispatcher.compile(sig)
-        return mod
-    finally:
-        if pid:                                # (an error or Ctrl-C here: no child left)
-            try:
-                os.kill(pid, 9)
-                os.waitpid(pid, 0)
-            except OSError:
-                pass
+    for dispatcher, sig in deferred:       # (from the cache the child wrote)
+        dispatcher.compile(sig)
+    return mod
 
 
 def _exec(name: str, path: Path):
@@ -878,12 +936,7 @@ def python_path(plan: Plan) -> str:
 def load_python(plan: Plan):
     """The glue of ``plan`` as a plain-Python module (engine/run/pymode.py)."""
     from blocksim.engine.run.pymode import python_module
-    path = Path(python_path(plan))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != plan.python_source:
-        tmp = path.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(plan.python_source)
-        os.replace(tmp, path)
+    path = write_text(Path(python_path(plan)), plan.python_source)
     return python_module(str(path), f"bsk_{plan.key}_py", plan.python_source)
 
 

@@ -175,3 +175,77 @@ def hist(typingctx, d):
             out.append(a._getvalue())
         return context.make_tuple(builder, ret, out)
     return sig, codegen
+
+
+# ---- the table glue's pieces (engine/compiled/table.py) ------------------------------------
+@_intrinsic
+def ints(typingctx, p):
+    """The words behind a float64 pointer read as int64 (the table glue's call table, which
+    sits in front of the parameters in ``P``: engine/compiled/table.py)."""
+    if not (isinstance(p, _types.CPointer) and p.dtype == _types.float64):
+        return None
+    ret = _types.CPointer(_types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(ret))
+    return ret(p), codegen
+
+
+@_intrinsic
+def ivec(typingctx, p, n):
+    """The ``n`` int64 words at ``p`` as a 1-D array without an owner (``numba.carray``
+    needs numba's reference counting, which the table glue is compiled without)."""
+    from numba.np.arrayobj import make_array, populate_array
+    if not (isinstance(p, _types.CPointer) and p.dtype == _types.int64):
+        return None
+    ret = _types.Array(_types.int64, 1, "C")
+
+    def codegen(context, builder, signature, args):
+        out = make_array(ret)(context, builder)
+        itemsize = context.get_constant(_types.intp, 8)
+        populate_array(out, data=args[0], shape=[context.cast(builder, args[1],
+                                                              signature.args[1], _types.intp)],
+                       strides=[itemsize], itemsize=itemsize, meminfo=None)
+        return out._getvalue()
+    return ret(p, n), codegen
+
+
+@_intrinsic
+def at(typingctx, p, k):
+    """``p + k``: the pointer ``k`` items past ``p`` (an entry's offsets in the call table)."""
+    if not isinstance(p, _types.CPointer) or not isinstance(k, _types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.gep(args[0], [context.cast(builder, args[1], signature.args[1],
+                                                  _types.intp)])
+    return p(p, k), codegen
+
+
+def function_at(fty):
+    """An intrinsic making a numba first-class function of type ``fty`` from the address of
+    a compiled function's numba-convention entry (``jit_addr``; the call then checks its
+    status, so an exception raised in it reaches the caller): how the ahead-of-time entry
+    gets the glue from its table (engine/compiled/aot_build.py) and the table glue calls a
+    block's adapter (engine/compiled/table.py)."""
+    from numba.core import cgutils
+
+    @_intrinsic
+    def f(typingctx, addr):
+        def codegen(context, builder, sig, args):
+            s = cgutils.create_struct_proxy(fty)(context, builder)
+            vp = context.get_value_type(_types.voidptr)
+            null = vp(None)
+            s.c_addr = null
+            s.py_addr = null
+            s.jit_addr = builder.inttoptr(args[0], vp)
+            return s._getvalue()
+        return fty(_types.int64), codegen
+    return f
+
+
+def jit_address(dispatcher, sig) -> int:
+    """The address of ``dispatcher``'s numba-convention entry for ``sig`` (compiled or
+    loaded from numba's cache): what :func:`function_at` calls."""
+    cres = dispatcher.overloads[tuple(sig.args)]
+    return cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
