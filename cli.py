@@ -295,8 +295,8 @@ def cmd_run(args) -> int:
     print(f"{status}: {st.recorded_samples} samples, {st.steps} steps, {st.events} events, "
           f"{st.wall_time:.3g} s ({result.solver.get('engine', 'interpreted')}) -> {out_dir}/ ({', '.join(written)})")
     spec = result.solver.get("loop_specialisation")
-    if result.solver.get("machine_code") == "numba" or (spec and
-                                                       result.solver.get("loop") == "general"):
+    if result.solver.get("machine_code") == "numba" or result.solver.get("tier") or (
+            spec and result.solver.get("loop") == "general"):
         # this structure's library, for its next run, with its loop specialised when it can
         # be (engine/compiled/aot.py; detached)
         from blocksim.engine.compiled import aot

@@ -172,16 +172,24 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                         and os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"):
                     from blocksim.engine.compiled import table
                     try:                # (the table glue: no compile but new call kinds')
-                        plan = table.load(table.generate(model, final_time))
-                        from blocksim.engine.compiled.table_glue import FUNCTIONS as glue
+                        tp = table.generate(model, final_time)
                     except Unsupported:
-                        pass
+                        tp = None
+                    if tp is not None:  # (its library and adapters, else through numba)
+                        addrs = table.aot_addresses(tp)
+                        lib = aot.load(aot.TABLE) if addrs is not None else None
+                        plan = table.load(tp, addrs if lib is not None else None)
+                        if lib is None:
+                            from blocksim.engine.compiled.table_glue import FUNCTIONS as glue
+                        else:
+                            glue = (None,) * 8
                 if glue is None:        # (the text glue without inlining)
                     plan = generate(model, final_time, inline=False)
                 tier = ("text" if glue is None else "table", full.key)
             if glue is None:
                 mod = load_module(plan)
-            from blocksim.engine.run import loop as loop
+            if lib is None:
+                from blocksim.engine.run import loop as loop
     r = prepare_run(model, plan, python)
     run, m, t0, tf = r.run, r.m, r.t0, r.tf
     x, z, sig, P, H, L = r.x, r.z, r.sig, r.P, r.H, r.L

@@ -49,8 +49,9 @@ def cache(tmp_path_factory):
         for name in (f"kernel_{key}.o", f"layout_{key}.json", f"shim_{key}.o"):
             if (own / name).exists():
                 shutil.copy(own / name, d / "aot" / name)
-        for p in [*own.glob(f"kernel_c*_{key}.o"), *own.glob(f"loop_c*_{key}.py")]:
-            shutil.copy(p, d / "aot" / p.name)
+        for p in [*own.glob(f"kernel_c*_{key}.o"), *own.glob(f"loop_c*_{key}.py"),
+                  *own.glob(f"bsk_table_{key}.so"), *own.glob(f"bska_*_{key}.so")]:
+            shutil.copy(p, d / "aot" / p.name)     # (and the table glue's libraries)
         # (the paper's libraries too, when `cache --warm` built them: the same file names
         # are the same sources, and its glue is then not compiled again here)
         from blocksim.engine.compile.model import compile_diagram
@@ -325,7 +326,9 @@ def test_a_new_explicit_structure_gets_its_specialised_library_in_the_background
         return json.loads((out / "run.json").read_text())["solver"]
 
     first = run(tmp_path / "o1")
-    assert first["machine_code"] == "numba" and first["loop"] == "general"
+    # (its first run on the table glue's library: the paper's kinds of call, and a gain)
+    assert first["machine_code"] == "ahead-of-time" and first["loop"] == "general"
+    assert first["tier"] == "first (a table of calls)"
     spec = first["loop_specialisation"]
     lib = aot.library_path(first["structure"], spec)
     deadline = time.monotonic() + 600
@@ -336,3 +339,45 @@ def test_a_new_explicit_structure_gets_its_specialised_library_in_the_background
     assert second["machine_code"] == "ahead-of-time" and second["loop"] == "specialised"
     a, b = np.load(tmp_path / "o1" / "signals.npz"), np.load(tmp_path / "o2" / "signals.npz")
     assert a.files and all(np.array_equal(a[k], b[k]) for k in a.files)
+
+
+def test_a_new_structures_first_run_loads_the_table_glue_without_numba(cache, tmp_path,
+                                                                         monkeypatch):
+    """The paper with two gains more, a structure never built: its first run is on the
+    table glue's library with the adapters `cache --warm` built for the paper's kinds of
+    call (and the fixture for the belt's and the oscillator's), without importing numba,
+    and it computes what the table glue loaded through numba computes."""
+    text = PAPER.read_text(encoding="utf-8").replace(
+        "\nlinks:\n", "\n  tg1: {type: gain, gain: 2.0}\n  tg2: {type: gain, gain: -3.0}\n"
+        "links:\n  - qN.y -> tg1.u\n  - tg1.y -> tg2.u\n", 1).replace(
+        "    qS: motor.q\n", "    qS: motor.q\n    g2: tg2.y\n", 1)
+    path = tmp_path / "edited.yaml"
+    path.write_text(text)
+    out = tmp_path / "o"
+    code = ("import sys\nsys.argv = ['blocksim', 'run', %r, '--out', %r, '--set', "
+            "'final_time=0.3', '--set', 'dt=1e-3', '--engine', 'compiled']\n"
+            "from blocksim import cli\n"
+            "try:\n    cli.main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
+            "print('NUMBA', 'numba' in sys.modules)\n") % (str(path), str(out))
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1"}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "NUMBA False" in r.stdout
+    solver = json.loads((out / "run.json").read_text())["solver"]
+    assert solver["machine_code"] == "ahead-of-time"
+    assert solver["tier"] == "first (a table of calls)"
+    from blocksim.engine.compiled import table
+    from blocksim.engine.simulate import simulate_compiled
+    m = blocksim.compile(blocksim.load(path), set={"final_time": "0.3", "dt": "1e-3"})
+    tp = table.generate(m)
+    assert table.aot_addresses(tp) is not None      # (what the run found)
+    monkeypatch.setenv("BLOCKSIM_AOT", "0")         # (the same glue loaded through numba)
+    monkeypatch.setattr(aot, "background_builds", lambda: True)
+    jit = simulate_compiled(m, first_tier=True)
+    assert jit.solver["machine_code"] == "numba" and jit.solver["tier"] == solver["tier"]
+    got = np.load(out / "signals.npz")
+    assert set(got.files) >= {"qS", "g2"}
+    for k in got.files:
+        np.testing.assert_array_equal(got[k], jit[k], err_msg=k)
+    np.testing.assert_array_equal(got["g2"], -6 * jit["qN"])

@@ -259,3 +259,12 @@ def test_a_block_that_raises_on_the_table_glue_is_named(tmp_path, monkeypatch):
     res = simulate(m, engine="compiled", notice=notes.append, first_tier=True)
     assert len(notes) == 1 and "refuses" in notes[0] and "interpreted" in notes[0]
     assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
+
+
+def test_numbas_cache_folder_is_found_without_numba(tmp_path):
+    """codegen._numba_cache_of, written out so that a run loaded ahead of time need not
+    import numba to ask, names the folder numba's own locator names."""
+    from numba.core.caching import _CacheLocator
+    for f in (tmp_path / "kernels" / "bsk_x.py", Path("rel") / "a" / "b.py"):
+        assert codegen._numba_folder(f, str(tmp_path / "nb")) == \
+            tmp_path / "nb" / _CacheLocator.get_suitable_cache_subpath(str(f))

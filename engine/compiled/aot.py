@@ -29,6 +29,12 @@ once, and a warm run then loads it with ``ctypes`` without importing numba.
   factorisations, and their specialised loop would cost about as long to compile as the
   general one.
 
+- **The table glue** (engine/compiled/table_glue.py, the first run of a new structure) is
+  linked with the general loop into ``bsk_table_<key>.so`` (:data:`TABLE`), and the adapters
+  of the shipped diagrams' kinds of call into ``bska_<kinds>_<key>.so``, one exported
+  function per kind (:func:`adapter_libraries`): a new structure made of those kinds runs
+  its first run without numba.
+
 Both objects are compiled by engine/compiled/aot_build.py in a separate process whose numba
 cache is an empty directory (numba links what a function calls as LLVM IR, which a cached
 function no longer has). Without a C compiler the libraries are not built and runs load
@@ -55,6 +61,9 @@ from blocksim.engine.compiled.paths import cache_dir
 _SOURCES = ("engine/run/loop.py", "engine/run/implicit.py", "engine/run/abi.py",
             "engine/compiled/views.py", "engine/compiled/aot_build.py")
 _ROOT = Path(__file__).resolve().parents[2]
+#: the key of the table glue's library (engine/compiled/table_glue.py: the loop with the
+#: glue that reads its calls from a table, for every structure's first run)
+TABLE = "table"
 #: the glue functions, in the loop's order (loop.Glue), and their exported names
 GLUE = ("_pass_init", "_pass_cont", "_pass_cont_fresh", "_rhs", "_surf", "_select_crossed",
         "_event_calls", "_event_updates", "_external")
@@ -327,6 +336,48 @@ def _text(dt) -> str:
 
 
 _LOADED: dict = {}
+
+
+class Adapters:
+    """A library of the table glue's adapters (engine/compiled/table.py), one exported
+    function ``bska_<kind>`` per kind of call: ``get(kind)`` is its address, or None."""
+
+    def __init__(self, path: Path):
+        self.lib = ctypes.CDLL(str(path))
+        self._addrs: dict[str, int | None] = {}
+
+    def get(self, kind: str) -> int | None:
+        if kind not in self._addrs:
+            try:
+                fn = getattr(self.lib, f"bska_{kind}")
+                self._addrs[kind] = ctypes.cast(fn, ctypes.c_void_p).value
+            except AttributeError:
+                self._addrs[kind] = None
+        return self._addrs[kind]
+
+
+_ADAPTER_LIBS: dict = {}
+
+
+def adapters_path(name: str) -> Path:
+    """An adapter library (``name``: the hash of the kinds it holds)."""
+    return directory() / f"bska_{name}_{kernel_key()}.so"
+
+
+def adapter_libraries() -> list[Adapters]:
+    """The adapter libraries built for this loop (none when libraries are turned off)."""
+    if not enabled() or not directory().is_dir():
+        return []
+    out = []
+    for path in sorted(directory().glob(f"bska_*_{kernel_key()}.so")):
+        lib = _ADAPTER_LIBS.get(path)
+        if lib is None:
+            try:
+                lib = _ADAPTER_LIBS[path] = Adapters(path)
+            except OSError:
+                continue
+        out.append(lib)
+    return out
 
 
 def load(plan_key: str, spec: str | None = None):

@@ -12,6 +12,7 @@ system's C compiler links them with a shim of the few runtime functions numba's 
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import json
 import os
 import subprocess
@@ -421,10 +422,7 @@ def link_glue(key: str, mod, d: Path, specs=(None,)) -> None:
     """The glue functions of ``mod`` compiled into an object, linked with the loop's (built
     first if missing) into the structure's library; one library per entry of ``specs``
     (None: the general loop; else the loop specialised to it), from the one glue object."""
-    from numba import njit
-    from numba.core.compiler import compile_extra
     from numba.core.compiler_lock import global_compiler_lock
-    from numba.core.registry import cpu_target
     from blocksim.engine.run import loop
     kkey = kernel_key()
     for spec in specs:
@@ -437,45 +435,90 @@ def link_glue(key: str, mod, d: Path, specs=(None,)) -> None:
         exports: list = []
         for i, (name, sig) in enumerate(zip(GLUE, sigs)):
             fn = loop.none_ext if name == "_external" else getattr(mod, name)
-            args = ", ".join(f"a{j}" for j in range(len(sig.args)))
-            # the glue function's body inlined into its exported wrapper (called, it was a
-            # second call per pass, whose by-value arguments were copied again: the paper's
-            # run 252 -> 243 ns a tick); a body that needs numba's runtime (an allocation)
-            # cannot be inlined into this wrapper, which has none: it is called
-            for d_ in (njit(inline="always")(getattr(fn, "py_func", fn)), fn):
-                ns = {"_d": d_}
-                exec(f"def _w({args}):\n    return _d({args})\n", ns)
-                try:
-                    cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
-                                         sig.return_type, _flags(), locals={},
-                                         library=library)
-                    break
-                except Exception:
-                    if d_ is fn:
-                        raise
-            _export(library, cres, f"bsk_g{i}", exports)
+            _compile_export(ctx, library, fn, sig, f"bsk_g{i}", exports)
         gobj = d / f"glue_{key}_{kkey}.o"
         _write(gobj, _finish(library, exports))
     try:
         for spec in specs:
-            out = library_path(key, spec)
-            tmp = out.with_name(out.stem + f".tmp{os.getpid()}.so")
-            try:
-                subprocess.run(compiler() + ["-shared", "-o", str(tmp), str(kernel_path(spec)),
-                                             str(gobj), str(d / f"shim_{kkey}.o"), "-lm"],
-                               check=True, capture_output=True)
-                ctypes.CDLL(str(tmp))   # (every symbol resolves: or this raises, no library)
-                os.replace(tmp, out)
-            finally:
-                try:
-                    tmp.unlink()
-                except OSError:
-                    pass
+            _link(library_path(key, spec), [kernel_path(spec), gobj, d / f"shim_{kkey}.o"])
     finally:
+        gobj.unlink(missing_ok=True)
+
+
+def _compile_export(ctx, library, fn, sig, symbol: str, exports: list) -> None:
+    """``fn`` compiled for ``sig`` into ``library`` behind an exported wrapper ``symbol``
+    (numba's calling convention, what a first-class function value calls)."""
+    from numba import njit
+    from numba.core.compiler import compile_extra
+    from numba.core.registry import cpu_target
+    args = ", ".join(f"a{j}" for j in range(len(sig.args)))
+    # the function's body inlined into its exported wrapper (called, it was a second call
+    # per pass, whose by-value arguments were copied again: the paper's run 252 -> 243 ns a
+    # tick); a body that needs numba's runtime (an allocation) cannot be inlined into this
+    # wrapper, which has none: it is called
+    for d_ in (njit(inline="always")(getattr(fn, "py_func", fn)), fn):
+        ns = {"_d": d_}
+        exec(f"def _w({args}):\n    return _d({args})\n", ns)
         try:
-            gobj.unlink()
-        except OSError:
-            pass
+            cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
+                                 sig.return_type, _flags(), locals={}, library=library)
+            break
+        except Exception:
+            if d_ is fn:
+                raise
+    _export(library, cres, symbol, exports)
+
+
+def _link(out: Path, objects) -> None:
+    """``objects`` linked into the shared library ``out`` (written whole, then renamed)."""
+    tmp = out.with_name(out.stem + f".tmp{os.getpid()}.so")
+    try:
+        subprocess.run(compiler() + ["-shared", "-o", str(tmp), *map(str, objects), "-lm"],
+                       check=True, capture_output=True)
+        ctypes.CDLL(str(tmp))   # (every symbol resolves: or this raises, no library)
+        os.replace(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def build_table(d: Path, models) -> None:
+    """The table glue's library (the general loop with engine/compiled/table_glue.py's
+    functions as its glue) if missing, and a library of the adapters of ``models``' kinds of
+    call that no adapter library holds yet (engine/compiled/table.py)."""
+    from numba.core.compiler_lock import global_compiler_lock
+    from blocksim.engine.compiled import table
+    from blocksim.engine.compiled.aot import TABLE, adapter_libraries, adapters_path
+    from blocksim.engine.compiled.codegen import Unsupported
+    if not library_path(TABLE).exists():
+        from types import SimpleNamespace
+        from blocksim.engine.compiled import table_glue
+        link_glue(TABLE, SimpleNamespace(**table_glue.GLUE), d)
+    have = adapter_libraries()
+    kinds = {}
+    for m in models:
+        try:
+            tp = table.generate(m)
+        except Unsupported:
+            continue
+        for key, k in tp.kinds.items():
+            if all(lib.get(key) is None for lib in have):
+                kinds[key] = k
+    if not kinds:
+        return
+    from blocksim.engine.compiled.table_glue import ADAPT
+    name = hashlib.sha256(" ".join(sorted(kinds)).encode()).hexdigest()[:16]
+    with global_compiler_lock:
+        ctx, library = _aot_library(f"bska_{name}")
+        exports: list = []
+        for key, k in sorted(kinds.items()):
+            _compile_export(ctx, library, table.module_of(k).adapter, ADAPT, f"bska_{key}",
+                            exports)
+        obj = d / f"adapters_{name}_{kernel_key()}.o"
+        _write(obj, _finish(library, exports))
+    try:
+        _link(adapters_path(name), [obj, d / f"shim_{kernel_key()}.o"])
+    finally:
+        obj.unlink(missing_ok=True)
 
 
 def _prune(d: Path) -> None:
@@ -531,16 +574,25 @@ def _main(argv) -> int:
                 return 1
             _prune(d)
         it = iter(argv)
+        models = []
         for f in it:
             try:
                 if f == "--key":
                     build_glue_of_key(next(it), d)
                 else:                   # (a library is never stale: its name holds both keys)
-                    build_glue(generate(compile_diagram(load(f))), d)
+                    models.append(compile_diagram(load(f)))
+                    build_glue(generate(models[-1]), d)
             except Unsupported:         # (it runs interpreted: nothing to build)
                 continue
             except Exception as exc:    # (a structure that cannot be built loads through numba)
                 print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+                code = 1
+        if models:                      # (the first runs of these diagrams' edits)
+            try:
+                build_table(d, models)
+            except Exception as exc:    # (those runs load the table glue through numba)
+                print(f"aot: the table glue not built ({type(exc).__name__}: {exc})",
+                      file=sys.stderr)
                 code = 1
     finally:                            # (a background build cleans up after itself)
         import shutil

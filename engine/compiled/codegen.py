@@ -942,16 +942,29 @@ def load_python(plan: Plan):
 
 def _numba_cache_of(py_file: Path) -> Path:
     """Where numba keeps the machine code of the functions in ``py_file``: its folder's
-    ``__pycache__``, or under ``$NUMBA_CACHE_DIR`` when that is set (numba's own naming)."""
-    try:
-        from numba.core import config
-        from numba.core.caching import _CacheLocator
-        if config.CACHE_DIR:
-            return (Path(os.path.abspath(config.CACHE_DIR))
-                    / _CacheLocator.get_suitable_cache_subpath(str(py_file)))
-    except (ImportError, AttributeError):
-        pass
-    return py_file.parent / "__pycache__"
+    ``__pycache__``, or under ``$NUMBA_CACHE_DIR`` when that is set (numba's own naming:
+    numba/core/caching.py, ``_CacheLocator.get_suitable_cache_subpath``, written out here so
+    that a run loaded ahead of time need not import numba to ask; tests/test_first_tier.py
+    compares the two)."""
+    if "numba" in sys.modules:
+        try:
+            from numba.core import config
+            from numba.core.caching import _CacheLocator
+            if config.CACHE_DIR:
+                return (Path(os.path.abspath(config.CACHE_DIR))
+                        / _CacheLocator.get_suitable_cache_subpath(str(py_file)))
+            return py_file.parent / "__pycache__"
+        except (ImportError, AttributeError):
+            pass
+    root = os.environ.get("NUMBA_CACHE_DIR", "")
+    return _numba_folder(py_file, root) if root else py_file.parent / "__pycache__"
+
+
+def _numba_folder(py_file: Path, root: str) -> Path:
+    """numba's folder for ``py_file``'s functions under the cache root ``root``."""
+    folder = os.path.dirname(os.path.abspath(py_file))
+    return (Path(os.path.abspath(root))
+            / "_".join([os.path.split(folder)[-1], hashlib.sha1(folder.encode()).hexdigest()]))
 
 
 def is_cached(plan: Plan) -> bool:

@@ -25,6 +25,12 @@ from blocksim.engine.compiled.codegen import Plan, Stmt, Unsupported, _Gen
 #: a mode choice's zeros (the text glue's ``_ZI``) in an adapter: structures with more
 #: surfaces run on the text glue's first tier
 ZMAX = 256
+#: the table's lists (engine/compiled/table_glue.py's functions, in this order), the words
+#: of an entry, and the words in front of the entries (table_glue's docstring)
+LISTS = ("init", "cont", "cont_fresh", "rhs", "surf", "select", "event_calls",
+         "event_updates")
+WORDS = 8
+HEAD = 1 + 2 * len(LISTS)
 
 #: the numbers of a call's text that locate it, and how an adapter reads them instead:
 #: a view (``_V(name, lo, hi)``, ``_V2(P, lo, rows, cols)``), a parameter (``P[i]``), a
@@ -171,7 +177,6 @@ def _kind(g: _TableGen, text: str, versions: str) -> Kind:
 def generate(model, final_time: float | None = None) -> TablePlan:
     """The call table of ``model``'s structure (raises :class:`Unsupported` for what the
     table tier does not take: then the text glue's first tier runs)."""
-    from blocksim.engine.compiled.table_glue import LISTS   # noqa: F401 (names below)
     plan = codegen.generate(model, final_time, inline=False)
     run = plan.run
     if run.n_zc > ZMAX:
@@ -209,21 +214,26 @@ def _adapter_address(kind: Kind) -> int:
     addr = _ADAPTERS.get(kind.key)
     if addr is not None:
         return addr
-    from numba.core.errors import NumbaError
-    from blocksim.engine.compiled.table_glue import ADAPT
     from blocksim.engine.compiled.views import jit_address
-    counted = _compiled(kind, True)     # (known to need reference counting)
-    if not _compiled(kind) and not counted:
+    if not _compiled(kind) and not _compiled(kind, True):
         COMPILED.append(kind.key)
+    mod = module_of(kind)
+    addr = _ADAPTERS[kind.key] = jit_address(mod.adapter)
+    _MODULES.append(mod)        # (kept: the address is its machine code's)
+    return addr
+
+
+def module_of(kind: Kind):
+    """The adapter's module, executed (so compiled, or loaded from numba's cache): without
+    reference counting, or with it when the block's function allocates."""
+    from numba.core.errors import NumbaError
+    counted = _compiled(kind, True)     # (known to need reference counting)
     try:
-        mod = _exec(kind, counted)
+        return _exec(kind, counted)
     except NumbaError:
         if counted:
             raise
-        mod = _exec(kind, True)
-    addr = _ADAPTERS[kind.key] = jit_address(mod.adapter, ADAPT)
-    _MODULES.append(mod)        # (kept: the address is its machine code's)
-    return addr
+        return _exec(kind, True)
 
 
 def _exec(kind: Kind, counted: bool):
@@ -239,17 +249,29 @@ def _exec(kind: Kind, counted: bool):
 _MODULES: list = []
 
 
-def load(tp: TablePlan) -> Plan:
+def load(tp: TablePlan, addrs: dict[str, int] | None = None) -> Plan:
     """The plan of a run on the table glue: the text glue's plan with its parameters behind
-    the call table (the adapters compiled now, or loaded from the cache)."""
-    from blocksim.engine.compiled.table_glue import HEAD, WORDS
+    the call table, whose adapters are at ``addrs`` (found in the ahead-of-time libraries:
+    :func:`aot_addresses`), or compiled now or loaded from numba's cache."""
+    T = table_of(tp, _jit_addresses(tp) if addrs is None else addrs)
+    P = np.concatenate([T.view(np.float64), tp.plan.P])
+    return Plan(run=tp.plan.run, source=tp.plan.source, key=tp.plan.key, P=P,
+                method=tp.plan.method, C=tp.plan.C, python_text=tp.plan.python_text,
+                modules=tp.plan.modules)
+
+
+def _jit_addresses(tp: TablePlan) -> dict[str, int]:
     missing = [k for k in tp.kinds.values() if k.key not in _ADAPTERS and not _compiled(k)
                and not _compiled(k, True)]
     if len(missing) > 1 and codegen.can_fork():     # (half of them compiled by a copy)
         with codegen.beside(lambda: [_adapter_address(k) for k in missing[1::2]]) as forked:
             for k in missing[0::2] if forked else missing:
                 _adapter_address(k)
-    addrs = {key: _adapter_address(k) for key, k in tp.kinds.items()}
+    return {key: _adapter_address(k) for key, k in tp.kinds.items()}
+
+
+def table_of(tp: TablePlan, addrs: dict[str, int]) -> np.ndarray:
+    """The call table (int64 words), its adapters at ``addrs``."""
     n_off = sum(len(nums) for entries in tp.lists for _, nums, _ in entries)
     n_ent = sum(len(entries) for entries in tp.lists)
     shift = HEAD + WORDS * n_ent + n_off
@@ -267,10 +289,26 @@ def load(tp: TablePlan) -> Plan:
                 o += 1
             e += WORDS
         T[1 + len(tp.lists) + k] = e
-    P = np.concatenate([T.view(np.float64), tp.plan.P])
-    return Plan(run=tp.plan.run, source=tp.plan.source, key=tp.plan.key, P=P,
-                method=tp.plan.method, C=tp.plan.C, python_text=tp.plan.python_text,
-                modules=tp.plan.modules)
+    return T
+
+
+def aot_addresses(tp: TablePlan) -> dict[str, int] | None:
+    """The adapters of ``tp``'s kinds in the ahead-of-time adapter libraries
+    (engine/compiled/aot.py, ``adapter_libraries``: `blocksim cache --warm` builds the
+    shipped diagrams' kinds), or None when one is in none of them (the run then loads
+    them through numba)."""
+    from blocksim.engine.compiled import aot
+    libs = aot.adapter_libraries()
+    out = {}
+    for key in tp.kinds:
+        for lib in libs:
+            addr = lib.get(key)
+            if addr is not None:
+                out[key] = addr
+                break
+        else:
+            return None
+    return out
 
 
 def _compiled(kind: Kind, counted: bool = False) -> bool:

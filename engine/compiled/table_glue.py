@@ -29,14 +29,10 @@ from __future__ import annotations
 
 from numba import njit, types
 
+from blocksim.engine.compiled.table import LISTS, WORDS
 from blocksim.engine.compiled.views import at, function_at, ints, ivec
 from blocksim.engine.run.loop import (SIG_EVENT_CALLS, SIG_EVENT_UPDATES, SIG_PASS, SIG_RHS,
                                       SIG_SELECT, SIG_SURF, _f8, _hd, _i1, _p)
-
-LISTS = ("init", "cont", "cont_fresh", "rhs", "surf", "select", "event_calls",
-         "event_updates")
-WORDS = 8
-HEAD = 1 + 2 * len(LISTS)
 #: an adapter: (t, x, z, sig, P, Hd, its offsets, M, dx or g, dirs)
 ADAPT = types.void(_f8, _p, _p, _p, _p, _hd, types.CPointer(types.int64), types.int64, _p,
                    _i1)
@@ -117,3 +113,6 @@ def event_updates(M, t, x, z, sig, P, Hd):
 #: in the loop's order (engine/simulate.py passes them as the text glue's)
 FUNCTIONS = (pass_init, pass_cont, pass_cont_fresh, rhs, surf, select_crossed, event_calls,
              event_updates)
+#: the same under the text glue's names (engine/compiled/aot_build.py links them so)
+GLUE = dict(zip(("_pass_init", "_pass_cont", "_pass_cont_fresh", "_rhs", "_surf",
+                 "_select_crossed", "_event_calls", "_event_updates"), FUNCTIONS))

@@ -244,8 +244,9 @@ def function_at(fty):
     return f
 
 
-def jit_address(dispatcher, sig) -> int:
-    """The address of ``dispatcher``'s numba-convention entry for ``sig`` (compiled or
-    loaded from numba's cache): what :func:`function_at` calls."""
-    cres = dispatcher.overloads[tuple(sig.args)]
+def jit_address(dispatcher) -> int:
+    """The address of the numba-convention entry of ``dispatcher``'s one signature (compiled
+    or loaded from numba's cache): what :func:`function_at` calls."""
+    (sig,) = dispatcher.signatures
+    cres = dispatcher.overloads[tuple(sig)]
     return cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
