@@ -432,7 +432,8 @@ def _warm(files) -> int:
     # a third builds their specialised loops meanwhile, which the second then links
     # (otherwise compiled one after the other: the general loop, then each specialised one)
     existing = [f for f in files if Path(f).exists()]
-    builder = aot.build_in_subprocess(existing, block=False) if aot.enabled() else None
+    builder = aot.build_in_subprocess(["--beside-loops", *existing] if existing else [],
+                                      block=False) if aot.enabled() else None
     loops = aot.build_in_subprocess(["--loops", *existing], block=False) \
         if builder is not None and existing else None
     from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)

@@ -148,10 +148,13 @@ def simulate_compiled(model: Model, final_time: float | None = None,
 
     ``first_tier`` (``blocksim run``): a structure whose glue is not compiled yet, when its
     library can be built in the background (engine/compiled/aot.py, ``background_builds``),
-    runs on a glue that inlines no block's kernel (compiled in 3.3 s instead of 4.1 s for
-    the paper, its kernel 1.6x slower: docs/performance.md); the full glue's text is written
-    for the background build, whose library the structure's next run loads. The same
-    calls, in the same order, on the same values: the same numbers."""
+    runs on the table glue (engine/compiled/table.py: nothing of the structure compiled,
+    its kernel about 3x slower), through its ahead-of-time library when the adapters of its
+    kinds of call are built, else through numba; a run longer than :data:`TABLE_WORK`, or
+    one the table does not take, on the text glue without inlining (compiled, its kernel
+    about 1.6x slower). The full glue's text is written for the background build, whose
+    library the structure's next run loads. The same calls, in the same order, on the same
+    values: the same numbers."""
     wall0 = _time.perf_counter()
     if plan is None:
         plan = generate(model, final_time, python=python)

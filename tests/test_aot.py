@@ -63,10 +63,21 @@ def cache(tmp_path_factory):
         vdp = d / "vdp.yaml"
         vdp.write_text(VDP.replace("FINAL", "1e6"))
         # (two processes, one per core: the belt's specialised loop, zero crossings and all,
-        # compiles in the second while the first builds the others' glue)
-        first = aot.build_in_subprocess([PAPER, vdp], block=False)
-        second = aot.build_in_subprocess([BELT], block=False)
-        assert aot.wait(first) == 0 and aot.wait(second) == 0
+        # compiles in the second while the first builds the others' glue; the table glue's
+        # libraries are built only when `cache --warm` has not: the paper's kinds are the
+        # ones the tests here use)
+        table_built = (d / "aot" / aot.library_path(aot.TABLE).name).exists()
+        was = os.environ.get("BLOCKSIM_TABLE_TIER")
+        os.environ["BLOCKSIM_TABLE_TIER"] = "0" if table_built else "1"
+        try:
+            first = aot.build_in_subprocess([PAPER, vdp], block=False)
+            second = aot.build_in_subprocess([BELT], block=False)
+            assert aot.wait(first) == 0 and aot.wait(second) == 0
+        finally:
+            if was is None:
+                os.environ.pop("BLOCKSIM_TABLE_TIER", None)
+            else:
+                os.environ["BLOCKSIM_TABLE_TIER"] = was
         yield d
     finally:
         if old is None:
@@ -187,6 +198,10 @@ def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, caps
     assert cli.main(["cache", "--warm", str(skeleton)]) == 0
     assert "ahead-of-time libraries: " in capsys.readouterr().out
     assert aot.library_path(plan.key).exists() and aot.load(plan.key) is not None
+    # (and its kinds of call for the table glue, by the second builder: --loops)
+    from blocksim.engine.compiled import table
+    model = compile_diagram(blocksim.load(skeleton))
+    assert table.aot_addresses(table.generate(model)) is not None
 
 
 def test_a_block_that_raises_in_a_library_reruns_interpreted(cache, tmp_path, monkeypatch):

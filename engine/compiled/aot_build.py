@@ -377,6 +377,14 @@ def build_kernel(d: Path, spec: str | None = None) -> Path:
                              library=library)
         _export(library, cres, "bsk_entry", exports)
         _write(obj, _finish(library, exports))
+    _build_shim(d)
+    _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())
+    return obj
+
+
+def _build_shim(d: Path) -> None:
+    """The runtime shim's object (``shim_<key>.o``, :data:`_SHIM`)."""
+    key = kernel_key()
     # (this process's own copy of the shim's text: `blocksim cache --warm` builds the loops
     # in two processes at once, and a compiler must not read a half-written file)
     c = d / f"shim.{os.getpid()}.c"
@@ -389,8 +397,6 @@ def build_kernel(d: Path, spec: str | None = None) -> Path:
         os.replace(d / f"shim_{key}.{os.getpid()}.o", d / f"shim_{key}.o")
     finally:
         c.unlink(missing_ok=True)
-    _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())
-    return obj
 
 
 def _missing(key: str, specs) -> tuple:
@@ -481,18 +487,25 @@ def _link(out: Path, objects) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def build_table(d: Path, models) -> None:
+def build_table(d: Path) -> None:
     """The table glue's library (the general loop with engine/compiled/table_glue.py's
-    functions as its glue) if missing, and a library of the adapters of ``models``' kinds of
-    call that no adapter library holds yet (engine/compiled/table.py)."""
-    from numba.core.compiler_lock import global_compiler_lock
-    from blocksim.engine.compiled import table
-    from blocksim.engine.compiled.aot import TABLE, adapter_libraries, adapters_path
-    from blocksim.engine.compiled.codegen import Unsupported
+    functions as its glue), if missing."""
+    from blocksim.engine.compiled.aot import TABLE
     if not library_path(TABLE).exists():
         from types import SimpleNamespace
         from blocksim.engine.compiled import table_glue
         link_glue(TABLE, SimpleNamespace(**table_glue.GLUE), d)
+
+
+def build_adapters(d: Path, models) -> None:
+    """A library of the table glue's adapters of ``models``' kinds of call that no adapter
+    library holds yet (engine/compiled/table.py): linked with the runtime shim only, so it
+    needs no loop (`blocksim cache --warm` builds it in its second builder, beside the
+    general loop)."""
+    from numba.core.compiler_lock import global_compiler_lock
+    from blocksim.engine.compiled import table
+    from blocksim.engine.compiled.aot import adapter_libraries, adapters_path
+    from blocksim.engine.compiled.codegen import Unsupported
     have = adapter_libraries()
     kinds = {}
     for m in models:
@@ -515,6 +528,8 @@ def build_table(d: Path, models) -> None:
                             exports)
         obj = d / f"adapters_{name}_{kernel_key()}.o"
         _write(obj, _finish(library, exports))
+    if not (d / f"shim_{kernel_key()}.o").exists():
+        _build_shim(d)
     try:
         _link(adapters_path(name), [obj, d / f"shim_{kernel_key()}.o"])
     finally:
@@ -539,12 +554,20 @@ def _write(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
+def _table_on() -> bool:
+    """Whether to build the table glue's libraries (``BLOCKSIM_TABLE_TIER=0``: the table tier
+    off, as for engine/simulate.py)."""
+    return os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"
+
+
 def _main(argv) -> int:
     """``python -m blocksim.engine.compiled.aot_build [DIAGRAM ...] [--key KEY ...]``: the
     loop's object, and a library per diagram's structure, or per structure key whose glue the
     cache holds (run by engine/compiled/aot.py in a process with an empty numba cache).
     ``--loops DIAGRAM ...``: only the specialised loops' objects of those diagrams (a second
-    process of `blocksim cache --warm`, while the first builds the general loop)."""
+    process of `blocksim cache --warm`, while the first builds the general loop; it also
+    builds those diagrams' adapters for the table glue, which the first, given
+    ``--beside-loops``, then leaves to it)."""
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import Unsupported, generate
     from blocksim.engine.diagram.reader import load
@@ -552,9 +575,11 @@ def _main(argv) -> int:
     d.mkdir(parents=True, exist_ok=True)
     code = 0
     if argv[:1] == ["--loops"]:
+        models = []
         for f in argv[1:]:
             try:
-                spec = specialisation(generate(compile_diagram(load(f))).C[0])
+                models.append(compile_diagram(load(f)))
+                spec = specialisation(generate(models[-1]).C[0])
                 if spec is not None and not kernel_path(spec).exists():
                     build_kernel(d, spec)
             except Unsupported:
@@ -563,7 +588,16 @@ def _main(argv) -> int:
                 print(f"aot: {f}: its loop not built ({type(exc).__name__}: {exc})",
                       file=sys.stderr)  # on the general loop)
                 code = 1
+        if models and _table_on():      # (the first runs of these diagrams' edits)
+            try:
+                build_adapters(d, models)
+            except Exception as exc:    # (those runs load the adapters through numba)
+                print(f"aot: the table glue's adapters not built ({type(exc).__name__}: "
+                      f"{exc})", file=sys.stderr)
+                code = 1
         return code
+    loops = argv[:1] == ["--beside-loops"]     # (a --loops builder runs beside this one)
+    argv = argv[1:] if loops else argv
     try:
         if not kernel_path().exists():
             try:
@@ -587,9 +621,11 @@ def _main(argv) -> int:
             except Exception as exc:    # (a structure that cannot be built loads through numba)
                 print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
                 code = 1
-        if models:                      # (the first runs of these diagrams' edits)
+        if models and _table_on():      # (the first runs of these diagrams' edits)
             try:
-                build_table(d, models)
+                build_table(d)
+                if not loops:           # (else the second builder builds the adapters)
+                    build_adapters(d, models)
             except Exception as exc:    # (those runs load the table glue through numba)
                 print(f"aot: the table glue not built ({type(exc).__name__}: {exc})",
                       file=sys.stderr)

@@ -1,6 +1,7 @@
 """The table tier: a new structure's first run with no numba compile of its own glue
-(docs/architecture.md, "The table tier"; the functions the loop calls are
-engine/compiled/table_glue.py's, compiled once per installation).
+(docs/architecture.md, "The table glue"; the functions the loop calls are
+engine/compiled/table_glue.py's, compiled once per installation, and linked with the loop
+into an ahead-of-time library by `blocksim cache --warm`, engine/compiled/aot_build.py).
 
 :func:`generate` writes the text glue's statements (codegen.Stmt, the same list the text
 glue is written from) as entries of a call table. Each entry calls an *adapter*: the call's
@@ -8,7 +9,9 @@ text with every number that locates it (the bounds of its views of the state, si
 parameter vectors, a parameter's index, its history lines, its clocks' masks) read from the
 table instead. An adapter is compiled once per *kind* (its text: the block's function, its
 records, its literal fields) into ``kernels/bska_<kind>.py`` in the cache, and a structure
-made of kinds compiled before compiles nothing.
+made of kinds compiled before compiles nothing; the shipped diagrams' kinds are also in an
+ahead-of-time adapter library (:func:`aot_addresses`), and a structure made of those loads
+no numba at all.
 """
 from __future__ import annotations
 
