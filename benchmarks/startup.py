@@ -21,7 +21,7 @@ command line), measured here from the parent:
   afterwards (waited for before the next figure);
 - ``new_structure_text_s``: the same on the text glue's first tier
   (``BLOCKSIM_TABLE_TIER=0``: that glue compiled, no block's function inlined), on other
-  structures (4 to 6 more blocks);
+  structures (4 to 6 more blocks), and ``new_structure_text_over_table``, their ratio;
 - ``new_structure_full_s``: the same run where no library can follow (a fresh
   ``BLOCKSIM_CACHE_DIR``, without the loop's object): the full glue compiled at once;
 - ``warm_s``: the run with everything cached, best of ``--repeat`` (the spread is printed);
@@ -278,6 +278,9 @@ def main() -> None:
     head = [f"{k}={res[k]:.3g}" for k in order if k in res]
     if "xcos_s" in res:
         head.append(f"xcos_over_warm={res['xcos_s'] / res['warm_s']:.3g}")
+    if "new_structure_text_s" in res:   # (the text glue's first tier against the table's)
+        head.append("new_structure_text_over_table="
+                    f"{res['new_structure_text_s'] / res['new_structure_s']:.3g}")
     rest = [f"{k}={v:.3g}" for k, v in res.items() if k not in order]
     print("RESULT " + " ".join(head + rest))
 

@@ -188,9 +188,9 @@ def test_the_table_glue_makes_the_text_glues_run(tmp_path, monkeypatch, name):
     again = simulate_compiled(m)
     assert "tier" not in again.solver
     assert first.status == again.status == "ok"
-    assert first.stats == again.stats or (first.stats.steps, first.stats.events,
-                                           first.stats.zero_crossings) == (
-        again.stats.steps, again.stats.events, again.stats.zero_crossings)
+    counts = lambda r: (r.stats.steps, r.stats.events, r.stats.zero_crossings,   # noqa: E731
+                        r.stats.rhs_evaluations, r.stats.recorded_samples)
+    assert counts(first) == counts(again)
     np.testing.assert_array_equal(first.t, again.t)
     for k in first.signals:
         np.testing.assert_array_equal(first[k], again[k], err_msg=k)
@@ -268,3 +268,43 @@ def test_numbas_cache_folder_is_found_without_numba(tmp_path):
     for f in (tmp_path / "kernels" / "bsk_x.py", Path("rel") / "a" / "b.py"):
         assert codegen._numba_folder(f, str(tmp_path / "nb")) == \
             tmp_path / "nb" / _CacheLocator.get_suitable_cache_subpath(str(f))
+
+
+def test_a_block_numba_cannot_compile_on_the_table_glue_runs_interpreted(tmp_path,
+                                                                         monkeypatch):
+    """Its adapter does not compile (with or without reference counting): the notice names
+    the plugin's file and the run is done as Python, as on the text glue."""
+    monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")
+    monkeypatch.setattr(aot, "background_builds", lambda: True)
+    (tmp_path / "pyonly_t.py").write_text(textwrap.dedent("""
+        import json
+        from blocksim.engine.block import Block
+        class Twice(Block):
+            type_name = "twice_t"
+            def setup(self, p):
+                self.add_input("u")
+                self.add_output("y", size="u")
+            @staticmethod
+            def outputs(t, x, z, u, p, y):
+                k = float(json.loads("2"))      # Python only: numba has no json
+                for i in range(y.y.size):
+                    y.y[i] = k * u.u[i]
+    """))
+    d = tmp_path / "d.yaml"
+    d.write_text(textwrap.dedent("""
+        blocksim: 1
+        plugins: [pyonly_t.py]
+        blocks:
+          s: {type: sine}
+          k: {type: "pyonly_t.py:Twice"}
+        links: [s.y -> k.u]
+        solver: {method: RK4, step: 0.01, final_time: 1}
+        record: {signals: {y: k.y, s: s.y}}
+    """))
+    notes = []
+    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append,
+                   first_tier=True)
+    assert res.ok and res.solver["engine"] == "interpreted"
+    assert len(notes) == 1 and "pyonly_t.py" in notes[0], notes
+    np.testing.assert_allclose(res["y"], 2 * res["s"], rtol=0, atol=1e-15)
