@@ -420,8 +420,9 @@ def shipped_diagrams() -> list[Path]:
 
 def _warm(files) -> int:
     """``blocksim cache --warm [FILE ...]``: compile the engine's loop (numba caches it next
-    to engine/run/loop.py, once per installation) and each diagram's structure (its glue, and
-    the blocks' functions it calls), so that their first run only loads machine code."""
+    to engine/run/loop.py, once per installation), the call that runs a study's rows
+    (engine/run/batch.py) and each diagram's structure (its glue, and the blocks' functions
+    it calls), so that their first run only loads machine code."""
     from blocksim.engine.compiled import aot
     from blocksim.engine.errors import BlocksimError, DiagramError
 
@@ -438,6 +439,9 @@ def _warm(files) -> int:
         if builder is not None and existing else None
     from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
     print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
+    t1 = time.perf_counter()
+    from blocksim.engine.run import batch  # noqa: F401  (a study's rows: `blocksim sweep`)
+    print(f"a study's rows: {time.perf_counter() - t1:.1f} s", flush=True)
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.compiled.codegen import Unsupported, cache_dir, generate, load_module
     from blocksim.engine.diagram.reader import load

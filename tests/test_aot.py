@@ -62,22 +62,26 @@ def cache(tmp_path_factory):
                 shutil.copy(own / name, d / "aot" / name)
         vdp = d / "vdp.yaml"
         vdp.write_text(VDP.replace("FINAL", "1e6"))
-        # (two processes, one per core: the belt's specialised loop, zero crossings and all,
-        # compiles in the second while the first builds the others' glue; the table glue's
-        # libraries are built only when `cache --warm` has not: the paper's kinds are the
-        # ones the tests here use)
+        # (two processes, one per core; the table glue's libraries are built only when
+        # `cache --warm` has not: the paper's kinds are the ones the tests here use; the
+        # oscillator's and the belt's libraries with the general loop only: their
+        # specialised loops (RK45; the belt's with zero crossings) were 108-232 s of
+        # compiling, the longest part of the suite, and a specialised loop is the general
+        # one's text with constants, which the paper's library runs here)
         table_built = (d / "aot" / aot.library_path(aot.TABLE).name).exists()
-        was = os.environ.get("BLOCKSIM_TABLE_TIER")
+        was = {k: os.environ.get(k) for k in ("BLOCKSIM_TABLE_TIER", "BLOCKSIM_AOT_SPECIALISE")}
         os.environ["BLOCKSIM_TABLE_TIER"] = "0" if table_built else "1"
         try:
-            first = aot.build_in_subprocess([PAPER, vdp], block=False)
-            second = aot.build_in_subprocess([BELT], block=False)
+            first = aot.build_in_subprocess([PAPER], block=False)
+            os.environ["BLOCKSIM_AOT_SPECIALISE"] = "0"
+            second = aot.build_in_subprocess([vdp, BELT], block=False)
             assert aot.wait(first) == 0 and aot.wait(second) == 0
         finally:
-            if was is None:
-                os.environ.pop("BLOCKSIM_TABLE_TIER", None)
-            else:
-                os.environ["BLOCKSIM_TABLE_TIER"] = was
+            for k, v in was.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
         yield d
     finally:
         if old is None:
@@ -122,7 +126,8 @@ def test_zero_crossings_and_stuck_modes_compute_the_same(cache, monkeypatch):
     a = _run(BELT, monkeypatch, True)
     b = _run(BELT, monkeypatch, False)
     assert a.solver["machine_code"] == "ahead-of-time"
-    assert a.solver["loop"] == "specialised"            # (RK45, zero crossings)
+    assert a.solver["loop"] == "general"                # (built so by the fixture)
+    assert a.solver["loop_specialisation"]              # (RK45 could have its own)
     assert a.ok and a.stats.zero_crossings > 10
     _same(a, b)
 
@@ -167,7 +172,10 @@ def test_ctrl_c_stops_a_run_loaded_ahead_of_time(cache, tmp_path):
 def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
     path = tmp_path / "n.yaml"
     path.write_text(VDP.replace("FINAL", "5").replace('- u1"', '- u1**5"'))  # (a new one)
-    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1"}
+    # (the library with the general loop: the fixture built no specialised loop for RK45,
+    # whose compile the build would otherwise wait for; the paper's edit below gets one)
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1",
+           "BLOCKSIM_AOT_SPECIALISE": "0"}
 
     def run(out):
         r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",

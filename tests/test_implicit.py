@@ -4,7 +4,10 @@ Held to exact solutions (a stiff linear system through expm, a stiff scalar equa
 form), to scipy at tight tolerance (Robertson, Van der Pol mu = 1000), to scipy's own BDF/Radau
 at the same tolerance (steps, evaluations, Jacobians, LUs: within 1.5x), and to their contract
 (dense output, restarts, t_bound, failure, no allocation, plain-Python run). Run with ``-s``
-to see the figures.
+to see the figures. The problems reach the kernels as the loop's glue does, first-class
+functions from their compiled entries' addresses (:class:`Problem`): the kernels compile
+once for that type (the file took 220-300 s on a fresh cache with a dispatcher type per
+problem, 110 s so).
 """
 import re
 
@@ -14,10 +17,15 @@ import pytest
 import scipy.linalg
 from scipy.integrate import solve_ivp
 
+from blocksim.engine.compiled.views import function_at, jit_address
 from blocksim.engine.run import implicit as I
 from blocksim.engine.run.loop import SIG_RHS
 
 BDF, RADAU = 0, 1
+# (first-class functions, as the loop passes the glue: numba calls the feature experimental;
+# engine/run/loop.py silences the same warning for the loop's compile)
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::numba.core.errors.NumbaExperimentalFeatureWarning")
 NAMES = {BDF: "BDF", RADAU: "Radau"}
 
 
@@ -31,22 +39,72 @@ def dummies():
 
 
 # ---- problems -------------------------------------------------------------------------------
-# (compiled with the glue's signature, whose vectors are pointers: the kernels call them
-# through I.call_f, Python through their py_func)
-@numba.njit(SIG_RHS)
+# (compiled with the glue's signature, whose vectors are pointers, and passed to the kernels
+# as the loop passes the glue: a first-class function made from the address of the
+# compiled entry (views.function_at); so the kernels compile once, for that type, not once
+# per problem: the file took 220-300 s when each problem was a dispatcher of its own type)
+_RHS_AT = function_at(numba.types.FunctionType(SIG_RHS))
+
+
+class Problem:
+    """A right-hand side: ``addr`` for the kernels, ``py_func`` for Python."""
+
+    def __init__(self, dispatcher):
+        self.dispatcher = dispatcher
+        self.py_func = dispatcher.py_func
+        self.addr = jit_address(dispatcher)
+
+
+def problem(fn):
+    return Problem(numba.njit(SIG_RHS)(fn))
+
+
+class FirstClass:
+    """A kernel module (implicit.py, or a fresh copy of it) with each kernel taking a
+    :class:`Problem` where it takes rhs, called through a compiled wrapper that makes the
+    first-class function."""
+
+    RHS_FIRST = ("initial_step", "jacobian", "bdf_start", "bdf_step", "radau_start",
+                 "radau_step", "call_f")
+
+    def __init__(self, module):
+        self.module = module
+        self._calls = {}
+
+    def __getattr__(self, name):
+        fn = getattr(self.module, name)
+        if name not in self.RHS_FIRST:
+            return fn
+        call = self._calls.get(name)
+        if call is None:
+            call = self._calls[name] = _wrap(fn)
+        return lambda rhs, *args: call(rhs.addr, args)
+
+
+def _wrap(kernel):
+    @numba.njit
+    def call(addr, args):
+        return kernel(_RHS_AT(addr), *args)
+    return call
+
+
+K = FirstClass(I)
+
+
+@problem
 def rober(t, y, z, sig, P, H, out):
     out[0] = -0.04 * y[0] + 1e4 * y[1] * y[2]
     out[2] = 3e7 * y[1] * y[1]
     out[1] = -out[0] - out[2]
 
 
-@numba.njit(SIG_RHS)
+@problem
 def vdp(t, y, z, sig, P, H, out):
     out[0] = y[1]
     out[1] = 1000.0 * (1.0 - y[0] * y[0]) * y[1] - y[0]
 
 
-@numba.njit(SIG_RHS)
+@problem
 def scalar(t, y, z, sig, P, H, out):
     out[0] = -50.0 * (y[0] - np.cos(t))
 
@@ -62,7 +120,7 @@ A_LIN = _V @ np.diag([-1.0, -1000.0, -1e5]) @ np.linalg.inv(_V)
 Y0_LIN = np.array([1.0, 2.0, -1.0])
 
 
-@numba.njit(SIG_RHS)
+@problem
 def linear(t, y, z, sig, P, H, out):
     for i in range(3):
         s = 0.0
@@ -71,7 +129,7 @@ def linear(t, y, z, sig, P, H, out):
         out[i] = s
 
 
-@numba.njit(SIG_RHS)
+@problem
 def nan_after_half(t, y, z, sig, P, H, out):
     if t > 0.5:
         out[0] = np.nan
@@ -81,11 +139,12 @@ def nan_after_half(t, y, z, sig, P, H, out):
 
 # ---- the driver: what the loop does (no events) ---------------------------------------------
 @numba.njit(cache=True)
-def integrate(rhs, method, t0, y0, tf, rtol, atol, period, z, sig, P, H, W, S, ts, ys,
+def integrate(addr, method, t0, y0, tf, rtol, atol, period, z, sig, P, H, W, S, ts, ys,
               t_hist):
     """From t0 to tf; restart (*_start with the current step size) at every multiple of
     ``period`` when period > 0 (the segment's end is then t_bound). Dense samples at ts into
     ys, accepted step ends into t_hist. Returns (t_end, y_end, n_hist, n_restarts)."""
+    rhs = _RHS_AT(addr)
     n = y0.shape[0]
     y = y0.copy()
     f = np.empty(n)
@@ -146,8 +205,8 @@ def run(rhs, method, y0, tf, rtol, atol, ts=(), period=0.0, P=None, t0=0.0):
     ts = np.asarray(ts, dtype=float)
     ys = np.full((ts.size, y0.size), np.nan)
     t_hist = np.zeros(200000)
-    t, y, nh, nr = integrate(rhs, method, t0, y0, tf, rtol, atol, period, z, sig, P, H, W, S,
-                             ts, ys, t_hist)
+    t, y, nh, nr = integrate(rhs.addr, method, t0, y0, tf, rtol, atol, period, z, sig, P, H,
+                             W, S, ts, ys, t_hist)
     return dict(t=t, y=y, ys=ys, t_hist=t_hist[:nh], restarts=nr, S=S[0], W=W, n=y0.size)
 
 
@@ -227,7 +286,7 @@ def test_jacobian_finite_differences():
     y = np.array([0.9, 2e-5, 0.1])
     f = np.empty(3)
     rober.py_func(0.0, y, z, sig, P, H, f)
-    I.jacobian(rober, 0.0, y, f, z, sig, P, H, W, S)
+    K.jacobian(rober, 0.0, y, f, z, sig, P, H, W, S)
     Jx = np.array([[-0.04, 1e4 * y[2], 1e4 * y[1]],
                    [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
                    [0.0, 6e7 * y[1], 0.0]])
@@ -249,7 +308,7 @@ def _fresh_module():
 def test_kernels_allocate_nothing():
     """No call into numba's allocator in the compiled kernels (their LLVM IR, callees
     included); the detector itself is checked on a function that allocates."""
-    M = _fresh_module()
+    M = FirstClass(_fresh_module())
     z, sig, P, H = dummies()
     for method in (BDF, RADAU):
         W = M.make_work(1)
@@ -279,6 +338,7 @@ def test_kernels_allocate_nothing():
         return np.empty(n)
     control(3)
     assert allocates(control)
+    M = M.module
     for fn in (M.initial_step, M.jacobian, M.bdf_start, M.bdf_step, M.bdf_dense,
                M.radau_start, M.radau_step, M.radau_dense, M.spectral_radius):
         assert not allocates(fn), fn.__name__
@@ -386,10 +446,10 @@ def test_dense_output_midpoints_and_ends(method):
     y = np.array(p["y0"])
     f = np.empty(2)
     vdp.py_func(0.0, y, z, sig, P, H, f)
-    h = I.initial_step(vdp, 0.0, y, f, 100.0, np.inf, rtol, atol, 1 if method == BDF else 3,
+    h = K.initial_step(vdp, 0.0, y, f, 100.0, np.inf, rtol, atol, 1 if method == BDF else 3,
                        z, sig, P, H, W, S)
-    (I.bdf_start if method == BDF else I.radau_start)(vdp, 0.0, y, f, h, z, sig, P, H, W, S)
-    step = I.bdf_step if method == BDF else I.radau_step
+    (K.bdf_start if method == BDF else K.radau_start)(vdp, 0.0, y, f, h, z, sig, P, H, W, S)
+    step = K.bdf_step if method == BDF else K.radau_step
     dense = I.bdf_dense if method == BDF else I.radau_dense
     t, ynew, out = 0.0, np.empty(2), np.empty(2)
     worst_mid, worst_old = 0.0, 0.0
@@ -502,25 +562,25 @@ def test_restart_keeps_jacobian_and_resets_state():
     f = np.empty(3)
     rober.py_func(0.0, y, z, sig, P, H, f)
     S[0]["rtol"], S[0]["atol"] = 1e-6, 1e-10
-    I.bdf_start(rober, 0.0, y, f, 1e-4, z, sig, P, H, W, S)
+    K.bdf_start(rober, 0.0, y, f, 1e-4, z, sig, P, H, W, S)
     assert S[0]["njev"] == 1 and S[0]["jac_current"] == 1    # the first start evaluates J
     J0 = W.J.copy()
     ynew = np.empty(3)
     t = 0.0
     for _ in range(30):
-        t = I.bdf_step(rober, t, y, 1.0, np.inf, 1e-6, 1e-10, z, sig, P, H, W, S, ynew)
+        t = K.bdf_step(rober, t, y, 1.0, np.inf, 1e-6, 1e-10, z, sig, P, H, W, S, ynew)
         y[:] = ynew
     assert S[0]["order"] > 1
     J1 = W.J.copy()
     rober.py_func(t, y, z, sig, P, H, f)
-    I.bdf_start(rober, t, y, f, 2e-3, z, sig, P, H, W, S)
+    K.bdf_start(rober, t, y, f, 2e-3, z, sig, P, H, W, S)
     s = S[0]
     assert s["order"] == 1 and s["n_equal_steps"] == 0 and s["lu_valid"] == 0
     assert s["jac_current"] == 0 and s["h_abs"] == 2e-3 and s["t"] == t
     assert np.array_equal(W.D[0], y) and np.array_equal(W.D[1], f * 2e-3)
     assert not W.D[2:].any()
     assert np.array_equal(W.J, J1)
-    I.radau_start(rober, t, y, f, 2e-3, z, sig, P, H, W, S)
+    K.radau_start(rober, t, y, f, 2e-3, z, sig, P, H, W, S)
     assert np.array_equal(W.J, J1) and S[0]["jac_current"] == 0 and S[0]["sol_valid"] == 0
     assert S[0]["have_old"] == 0 and S[0]["lu_valid"] == 0
     assert J0.shape == J1.shape
@@ -530,8 +590,8 @@ def test_restart_keeps_jacobian_and_resets_state():
 @pytest.mark.parametrize("method", [BDF, RADAU])
 def test_never_past_t_bound(method):
     z, sig, P, H = dummies()
-    step = I.bdf_step if method == BDF else I.radau_step
-    start = I.bdf_start if method == BDF else I.radau_start
+    step = K.bdf_step if method == BDF else K.radau_step
+    start = K.bdf_start if method == BDF else K.radau_start
     W = I.make_work(1)
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([0.0])
@@ -562,8 +622,8 @@ def test_failure_returns_t(method):
     """An rhs that is NaN beyond t = 0.5: every attempt from 0.5 fails to converge, the step
     size halves down to ten ulps and the step returns t itself, leaving ynew alone."""
     z, sig, P, H = dummies()
-    step = I.bdf_step if method == BDF else I.radau_step
-    start = I.bdf_start if method == BDF else I.radau_start
+    step = K.bdf_step if method == BDF else K.radau_step
+    start = K.bdf_start if method == BDF else K.radau_start
     W = I.make_work(1)
     S = np.zeros(1, I.STATE_DTYPE)
     y = np.array([1.0])
@@ -603,7 +663,7 @@ def test_plain_python_run_matches_compiled(method):
     assert not hasattr(mod.bdf_step, "py_func")     # really uncompiled
     z, sig, P, H = dummies()
     results = []
-    for M, rhs in ((I, scalar), (mod, scalar.py_func)):
+    for M, rhs in ((K, scalar), (mod, scalar.py_func)):
         W = M.make_work(1)
         S = np.zeros(1, M.STATE_DTYPE)
         y = np.array([0.0])
@@ -667,7 +727,7 @@ def test_kernels_with_first_class_rhs():
 
     for method in (BDF, RADAU):
         S[0] = np.zeros(1, I.STATE_DTYPE)[0]
-        y_fc = drive(vdp, method, W, S, H)
+        y_fc = drive(vdp.dispatcher, method, W, S, H)
         n_fc = S[0]["n_steps"]
         r = run(vdp, method, [2.0, 0.0], 10.0, 1e-6, 1e-6)
         assert n_fc == r["S"]["n_steps"]

@@ -137,9 +137,10 @@ def test_the_loops_cache_knows_its_dependencies():
 
 
 def test_the_rows_cache_knows_the_loop_it_contains():
-    """engine/run/batch.py's run_rows contains the loop's machine code (numba links it in):
-    it records the hash of loop.py, implicit.py and views.py next to its cache, as the loop
-    does for its own dependencies, and compiles again when they changed."""
+    """engine/run/batch.py's run_rows calls the loop through its address, with the loop's
+    argument types and views.py's call inlined: it records the hash of loop.py and views.py
+    next to its cache, as the loop does for its own dependencies, and compiles again when
+    they changed."""
     from blocksim.engine.run import batch
     import os
     stamp = os.path.join(batch.run_rows._cache._cache_path, "batch.dependencies")

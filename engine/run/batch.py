@@ -5,9 +5,10 @@ initial states and the initial signals (engine/compile/rebind.py makes them with
 compiling again). :func:`run_rows`, compiled by numba once per installation, takes the
 arrays of one run (engine/simulate.py's :func:`prepare_run`) and, for each row, resets
 them to that run's start (copies of the template arrays, the row's numbers), calls the
-loop (engine/run/loop.py's ``run_kernel``) until the row ends, and writes the row's status,
-end time and number of recorded samples; each row's recording goes into its own slice of
-the caller's buffers. Nothing is allocated per row and nothing returns to Python between
+loop (engine/run/loop.py's ``run_kernel``, called through its address as a first-class
+function: numba compiles run_rows in seconds instead of compiling the loop into it again,
+minutes) until the row ends, and writes the row's status, end time and number of recorded
+samples; each row's recording goes into its own slice of the caller's buffers. Nothing is allocated per row and nothing returns to Python between
 rows: a call of compiled code from Python costs ~0.4 ms (numba resolving the glue's
 function addresses, measured on the paper's diagram), 1.6 % of a 24 ms run; here it is
 paid once per chunk of rows.
@@ -25,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 from numba import literal_unroll, njit, types
 
+from blocksim.engine.compiled.views import function_at, jit_address
 from blocksim.engine.run import loop as _loop
 from blocksim.engine.run.loop import (GROW, OK, PAUSED, Recording, RUN_SIG,
                                       run_kernel)
@@ -36,10 +38,21 @@ _i2 = types.int64[:, ::1]
 _A = RUN_SIG.args
 #: run_rows(loop's arguments, templates (arrays, H, clocks, breaks, S, IS), the rows' P, x,
 #: z and signals, the rows' recording (times, values), out (status, samples), t_end,
-#: first row, resume (1: go on with the first row where it stopped), max_events)
+#: first row, resume (1: go on with the first row where it stopped), max_events, the loop's
+#: address (:func:`loop_address`)
 BATCH_SIG = types.int64(*_A, _A[10], _A[11], _A[13], _A[14], _A[17], _A[19],
                         _a2, _a2, _a2, _a2, _a2, _a3, _i2, _a1,
-                        types.int64, types.int64, types.int64)
+                        types.int64, types.int64, types.int64, types.int64)
+
+#: the loop as a numba first-class function, from the address of its compiled entry (a
+#: call through it checks the loop's status, as a direct call does)
+_loop_at = function_at(types.FunctionType(RUN_SIG))
+
+
+def loop_address() -> int:
+    """The address of the loop's numba-convention entry (compiled in this process or loaded
+    from numba's cache), what run_rows calls."""
+    return jit_address(run_kernel)
 
 #: columns of run_rows' ``out``
 STATUS, SAMPLES = 0, 1
@@ -89,9 +102,10 @@ def _reset(i, arrays, H, clocks, breaks, work, S, IW, IS, arrays0, H0, clocks0, 
 def run_rows(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, breaks, work,
              settings, S, IW, IS, arrays0, H0, clocks0, breaks0, S0, IS0,
              Prows, Xrows, Zrows, SIGrows, REC_T, REC_V, out, t_end, first, resume,
-             max_events):
+             max_events, kernel):
     """Run rows ``first``... (see the module docstring); returns the row to go on with
     (``Prows.shape[0]`` when every row is done)."""
+    run = _loop_at(kernel)
     events = 0
     i = first
     while i < Prows.shape[0]:
@@ -102,8 +116,8 @@ def run_rows(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, brea
         r = Recording(REC_T[i], REC_V[i], rec.index)
         while True:
             e0 = S[0].events
-            run_kernel(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, r, clocks, breaks,
-                       work, settings, S, IW, IS)
+            run(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, r, clocks, breaks, work,
+                settings, S, IW, IS)
             events += S[0].events - e0
             if S[0].status == PAUSED:
                 S[0].status = OK
@@ -125,22 +139,22 @@ def run_rows(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, brea
 
 
 def _dependencies_hash() -> str:
-    """A hash of the files whose machine code run_rows's cached code contains."""
+    """A hash of the files run_rows's cached code depends on besides its own: the loop's
+    (its argument types; the loop itself is called, not contained) and views.py's (the call
+    through an address is inlined)."""
     import hashlib
     from blocksim.engine.compiled import views
-    from blocksim.engine.run import implicit
     h = hashlib.sha256()
-    for mod in (_loop, implicit, views):
+    for mod in (_loop, views):
         with open(mod.__file__, "rb") as fh:
             h.update(fh.read())
     return h.hexdigest()[:24]
 
 
 def _check_cache_dependencies() -> None:
-    """run_rows's cached machine code contains the loop's (numba links a callee into its
-    caller, and keys the cache on the caller's file only): when engine/run/loop.py or what
-    it contains changed, the cached code goes and run_rows is compiled again (the loop's
-    own stamp, loop._check_cache_dependencies, does the same for its dependencies)."""
+    """numba keys a cached function on its own file only: when engine/run/loop.py or
+    views.py changed, run_rows's cached code goes and it is compiled again (seconds: the
+    loop's own stamp, loop._check_cache_dependencies, does the same for the loop)."""
     import os
     cache = getattr(run_rows, "_cache", None)
     path = getattr(cache, "_cache_path", None)
@@ -185,6 +199,7 @@ class Rows:
         self.IS0 = r.IS.copy()
         self.settings = r.settings._replace(max_work=1 << 40)
         self.ncap = r.rec_t.size
+        self.kernel = loop_address()
 
     def run(self, P, X, Z, SIG, max_events: int = 1_000_000, progress=None):
         """Run the rows (one row per line of P, X, Z, SIG); returns (status, samples,
@@ -206,7 +221,8 @@ class Rows:
                            Recording(r.rec_t, r.rec_v, r.rec_idx), r.clocks, r.breaks,
                            r.work, self.settings, r.S, r.IW, r.IS, self.arrays0, self.H0,
                            self.clocks0, self.breaks0, self.S0, self.IS0, P, X, Z, SIG,
-                           REC_T, REC_V, out, t_end, i, resume, max_events)
+                           REC_T, REC_V, out, t_end, i, resume, max_events,
+                           self.kernel)
             resume = 0
             if nxt < n and out[nxt, STATUS] == PAUSED:
                 resume = 1
