@@ -236,17 +236,20 @@ def test_a_failure_keeps_what_was_computed():
 def test_every_adaptive_method_runs_compiled_without_a_notice(method):
     # issue 12: no solver falls back to the interpreted run; the compiled methods are the
     # loop's own, the plain-Python run's are scipy's (the reference), to the tolerance
-    m = model_of(PLANT.replace("METHOD", method)
+    # (over one second: 100 ticks, every crossing kind; the plain-Python run is scipy's
+    # solver, the suite's slowest part at 3 s: Radau 25 s)
+    m = model_of(PLANT.replace("METHOD", method).replace("final_time: 3", "final_time: 1")
                  + "record: {every: 0.01, signals: {x: integ.y}}\n")
     notes = []
     rc = simulate(m, engine="compiled", notice=notes.append)
     assert rc.ok and rc.solver["engine"] == "compiled" and notes == []
     ri = simulate(m, engine="interpreted")
     assert np.array_equal(rc.t, ri.t)                  # the grid: times the code sets
-    # rtol 1e-8, atol 1e-10 on |x| <= 0.3 with zero crossings and delays: measured 3.4e-8
-    # (LSODA), 3.0e-8 (BDF), 3.6e-12 (Radau), 5e-16 (DOP853), 0 (RK45: the same code)
+    # rtol 1e-8, atol 1e-10 on |x| <= 0.3 with zero crossings and delays: measured on [0, 3]
+    # 3.4e-8 (LSODA), 3.0e-8 (BDF), 3.6e-12 (Radau), 5e-16 (DOP853), 0 (RK45: the same
+    # code); on [0, 1] 1.2e-8, 8.5e-9, 2.7e-12, 2.8e-16, 0
     assert np.abs(rc["x"] - ri["x"]).max() < 1e-6
-    assert rc.stats.steps > 0
+    assert rc.stats.steps > 0 and rc.stats.zero_crossings >= 3 and rc.stats.events == 100
 
 
 def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):

@@ -355,7 +355,8 @@ def test_paper_study_file_parses_and_one_point_runs(tmp_path, capsys):
     code, stdout, err = run_cli(
         capsys, "sweep", ROOT / "diagrams" / "studies" / "friction_dt.yaml",
         "--set", "final_time=0.5", "--grid", "dt=1e-3", "--grid", "Aw=30", "--grid", "Cw=20,40",
-        "--metric", "e_after_02=max(after(0.2, abs(qM - qS)))", "--out", tmp_path / "fdt")
+        "--metric", "e_after_02=max(after(0.2, abs(qM - qS)))", "--out", tmp_path / "fdt",
+        "--workers", "1")   # (in this process: each worker compiled the paper's structure)
     assert code == 0, err
     df = pd.read_parquet(tmp_path / "fdt" / "runs.parquet")
     assert df["Cw"].tolist() == [20, 40] and (df["status"] == "ok").all()
