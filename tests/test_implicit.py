@@ -40,9 +40,7 @@ def dummies():
 
 # ---- problems -------------------------------------------------------------------------------
 # (compiled with the glue's signature, whose vectors are pointers, and passed to the kernels
-# as the loop passes the glue: a first-class function made from the address of the
-# compiled entry (views.function_at); so the kernels compile once, for that type, not once
-# per problem: the file took 220-300 s when each problem was a dispatcher of its own type)
+# as a first-class function made from the compiled entry's address, views.function_at)
 _RHS_AT = function_at(numba.types.FunctionType(SIG_RHS))
 
 

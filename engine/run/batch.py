@@ -6,10 +6,10 @@ compiling again). :func:`run_rows`, compiled by numba once per installation, tak
 arrays of one run (engine/simulate.py's :func:`prepare_run`) and, for each row, resets
 them to that run's start (copies of the template arrays, the row's numbers), calls the
 loop (engine/run/loop.py's ``run_kernel``, called through its address as a first-class
-function: numba compiles run_rows in seconds instead of compiling the loop into it again,
-minutes) until the row ends, and writes the row's status, end time and number of recorded
-samples; each row's recording goes into its own slice of the caller's buffers. Nothing is allocated per row and nothing returns to Python between
-rows: a call of compiled code from Python costs ~0.4 ms (numba resolving the glue's
+function, so that numba does not compile the loop into run_rows again: 28.6 s against 59 s)
+until the row ends, and writes the row's status, end time and number of recorded samples;
+each row's recording goes into its own slice of the caller's buffers. Nothing is allocated
+per row and nothing returns to Python between rows: a call of compiled code from Python costs ~0.4 ms (numba resolving the glue's
 function addresses, measured on the paper's diagram), 1.6 % of a 24 ms run; here it is
 paid once per chunk of rows.
 
