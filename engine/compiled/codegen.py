@@ -750,8 +750,52 @@ def load_module(plan: Plan):
         return mod
     path = write_source(plan)
     d, name = path.parent, path.stem
+    with compiling(path) if not is_cached(plan) else contextlib.nullcontext():
+        mod = _load_or_compile(plan, d, name, path)
+    _LOADED[plan.key] = mod
+    return mod
+
+
+#: how long a process waits for another that compiles the same structure before it
+#: compiles the structure itself (a compile takes 1-40 s; this is for one that hangs)
+COMPILE_WAIT = 900.0
+
+
+@contextlib.contextmanager
+def compiling(path: Path):
+    """Held while this process compiles the module ``path`` (an exclusive ``flock`` on
+    ``path`` + ``.lock``): another process that meets the same new structure at the same
+    time (a study's workers, two test workers, two terminals) waits for this compile and
+    then loads its machine code from numba's cache instead of compiling it too. The lock
+    goes with the process that holds it, however it ends; after :data:`COMPILE_WAIT` the
+    waiting process compiles anyway. No lock where ``fcntl`` is missing (Windows)."""
     try:
-        mod = _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
+        import fcntl
+        fh = open(path.with_suffix(".lock"), "a")
+    except (ImportError, OSError):
+        yield
+        return
+    try:
+        import time
+        deadline = time.monotonic() + COMPILE_WAIT
+        while True:
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    break
+                time.sleep(0.05)
+        yield
+    finally:
+        fh.close()              # (the lock with it)
+
+
+def _load_or_compile(plan: Plan, d: Path, name: str, path: Path):
+    """The module from numba's cache, or compiled now (split with a forked copy when the
+    structure is new); an unreadable cache is emptied and compiled again."""
+    try:
+        return _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
     except Exception as first:     # an unreadable cache (a crash while it was written, a
         # disk error): numba's files of this module and its blocks go, and it compiles anew
         from numba.core.errors import NumbaError
@@ -760,13 +804,11 @@ def load_module(plan: Plan):
         sys.modules.pop(name, None)
         _forget(d, name, plan.modules)
         try:
-            mod = _exec(name, path)
+            return _exec(name, path)
         except Exception as exc:
             raise RuntimeError(f"the compiled code of this diagram cannot be built "
                                f"({type(exc).__name__}: {exc}; first {type(first).__name__}); "
                                "`blocksim cache --clear` empties the cache") from exc
-    _LOADED[plan.key] = mod
-    return mod
 
 
 #: a new structure's glue is compiled by two processes (this one and a forked copy) when
