@@ -750,7 +750,7 @@ def load_module(plan: Plan):
         return mod
     path = write_source(plan)
     d, name = path.parent, path.stem
-    with compiling(path) if not is_cached(plan) else contextlib.nullcontext():
+    with compiling(path):     # (also to load: a compile elsewhere may be half cached)
         mod = _load_or_compile(plan, d, name, path)
     _LOADED[plan.key] = mod
     return mod
@@ -763,12 +763,13 @@ COMPILE_WAIT = 900.0
 
 @contextlib.contextmanager
 def compiling(path: Path):
-    """Held while this process compiles the module ``path`` (an exclusive ``flock`` on
-    ``path`` + ``.lock``): another process that meets the same new structure at the same
-    time (a study's workers, two test workers, two terminals) waits for this compile and
-    then loads its machine code from numba's cache instead of compiling it too. The lock
-    goes with the process that holds it, however it ends; after :data:`COMPILE_WAIT` the
-    waiting process compiles anyway. No lock where ``fcntl`` is missing (Windows)."""
+    """Held while this process loads or compiles the module ``path`` (an exclusive
+    ``flock`` on ``path`` + ``.lock``, 0.1 ms when free): another process that meets the
+    same new structure at the same time (a study's workers, two test workers, two
+    terminals) waits for this compile and then loads its machine code from numba's cache
+    instead of compiling it too, or the half of it not cached yet. The lock goes with the
+    process that holds it, however it ends; after :data:`COMPILE_WAIT` the waiting process
+    goes on anyway. No lock where ``fcntl`` is missing (Windows)."""
     try:
         import fcntl
         fh = open(path.with_suffix(".lock"), "a")
