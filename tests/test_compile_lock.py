@@ -84,3 +84,21 @@ def test_a_compile_waits_for_the_lock_and_goes_on_after_its_deadline(tmp_path, m
                 fcntl.flock(probe, fcntl.LOCK_EX | fcntl.LOCK_NB)
     with open(lock, "a") as probe:              # (and given back after)
         fcntl.flock(probe, fcntl.LOCK_EX | fcntl.LOCK_NB)
+
+
+def test_a_file_system_without_locks_compiles_at_once(tmp_path, monkeypatch):
+    """flock refused for another reason than a holder (ENOLCK: some network file systems):
+    one attempt, then the compile goes on without the lock (no wait to its deadline)."""
+    import errno
+    fcntl = pytest.importorskip("fcntl")
+    from blocksim.engine.compiled import codegen
+    calls = []
+
+    def refuse(fh, op):
+        calls.append(op)
+        raise OSError(errno.ENOLCK, "no locks available")
+    monkeypatch.setattr(fcntl, "flock", refuse)
+    entered = False
+    with codegen.compiling(tmp_path / "bsk_y.py"):
+        entered = True
+    assert entered and len(calls) == 1

@@ -777,14 +777,16 @@ def compiling(path: Path):
         yield
         return
     try:
+        import errno
         import time
         deadline = time.monotonic() + COMPILE_WAIT
         while True:
             try:
                 fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
                 break
-            except OSError:
-                if time.monotonic() > deadline:
+            except OSError as exc:      # (held elsewhere: wait; no locks here: go on)
+                if exc.errno not in (errno.EAGAIN, errno.EWOULDBLOCK, errno.EACCES) or \
+                        time.monotonic() > deadline:
                     break
                 time.sleep(0.05)
         yield
