@@ -61,7 +61,7 @@ def cache(tmp_path_factory):
             if (own / name).exists():
                 shutil.copy(own / name, d / "aot" / name)
         vdp = d / "vdp.yaml"
-        vdp.write_text(VDP.replace("FINAL", "1e6"))
+        vdp.write_text(VDP.replace("FINAL", "1e8"))
         # (two processes, one per core; the table glue's libraries are built only when
         # `cache --warm` has not: the paper's kinds are the ones the tests here use; the
         # oscillator's and the belt's libraries with the general loop only: their
@@ -156,17 +156,22 @@ def test_ctrl_c_stops_a_run_loaded_ahead_of_time(cache, tmp_path):
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(2.0)                                     # well into the kernel
-    assert p.poll() is None
-    t0 = time.monotonic()
-    os.kill(p.pid, signal.SIGINT)
-    _, err = p.communicate(timeout=120)
+    try:                        # (1e8 s: about 26 minutes uninterrupted; 1e6 s took 15.5 s)
+        assert p.poll() is None
+        t0 = time.monotonic()
+        os.kill(p.pid, signal.SIGINT)
+        _, err = p.communicate(timeout=120)
+    finally:                    # (a child that outlived a failed assert: not left running)
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     took = time.monotonic() - t0
     print(f"exit {took:.3f} s after the signal")
     assert p.returncode == 130, err
     assert took < 5.0
     info = json.loads((out / "run.json").read_text())
     assert info["status"] == "interrupted" and info["solver"]["machine_code"] == "ahead-of-time"
-    assert 10 < info["t_end"] < 1e6
+    assert 10 < info["t_end"] < 1e8
 
 
 def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
