@@ -236,8 +236,8 @@ def test_a_failure_keeps_what_was_computed():
 def test_every_adaptive_method_runs_compiled_without_a_notice(method):
     # issue 12: no solver falls back to the interpreted run; the compiled methods are the
     # loop's own, the plain-Python run's are scipy's (the reference), to the tolerance
-    # (over one second: 100 ticks, every crossing kind; the plain-Python run is scipy's
-    # solver, the suite's slowest part at 3 s: Radau 25 s)
+    # (over one second: 100 ticks and crossings; the plain-Python run is scipy's solver,
+    # Radau's 25 s over three seconds, 5.4 s over one)
     m = model_of(PLANT.replace("METHOD", method).replace("final_time: 3", "final_time: 1")
                  + "record: {every: 0.01, signals: {x: integ.y}}\n")
     notes = []
