@@ -252,13 +252,14 @@ def test_every_adaptive_method_runs_compiled_without_a_notice(method):
     assert rc.stats.steps > 0 and rc.stats.zero_crossings >= 3 and rc.stats.events == 100
 
 
-def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
-    plugin = tmp_path / "pyonly.py"
-    plugin.write_text(textwrap.dedent("""
+def pyonly_diagram(folder: Path, name: str = "pyonly") -> Path:
+    """A diagram whose plugin block (``<name>.py``, type ``twice_<name>``) numba cannot
+    compile: its outputs are twice its input, through Python's json (in ``folder``)."""
+    (folder / f"{name}.py").write_text(textwrap.dedent(f"""
         import json
         from blocksim.engine.block import Block
         class Twice(Block):
-            type_name = "twice"
+            type_name = "twice_{name}"
             def setup(self, p):
                 self.add_input("u")
                 self.add_output("y", size="u")
@@ -268,17 +269,22 @@ def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
                 for i in range(y.y.size):
                     y.y[i] = k * u.u[i]
     """))
-    d = tmp_path / "d.yaml"
-    d.write_text(textwrap.dedent("""
+    d = folder / "d.yaml"
+    d.write_text(textwrap.dedent(f"""
         blocksim: 1
-        plugins: [pyonly.py]
+        plugins: [{name}.py]
         blocks:
-          s: {type: sine}
-          k: {type: "pyonly.py:Twice"}
+          s: {{type: sine}}
+          k: {{type: "{name}.py:Twice"}}
         links: [s.y -> k.u]
-        solver: {method: RK4, step: 0.01, final_time: 1}
-        record: {signals: {y: k.y, s: s.y}}
+        solver: {{method: RK4, step: 0.01, final_time: 1}}
+        record: {{signals: {{y: k.y, s: s.y}}}}
     """))
+    return d
+
+
+def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
+    d = pyonly_diagram(tmp_path)
     notes = []
     res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
     assert res.ok and res.solver["engine"] == "interpreted"

@@ -277,31 +277,8 @@ def test_a_block_numba_cannot_compile_on_the_table_glue_runs_interpreted(tmp_pat
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")
     monkeypatch.setattr(aot, "background_builds", lambda: True)
-    (tmp_path / "pyonly_t.py").write_text(textwrap.dedent("""
-        import json
-        from blocksim.engine.block import Block
-        class Twice(Block):
-            type_name = "twice_t"
-            def setup(self, p):
-                self.add_input("u")
-                self.add_output("y", size="u")
-            @staticmethod
-            def outputs(t, x, z, u, p, y):
-                k = float(json.loads("2"))      # Python only: numba has no json
-                for i in range(y.y.size):
-                    y.y[i] = k * u.u[i]
-    """))
-    d = tmp_path / "d.yaml"
-    d.write_text(textwrap.dedent("""
-        blocksim: 1
-        plugins: [pyonly_t.py]
-        blocks:
-          s: {type: sine}
-          k: {type: "pyonly_t.py:Twice"}
-        links: [s.y -> k.u]
-        solver: {method: RK4, step: 0.01, final_time: 1}
-        record: {signals: {y: k.y, s: s.y}}
-    """))
+    from test_compiled import pyonly_diagram
+    d = pyonly_diagram(tmp_path, "pyonly_t")
     notes = []
     res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append,
                    first_tier=True)
