@@ -13,6 +13,8 @@ import numpy as np
 from blocksim.engine.compile.model import CHATTER_WINDOW, Model
 from blocksim.engine.compile.rebind import initial_signals
 from blocksim.engine.compiled import codegen
+from blocksim.engine.compiled import interrupts as _interrupts
+from blocksim.engine.compiled.interrupts import guard
 from blocksim.engine.compiled.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
 from blocksim.engine.errors import SimulationError
@@ -95,15 +97,18 @@ def run_model(model: Model, final_time: float | None = None,
         return run_interpreted(model, final_time, progress)
     if engine == "auto" and not (is_cached(plan) or expected_work(plan) >= AUTO_WORK):
         return run_interpreted(model, final_time, progress)
-    try:
-        return simulate_compiled(model, final_time, progress, plan=plan,
-                                 first_tier=first_tier)
-    except Exception as exc:  # a block raised, or numba cannot compile its code (numba's
-        # errors carry no block): the interpreted engine reruns the diagram from the same
-        # functions and names the block, never a wrong answer
-        if notice is not None:
-            notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
-        return run_interpreted(model, final_time, progress)
+    with guard() as interrupts:     # (a Ctrl-C in numba's callbacks from C: never lost)
+        try:
+            return simulate_compiled(model, final_time, progress, plan=plan,
+                                     first_tier=first_tier)
+        except Exception as exc:  # a block raised, or numba cannot compile its code (numba's
+            # errors carry no block): the interpreted engine reruns the diagram from the
+            # same functions and names the block, never a wrong answer; but an error that
+            # follows a Ctrl-C numba dropped is the Ctrl-C's (engine/compiled/interrupts.py)
+            interrupts.check()
+            if notice is not None:
+                notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
+            return run_interpreted(model, final_time, progress)
 
 
 def _short(exc: BaseException) -> str:
@@ -138,6 +143,43 @@ def _long(model, final_time) -> bool:
 _BUDGETS: dict[str, int] = {}
 
 
+def _machine_code(model, final_time, plan, first_tier):
+    """The compiled run's code: ``(plan, lib, loop, mod, glue, tier, spec)``
+    (simulate_compiled)."""
+    lib = loop = mod = glue = None
+    tier = None
+    from blocksim.engine.compiled import aot
+    spec = aot.specialisation(plan.C[0])
+    lib = aot.load(plan.key, spec)  # (a library built ahead of time: no numba)
+    if lib is None:
+        if first_tier and not is_cached(plan) and aot.background_builds():
+            codegen.write_source(plan)          # (what the background build compiles)
+            full = plan
+            if (expected_work(full) <= TABLE_WORK
+                    and os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"):
+                from blocksim.engine.compiled import table
+                try:                # (the table glue: no compile but new call kinds')
+                    tp = table.generate(model, final_time)
+                except Unsupported:
+                    tp = None
+                if tp is not None:  # (its library and adapters, else through numba)
+                    addrs = table.aot_addresses(tp)
+                    lib = aot.load(aot.TABLE) if addrs is not None else None
+                    plan = table.load(tp, addrs if lib is not None else None)
+                    if lib is None:
+                        from blocksim.engine.compiled.table_glue import FUNCTIONS as glue
+                    else:
+                        glue = (None,) * 8
+            if glue is None:        # (the text glue without inlining)
+                plan = generate(model, final_time, inline=False)
+            tier = ("text" if glue is None else "table", full.key)
+        if glue is None:
+            mod = load_module(plan)
+        if lib is None:
+            from blocksim.engine.run import loop as loop
+    return plan, lib, loop, mod, glue, tier, spec
+
+
 def simulate_compiled(model: Model, final_time: float | None = None,
                       progress: Callable[[float, float], None] | None = None,
                       plan: Plan | None = None, python: bool = False,
@@ -159,40 +201,14 @@ def simulate_compiled(model: Model, final_time: float | None = None,
     if plan is None:
         plan = generate(model, final_time, python=python)
     lib = loop = mod = glue = None
-    tier = None
+    tier = spec = None
     if python:
         mod = load_python(plan)
         loop = pymode.loop()
     else:
-        from blocksim.engine.compiled import aot
-        spec = aot.specialisation(plan.C[0])
-        lib = aot.load(plan.key, spec)  # (a library built ahead of time: no numba)
-        if lib is None:
-            if first_tier and not is_cached(plan) and aot.background_builds():
-                codegen.write_source(plan)          # (what the background build compiles)
-                full = plan
-                if (expected_work(full) <= TABLE_WORK
-                        and os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"):
-                    from blocksim.engine.compiled import table
-                    try:                # (the table glue: no compile but new call kinds')
-                        tp = table.generate(model, final_time)
-                    except Unsupported:
-                        tp = None
-                    if tp is not None:  # (its library and adapters, else through numba)
-                        addrs = table.aot_addresses(tp)
-                        lib = aot.load(aot.TABLE) if addrs is not None else None
-                        plan = table.load(tp, addrs if lib is not None else None)
-                        if lib is None:
-                            from blocksim.engine.compiled.table_glue import FUNCTIONS as glue
-                        else:
-                            glue = (None,) * 8
-                if glue is None:        # (the text glue without inlining)
-                    plan = generate(model, final_time, inline=False)
-                tier = ("text" if glue is None else "table", full.key)
-            if glue is None:
-                mod = load_module(plan)
-            if lib is None:
-                from blocksim.engine.run import loop as loop
+        with guard():           # (a Ctrl-C while machine code loads: never lost)
+            plan, lib, loop, mod, glue, tier, spec = _machine_code(model, final_time, plan,
+                                                                   first_tier)
     r = prepare_run(model, plan, python)
     run, m, t0, tf = r.run, r.m, r.t0, r.tf
     x, z, sig, P, H, L = r.x, r.z, r.sig, r.P, r.H, r.L
@@ -217,12 +233,14 @@ def simulate_compiled(model: Model, final_time: float | None = None,
         mod._bind(z, sig, P)                # (engine/compiled/codegen.py: _bound)
     quiet = np.errstate(all="ignore")   # (nan and inf are checked for, as in numba)
     quiet.__enter__()
+    interrupts = _interrupts.current()
     try:
         while True:
             c0 = _time.perf_counter()
             (lib.run if lib is not None else loop.run_kernel)(
                 *glue, ext, structure, arrays, H, abi.Recording(rec_t, rec_v, rec_idx), clocks,
                 breaks, work, settings, S_loop, IW, IS_loop)
+            interrupts.check()    # (a Ctrl-C numba dropped while it loaded or bound the code)
             code = int(state.status)
             if state.overflow:     # (never seen; run_model reruns it interpreted)
                 raise RuntimeError("internal: a " + ("recording" if state.overflow == 1
@@ -252,6 +270,7 @@ def simulate_compiled(model: Model, final_time: float | None = None,
                 status = "failed"
             break
     except KeyboardInterrupt:
+        interrupts.handled()
         status = "interrupted"
         if state.n_rec:       # (as Python the state's time moves only at the loop's returns)
             state.t = max(float(state.t), float(rec_t[int(state.n_rec) - 1]))

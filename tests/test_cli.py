@@ -499,12 +499,17 @@ def test_ctrl_c_writes_what_was_recorded_and_exits_130(tmp_path):
                 f"import cli; sys.exit(cli.main(['run', {str(p)!r}, '--out', {str(out)!r}]))")
         proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, env=_env(), cwd=tmp_path)
-        deadline = time.monotonic() + 120
-        while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        time.sleep(wait)
-        proc.send_signal(signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=60)
+        try:
+            deadline = time.monotonic() + 120
+            while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
+                time.sleep(0.05)
+            time.sleep(wait)
+            proc.send_signal(signal.SIGINT)
+            stdout, stderr = proc.communicate(timeout=60)
+        finally:                # (a child that did not stop is not left running: a
+            if proc.poll() is None:     # signal lost in numba's callbacks, before
+                proc.kill()             # engine/compiled/interrupts.py, ran on for 20 min)
+                proc.communicate()
         if _samples(out / "signals.csv") > 1:
             break
     assert proc.returncode == 130, stderr

@@ -750,8 +750,10 @@ def load_module(plan: Plan):
         return mod
     path = write_source(plan)
     d, name = path.parent, path.stem
-    with compiling(path):     # (also to load: a compile elsewhere may be half cached)
-        mod = _load_or_compile(plan, d, name, path)
+    from blocksim.engine.compiled.interrupts import guard
+    with guard(), compiling(path):  # (a Ctrl-C in numba's callbacks is not lost; the lock
+        mod = _load_or_compile(plan, d, name, path)   # also to load: a compile elsewhere
+    # may be half cached)
     _LOADED[plan.key] = mod
     return mod
 
