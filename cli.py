@@ -394,7 +394,9 @@ def cmd_cache(args) -> int:
 
     from blocksim.engine.compiled.codegen import cache_dir
     if args.warm is not None:
-        return _warm(args.warm)
+        from blocksim.engine.compiled.interrupts import guard
+        with guard():           # (a Ctrl-C in numba's callbacks is not lost)
+            return _warm(args.warm)
     d = cache_dir()
     files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
     size = sum(p.stat().st_size for p in files)
@@ -428,6 +430,9 @@ def _warm(files) -> int:
 
     t0 = time.perf_counter()
     files = list(files) if files else shipped_diagrams()
+    n = _bytecode()
+    if n:
+        print(f"blocksim's bytecode: {n} modules", flush=True)
     # the ahead-of-time libraries (engine/compiled/aot.py), built by a second process on the
     # other core meanwhile: a warm run of these diagrams then loads them without numba; and
     # a third builds their specialised loops meanwhile, which the second then links
@@ -478,6 +483,27 @@ def _warm(files) -> int:
         print("ahead-of-time libraries: not built (no C compiler: runs load through numba)")
     print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
     return code
+
+
+def _bytecode() -> int:
+    """Write the bytecode of blocksim's modules (``__pycache__``, as ``pip install`` does for
+    a package it copies, but not for an editable one): with ``PYTHONDONTWRITEBYTECODE`` set,
+    as on our CI machines, Python would otherwise compile their text at every start (0.2 s of
+    a warm run there). Modules whose folder is read-only are left alone. Returns how many
+    were written."""
+    import compileall
+    import py_compile
+    root = Path(__file__).resolve().parent
+    count = 0
+    for path in [root / "__init__.py", root / "cli.py", *(root / "engine").rglob("*.py"),
+                 *(root / "blocks").rglob("*.py")]:
+        try:
+            if compileall.compile_file(str(path), quiet=2, invalidation_mode=
+                                       py_compile.PycInvalidationMode.TIMESTAMP):
+                count += 1
+        except OSError:
+            continue
+    return count
 
 
 def _warm_table(model) -> None:

@@ -33,7 +33,11 @@ command line), measured here from the parent:
 - the breakdown of one warm run in one process: interpreter and imports, reading and
   compiling the diagram, loading the machine code (the library, or numba's cache), the kernel,
   writing the results, and the interpreter's exit (``blocksim`` skips its teardown,
-  ``cli.entry``).
+  ``cli.entry``);
+- ``csv_ryu_s``, ``csv_repr_s``, ``csv_repr_one_s``: the paper's ``signals.csv`` written by
+  the formatter's library (engine/output/shortest.py), by ``repr`` in two processes (a run
+  without the library), by ``repr`` in one, best of 5 each in one process, their ratios, and
+  ``csv_same`` (1: the library's file is ``repr``'s, byte for byte).
 
 Ends with ``RESULT key=value ...``. Absolute times depend on the machine's load: the script
 prints the load average before and after.
@@ -144,6 +148,42 @@ def phases(env, out: str, fast: bool) -> list[float]:
     t_done = float(line[-1])
     startup = wall - sum(vals) - (end - t_done)
     return [startup] + vals + [end - t_done, wall]
+
+
+_WRITER = """
+import time
+import blocksim
+from blocksim.engine.output import results, shortest
+r = blocksim.run(DIAGRAM, engine="compiled")
+fast = shortest.library()
+assert fast is not None, "no CSV writer library (blocksim cache --warm)"
+def best(write, n=5):
+    out = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        write()
+        out.append(time.perf_counter() - t0)
+    return min(out)
+ryu = best(lambda: results.write_csv(OUT + ".ryu.csv", r.t, r.signals))
+shortest.library = lambda: None
+two = best(lambda: results.write_csv(OUT + ".repr.csv", r.t, r.signals))
+results.CSV_SPLIT_VALUES = 10 ** 12
+one = best(lambda: results.write_csv(OUT + ".repr1.csv", r.t, r.signals))
+same = open(OUT + ".ryu.csv", "rb").read() == open(OUT + ".repr.csv", "rb").read()
+n = results.signal_matrix(r.t, r.signals).size
+print("WRITER", ryu, two, one, int(same), n)
+"""
+
+
+def writer(env, out: str) -> list[float]:
+    """signals.csv of the paper's run written three ways in one process, best of 5 each:
+    the formatter's library (engine/output/shortest.py), ``repr`` in two processes (what a
+    run without the library does), ``repr`` in one; and whether the files are the same."""
+    code = f"DIAGRAM = {str(DIAGRAM)!r}\nOUT = {out!r}\n" + _WRITER
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       check=True)
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("WRITER")][-1].split()[1:]
+    return [float(v) for v in line]
 
 
 def load_text() -> str:
@@ -270,6 +310,14 @@ def main() -> None:
                 "kernel_s", "write_s", "exit_s", "phases_total_s")
         res.update(dict(zip(keys, best)))
         res["teardown_s"] = teardown
+        # -- the results' CSV: the formatter's library against repr
+        ryu, two, one, same, n = writer(fresh, out)
+        print(f"signals.csv ({int(n):,} values), best of 5 in one process: the formatter "
+              f"{ryu:.4f} s, repr in two processes {two:.4f} s ({two / ryu:.1f}x), repr in "
+              f"one {one:.4f} s ({one / ryu:.1f}x); the same bytes: {bool(same)}")
+        res.update(csv_ryu_s=ryu, csv_repr_s=two, csv_repr_one_s=one,
+                   csv_repr_over_ryu=two / ryu, csv_repr_one_over_ryu=one / ryu,
+                   csv_same=same)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"{load_text()} (after)")

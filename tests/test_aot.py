@@ -50,7 +50,8 @@ def cache(tmp_path_factory):
             if (own / name).exists():
                 shutil.copy(own / name, d / "aot" / name)
         for p in [*own.glob(f"kernel_c*_{key}.o"), *own.glob(f"loop_c*_{key}.py"),
-                  *own.glob(f"bsk_table_{key}.so"), *own.glob(f"bska_*_{key}.so")]:
+                  *own.glob(f"bsk_table_{key}.so"), *own.glob(f"bska_*_{key}.so"),
+                  *own.glob(f"bskfmt_*_{key}.so")]:
             shutil.copy(p, d / "aot" / p.name)     # (and the table glue's libraries)
         # (the paper's libraries too, when `cache --warm` built them: the same file names
         # are the same sources, and its glue is then not compiled again here)
@@ -133,14 +134,19 @@ def test_zero_crossings_and_stuck_modes_compute_the_same(cache, monkeypatch):
 
 
 def test_a_warm_run_imports_no_numba(cache, tmp_path):
+    """Nor networkx (the graphs' order remembered, engine/compile/order.py, from the second
+    run on); its CSV is written by the formatter's library (engine/output/shortest.py)."""
     code = ("import sys\nsys.argv = ['blocksim', 'run', %r, '--out', %r]\n"
             "from blocksim import cli\n"
             "try:\n    cli.main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
-            "print('NUMBA', 'numba' in sys.modules)\n") % (str(PAPER), str(tmp_path / "o"))
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       env={**os.environ, "BLOCKSIM_AOT": "1"}, timeout=300)
-    assert r.returncode == 0, r.stderr
-    assert "NUMBA False" in r.stdout
+            "from blocksim.engine.output import shortest\n"
+            "print('NUMBA', 'numba' in sys.modules, 'NX', 'networkx' in sys.modules, "
+            "'FMT', shortest._LIB[0] is not None)\n") % (str(PAPER), str(tmp_path / "o"))
+    for _ in range(2):
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           env={**os.environ, "BLOCKSIM_AOT": "1"}, timeout=300)
+        assert r.returncode == 0, r.stderr
+    assert "NUMBA False NX False FMT True" in r.stdout
     info = json.loads((tmp_path / "o" / "run.json").read_text())
     assert info["status"] == "ok" and info["solver"]["machine_code"] == "ahead-of-time"
 

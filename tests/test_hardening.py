@@ -3,6 +3,7 @@ exit 2, no traceback; the limits of docs/diagram-format.md hold."""
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -218,8 +219,13 @@ def test_sigterm_and_sighup_stop_a_run_like_ctrl_c(tmp_path, signame, code):
     while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(1.0)                                     # well into the run
-    os.kill(p.pid, getattr(signal, signame))
-    _, err = p.communicate(timeout=60)
+    try:
+        os.kill(p.pid, getattr(signal, signame))
+        _, err = p.communicate(timeout=60)
+    finally:                                            # (never left running)
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     assert p.returncode == code, err
     assert "interrupted at t = " in err and "Traceback" not in err
     info = json.loads((out / "run.json").read_text())
@@ -347,8 +353,13 @@ def test_a_sweep_stopped_leaves_no_worker_computing(tmp_path, signame):
         time.sleep(0.2)
     assert len(workers) >= 3, workers
     time.sleep(2.0)                           # computing
-    os.kill(p.pid, getattr(signal, signame))
-    p.communicate(timeout=60)
+    try:
+        os.kill(p.pid, getattr(signal, signame))
+        p.communicate(timeout=60)
+    finally:                                  # (never left running)
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline and any(_alive(w) for w in workers):
         time.sleep(0.2)
@@ -366,3 +377,44 @@ def test_a_sweeps_set_reads_a_value_as_the_file_would(tmp_path, capsys):
     code = cli.main(["sweep", str(d), "--grid", "k=1,2", "--set", "zc=false", "--metric",
                      "m=max(x)", "--workers", "1", "--out", str(tmp_path / "s")])
     assert code == 0, capsys.readouterr().err
+
+
+def _lines(v):
+    """A read value with every line it carries (LMap/LSeq), for an exact comparison."""
+    if isinstance(v, yamlio.LMap):
+        return ("map", v.line, sorted((repr(k), v.lines[k], _lines(x)) for k, x in v.items()))
+    if isinstance(v, yamlio.LSeq):
+        return ("seq", v.line, list(v.lines), [_lines(x) for x in v])
+    return (type(v).__name__, repr(v))
+
+
+def test_libyaml_and_the_pure_python_reader_read_the_same():
+    """yamlio reads with libyaml when PyYAML has it; the pure-Python reader it falls back to
+    for errors must give the same values and lines for every file that reads."""
+    if yamlio._CLoader is yamlio._Loader:
+        pytest.skip("PyYAML without libyaml here")
+    root = Path(__file__).resolve().parents[1]
+    texts = [p.read_text() for p in sorted(root.glob("[bd]*/**/*.yaml"))]
+    texts += ["a: &x {k: 1e-4, on: yes, t: 1:30, n: .nan, i: -0x1F}\nb: {<<: *x, k: 2}\n",
+              "- [1, 2.5, true, ~, 'q', \"é\"]\n- {a: [ {b: 1} ]}\n", "", "# only a comment\n"]
+    assert len(texts) > 10
+    for text in texts:
+        c = yamlio.load_yaml(text, "f.yaml")
+        saved = yamlio._CLoader
+        yamlio._CLoader = yamlio._Loader                    # (the pure-Python reader)
+        try:
+            py = yamlio.load_yaml(text, "f.yaml")
+        finally:
+            yamlio._CLoader = saved
+        assert _lines(c) == _lines(py)
+
+
+def test_an_error_is_the_pure_python_reader_s_message():
+    """libyaml's messages do not name what they found: a file it refuses is read again by
+    the pure-Python reader, whose message is the one reported."""
+    cases = {"a: *nope\n": "undefined alias 'nope'", "a:\n\tb: 1\n": "'\\t'",
+             "a: 1\nb: é\x01\n": "U+0001 at column 5"}
+    for text, part in cases.items():
+        with pytest.raises(DiagramError) as e:
+            yamlio.load_yaml(text, "f.yaml")
+        assert part in str(e.value) and "f.yaml:" in str(e.value)

@@ -90,7 +90,8 @@ def _matrix():
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
 def test_csv_split_between_two_processes_is_the_same_text(tmp_path, monkeypatch):
-    from blocksim.engine.output import results
+    from blocksim.engine.output import results, shortest
+    monkeypatch.setattr(shortest, "library", lambda: None)     # (repr's path: the split)
     data = _matrix()
     sig = {"a": data[:, 0], "v": data[:, 1:]}
     t = np.arange(data.shape[0]) * 0.1
@@ -157,7 +158,13 @@ def test_cache_warm_compiles_the_diagrams_it_is_given(tmp_path, monkeypatch, cap
     assert not codegen.is_cached(plan)
     assert cli.main(["cache", "--warm", str(diagram)]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("engine loop: ") and "skeleton.yaml: " in out
+    assert out.startswith("blocksim's bytecode: ") and "\nengine loop: " in out
+    assert "skeleton.yaml: " in out
+    # the bytecode of blocksim's modules is on disk (read even with PYTHONDONTWRITEBYTECODE)
+    import importlib.util
+    from blocksim.engine.output import ryu
+    for mod in (cli, ryu):
+        assert Path(importlib.util.cache_from_source(mod.__file__)).is_file()
     codegen._LOADED.pop(plan.key, None)
     assert codegen.is_cached(plan)                      # numba's files are on disk
     assert cli.main(["cache", "--warm", str(tmp_path / "none.yaml")]) == 2

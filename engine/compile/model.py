@@ -10,7 +10,9 @@ In order, collecting every problem before raising:
    loop defaults to 1) and check them;
 5. build the port graph with networkx (links, and inside a block an edge from each input to each
    output that depends on it directly), report every algebraic loop with its cycle, and sort it:
-   output ports are grouped by topological generation into *calls* of ``Block.outputs``;
+   output ports are grouped by topological generation into *calls* of ``Block.outputs``
+   (networkx's generations, remembered per graph by engine/compile/order.py, so that a
+   structure sorted once is not sorted again and a warm run does not import networkx);
 6. give each block its rate: ``CONST`` (computed once), ``DISC`` (computed at the activations
    of a set of event sources, held in between: explicit event inputs, or inherited from the
    blocks driving it, as in Xcos) or ``CONT`` (computed whenever the solver needs it);
@@ -27,7 +29,6 @@ from dataclasses import dataclass, field, replace
 from blocksim.engine.frozen import FrozenDict as MappingProxyType
 from typing import Any, Mapping
 
-import networkx as nx
 import numpy as np
 
 from blocksim.engine.block.api import Block, convert_param, make_params
@@ -36,6 +37,7 @@ from blocksim.engine.errors import DiagramError, ExpressionError, ParameterError
 from blocksim.engine.block.registry import Registry
 from blocksim.engine.compile.palette import default_registry
 from blocksim.engine.compile.subsystems import FRef, Origin
+from blocksim.engine.compile import order
 from blocksim.engine.compile.values import _compile_value, _names_used, evaluate_entries
 
 CONST, DISC, CONT = 0, 1, 2
@@ -124,7 +126,9 @@ class Model:
     record_mode: Mapping[str, Any]
     delay_lines: list[DelayLine]
     event_targets: Mapping[tuple[int, int], tuple[tuple[int, int], ...]]
-    graph: nx.DiGraph
+    #: the port graph as (nodes, edges): ("o", block, output) and ("i", block, input) nodes,
+    #: links and feedthrough as edges (:attr:`graph` builds it as a networkx graph)
+    port_graph: tuple
     rhs_blocks: frozenset            # CONT blocks needed to evaluate derivatives
     by_name: Mapping[str, int]
     figures: list = field(default_factory=list)   # engine.figures.FigureSpec
@@ -133,6 +137,16 @@ class Model:
     #: (block names scoped: ``tissue.law``); ``diagram.links`` are the top file's, as written
     links: tuple = ()
     events: tuple = ()
+
+    @property
+    def graph(self):
+        """The port graph as a ``networkx.DiGraph`` (built when asked: a run needs only its
+        order, which engine/compile/order.py remembers)."""
+        import networkx as nx
+        g = nx.DiGraph()
+        g.add_nodes_from(self.port_graph[0])
+        g.add_edges_from(self.port_graph[1])
+        return g
 
     @property
     def n_x(self) -> int:
@@ -297,6 +311,33 @@ def build_block(fb, semantics: str, report) -> tuple[Block, Any] | None:
 
 
 # -------------------------------------------------------------------------------------------
+def _report_loops(nodes, edges, instances, probs) -> None:
+    """Every algebraic loop of the port graph, as a problem naming its cycle of ports."""
+    import networkx as nx
+    g = nx.DiGraph()
+    g.add_nodes_from(nodes)
+    g.add_edges_from(edges)
+
+    def pname(node):
+        kind, i, j = node
+        blk = instances[i][1]
+        return f"{blk.name}.{(blk.outputs_ if kind == 'o' else blk.inputs)[j].name}"
+
+    loops = [c for c in nx.strongly_connected_components(g) if len(c) > 1]
+    for comp in loops:
+        cyc = nx.find_cycle(g.subgraph(comp))
+        cycle = [a for a, _ in cyc]
+        # start the printed cycle at an output port
+        k = next((n for n, nd in enumerate(cycle) if nd[0] == "o"), 0)
+        cycle = cycle[k:] + cycle[:k]
+        text = " -> ".join(pname(n) for n in cycle + [cycle[0]])
+        first = instances[cycle[0][1]][0]
+        first.origin.add(probs, first.spec.line,
+                         f"algebraic loop (outputs that depend on themselves at the same "
+                         f"instant): {text}. Break it with a block that is not direct "
+                         f"feedthrough (integrator, unit delay, time delay, memory)", first.name)
+
+
 def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
     """Check and compile a diagram. Raises :class:`DiagramError` with every problem found.
 
@@ -546,41 +587,26 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
     probs.raise_if_any()
 
     # ---- port graph, algebraic loops, order --------------------------------------------
-    g = nx.DiGraph()
+    nodes: list = []
+    edges: list = []
     for i, (spec, blk, _) in enumerate(instances):
         for j, op in enumerate(blk.outputs_):
-            g.add_node(("o", i, j))
+            nodes.append(("o", i, j))
             deps = range(len(blk.inputs)) if op.depends_on is None else \
                 [blk.in_index(n) for n in op.depends_on]
             for k in deps:
-                g.add_edge(("i", i, k), ("o", i, j))
+                edges.append((("i", i, k), ("o", i, j)))
         for k, _ in enumerate(blk.inputs):
-            g.add_node(("i", i, k))
+            nodes.append(("i", i, k))
     for (di, dp), (si, so, _) in driver.items():
-        g.add_edge(("o", si, so), ("i", di, dp))
-
-    def pname(node):
-        kind, i, j = node
-        blk = instances[i][1]
-        return f"{blk.name}.{(blk.outputs_ if kind == 'o' else blk.inputs)[j].name}"
-
-    loops = [c for c in nx.strongly_connected_components(g) if len(c) > 1]
-    for comp in loops:
-        cyc = nx.find_cycle(g.subgraph(comp))
-        nodes = [a for a, _ in cyc]
-        # start the printed cycle at an output port
-        k = next((n for n, nd in enumerate(nodes) if nd[0] == "o"), 0)
-        nodes = nodes[k:] + nodes[:k]
-        text = " -> ".join(pname(n) for n in nodes + [nodes[0]])
-        first = instances[nodes[0][1]][0]
-        first.origin.add(probs, first.spec.line,
-                         f"algebraic loop (outputs that depend on themselves at the same "
-                         f"instant): {text}. Break it with a block that is not direct "
-                         f"feedthrough (integrator, unit delay, time delay, memory)", first.name)
+        edges.append((("o", si, so), ("i", di, dp)))
+    gens = order.generations(nodes, edges)     # (networkx's, remembered per graph)
+    if gens is None:
+        _report_loops(nodes, edges, instances, probs)
     probs.raise_if_any()
 
     calls: list[Call] = []
-    for gen in nx.topological_generations(g):
+    for gen in gens:
         per_block: dict[int, list[int]] = {}
         for node in gen:
             if node[0] == "o":
@@ -738,7 +764,7 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         calls=calls, solver=MappingProxyType(solver), record=record,
         record_mode=MappingProxyType(rmode), delay_lines=delay_lines,
         event_targets=MappingProxyType({k: tuple(v) for k, v in event_targets.items()}),
-        graph=g, rhs_blocks=frozenset(need), by_name=MappingProxyType(index),
+        port_graph=(tuple(nodes), tuple(edges)), rhs_blocks=frozenset(need), by_name=MappingProxyType(index),
         links=tuple(_plain_links(flat.links)), events=tuple(_plain_links(flat.events)))
 
 

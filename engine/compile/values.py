@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-import networkx as nx
 import numpy as np
 
+from blocksim.engine.compile import order as order_of
 from blocksim.engine.diagram.expr import compile_expression
 from blocksim.engine.errors import ExpressionError
 
@@ -28,23 +28,22 @@ def evaluate_entries(raw: Mapping[str, Any], add, failed: set[str],
             continue
         exprs[k] = e
         deps[k] = e[1]
-    g = nx.DiGraph()
-    g.add_nodes_from(exprs)
-    for k, ds in deps.items():
-        for d in ds:
-            if d in exprs:
-                g.add_edge(d, k)
+    nodes = list(exprs)
+    edges = [(d, k) for k, ds in deps.items() for d in ds if d in exprs]
     values: dict[str, Any] = {}
-    try:
-        order = list(nx.topological_sort(g))
-    except nx.NetworkXUnfeasible:
+    gens = order_of.generations(nodes, edges)   # (networkx's, remembered per graph)
+    if gens is None:
+        import networkx as nx
+        g = nx.DiGraph()
+        g.add_nodes_from(nodes)
+        g.add_edges_from(edges)
         cyc = nx.find_cycle(g)
         path = " -> ".join([a for a, _ in cyc] + [cyc[0][0]])
         add(cyc[0][0], f"{label(cyc[0][0], 'cycle')} entries refer to each other in a "
                        f"circle: {path}")
         failed.update(raw)
         return values
-    for k in order:
+    for k in (k for gen in gens for k in gen):
         fn, ds = exprs[k]
         if any(d not in values for d in ds):
             failed.add(k)          # depends on an entry whose problem is reported

@@ -131,48 +131,47 @@ def entry_source() -> str:
     return "\n".join(lines) + "\n", names, ptr_types, fn_types, counters["i"], counters["f"]
 
 
-def _intrinsics(ptr_types, fn_types):
+def _array_of(aty):
+    """An intrinsic ``(address, *shape) -> aty``: ``aty`` (a C-contiguous array type) over
+    the memory at an address, with the given shape and no owner (no reference counting, as
+    views.strip)."""
     from numba.core import types
     from numba.extending import intrinsic
+    from numba.np.arrayobj import make_array, populate_array
+
+    def typer(typingctx, addr, *shape):
+        def codegen(context, builder, sig, args):
+            intp = context.get_value_type(types.intp)
+            itemsize = context.get_abi_sizeof(context.get_data_type(aty.dtype))
+            data_t = context.get_data_type(aty.dtype).as_pointer()
+            out = make_array(aty)(context, builder)
+            dims = [context.cast(builder, v, ty, types.intp)
+                    for v, ty in zip(args[1:], sig.args[1:])]
+            strides = []
+            acc = intp(itemsize)
+            for d in reversed(dims):
+                strides.insert(0, acc)
+                acc = builder.mul(acc, d)
+            populate_array(out, data=builder.inttoptr(args[0], data_t), shape=dims,
+                           strides=strides, itemsize=intp(itemsize), meminfo=None)
+            return out._getvalue()
+        return aty(types.int64, *shape), codegen
+    # (numba's intrinsics take a fixed number of arguments: one per dimension)
+    if aty.ndim == 1:
+        return intrinsic(lambda typingctx, addr, n0: typer(typingctx, addr, n0))
+    if aty.ndim == 2:
+        return intrinsic(lambda typingctx, addr, n0, n1: typer(typingctx, addr, n0, n1))
+    return intrinsic(lambda typingctx, addr, n0, n1, n2: typer(typingctx, addr, n0, n1, n2))
+
+
+def _intrinsics(ptr_types, fn_types):
+    from numba.core import types
     from blocksim.engine.compiled.views import function_at
     ns = {}
-
-    def array_of(aty):
-        """``aty`` (a C-contiguous array type) over the memory at an address, with the given
-        shape and no owner (no reference counting, as views.strip)."""
-        from numba.np.arrayobj import make_array, populate_array
-
-        def typer(typingctx, addr, *shape):
-            def codegen(context, builder, sig, args):
-                intp = context.get_value_type(types.intp)
-                itemsize = context.get_abi_sizeof(context.get_data_type(aty.dtype))
-                data_t = context.get_data_type(aty.dtype).as_pointer()
-                out = make_array(aty)(context, builder)
-                dims = [context.cast(builder, v, ty, types.intp)
-                        for v, ty in zip(args[1:], sig.args[1:])]
-                strides = []
-                acc = intp(itemsize)
-                for d in reversed(dims):
-                    strides.insert(0, acc)
-                    acc = builder.mul(acc, d)
-                populate_array(out, data=builder.inttoptr(args[0], data_t), shape=dims,
-                               strides=strides, itemsize=intp(itemsize), meminfo=None)
-                return out._getvalue()
-            return aty(types.int64, *shape), codegen
-        # (numba's intrinsics take a fixed number of arguments: one per dimension)
-        if aty.ndim == 1:
-            a = intrinsic(lambda typingctx, addr, n0: typer(typingctx, addr, n0))
-        elif aty.ndim == 2:
-            a = intrinsic(lambda typingctx, addr, n0, n1: typer(typingctx, addr, n0, n1))
-        else:
-            a = intrinsic(lambda typingctx, addr, n0, n1, n2:
-                          typer(typingctx, addr, n0, n1, n2))
-        return a
-
-    ns["_a_i8"] = array_of(types.int64[::1])
-    ns["_a_f8"] = array_of(types.float64[::1])
+    ns["_a_i8"] = _array_of(types.int64[::1])
+    ns["_a_f8"] = _array_of(types.float64[::1])
     for _, (k, aty) in ptr_types.items():
-        ns[f"_a{k}"] = array_of(aty)
+        ns[f"_a{k}"] = _array_of(aty)
     for _, (k, fty) in fn_types.items():
         ns[f"_fn{k}"] = function_at(fty)
     return ns
@@ -536,6 +535,49 @@ def build_adapters(d: Path, models) -> None:
         obj.unlink(missing_ok=True)
 
 
+def build_formatter(d: Path) -> None:
+    """The CSV writer's library (engine/output/ryu.py's ``format_rows`` behind the exported
+    ``bskfmt_rows(data, rows, cols, out, size)``, engine/output/shortest.py), if missing:
+    linked with the runtime shim only."""
+    from numba.core import types
+    from numba.core.compiler import compile_extra
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.registry import cpu_target
+    from blocksim.engine.output import ryu, shortest
+    out = shortest.library_path()
+    if out.exists():
+        return
+    ns = {"format_rows": ryu.format_rows, "_a2": _array_of(types.float64[:, ::1]),
+          "_a1": _array_of(types.uint8[::1])}
+    exec("def bskfmt_rows(pdata, rows, cols, pout, size):\n"
+         "    return format_rows(_a2(pdata, rows, cols), _a1(pout, size))\n", ns)
+    with global_compiler_lock:
+        ctx, library = _aot_library("bskfmt")
+        exports: list = []
+        cres = compile_extra(cpu_target.typing_context, ctx, ns["bskfmt_rows"],
+                             (types.int64,) * 5, types.int64, _flags(), locals={},
+                             library=library)
+        _export(library, cres, "bskfmt_rows", exports)
+        obj = d / f"fmt.{os.getpid()}.o"
+        _write(obj, _finish(library, exports))
+    if not (d / f"shim_{kernel_key()}.o").exists():
+        _build_shim(d)
+    try:
+        _link(out, [obj, d / f"shim_{kernel_key()}.o"])
+    finally:
+        obj.unlink(missing_ok=True)
+
+
+def _formatter(d: Path) -> int:
+    """:func:`build_formatter`, a failure reported (the CSV is then written with ``repr``)."""
+    try:
+        build_formatter(d)
+    except Exception as exc:
+        print(f"aot: the CSV writer not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+        return 1
+    return 0
+
+
 def _prune(d: Path) -> None:
     """Remove what belongs to another version of the loop (its objects and libraries)."""
     key = kernel_key()
@@ -595,7 +637,7 @@ def _main(argv) -> int:
                 print(f"aot: the table glue's adapters not built ({type(exc).__name__}: "
                       f"{exc})", file=sys.stderr)
                 code = 1
-        return code
+        return code | _formatter(d)
     loops = argv[:1] == ["--beside-loops"]     # (a --loops builder runs beside this one)
     argv = argv[1:] if loops else argv
     try:
@@ -630,6 +672,8 @@ def _main(argv) -> int:
                 print(f"aot: the table glue not built ({type(exc).__name__}: {exc})",
                       file=sys.stderr)
                 code = 1
+        if not loops:                   # (else the second builder builds it)
+            code |= _formatter(d)
     finally:                            # (a background build cleans up after itself)
         import shutil
         for var in ("BLOCKSIM_AOT_LOCK", "BLOCKSIM_AOT_TMP"):

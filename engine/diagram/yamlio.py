@@ -4,6 +4,10 @@ PyYAML's safe loader, changed in two ways: mappings and sequences come back as
 :class:`LMap` / :class:`LSeq` that record the line (1-based) of the node and of each key or item,
 and a duplicated key in a mapping is an error (plain PyYAML keeps the last one silently, which
 would let a diagram define the same block twice without anybody noticing).
+
+libyaml's parser reads the file when PyYAML has it (:class:`_CLoader`, the same constructors
+and resolvers); a file it refuses is read again by the pure-Python parser, so that what is
+accepted and every error message are the pure-Python reader's.
 """
 from __future__ import annotations
 
@@ -39,7 +43,7 @@ class LSeq(list):
 
 
 class _Loader(yaml.SafeLoader):
-    pass
+    """The pure-Python reader: its error messages name what it found (libyaml's do not)."""
 
 
 def _construct_mapping(loader, node, deep=False):
@@ -138,8 +142,38 @@ def _check_size(root, filename: str) -> None:
             stack.extend((v, depth + 1) for v in node.value)
 
 
+class _CLoader(getattr(yaml, "CSafeLoader", _Loader)):
+    """The same reader with libyaml's parser (5-10x faster: 0.1 s of the paper's warm run on a
+    slow host); the constructors and resolvers are the pure-Python reader's."""
+
+
+_CLoader.yaml_constructors = _Loader.yaml_constructors
+_CLoader.yaml_implicit_resolvers = _Loader.yaml_implicit_resolvers
+
+
 def load_yaml(text: str, filename: str) -> object:
-    """Parse YAML text; syntax errors become a :class:`DiagramError` naming file and line."""
+    """Parse YAML text; syntax errors become a :class:`DiagramError` naming file and line.
+    libyaml reads it; a file it refuses is read again by the pure-Python reader, whose
+    verdict (and message, which names what it found) stands."""
+    if _CLoader is not _Loader:
+        loader = None
+        try:
+            loader = _CLoader(text)
+            loader.name = filename
+            node = loader.get_single_node()
+            if node is None:
+                return None
+            _check_size(node, filename)
+            return loader.construct_document(node)
+        except (yaml.YAMLError, RecursionError):
+            pass
+        finally:
+            if loader is not None:
+                loader.dispose()
+    return _load_py(text, filename)
+
+
+def _load_py(text: str, filename: str) -> object:
     loader = None
     try:
         loader = _Loader(text)       # (the reader refuses control characters here)

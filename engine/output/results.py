@@ -33,6 +33,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from blocksim.engine.output import shortest
+
 #: distribution names of the packages whose versions go into ``run.json``
 PACKAGES = {"blocksim": "blocksim", "numpy": "numpy", "scipy": "scipy",
             "networkx": "networkx", "yaml": "PyYAML", "matplotlib": "matplotlib"}
@@ -73,6 +75,12 @@ def write_csv(path: str | os.PathLike, t: np.ndarray,
               signals: Mapping[str, np.ndarray]) -> None:
     data = signal_matrix(t, signals)
     header = ",".join(_csv_field(c) for c in ["t"] + column_names(signals))
+    fn = shortest.library() if data.size else None
+    if fn is not None:             # (the same bytes as repr's, 10-20x faster: shortest.py)
+        with open(path, "wb") as fh:
+            fh.write(header.encode("utf-8") + b"\n")
+            shortest.write_rows(fh, data, fn)
+        return
     with open(path, "w", encoding="utf-8", newline="") as fh:
         fh.write(header + "\n")
         if data.size >= CSV_SPLIT_VALUES and _can_fork():
