@@ -490,7 +490,7 @@ def _bytecode() -> int:
     a package it copies, but not for an editable one): with ``PYTHONDONTWRITEBYTECODE`` set,
     as on our CI machines, Python would otherwise compile their text at every start (0.2 s of
     a warm run there). Modules whose folder is read-only are left alone. Returns how many
-    were written."""
+    have their bytecode (written now, or already up to date)."""
     import compileall
     import py_compile
     root = Path(__file__).resolve().parent

@@ -3,6 +3,7 @@ remembered answer is checked against the graph, and a wrong one is never used.""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -89,14 +90,15 @@ def test_a_read_only_cache_still_sorts(tmp_path, monkeypatch):
 def test_a_warm_run_of_the_paper_imports_no_networkx(tmp_path):
     """The second compile of the paper's diagram reads its graphs' generations back: the
     compile step's result is the same, and networkx is not imported."""
+    paper = str(ROOT / "diagrams" / "mrac_master_slave.yaml")
     code = (
         "import sys, blocksim\n"
         "from blocksim.engine.compile.model import compile_diagram\n"
-        f"m = compile_diagram(blocksim.load({str(ROOT / 'diagrams' / 'mrac_master_slave.yaml')!r}))\n"
+        f"m = compile_diagram(blocksim.load({paper!r}))\n"
         "print('NX', 'networkx' in sys.modules)\n"
         "print('CALLS', [(c.block, c.ports) for c in m.calls])\n"
         "print('CONTEXT', sorted(m.context.items()))\n")
-    env = {**__import__("os").environ, "BLOCKSIM_CACHE_DIR": str(tmp_path)}
+    env = {**os.environ, "BLOCKSIM_CACHE_DIR": str(tmp_path)}
     first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                            text=True, check=True).stdout.splitlines()
     second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,

@@ -558,7 +558,7 @@ def build_formatter(d: Path) -> None:
                              (types.int64,) * 5, types.int64, _flags(), locals={},
                              library=library)
         _export(library, cres, "bskfmt_rows", exports)
-        obj = d / f"fmt.{os.getpid()}.o"
+        obj = d / f"fmt_{os.getpid()}_{kernel_key()}.o"   # (kept by a concurrent _prune)
         _write(obj, _finish(library, exports))
     if not (d / f"shim_{kernel_key()}.o").exists():
         _build_shim(d)

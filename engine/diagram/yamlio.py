@@ -156,33 +156,29 @@ def load_yaml(text: str, filename: str) -> object:
     libyaml reads it; a file it refuses is read again by the pure-Python reader, whose
     verdict (and message, which names what it found) stands."""
     if _CLoader is not _Loader:
-        loader = None
         try:
-            loader = _CLoader(text)
-            loader.name = filename
-            node = loader.get_single_node()
-            if node is None:
-                return None
-            _check_size(node, filename)
-            return loader.construct_document(node)
+            return _read(_CLoader, text, filename)
         except (yaml.YAMLError, RecursionError):
             pass
-        finally:
-            if loader is not None:
-                loader.dispose()
     return _load_py(text, filename)
 
 
-def _load_py(text: str, filename: str) -> object:
-    loader = None
+def _read(cls, text: str, filename: str) -> object:
+    loader = cls(text)               # (the reader refuses control characters here)
     try:
-        loader = _Loader(text)       # (the reader refuses control characters here)
         loader.name = filename
         node = loader.get_single_node()
         if node is None:
             return None
         _check_size(node, filename)
         return loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
+def _load_py(text: str, filename: str) -> object:
+    try:
+        return _read(_Loader, text, filename)
     except yaml.reader.ReaderError as exc:
         pos = exc.position if isinstance(exc.position, int) else 0
         line = text.count("\n", 0, pos) + 1
@@ -204,9 +200,6 @@ def _load_py(text: str, filename: str) -> object:
         raise DiagramError(Problem(Where(filename), (
             f"the YAML is nested too deeply to read; blocksim reads at most {MAX_DEPTH} "
             "levels"))) from None
-    finally:
-        if loader is not None:
-            loader.dispose()
 
 
 def value_of_text(text: str):

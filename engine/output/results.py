@@ -4,8 +4,9 @@ A run directory holds:
 
 ``signals.csv``
     A header ``t,<name>,...`` then one row per recorded sample. A vector signal ``v`` of size
-    ``n`` takes the columns ``v[0] .. v[n-1]``. Values are written with Python's ``repr`` (the
-    shortest text that reads back to the same double), so nothing is lost.
+    ``n`` takes the columns ``v[0] .. v[n-1]``. Values are written as Python's ``repr`` writes
+    them (the shortest text that reads back to the same double), so nothing is lost: by
+    engine/output/shortest.py's compiled writer when its library is built, else by ``repr``.
 ``signals.npz``
     ``t`` and every recorded signal under its recorded name (a vector signal as a 2-D array,
     one row per sample), for ``numpy.load``.
@@ -76,7 +77,7 @@ def write_csv(path: str | os.PathLike, t: np.ndarray,
     data = signal_matrix(t, signals)
     header = ",".join(_csv_field(c) for c in ["t"] + column_names(signals))
     fn = shortest.library() if data.size else None
-    if fn is not None:             # (the same bytes as repr's, 10-20x faster: shortest.py)
+    if fn is not None:             # (repr's bytes, ~10x faster on the paper's: shortest.py)
         with open(path, "wb") as fh:
             fh.write(header.encode("utf-8") + b"\n")
             shortest.write_rows(fh, data, fn)

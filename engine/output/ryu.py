@@ -77,36 +77,39 @@ def _pow5_factor(v):
 
 
 @njit(cache=False, nogil=True)
+def _mul128(a, b):
+    """The 128-bit product of two 64-bit words, as (high, low), from 32-bit halves."""
+    a0 = a & _U32
+    a1 = a >> _S32
+    b0 = b & _U32
+    b1 = b >> _S32
+    p00 = a0 * b0
+    p01 = a0 * b1
+    p10 = a1 * b0
+    mid = p10 + (p00 >> _S32)
+    mid2 = p01 + (mid & _U32)
+    high = a1 * b1 + (mid >> _S32) + (mid2 >> _S32)
+    return high, (mid2 << _S32) | (p00 & _U32)
+
+
+@njit(cache=False, nogil=True)
 def _mul_shift(m, lo, hi, j):
-    """(m * (hi * 2^64 + lo)) >> j for 64 < j < 128, m < 2^56, in 64-bit halves."""
-    # m * lo: only its high 64 bits count
-    m0 = m & _U32
-    m1 = m >> _S32
-    l0 = lo & _U32
-    l1 = lo >> _S32
-    b00 = m0 * l0
-    b01 = m0 * l1
-    b10 = m1 * l0
-    b11 = m1 * l1
-    mid = b10 + (b00 >> _S32)
-    mid2 = b01 + (mid & _U32)
-    high0 = b11 + (mid >> _S32) + (mid2 >> _S32)
-    # m * hi: all 128 bits
-    h0 = hi & _U32
-    h1 = hi >> _S32
-    c00 = m0 * h0
-    c01 = m0 * h1
-    c10 = m1 * h0
-    c11 = m1 * h1
-    cmid = c10 + (c00 >> _S32)
-    cmid2 = c01 + (cmid & _U32)
-    high1 = c11 + (cmid >> _S32) + (cmid2 >> _S32)
-    low1 = (cmid2 << _S32) | (c00 & _U32)
+    """(m * (hi * 2^64 + lo)) >> j for 64 < j < 128, m < 2^56."""
+    high0, _ = _mul128(m, lo)              # (of m * lo only the high word counts)
+    high1, low1 = _mul128(m, hi)
     s = high0 + low1
     if s < high0:
         high1 += _ONE
     d = np.uint64(j - 64)
     return (high1 << (np.uint64(64) - d)) | (s >> d)
+
+
+@njit(cache=False, nogil=True)
+def _mul_shift_all(mv, mm_shift, lo, hi, j):
+    """The value, the upper and the lower bound of the interval (4 m2, 4 m2 + 2 and
+    4 m2 - 1 - mm_shift) times the table's entry, shifted by ``j``."""
+    return (_mul_shift(mv, lo, hi, j), _mul_shift(mv + np.uint64(2), lo, hi, j),
+            _mul_shift(mv - _ONE - mm_shift, lo, hi, j))
 
 
 @njit(cache=False, nogil=True)
@@ -129,11 +132,8 @@ def _decimal(mantissa, exponent):
         e10 = q
         k = POW5_INV_BITCOUNT + _pow5bits(q) - 1
         i = -e2 + q + k
-        lo = POW5_INV_SPLIT[q, 0]
-        hi = POW5_INV_SPLIT[q, 1]
-        vr = _mul_shift(mv, lo, hi, i)
-        vp = _mul_shift(mv + np.uint64(2), lo, hi, i)
-        vm = _mul_shift(mv - _ONE - mm_shift, lo, hi, i)
+        vr, vp, vm = _mul_shift_all(mv, mm_shift, POW5_INV_SPLIT[q, 0],
+                                    POW5_INV_SPLIT[q, 1], i)
         if q <= 21:
             if mv % _FIVE == _ZERO:
                 vr_tz = _pow5_factor(mv) >= q
@@ -147,11 +147,7 @@ def _decimal(mantissa, exponent):
         i = -e2 - q
         k = _pow5bits(i) - POW5_BITCOUNT
         j = q - k
-        lo = POW5_SPLIT[i, 0]
-        hi = POW5_SPLIT[i, 1]
-        vr = _mul_shift(mv, lo, hi, j)
-        vp = _mul_shift(mv + np.uint64(2), lo, hi, j)
-        vm = _mul_shift(mv - _ONE - mm_shift, lo, hi, j)
+        vr, vp, vm = _mul_shift_all(mv, mm_shift, POW5_SPLIT[i, 0], POW5_SPLIT[i, 1], j)
         if q <= 1:
             vr_tz = True
             if accept:

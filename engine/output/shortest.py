@@ -21,7 +21,8 @@ import numpy as np
 
 
 def row_bytes(ncols: int) -> int:
-    """The most bytes a row of ``ncols`` values takes: at most 24 a value (``-2.2250738585072014e-308``), a separator or the newline each."""
+    """The most bytes a row of ``ncols`` values takes: at most 24 a value
+    (``-2.2250738585072014e-308``), and a separator or the newline each."""
     return 25 * ncols
 
 
