@@ -113,6 +113,12 @@ def _mul_shift_all(mv, mm_shift, lo, hi, j):
 
 
 @njit(cache=False, nogil=True)
+def _drop_digit(vr, vp, vm):
+    """The value and the bounds with their last decimal digit dropped, and the value's."""
+    return vr // _TEN, vp // _TEN, vm // _TEN, vr % _TEN
+
+
+@njit(cache=False, nogil=True)
 def _decimal(mantissa, exponent):
     """Ryū's shortest decimal ``output * 10**e10`` of the finite, non-zero double with IEEE
     fields ``mantissa``, ``exponent`` (returns ``output, e10``)."""
@@ -163,18 +169,12 @@ def _decimal(mantissa, exponent):
         while vp // _TEN > vm // _TEN:
             vm_tz = vm_tz and vm % _TEN == _ZERO
             vr_tz = vr_tz and last == _ZERO
-            last = vr % _TEN
-            vr = vr // _TEN
-            vp = vp // _TEN
-            vm = vm // _TEN
+            vr, vp, vm, last = _drop_digit(vr, vp, vm)
             removed += 1
         if vm_tz:
             while vm % _TEN == _ZERO:
                 vr_tz = vr_tz and last == _ZERO
-                last = vr % _TEN
-                vr = vr // _TEN
-                vp = vp // _TEN
-                vm = vm // _TEN
+                vr, vp, vm, last = _drop_digit(vr, vp, vm)
                 removed += 1
         if vr_tz and last == _FIVE and vr % np.uint64(2) == _ZERO:
             last = np.uint64(4)           # round half to even: the exact value ends in 50...0
