@@ -10,7 +10,10 @@
    x runs / cores, measured in this invocation alone and with every core running one
    (this VM's two vCPUs can give one core's worth: the busy figure is what the sweep can
    reach), the per-run overhead as a fraction of the kernel's time, and the 10,000-run
-   time it extrapolates to. ``--mc-only`` stops there, ``--no-batch`` runs each run alone.
+   time it extrapolates to. The study's structure runs on its ahead-of-time library (built
+   first when missing, as a structure's first study builds it in the background), and its
+   rows' time on the library and through numba is compared in this process. ``--mc-only``
+   stops there, ``--no-batch`` runs each run alone.
 2. Overhead: a study of near-empty runs (the skeleton diagram for 10 ms, ~2 ms a run) through
    the serial loop, the process pool and a Dask LocalCluster, each with as many workers as
    cores: time per run beyond the serial loop's, and the Dask backend's extra cost per run
@@ -198,6 +201,44 @@ def kernel_on_every_core(diagram, cores: int, seconds: float = 3.0):
     return sum(r[0] for r in res) / cores, min(r[1] for r in res)
 
 
+def rows_on_each_code(m, plan, diagram, rows: int = 20, repeat: int = 5):
+    """The rows' time a run (engine/run/batch.py, ``rows`` parameter sets in one call) on the
+    structure's ahead-of-time library (its glue and specialised loop, what a study's workers
+    run once it is built) and through numba (its glue module and the general loop, what a
+    structure's first study starts on), alternately in this process, best of ``repeat``
+    each; the rows' results compared exactly. Returns (library s, numba s, the library's
+    loop) or None without a library."""
+    import time
+
+    import numpy as np
+
+    from blocksim.engine.compile.rebind import Rebinder
+    from blocksim.engine.compiled.codegen import load_module
+    from blocksim.engine.run.batch import Rows
+    from blocksim.engine.simulate import prepare_run
+    from blocksim.engine.study import batched
+    lib = batched.library(plan)
+    if lib is None:
+        return None
+    on_lib = Rows(lib, prepare_run(m, plan))
+    on_jit = Rows(load_module(plan), prepare_run(m, plan))
+    g = batched.Group(m, plan, lib)
+    rb = Rebinder(diagram, m, ("Aw", "Cw"))
+    draws = np.random.default_rng(2).uniform(25, 35, (rows, 2))
+    nums = [g.numbers(rb.bind({"Aw": float(a), "Cw": float(c)})) for a, c in draws]
+    P, X, Z, SIG = (np.stack([x[k] for x in nums]).reshape(rows, -1) for k in range(4))
+    best = {"lib": float("inf"), "jit": float("inf")}
+    out = {}
+    for _ in range(repeat):
+        for name, r in (("lib", on_lib), ("jit", on_jit)):
+            t0 = time.perf_counter()
+            out[name] = r.run(P, X, Z, SIG)
+            best[name] = min(best[name], (time.perf_counter() - t0) / rows)
+    assert all(np.array_equal(a, b) for a, b in zip(out["lib"], out["jit"])), \
+        "the rows on the library differ from the rows through numba"
+    return best["lib"], best["jit"], on_lib.loop
+
+
 def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
     """Part 0: ``n`` runs of the paper at dt = 1e-3 for 30 s on a process per core, against
     the limit measured here: the loop's time for one run of the structure the study runs
@@ -216,6 +257,17 @@ def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
     plan = generate(m)
     simulate(m, engine="compiled")
     simulate(full, engine="compiled")
+    # the study's structure on its ahead-of-time library, as its workers run it once it is
+    # built (a structure's first study starts through numba and builds it in the background)
+    from blocksim.engine.compiled import aot
+    from blocksim.engine.study.batched import library
+    built = ""
+    if batch and library(plan) is None and aot.enabled():
+        import time
+        t0 = time.perf_counter()
+        ok = aot.build_structure(plan.key, aot.specialisation(plan.C[0]))
+        built = f" (its library built first: {time.perf_counter() - t0:.1f} s)" if ok else ""
+    rows_cmp = rows_on_each_code(m, plan, payload.diagram) if batch else None
     # the kernel's time alone: the loop's calls within one run
     kernel = run_time = full_time = float("inf")
     spent = _time_the_loop()
@@ -255,13 +307,23 @@ def monte_carlo(n: int, cores: int, measure, batch: bool = True) -> str:
           f"{tab['compile_time'].median() * 1e3:.3f} ms (median)")
     print(f"   10,000 runs would take {t10k:.0f} s (+ {rep.startup_time:.1f} s start-up); "
           f"load average {os.getloadavg()[0]:.2f}")
+    rows_fig = ""
+    if rows_cmp is not None:
+        lib_s, jit_s, which = rows_cmp
+        print(f"   the rows in one process, alternately{built}: on the structure's library "
+              f"({which} loop) {lib_s * 1e3:.2f} ms a run, through numba (general loop) "
+              f"{jit_s * 1e3:.2f} ms: {jit_s / lib_s:.3f}x; the same rows to the bit")
+        rows_fig = (f"mc_rows_lib_ms={lib_s * 1e3:.2f} mc_rows_numba_ms={jit_s * 1e3:.2f} "
+                    f"mc_rows_numba_over_lib={jit_s / lib_s:.3f} ")
+    else:
+        print("   the rows ran through numba (no ahead-of-time library for the structure)")
     return (f"mc_runs={mc.n_runs} mc_runs_per_s={rate:.3f} mc_limit_runs_per_s={limit:.3f} "
             f"mc_of_limit={rate / limit:.3f} mc_limit_busy_runs_per_s={limit_busy:.3f} "
             f"mc_of_limit_busy={rate / limit_busy:.3f} mc_overhead_ms={overhead * 1e3:.3f} "
             f"mc_overhead_frac={overhead / busy:.4f} mc_10000_s={t10k:.0f} "
             f"mc_kernel_busy_ms={busy * 1e3:.2f} "
             f"mc_kernel_ms={kernel * 1e3:.2f} mc_single_ms={full_time * 1e3:.2f} "
-            f"mc_startup_s={rep.startup_time:.2f} ")
+            f"mc_startup_s={rep.startup_time:.2f} {rows_fig}")
 
 
 def _timed(fn):

@@ -415,3 +415,50 @@ def test_a_new_structures_first_run_loads_the_table_glue_without_numba(cache, tm
     for k in got.files:
         np.testing.assert_array_equal(got[k], jit[k], err_msg=k)
     np.testing.assert_array_equal(got["g2"], -6 * jit["qN"])
+
+
+def test_a_studys_rows_on_the_library_compute_what_they_compute_through_numba(cache,
+                                                                            monkeypatch):
+    """The rows of a study (engine/run/batch.py) on the structure's library, its glue and
+    its specialised loop called from run_rows through their addresses, give each row
+    exactly what the rows through numba and the row's own single run give; a study's group
+    takes the library when there is one, and moves to it when it appears."""
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.compile.rebind import Rebinder
+    from blocksim.engine.run.batch import Rows
+    from blocksim.engine.run.loop import OK
+    from blocksim.engine.simulate import prepare_run, recorded, simulate_compiled
+    from blocksim.engine.study import batched
+    d = blocksim.load(PAPER).with_overrides({"final_time": 0.5})
+    m = compile_diagram(d)
+    plan = codegen.generate(m)
+    lib = batched.library(plan)
+    assert lib is not None and lib.spec is not None     # (the fixture built both)
+    g = batched.Group(m, plan, lib)
+    assert (g.rows.machine_code, g.rows.loop) == ("ahead-of-time", "specialised")
+    rb = Rebinder(d, m, ("Aw", "Cw"))
+    sets = [{"Aw": 30.0, "Cw": 30.0}, {"Aw": 21.5, "Cw": 37.25}, {"Aw": 38.0, "Cw": 24.0}]
+    nums = [g.numbers(rb.bind(p)) for p in sets]
+    P, X, Z, SIG = (np.stack([n[k] for n in nums]).reshape(len(sets), -1) for k in range(4))
+    on_lib = g.rows.run(P, X, Z, SIG)
+    jit = Rows(codegen.load_module(plan), prepare_run(m, plan))
+    assert jit.machine_code == "numba"
+    on_jit = jit.run(P, X, Z, SIG)
+    status, samples, t_end, REC_T, REC_V = on_lib
+    assert list(status) == [OK] * 3 and samples.min() > 400
+    for a, b in zip(on_lib, on_jit):
+        assert np.array_equal(a, b)
+    assert not np.array_equal(REC_V[0], REC_V[1])       # (the parameters reached the rows)
+    for k, p in enumerate(sets):
+        one = simulate_compiled(compile_diagram(d.with_overrides(p)))
+        n = int(samples[k])
+        assert n == one.t.size and np.array_equal(REC_T[k, :n], one.t)
+        sigs = recorded(g.setup.rec, REC_T[k, :n], REC_V[k, :, :n], copy=False)
+        for name in one.signals:
+            assert np.array_equal(sigs[name], one.signals[name]), name
+    # a group made through numba moves to the library at its next look
+    g2 = batched.Group(m, plan, codegen.load_module(plan))
+    assert g2.rows.machine_code == "numba"
+    monkeypatch.setattr(batched, "LIBRARY_LOOK_S", 0.0)
+    g2.upgrade()
+    assert (g2.rows.machine_code, g2.rows.loop) == ("ahead-of-time", "specialised")

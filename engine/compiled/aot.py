@@ -158,12 +158,36 @@ def build_in_subprocess(files, block: bool = True):
     if compiler() is None:
         return None
     tmp = tempfile.mkdtemp(prefix="blocksim-aot-")
-    env = dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
-               BLOCKSIM_SPLIT_COMPILE="0")
     cmd = [sys.executable, "-m", "blocksim.engine.compiled.aot_build", *map(str, files)]
-    p = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL)
+    p = subprocess.Popen(cmd, env=_build_env(tmp), stdin=subprocess.DEVNULL)
     p.blocksim_tmp = tmp
     return wait(p) if block else p
+
+
+def _build_env(tmp: str, **more) -> dict:
+    """A build's environment: numba's cache an empty directory, everything in one process."""
+    return dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
+                BLOCKSIM_SPLIT_COMPILE="0", **more)
+
+
+def _what(plan_key: str, spec: str | None) -> str:
+    return plan_key if spec is None else f"{plan_key}-{spec}"
+
+
+def build_structure(plan_key: str, spec: str | None = None) -> bool:
+    """Build a structure's libraries now (its glue's text in the cache: a run or a load of
+    it wrote it), in a process of its own, and wait (the benchmarks: a study's structure
+    measured on its library). Returns whether they are there."""
+    if compiler() is None:
+        return False
+    tmp = tempfile.mkdtemp(prefix="blocksim-aot-")
+    try:
+        subprocess.run([sys.executable, "-m", "blocksim.engine.compiled.aot_build", "--key",
+                        _what(plan_key, spec)], env=_build_env(tmp), stdin=subprocess.DEVNULL,
+                       check=False)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return library_path(plan_key, spec).exists()
 
 
 #: a background build whose lock is older than this is taken to have died
@@ -210,12 +234,11 @@ def build_in_background(plan_key: str, spec: str | None = None) -> bool:
     else:
         return False
     tmp = tempfile.mkdtemp(prefix="blocksim-aot-")
-    env = dict(os.environ, NUMBA_CACHE_DIR=tmp, BLOCKSIM_LOOP_EAGER="0",
-               BLOCKSIM_SPLIT_COMPILE="0", BLOCKSIM_AOT_TMP=tmp, BLOCKSIM_AOT_LOCK=str(lock))
+    env = _build_env(tmp, BLOCKSIM_AOT_TMP=tmp, BLOCKSIM_AOT_LOCK=str(lock))
     try:
-        what = plan_key if spec is None else f"{plan_key}-{spec}"
         subprocess.Popen([sys.executable, "-m", "blocksim.engine.compiled.aot_build", "--key",
-                          what], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                          _what(plan_key, spec)], env=env, stdin=subprocess.DEVNULL,
+                         stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True, preexec_fn=lambda: os.nice(10))
     except OSError:
         lock.unlink(missing_ok=True)
@@ -249,6 +272,9 @@ class Library:
                                ctypes.c_int64, ctypes.c_int64]
         self.glue = [ctypes.cast(getattr(self.lib, f"bsk_g{i}"), ctypes.c_void_p).value
                      for i in range(len(GLUE))]
+        #: the loop's numba-convention entry (``run_kernel``'s arguments), what
+        #: engine/run/batch.py's rows call through a first-class function value
+        self.loop = ctypes.cast(self.lib.bsk_loop, ctypes.c_void_p).value
         self.I = np.zeros(meta["n_i"], np.int64)
         self.F = np.zeros(meta["n_f"], np.float64)
         self._ret = ctypes.c_int64(0)

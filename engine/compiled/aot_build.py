@@ -6,7 +6,8 @@ numba links what a function calls as LLVM IR, which a function loaded from its c
 longer has. The loop (``run_kernel``) gets an entry point, ``bsk_entry(table_i, table_f)``,
 that rebuilds its arguments from two flat tables (:func:`entry_source`); numba's own
 ahead-of-time code generator compiles it (position-independent code for the host CPU), and a
-structure's glue functions, one wrapper each, exported as ``bsk_g0`` ... ``bsk_g8``; the
+structure's glue functions, one wrapper each, exported as ``bsk_g0`` ... ``bsk_g8``, and the
+loop in numba's calling convention as ``bsk_loop`` (what the rows of a study call); the
 system's C compiler links them with a shim of the few runtime functions numba's code calls.
 """
 from __future__ import annotations
@@ -375,6 +376,16 @@ def build_kernel(d: Path, spec: str | None = None) -> Path:
                              (types.int64, types.int64), types.int64, _flags(), locals={},
                              library=library)
         _export(library, cres, "bsk_entry", exports)
+        # the loop itself in numba's calling convention, what a first-class function value
+        # calls (engine/run/batch.py's rows call it so): a wrapper that calls it, so that
+        # the loop is not compiled a second time
+        args = ", ".join(f"a{j}" for j in range(len(loop.RUN_SIG.args)))
+        wns = {"_d": kernel}
+        exec(f"def bsk_loop({args}):\n    _d({args})\n", wns)
+        cres = compile_extra(cpu_target.typing_context, ctx, wns["bsk_loop"],
+                             loop.RUN_SIG.args, loop.RUN_SIG.return_type, _flags(), locals={},
+                             library=library)
+        _export(library, cres, "bsk_loop", exports)
         _write(obj, _finish(library, exports))
     _build_shim(d)
     _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())

@@ -6,7 +6,9 @@ compiling again). :func:`run_rows`, compiled by numba once per installation, tak
 arrays of one run (engine/simulate.py's :func:`prepare_run`) and, for each row, resets
 them to that run's start (copies of the template arrays, the row's numbers), calls the
 loop (engine/run/loop.py's ``run_kernel``, called through its address as a first-class
-function, so that numba does not compile the loop into run_rows again: 28.6 s against 59 s)
+function, so that numba does not compile the loop into run_rows again: 28.6 s against 59 s;
+the glue likewise, so that the loop and the glue are either those numba loads or those of
+the structure's ahead-of-time library, with its specialised loop: :class:`Rows`)
 until the row ends, and writes the row's status, end time and number of recorded samples;
 each row's recording goes into its own slice of the caller's buffers. Nothing is allocated
 per row and nothing returns to Python between rows: a call of compiled code from Python costs ~0.4 ms (numba resolving the glue's
@@ -36,23 +38,30 @@ _i2 = types.int64[:, ::1]
 # the loop's argument types, by position in RUN_SIG: 9 functions, then C, arrays, H, rec,
 # clocks, breaks, work, settings, S, IW, IS
 _A = RUN_SIG.args
-#: run_rows(loop's arguments, templates (arrays, H, clocks, breaks, S, IS), the rows' P, x,
-#: z and signals, the rows' recording (times, values), out (status, samples), t_end,
-#: first row, resume (1: go on with the first row where it stopped), max_events, the loop's
-#: address (:func:`loop_address`)
-BATCH_SIG = types.int64(*_A, _A[10], _A[11], _A[13], _A[14], _A[17], _A[19],
-                        _a2, _a2, _a2, _a2, _a2, _a3, _i2, _a1,
+#: run_rows(the glue's 9 addresses, the loop's other arguments, templates (arrays, H,
+#: clocks, breaks, S, IS), the rows' P, x, z and signals, the rows' recording (times,
+#: values), out (status, samples), t_end, first row, resume (1: go on with the first row
+#: where it stopped), max_events, the loop's address)
+BATCH_SIG = types.int64(*(types.int64,) * 9, *_A[9:], _A[10], _A[11], _A[13], _A[14], _A[17],
+                        _A[19], _a2, _a2, _a2, _a2, _a2, _a3, _i2, _a1,
                         types.int64, types.int64, types.int64, types.int64)
 
-#: the loop as a numba first-class function, from the address of its compiled entry (a
-#: call through it checks the loop's status, as a direct call does)
+#: the loop and the glue as numba first-class functions, from the addresses of their
+#: numba-convention entries (a call through one checks its status, as a direct call does):
+#: compiled in this process or loaded from numba's cache (:func:`jit_addresses`), or a
+#: structure's ahead-of-time library's (engine/compiled/aot.py's ``Library.loop`` and
+#: ``Library.glue``: its specialised loop, when it has one)
 _loop_at = function_at(types.FunctionType(RUN_SIG))
+_g0, _g1, _g2, _g3, _g4, _g5, _g6, _g7, _g8 = (function_at(t) for t in _A[:9])
 
 
-def loop_address() -> int:
-    """The address of the loop's numba-convention entry (compiled in this process or loaded
-    from numba's cache), what run_rows calls."""
-    return jit_address(run_kernel)
+def jit_addresses(mod) -> tuple[int, list[int]]:
+    """The loop's and ``mod``'s glue functions' numba-convention entries (compiled in this
+    process or loaded from numba's cache): what run_rows calls."""
+    from blocksim.engine.compiled.aot import GLUE
+    fns = [_loop.none_ext if name == "_external" else getattr(mod, name) for name in GLUE]
+    return jit_address(run_kernel), [jit_address(f) for f in fns]
+
 
 #: columns of run_rows' ``out``
 STATUS, SAMPLES = 0, 1
@@ -99,13 +108,15 @@ def _reset(i, arrays, H, clocks, breaks, work, S, IW, IS, arrays0, H0, clocks0, 
 
 
 @njit(BATCH_SIG, cache=True)
-def run_rows(f0, f1, f2, f3, f4, f5, f6, f7, f8, C, arrays, H, rec, clocks, breaks, work,
+def run_rows(a0, a1, a2, a3, a4, a5, a6, a7, a8, C, arrays, H, rec, clocks, breaks, work,
              settings, S, IW, IS, arrays0, H0, clocks0, breaks0, S0, IS0,
              Prows, Xrows, Zrows, SIGrows, REC_T, REC_V, out, t_end, first, resume,
              max_events, kernel):
     """Run rows ``first``... (see the module docstring); returns the row to go on with
     (``Prows.shape[0]`` when every row is done)."""
     run = _loop_at(kernel)
+    f0, f1, f2, f3, f4 = _g0(a0), _g1(a1), _g2(a2), _g3(a3), _g4(a4)
+    f5, f6, f7, f8 = _g5(a5), _g6(a6), _g7(a7), _g8(a8)
     events = 0
     i = first
     while i < Prows.shape[0]:
@@ -185,10 +196,14 @@ class Rows:
     """The buffers of a batch of rows of one structure, and the call that runs them.
 
     ``setup`` is a run's :func:`engine.simulate.prepare_run` (its arrays are the working
-    ones, and copies of them the templates); ``mod`` the structure's compiled glue."""
+    ones, and copies of them the templates); ``mod`` the structure's compiled glue, or its
+    ahead-of-time library (engine/compiled/aot.py's ``Library``: its glue, and its loop,
+    the specialised one when it has one; ``machine_code`` says which). Both compute the
+    same numbers (tests/test_aot.py)."""
 
     def __init__(self, mod, setup):
-        self.mod, self.r = mod, setup
+        self.r = setup
+        self.use(mod)
         r = setup
         cp = lambda t: type(t)(*[np.array(a, copy=True) for a in t])  # noqa: E731
         self.arrays0 = cp(r.arrays)
@@ -199,7 +214,17 @@ class Rows:
         self.IS0 = r.IS.copy()
         self.settings = r.settings._replace(max_work=1 << 40)
         self.ncap = r.rec_t.size
-        self.kernel = loop_address()
+
+    def use(self, code) -> None:
+        """Run the rows on ``code``: a glue module (numba) or an ahead-of-time library."""
+        from blocksim.engine.compiled.aot import Library
+        if isinstance(code, Library):
+            self.kernel, self.glue = code.loop, list(code.glue)
+            self.machine_code = "ahead-of-time"
+            self.loop = "general" if code.spec is None else "specialised"
+        else:
+            self.kernel, self.glue = jit_addresses(code)
+            self.machine_code, self.loop = "numba", "general"
 
     def run(self, P, X, Z, SIG, max_events: int = 1_000_000, progress=None):
         """Run the rows (one row per line of P, X, Z, SIG); returns (status, samples,
@@ -213,11 +238,10 @@ class Rows:
         t_end = np.full(n, np.nan)
         P, X, Z, SIG = (np.ascontiguousarray(a, dtype=float) for a in (P, X, Z, SIG))
         i, resume = 0, 0
-        mod = self.mod
+        g = self.glue
         while i < n:
-            nxt = run_rows(mod._pass_init, mod._pass_cont, mod._pass_cont_fresh, mod._rhs,
-                           mod._surf, mod._select_crossed, mod._event_calls,
-                           mod._event_updates, _loop.none_ext, r.structure, r.arrays, self.H,
+            nxt = run_rows(g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8],
+                           r.structure, r.arrays, self.H,
                            Recording(r.rec_t, r.rec_v, r.rec_idx), r.clocks, r.breaks,
                            r.work, self.settings, r.S, r.IW, r.IS, self.arrays0, self.H0,
                            self.clocks0, self.breaks0, self.S0, self.IS0, P, X, Z, SIG,

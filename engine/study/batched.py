@@ -32,20 +32,45 @@ import numpy as np
 GROUPS = 8
 
 
-class Group:
-    """One structure on a worker: its model, plan, compiled module and run arrays."""
+#: seconds between two looks for a structure's ahead-of-time library while its rows run
+#: through numba (its background build may have finished)
+LIBRARY_LOOK_S = 2.0
 
-    def __init__(self, model, plan, mod):
+
+def library(plan):
+    """The ahead-of-time library of ``plan``'s structure (with its specialised loop when
+    there is one), or None (engine/compiled/aot.py)."""
+    from blocksim.engine.compiled import aot
+    return aot.load(plan.key, aot.specialisation(plan.C[0]))
+
+
+class Group:
+    """One structure on a worker: its model, plan, compiled code (its ahead-of-time
+    library, else its glue module loaded by numba) and run arrays."""
+
+    def __init__(self, model, plan, code):
         from blocksim.engine.compile.rebind import initial_signals, offsets
         from blocksim.engine.run.batch import Rows
         from blocksim.engine.simulate import prepare_run
         self.model, self.plan = model, plan
         self.setup = prepare_run(model, plan)
-        self.rows = Rows(mod, self.setup)
+        self.rows = Rows(code, self.setup)
+        self.looked = time.monotonic()
         self.offsets = offsets(model)
         self.P0 = np.ascontiguousarray(plan.P)
         self.sig0 = initial_signals(model)
         self.verified = False
+
+    def upgrade(self) -> None:
+        """Rows running through numba move to the structure's ahead-of-time library once
+        it is built (a look every :data:`LIBRARY_LOOK_S` seconds): the same numbers, the
+        specialised loop."""
+        if self.rows.machine_code == "numba" and (
+                time.monotonic() - self.looked >= LIBRARY_LOOK_S):
+            self.looked = time.monotonic()
+            lib = library(self.plan)
+            if lib is not None:
+                self.rows.use(lib)
 
     def numbers(self, bound):
         """The row's (P, x0, z0, initial signals) on this structure: the group's, with the
@@ -139,7 +164,16 @@ class Batcher:
             if self.p.engine == "compiled" or (
                     self.p.engine == "auto" and (is_cached(plan) or
                                                  expected_work(plan) >= AUTO_WORK)):
-                g = Group(model, plan, load_module(plan))
+                lib = library(plan)
+                if lib is not None:
+                    g = Group(model, plan, lib)
+                else:
+                    g = Group(model, plan, load_module(plan))
+                    # (its library, built in the background as a `blocksim run` does: the
+                    # rows move to it when it is there, and the structure's next study
+                    # starts on it)
+                    from blocksim.engine.compiled import aot
+                    aot.build_in_background(plan.key, aot.specialisation(plan.C[0]))
         except Unsupported:
             g = None
         except Exception:            # the row's compile step or generation fails: per run
@@ -216,6 +250,7 @@ class Batcher:
         X = np.stack([it[2][1] for it in items]).reshape(len(items), -1)
         Z = np.stack([it[2][2] for it in items]).reshape(len(items), -1)
         SIG = np.stack([it[2][3] for it in items]).reshape(len(items), -1)
+        g.upgrade()
         t0 = time.perf_counter()
         status, samples, t_end, REC_T, REC_V = g.rows.run(P, X, Z, SIG)
         share = (time.perf_counter() - t0) / len(items)
