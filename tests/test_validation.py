@@ -656,3 +656,26 @@ def test_missing_file():
         blocksim.load("/nonexistent/dir/d.yaml")
     assert exc.value.problems[0].where.file == "/nonexistent/dir/d.yaml"
     assert "cannot read the file" in exc.value.problems[0].message
+
+
+@pytest.mark.parametrize("param", [
+    dict(kind="float"), dict(kind="float", min=0.0), dict(kind="float", min=0.0, strict=True),
+    dict(kind="float", max=1.0), dict(kind="float", max=1.0, strict=True),
+    dict(kind="float", min=-1.0, max=1.0, finite=False), dict(kind="int", min=1)])
+def test_a_scalars_check_is_the_arrays(param):
+    """check_value takes a Python float or int without numpy (a study's rebinding checks
+    every rebuilt block's parameters); its verdict and text are the array path's, here
+    compared on the bounds, on either side of them, and on NaN and infinities."""
+    from blocksim.engine.block.api import Param
+    p = Param("x", **param)
+    values = [0.0, -0.0, 1.0, -1.0, 0.5, 2.0, -2.0, 5e-324, 1e308, float("nan"),
+              float("inf"), float("-inf"), 0, 1, -1, 3]
+    for v in values:
+        want = p.check_value(np.array([v], dtype=float))
+        got = p.check_value(v)
+        if want is None:
+            assert got is None, v
+        else:   # (the texts name the value: the array's repr, the scalar's own)
+            assert got is not None and got.split(", got")[0] == want.split(", got")[0], v
+            assert (f"got {v:g}" if isinstance(v, float) else f"got {v!r}") in got
+    assert sum(p.check_value(v) is not None for v in values) >= 3

@@ -66,6 +66,7 @@ engine fires output ``i`` at ``offset + k * period`` for integer ``k >= 0``.
 from __future__ import annotations
 
 import collections
+import math
 from dataclasses import dataclass
 from typing import Any, Callable, ClassVar, Sequence
 
@@ -125,6 +126,8 @@ class Param:
             return None
         if self.kind not in NUMERIC_KINDS + ("int",):
             return None
+        if type(value) in (float, int):     # (a scalar: the same tests without numpy, which
+            return self._check_scalar(value)  # cost a study's rebinding 25 us a value)
         arr = np.asarray(value, dtype=float)
         if np.any(np.isnan(arr)):
             return f"must be a number, got {_fmt(value)}"
@@ -138,6 +141,19 @@ class Param:
             bad = arr >= self.max if self.strict else arr > self.max
             if np.any(bad):
                 return f"must be {self.bounds_text()}, got {_fmt(value)}"
+        return None
+
+
+    def _check_scalar(self, value) -> str | None:
+        v = float(value)
+        if math.isnan(v):
+            return f"must be a number, got {_fmt(value)}"
+        if self.finite and math.isinf(v):
+            return f"must be finite, got {_fmt(value)} (a value beyond 1.8e308 overflows)"
+        if self.min is not None and (v <= self.min if self.strict else v < self.min):
+            return f"must be {self.bounds_text()}, got {_fmt(value)}"
+        if self.max is not None and (v >= self.max if self.strict else v > self.max):
+            return f"must be {self.bounds_text()}, got {_fmt(value)}"
         return None
 
 
