@@ -143,7 +143,6 @@ class Param:
                 return f"must be {self.bounds_text()}, got {_fmt(value)}"
         return None
 
-
     def _check_scalar(self, value) -> str | None:
         v = float(value)
         if math.isnan(v):

@@ -273,8 +273,10 @@ class Library:
         self.glue = [ctypes.cast(getattr(self.lib, f"bsk_g{i}"), ctypes.c_void_p).value
                      for i in range(len(GLUE))]
         #: the loop's numba-convention entry (``run_kernel``'s arguments), what
-        #: engine/run/batch.py's rows call through a first-class function value
-        self.loop = ctypes.cast(self.lib.bsk_loop, ctypes.c_void_p).value
+        #: engine/run/batch.py's rows call through a first-class function value (None in a
+        #: library without it: the rows then run through numba)
+        loop = getattr(self.lib, "bsk_loop", None)
+        self.loop = None if loop is None else ctypes.cast(loop, ctypes.c_void_p).value
         self.I = np.zeros(meta["n_i"], np.int64)
         self.F = np.zeros(meta["n_f"], np.float64)
         self._ret = ctypes.c_int64(0)

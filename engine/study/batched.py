@@ -39,9 +39,10 @@ LIBRARY_LOOK_S = 2.0
 
 def library(plan):
     """The ahead-of-time library of ``plan``'s structure (with its specialised loop when
-    there is one), or None (engine/compiled/aot.py)."""
+    there is one) that the rows can call, or None (engine/compiled/aot.py)."""
     from blocksim.engine.compiled import aot
-    return aot.load(plan.key, aot.specialisation(plan.C[0]))
+    lib = aot.load(plan.key, aot.specialisation(plan.C[0]))
+    return lib if lib is not None and lib.loop is not None else None
 
 
 class Group:
