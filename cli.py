@@ -686,7 +686,12 @@ def entry() -> None:
     import os
     import threading
     argv = sys.argv[1:]
-    code = main(argv)
+    try:
+        code = main(argv)
+    except KeyboardInterrupt:   # (before main's own handling: its imports, the parser)
+        print(file=sys.stderr)
+        _err("interrupted")
+        sys.exit(_interrupted_code())
     if argv and argv[0] in FAST_EXIT and threading.active_count() == 1:
         import atexit
         atexit._run_exitfuncs()

@@ -533,3 +533,36 @@ def test_docs_blocks_md_is_the_current_palette():
         assert cli_main(["blocks", "--markdown"]) == 0
     path = Path(__file__).resolve().parents[1] / "docs" / "blocks.md"
     assert buf.getvalue() == path.read_text(encoding="utf-8")
+
+
+def test_the_command_imports_nothing_heavy_before_its_own_handling():
+    """``import blocksim.cli`` (what the ``blocksim`` script runs first, outside any handler)
+    imports neither numpy nor the compile step: the package's API names are imported when
+    first used (PEP 562), so a Ctrl-C in that time is the command's to report."""
+    code = ("import sys, blocksim.cli\n"
+            "print(sorted(m for m in ('numpy', 'blocksim.engine.compile.model', "
+            "'blocksim.engine.simulate') if m in sys.modules))\n"
+            "import blocksim\n"
+            "print(blocksim.load.__module__, blocksim.Model.__name__)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.splitlines() == ["[]", "blocksim.engine.diagram.reader Model"]
+
+
+def test_a_ctrl_c_before_the_commands_handling_is_one_line_and_130():
+    """SIGINT while main still imports and parses (before its try): entry reports it in one
+    line and exits 130, without Python's traceback."""
+    code = ("import os, signal, sys, blocksim.cli as c\n"
+            "real = c.build_parser\n"
+            "def parser():\n"
+            "    os.kill(os.getpid(), signal.SIGINT)\n"
+            "    return real()\n"
+            "c.build_parser = parser\n"
+            "sys.argv = ['blocksim', 'validate', 'nothing.yaml']\n"
+            "c.entry()\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 130
+    assert "Traceback" not in p.stderr
+    assert p.stderr.strip() == "error: interrupted"
