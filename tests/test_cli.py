@@ -535,6 +535,11 @@ def test_docs_blocks_md_is_the_current_palette():
     assert buf.getvalue() == path.read_text(encoding="utf-8")
 
 
+def _python(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+
+
 def test_the_command_imports_nothing_heavy_before_its_own_handling():
     """``import blocksim.cli`` (what the ``blocksim`` script runs first, outside any handler)
     imports neither numpy nor the compile step: the package's API names are imported when
@@ -544,8 +549,7 @@ def test_the_command_imports_nothing_heavy_before_its_own_handling():
             "'blocksim.engine.simulate') if m in sys.modules))\n"
             "import blocksim\n"
             "print(blocksim.load.__module__, blocksim.Model.__name__)")
-    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=120)
+    p = _python(code)
     assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines() == ["[]", "blocksim.engine.diagram.reader Model"]
 
@@ -561,8 +565,7 @@ def test_a_ctrl_c_before_the_commands_handling_is_one_line_and_130():
             "c.build_parser = parser\n"
             "sys.argv = ['blocksim', 'validate', 'nothing.yaml']\n"
             "c.entry()\n")
-    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       timeout=120)
+    p = _python(code)
     assert p.returncode == 130
     assert "Traceback" not in p.stderr
     assert p.stderr.strip() == "error: interrupted"
