@@ -556,8 +556,11 @@ def test_the_command_imports_nothing_heavy_before_its_own_handling():
 
 def test_a_ctrl_c_before_the_commands_handling_is_one_line_and_130():
     """SIGINT while main still imports and parses (before its try): entry reports it in one
-    line and exits 130, without Python's traceback."""
-    code = ("import os, signal, sys, blocksim.cli as c\n"
+    line and exits 130, without Python's traceback. (The child puts Python's SIGINT handler
+    back first: started from a background shell, as in CI, it inherits SIGINT ignored.)"""
+    code = ("import os, signal, sys\n"
+            "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+            "import blocksim.cli as c\n"
             "real = c.build_parser\n"
             "def parser():\n"
             "    os.kill(os.getpid(), signal.SIGINT)\n"
