@@ -257,6 +257,17 @@ def test_a_block_that_raises_in_a_library_reruns_interpreted(cache, tmp_path, mo
     assert "interpreted" in notes[0]
     assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
     assert res.t.size > 40 and res.t[-1] <= 0.51
+    # a study's rows on that library: the block's exception reaches Python, as it does
+    # from rows through numba
+    from blocksim.engine.compile.rebind import initial_signals
+    from blocksim.engine.run.batch import Rows
+    from blocksim.engine.simulate import prepare_run
+    plan = codegen.generate(m)
+    rows = Rows(aot.load(plan.key), prepare_run(m, plan))
+    assert rows.machine_code == "ahead-of-time"
+    one = lambda a: np.asarray(a, dtype=float).reshape(1, -1)  # noqa: E731
+    with pytest.raises(ValueError, match="refuses"):
+        rows.run(one(plan.P), one(m.x0), one(m.z0), one(initial_signals(m)))
 
 
 def test_the_table_refuses_arrays_that_do_not_match_the_loop(cache):
