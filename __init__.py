@@ -54,7 +54,8 @@ def __getattr__(name: str):
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+    # the API, not the names this module imports for its own use (os, math, typing's)
+    return sorted(__all__)
 
 
 def load(path: str | os.PathLike) -> Diagram:

@@ -177,6 +177,20 @@ def _strip_leading_zeros(v: np.ndarray) -> np.ndarray:
     return v[nz[0]:] if nz.size else v[-1:]
 
 
+def proper_ratio(num, den, improper: str) -> tuple[np.ndarray, np.ndarray]:
+    """num and den without leading zeros, checked: a zero denominator and a numerator of
+    higher degree (``improper`` says why that cannot run) are parameter errors."""
+    num = _strip_leading_zeros(np.asarray(num, dtype=float))
+    den = _strip_leading_zeros(np.asarray(den, dtype=float))
+    if not np.any(den):
+        raise ParameterError("den", "the denominator must not be zero")
+    if num.size > den.size:
+        raise ParameterError("num", f"the transfer function is improper (numerator degree "
+                                    f"{num.size - 1} > denominator degree {den.size - 1}"
+                                    f"){improper}")
+    return num, den
+
+
 class TransferFunction(Block):
     """Transfer function (SISO, proper), realised in controllable canonical form.
 
@@ -206,14 +220,7 @@ class TransferFunction(Block):
     )
 
     def setup(self, p):
-        num = _strip_leading_zeros(np.asarray(p.num, dtype=float))
-        den = _strip_leading_zeros(np.asarray(p.den, dtype=float))
-        if not np.any(den):
-            raise ParameterError("den", "the denominator must not be zero")
-        if num.size > den.size:
-            raise ParameterError("num", f"the transfer function is improper (numerator degree "
-                                        f"{num.size - 1} > denominator degree {den.size - 1}); "
-                                        "blocksim cannot differentiate its input")
+        num, den = proper_ratio(p.num, p.den, "; blocksim cannot differentiate its input")
         self.order = den.size - 1
         self.feedthrough = num.size == den.size and bool(num[0])
         self.add_input("u", size=1)

@@ -9,7 +9,7 @@ import numpy as np
 from blocksim.engine.block.api import Block, Param, fit
 from blocksim.engine.block.helpers import bc, helper
 from blocksim.engine.errors import ParameterError
-from blocksim.blocks.continuous import _strip_leading_zeros
+from blocksim.blocks.continuous import _strip_leading_zeros, proper_ratio
 from blocksim.blocks.discrete import DiscreteStateSpace
 
 METHODS = ("forward_euler", "backward_euler", "trapezoidal")
@@ -274,37 +274,36 @@ class DiscreteIntegrator(Block):
     @staticmethod
     def outputs(t, x, z, u, p, y):
         for i in range(z.size):
-            v = z[i] + p.c * p.K * p.Ts * bc(u.u, i)
-            y.y[i] = p.lower[i] if v < p.lower[i] else (p.upper[i] if v > p.upper[i] else v)
+            y.y[i] = _clamp(z[i] + p.c * p.K * p.Ts * bc(u.u, i), p.lower[i], p.upper[i])
 
     @staticmethod
     def update(t, x, z, u, p, fired):
         for i in range(z.size):
-            du = p.K * p.Ts * bc(u.u, i)
-            v = z[i] + p.c * du
-            yk = p.lower[i] if v < p.lower[i] else (p.upper[i] if v > p.upper[i] else v)
-            nxt = yk + (1.0 - p.c) * du
-            if p.fe:
-                nxt = p.lower[i] if nxt < p.lower[i] else (p.upper[i] if nxt > p.upper[i]
-                                                            else nxt)
-            z[i] = nxt
+            z[i] = _integrated(z[i], p.K * p.Ts * bc(u.u, i), p.c, p.fe, p.lower[i],
+                               p.upper[i])
 
     @staticmethod
     def update_reset(t, x, z, u, p, fired):
         # fired: (in, reset); a reset at a tick wins over the tick's integration
         for i in range(z.size):
             if fired[1]:
-                v = bc(u.x0, i)
-                z[i] = p.lower[i] if v < p.lower[i] else (p.upper[i] if v > p.upper[i] else v)
+                z[i] = _clamp(bc(u.x0, i), p.lower[i], p.upper[i])
             elif fired[0]:
-                du = p.K * p.Ts * bc(u.u, i)
-                v = z[i] + p.c * du
-                yk = p.lower[i] if v < p.lower[i] else (p.upper[i] if v > p.upper[i] else v)
-                nxt = yk + (1.0 - p.c) * du
-                if p.fe:
-                    nxt = p.lower[i] if nxt < p.lower[i] else (p.upper[i] if nxt > p.upper[i]
-                                                                else nxt)
-                z[i] = nxt
+                z[i] = _integrated(z[i], p.K * p.Ts * bc(u.u, i), p.c, p.fe, p.lower[i],
+                                   p.upper[i])
+
+
+@helper
+def _clamp(v, lower, upper):
+    return lower if v < lower else (upper if v > upper else v)
+
+
+@helper
+def _integrated(z, du, c, fe, lower, upper):
+    """The next state of one element of discrete_integrator: the sample's output (z + c du,
+    clamped) plus the rest of the increment; forward Euler clamps the state itself."""
+    nxt = _clamp(z + c * du, lower, upper) + (1.0 - c) * du
+    return _clamp(nxt, lower, upper) if fe else nxt
 
 
 def companion(num, den):
@@ -358,14 +357,7 @@ class DiscreteTransferFunction(Block):
     )
 
     def setup(self, p):
-        num = _strip_leading_zeros(np.asarray(p.num, dtype=float))
-        den = _strip_leading_zeros(np.asarray(p.den, dtype=float))
-        if not np.any(den):
-            raise ParameterError("den", "the denominator must not be zero")
-        if num.size > den.size:
-            raise ParameterError("num", f"the transfer function is improper (numerator degree "
-                                        f"{num.size - 1} > denominator degree {den.size - 1}): "
-                                        "its output would depend on future inputs")
+        num, den = proper_ratio(p.num, p.den, ": its output would depend on future inputs")
         self.n = den.size - 1
         self.feedthrough = num.size == den.size and bool(num[0])
         self.add_input("u", size=1)

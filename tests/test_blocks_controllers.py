@@ -200,29 +200,31 @@ def test_the_discrete_integrator_methods_and_their_feedthrough(compiled):
                       lfilter(num, [1, -1], u)).max() < 1e-14
 
 
-def test_the_discrete_integrator_limits_as_simulinks():
+@BOTH
+def test_the_discrete_integrator_limits_as_simulinks(compiled):
     kw = dict(K=1.0, Ts=1.0, lower=-1.0, upper=2.0)
     u = [1.5, 1.5, -1.0, -3.0, 0.5]
     y, z = ticks(*instantiate(DiscreteIntegrator, {"u": 1, "y": 1}, method="forward_euler",
-                              **kw), u)
+                              **kw), u, compiled=compiled)
     assert y[:, 0].tolist() == [0.0, 1.5, 2.0, 1.0, -1.0]
     assert z[:, 0].tolist() == [1.5, 2.0, 1.0, -1.0, -0.5]
     y, z = ticks(*instantiate(DiscreteIntegrator, {"u": 1, "y": 1}, method="backward_euler",
-                              **kw), u)
+                              **kw), u, compiled=compiled)
     assert y[:, 0].tolist() == [1.5, 2.0, 1.0, -1.0, -0.5]
     y, z = ticks(*instantiate(DiscreteIntegrator, {"u": 1, "y": 1}, method="trapezoidal",
-                              **kw), u)
+                              **kw), u, compiled=compiled)
     # y = sat(x + u/2), x <- y + u/2
     assert y[:, 0].tolist() == [0.75, 2.0, 2.0, 0.0, -1.0]
     assert z[:, 0].tolist() == [1.5, 2.75, 1.5, -1.5, -0.75]
 
 
-def test_the_discrete_integrator_resets_to_its_x0_input_and_is_vector():
+@BOTH
+def test_the_discrete_integrator_resets_to_its_x0_input_and_is_vector(compiled):
     blk, p = instantiate(DiscreteIntegrator, {"u": 2, "y": 2, "x0": 2}, Ts=0.5,
                          initial=[0.0, 1.0], reset=True, upper=10.0)
     assert blk.event_inputs == ["in", "reset"]
     fired = [(True, False), (True, False), (False, True), (True, False)]
-    y, z = ticks(blk, p, [([1.0, 2.0], [4.0, 20.0])] * 4, fired=fired)
+    y, z = ticks(blk, p, [([1.0, 2.0], [4.0, 20.0])] * 4, fired=fired, compiled=compiled)
     assert z[1].tolist() == [1.0, 3.0] and z[2].tolist() == [4.0, 10.0]
     assert y[3].tolist() == [4.0, 10.0] and z[3].tolist() == [4.5, 10.0]
 
