@@ -590,6 +590,8 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
             event_targets.setdefault((si, so), []).append((di, dp))
     for i, (fb, blk, _) in enumerate(instances):
         for j, name in enumerate(blk.event_inputs):
+            if blk.event_inputs_optional:
+                break
             if (i, j) not in ev_drivers and (i, j) not in attempted_ev and \
                     (fb.name, name) not in flat.attempted_ev and \
                     (fb.name, None) not in flat.attempted_ev:
@@ -612,11 +614,17 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
     # ---- sizes -------------------------------------------------------------------------
     in_size: dict[tuple[int, int], int | None] = {}
     out_size: dict[tuple[int, int], int | None] = {}
+    # matrix shapes (rows, cols) where a block declares them; a port without one is a column
+    in_shape: dict[tuple[int, int], tuple[int, int]] = {}
+    out_shape: dict[tuple[int, int], tuple[int, int]] = {}
     for i, (_, blk, _) in enumerate(instances):
         for j, ip in enumerate(blk.inputs):
             in_size[(i, j)] = ip.size if isinstance(ip.size, int) else None
         for j, op in enumerate(blk.outputs_):
             out_size[(i, j)] = op.size if isinstance(op.size, int) else None
+            if isinstance(op.shape, tuple):
+                out_shape[(i, j)] = (int(op.shape[0]), int(op.shape[1]))
+                out_size[(i, j)] = out_shape[(i, j)][0] * out_shape[(i, j)][1]
 
     def known_sizes(i):
         blk = instances[i][1]
@@ -628,8 +636,28 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
     for (di, dp), (si, so, _) in driver.items():
         readers.setdefault((si, so), []).append((di, dp))
 
+    def shapes_of(i):
+        blk = instances[i][1]
+        return {ip.name: in_shape.get((i, j), (in_size[(i, j)], 1))
+                for j, ip in enumerate(blk.inputs) if in_size[(i, j)] is not None}
+
     def output_size(i, blk, op):
-        """The size of output ``op`` of block ``i`` from what is known, or None."""
+        """The size of output ``op`` of block ``i`` from what is known, or None (and its
+        shape into out_shape, for a matrix output)."""
+        j = blk.outputs_.index(op)
+        if callable(op.shape):
+            shp = op.shape(shapes_of(i))
+            if shp is None:
+                return None
+            out_shape[(i, j)] = (int(shp[0]), int(shp[1]))
+            return out_shape[(i, j)][0] * out_shape[(i, j)][1]
+        follow = [k for k, ip in enumerate(blk.inputs)
+                  if (op.size is None and ip.size is None) or
+                  (isinstance(op.size, str) and ip.name == op.size)]
+        for k in follow:                  # an inherited size keeps its input's shape
+            if (i, k) in in_shape:
+                out_shape[(i, j)] = in_shape[(i, k)]
+                break
         if op.size is None:
             inh = [in_size[(i, k)] for k, ip in enumerate(blk.inputs) if ip.size is None]
             return max(inh) if inh and all(v is not None for v in inh) else None
@@ -650,6 +678,8 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         for (di, dp), (si, so, _) in driver.items():
             if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
                 in_size[(di, dp)] = out_size[(si, so)]
+            if (si, so) in out_shape:
+                in_shape[(di, dp)] = out_shape[(si, so)]
         work = collections.deque(range(len(instances)))
         queued = set(work)
         while work:
@@ -666,6 +696,8 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                 out_size[(i, j)] = int(sz)
                 got = True
                 for (di, dp) in readers.get((i, j), ()):
+                    if (i, j) in out_shape:
+                        in_shape[(di, dp)] = out_shape[(i, j)]
                     if in_size[(di, dp)] is None:
                         in_size[(di, dp)] = int(sz)
                         if di not in queued:
@@ -696,6 +728,10 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                 f"input expects {in_size[(di, dp)]}", instances[di][0].name, dspec.name)
     for i, (fb, blk, params) in enumerate(instances):
         blk.sizes = known_sizes(i)
+        blk.shapes = {ip.name: in_shape.get((i, j), (in_size[(i, j)], 1))
+                      for j, ip in enumerate(blk.inputs)}
+        blk.shapes.update({op.name: out_shape.get((i, j), (out_size[(i, j)], 1))
+                           for j, op in enumerate(blk.outputs_)})
         big = {n: s for n, s in blk.sizes.items() if s is not None and s > MAX_PORT_SIZE}
         if big:
             n, s = next(iter(big.items()))
@@ -726,6 +762,9 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
             nodes.append(("i", i, k))
     for (di, dp), (si, so, _) in driver.items():
         edges.append((("o", si, so), ("i", di, dp)))
+    edges += _activation_edges(instances, event_targets, fb_of=lambda i: instances[i][0],
+                               probs=probs)
+    probs.raise_if_any()
     gens = order.generations(nodes, edges)     # (networkx's, remembered per graph)
     if gens is None:
         _report_loops(nodes, edges, instances, probs, reg)
@@ -778,6 +817,11 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
     probs.raise_if_any()
 
     _assign_rates(cblocks)
+    for cb in cblocks:
+        msg = _fired_outputs_problem(cb)
+        if msg:
+            instances[cb.index][0].origin.add(probs, cb.line, msg, cb.name)
+    probs.raise_if_any()
 
     # RHS cone: CONT blocks whose outputs reach the inputs of blocks with continuous state
     need = continuous_upstream(cblocks, [cb.index for cb in cblocks if cb.x.stop > cb.x.start])
@@ -941,6 +985,8 @@ def _signature_problem(blk: Block, fns) -> str | None:
         want = args
         if name == "outputs" and blk.history_inputs:
             want += ", H, lines"
+        if name == "outputs" and blk.outputs_take_fired:
+            want += ", fired"
         if name == "derivatives" and fns.derivatives_use_outputs:
             want = "t, x, z, u, p, y, dx"
         n = _n_parameters(fn)
@@ -1039,6 +1085,59 @@ def continuous_upstream(cblocks, seeds) -> set[int]:
     return out
 
 
+def _activation_edges(instances, event_targets, fb_of, probs) -> list:
+    """Edges that order a block activated through an event output fired at an activation
+    (``fires="activation"``) after what decides it: the output named by ``when``, through
+    chains of such outputs (docs/semantics.md, "Events that blocks fire")."""
+    def conds(si, so, seen=()):
+        blk = instances[si][1]
+        kind = blk.event_output_kind(so)
+        if kind.fires != "activation" or (si, so) in seen:
+            return []
+        if kind.when is not None:
+            names = [o.name for o in blk.outputs_]
+            return [("o", si, names.index(kind.when))] if kind.when in names else []
+        out = []            # always: what decides the events that activate it
+        for (src, eo), targets in event_targets.items():
+            if any(d == si for d, _ in targets):
+                out += conds(src, eo, seen + ((si, so),))
+        return out
+    edges = []
+    for (si, so), targets in event_targets.items():
+        blk = instances[si][1]
+        kind = blk.event_output_kind(so)
+        if kind.fires != "activation":
+            continue
+        if kind.when is not None and kind.when not in [o.name for o in blk.outputs_]:
+            fb = fb_of(si)
+            fb.origin.add(probs, fb.spec.line, f"event output '{blk.event_outputs[so]}' fires "
+                          f"when output '{kind.when}' has a value, but the block has no such "
+                          "output", fb.name)
+            continue
+        for c in conds(si, so):
+            for di, _ in targets:
+                for j in range(len(instances[di][1].outputs_)):
+                    edges.append((c, ("o", di, j)))
+    return edges
+
+
+def _fired_outputs_problem(cb: CBlock) -> str | None:
+    """An event output fired at activations needs a block that is activated by events (not
+    a continuous one), and one fired at a state's time a state of that index."""
+    blk = cb.block
+    for k, name in enumerate(blk.event_outputs):
+        kind = blk.event_output_kind(k)
+        if kind.fires == "activation" and cb.rate == CONT:
+            return (f"event output '{name}' fires at the block's activations, but the block is "
+                    "continuous (always active): activate it by events (an event input, or a "
+                    "discrete block driving it)")
+        if kind.fires == "state" and not 0 <= kind.state < cb.z.stop - cb.z.start:
+            return (f"event output '{name}' fires at the time in discrete state "
+                    f"{kind.state}, but the block has {cb.z.stop - cb.z.start} discrete "
+                    "state(s)")
+    return None
+
+
 def _sample_time_warnings(cblocks: list[CBlock], path) -> list[str]:
     """A block that declares its sample time (``Block.sample_time_param``: a discrete PID's
     ``Ts``) whose sampling event input is driven by a clock of another period: its integral
@@ -1072,12 +1171,14 @@ def _assign_rates(cblocks: list[CBlock]) -> None:
     for cb in cblocks:
         blk = cb.block
         explicit = frozenset(src for srcs in cb.event_in for src in srcs)
+        own = frozenset((cb.index, k) for k in range(len(blk.event_outputs)))
+        if blk.activates_itself:          # (its own events activate it, whatever its rate)
+            explicit |= own
         if blk.holds_output and not (cb.x.stop > cb.x.start or blk.n_zero_crossings):
-            own = frozenset((cb.index, k) for k in range(len(blk.event_outputs)))
             cb.rate, cb.activators = DISC, explicit | own
         elif cb.x.stop > cb.x.start or blk.time_dependent or blk.n_zero_crossings:
             cb.rate, cb.activators = CONT, explicit
-        elif blk.event_inputs:
+        elif blk.event_inputs or blk.activates_itself:
             cb.rate, cb.activators = DISC, explicit
         else:
             cb.rate, cb.activators = CONST, frozenset()
