@@ -203,41 +203,76 @@ def test_two_runs_into_one_out_do_not_interleave(tmp_path, capsys):
     assert not (out / "run.json").exists()
 
 
+#: a plugin block that passes its input through and, once its run passes t = 0.6, writes the
+#: file named by BLOCKSIM_TEST_MARK: the sign, for a test, that the run is in its loop
+MARKER = """\
+import os
+from blocksim.engine.block import Block
+_MARK = os.environ.get("BLOCKSIM_TEST_MARK")
+_DONE = [False]
+class Marker(Block):
+    type_name = "test_marker"
+    def setup(self, p):
+        self.add_input("u", size=1)
+        self.add_output("y", size=1)
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        if t > 0.6 and not _DONE[0] and _MARK:
+            _DONE[0] = True
+            with open(_MARK, "w") as fh:
+                fh.write(repr(t))
+        y.y[0] = u.u[0]
+"""
+
+
+def in_the_loop(tmp_path, argv, mark, timeout=120):
+    """A ``blocksim`` child running a diagram with the :data:`MARKER` block, returned once
+    the marker file says the run is past t = 0.6 (no sleep: the child says so itself)."""
+    import os
+    import subprocess
+    import sys
+    env = dict(os.environ, BLOCKSIM_TEST_MARK=str(mark))
+    p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", *argv], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + timeout
+    while not (mark.exists() and mark.read_text()) and p.poll() is None:
+        if time.monotonic() > deadline:
+            p.kill()
+            p.communicate()
+            raise AssertionError("the run did not reach t = 0.6")
+        time.sleep(0.01)
+    return p
+
+
 @pytest.mark.parametrize("signame, code", [("SIGTERM", 143), ("SIGHUP", 129)])
 @pytest.mark.slow
 def test_sigterm_and_sighup_stop_a_run_like_ctrl_c(tmp_path, signame, code):
     import json
     import os
     import signal
-    import subprocess
-    import sys
-    text = SLOW.replace("final_time: 1", "final_time: 1000")
-    # into the run: on a loaded machine its start can take longer than the wait (then the
-    # run stops at t = 0, recording nothing), and a child is started again, waiting longer
-    for attempt, wait in enumerate((1.0, 2.0, 4.0, 8.0)):
-        out = tmp_path / f"o{attempt}"
-        p = subprocess.Popen([sys.executable, "-m", "blocksim.cli", "run",
-                              write(tmp_path, text), "--engine", "interpreted", "--out",
-                              str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True)
-        deadline = time.monotonic() + 60
-        while not (out / ".blocksim.lock").exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        time.sleep(wait)
-        try:
-            os.kill(p.pid, getattr(signal, signame))
-            _, err = p.communicate(timeout=60)
-        finally:                                            # (never left running)
-            if p.poll() is None:
-                p.kill()
-                p.communicate()
-        if json.loads((out / "run.json").read_text()).get("t_end"):
-            break
+    (tmp_path / "marker.py").write_text(MARKER)
+    text = ("blocksim: 1\nplugins: [marker.py]\nblocks:\n  s: {type: sine}\n"
+            "  m: {type: test_marker}\n  i: {type: integrator}\n"
+            "links: [s.y -> m.u, m.y -> i.u]\n"
+            "solver: {method: RK4, step: 1e-4, final_time: 1000}\n"
+            "record: {signals: {x: i.y}, every: 0.01}\n")
+    out = tmp_path / "o"
+    p = in_the_loop(tmp_path, ["run", write(tmp_path, text), "--engine", "interpreted",
+                               "--out", str(out)], tmp_path / "mark")
+    try:
+        os.kill(p.pid, getattr(signal, signame))
+        _, err = p.communicate(timeout=60)
+    finally:                                            # (never left running)
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
     assert p.returncode == code, err
     assert "interrupted at t = " in err and "Traceback" not in err
     info = json.loads((out / "run.json").read_text())
-    assert info["status"] == "interrupted" and 0 < info["t_end"] < 1000
-    assert (out / "signals.csv").read_text().count("\n") > 2
+    # (t_end: the last sample's time or later; the samples t = 0, 0.01, ..., 0.6 at least)
+    assert info["status"] == "interrupted" and 0.6 <= info["t_end"] < 1000
+    rows = (out / "signals.csv").read_text().count("\n") - 1
+    assert rows == info["statistics"]["recorded_samples"] >= 61
 
 
 def test_a_recording_too_large_for_memory_with_nowhere_to_stream_is_refused_first(monkeypatch):

@@ -258,6 +258,47 @@ def test_a_signal_while_the_folder_is_claimed_or_the_run_starts_says_so_in_run_j
     assert (out / "signals.csv").read_text().count("\n") == 1           # its header only
 
 
+@pytest.mark.slow
+def test_sigterm_in_a_compiled_streamed_run_keeps_every_chunk_and_the_csv_of_them(tmp_path):
+    """The signal lands in the compiled loop: the parent waits for the recording's first
+    chunk on disk (its ``t.npy`` past the header), then sends SIGTERM."""
+    from blocksim.engine.run import recording
+    out = tmp_path / "o"
+    exe = Path(sys.executable).with_name("blocksim")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "blocksim.cli"]
+    p = subprocess.Popen(cmd + ["run", str(SKELETON), "--engine", "compiled", "--set",
+                                "dt=1e-5", "--final-time", "1000", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=_env(BLOCKSIM_MEMORY="4k"))     # (streamed from the start)
+    t_file = out / f".recording.tmp{p.pid}" / "t.npy"
+    try:
+        deadline = time.monotonic() + 120
+        while p.poll() is None and time.monotonic() < deadline:
+            if t_file.exists() and t_file.stat().st_size > recording.NPY_HEADER:
+                break
+            time.sleep(0.01)
+        assert p.poll() is None, p.communicate()
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=120)
+    finally:                                            # (never left running)
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert p.returncode == 143, err
+    assert "Traceback" not in err and "partial results written" in err, err
+    info = _info(out)
+    assert info["status"] == "interrupted" and info["recording"]["streamed"] is True
+    n = info["statistics"]["recorded_samples"]
+    t, sig = recording.load(out / "recording")
+    assert t.size == sig["y"].size == n > 100_000        # (a chunk: 16 MiB of samples)
+    assert 0 < info["t_end"] < 1000 and t[-1] <= info["t_end"]
+    np.testing.assert_allclose(np.diff(t[:1000]), 1e-5, rtol=1e-9)   # every tick, in order
+    with open(out / "signals.csv") as fh:
+        rows = sum(1 for _ in fh) - 1
+    assert rows == n
+    assert not list(out.glob(".recording.tmp*"))
+
+
 # ---- memory: streamed recordings ---------------------------------------------------------------
 VECTOR = """\
 blocksim: 1
