@@ -88,7 +88,7 @@ def _sweep(capsys, tmp_path, *args, out=None):
 
 
 def test_study_sizes_are_checked_before_anything_is_allocated(tmp_path, capsys, monkeypatch):
-    t0 = time.perf_counter()
+    import tracemalloc
     cases = [
         (["--grid", "a=1:2:1000000000"], "asks for 1,000,000,000 values"),
         (["--grid", "a=1:2:100000", "--grid", "x0=1:2:1000"],
@@ -96,16 +96,24 @@ def test_study_sizes_are_checked_before_anything_is_allocated(tmp_path, capsys, 
         (["--dist", "a=uniform(0,1)", "--samples", "1000000000000"],
          "the study has 1,000,000,000,000 runs (1 grid point(s) x 1,000,000,000,000 samples)"),
     ]
-    for extra, msg in cases:
-        code, _, err = _sweep(capsys, tmp_path, *extra)
-        assert code == 2 and err.startswith("error: ") and msg in err, (extra, err)
-        assert "at most" in err
+    _sweep(capsys, tmp_path, *cases[0][0])                # (the modules imported first)
+    tracemalloc.start()
+    try:
+        for extra, msg in cases:
+            code, _, err = _sweep(capsys, tmp_path, *extra)
+            assert code == 2 and err.startswith("error: ") and msg in err, (extra, err)
+            assert "at most" in err
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    # (the axis of 100,000 values, parsed and checked as Python floats: 9.1 MiB; the 1e9
+    # values or 1e8 runs asked for would be gigabytes)
+    assert peak < 32 * 2**20, peak
     monkeypatch.setenv("BLOCKSIM_MEMORY", "1M")            # what this process can get
     code, _, err = _sweep(capsys, tmp_path, "--grid", "a=1:2:10000")
     assert code == 2 and "its table would take about 9.77 MiB" in err, err
     assert "BLOCKSIM_MEMORY 1 MiB" in err
     assert not (tmp_path / "o").exists()                  # nothing written
-    assert time.perf_counter() - t0 < 20
 
 
 def test_each_bad_study_argument_gets_a_clear_error(tmp_path, capsys):
@@ -137,6 +145,26 @@ def test_a_study_s_out_is_locked_as_a_run_s(tmp_path, capsys):
         code, _, err = _sweep(capsys, tmp_path, "--grid", "a=1,2", out=out)
     assert code == 2 and "another blocksim study or run is writing there" in err, err
     assert not (out / "study.json").exists()
+
+
+def test_the_done_line_reports_only_a_table_of_this_study(tmp_path, capsys, monkeypatch):
+    """A folder that comes to hold another study meanwhile (a writer that ignores the lock):
+    one error line, exit 2, no "runs done"."""
+    from blocksim.engine.study import store
+    real = store.Store.write_table
+
+    def write_table(self):
+        real(self)
+        info = self.dir / "study.json"
+        other = json.loads(info.read_text())
+        other["hash"] = "another study's"
+        info.write_text(json.dumps(other))
+    monkeypatch.setattr(store.Store, "write_table", write_table)
+    code, out, err = _sweep(capsys, tmp_path, "--grid", "a=1,2")
+    assert code == 2 and "runs done" not in out, out
+    assert [line for line in err.splitlines() if line] == [
+        f"error: {tmp_path / 'o'}: study.json no longer holds this study (another one wrote "
+        "there meanwhile); run it again into its own --out"], err
 
 
 @pytest.mark.slow
