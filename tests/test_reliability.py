@@ -403,6 +403,43 @@ def test_a_streamed_recording_is_the_in_memory_one_exactly_compiled(case, monkey
     assert got.solver["engine"] == "compiled"
 
 
+def test_blocksim_run_returns_a_streamed_recording_as_read_only_maps_and_leaves_no_folder(
+        monkeypatch, tmp_path):
+    """No ``record_dir``: the stream goes to a temporary folder, removed once mapped; the
+    arrays are memory maps of its files (read lazily), equal to the in-memory run's."""
+    import tempfile
+    m = blocksim.compile(str(SKELETON), solver={"final_time": 0.3})
+    ref = blocksim.run(m, engine="interpreted")
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp))
+    _small_buffers(monkeypatch)
+    got = blocksim.run(m, engine="interpreted")
+    assert got.stream is not None and got.stream.chunks >= 5
+    for a in (got.t, got["y"], got["held"]):
+        assert isinstance(a, np.memmap) and not a.flags.writeable
+        assert Path(a.filename).parent.name.startswith("blocksim-recording-")
+    assert list(tmp.iterdir()) == []                      # (the folder is gone: the maps stay)
+    _same(ref, got)
+
+
+def test_a_temporary_folder_held_in_memory_is_no_place_to_stream(monkeypatch):
+    import tempfile
+
+    from blocksim.engine.errors import SimulationError
+    from blocksim.engine.run import recording
+    if not (os.path.isdir("/dev/shm") and recording.memory_backed("/dev/shm")):
+        pytest.skip("no tmpfs at /dev/shm")
+    m = blocksim.compile(str(SKELETON), solver={"final_time": 0.3})
+    monkeypatch.setattr(tempfile, "tempdir", "/dev/shm")
+    _small_buffers(monkeypatch)
+    with pytest.raises(SimulationError) as exc:
+        blocksim.run(m, engine="interpreted")
+    msg = str(exc.value)
+    assert "the temporary folder /dev/shm is held in memory (tmpfs)" in msg, msg
+    assert "record_dir=" in msg and "BLOCKSIM_MEMORY 4 KiB" in msg
+
+
 def test_an_interrupted_streamed_run_keeps_what_it_recorded(monkeypatch, tmp_path):
     from blocksim.engine.run import recording
     m = blocksim.compile(str(SKELETON), solver={"final_time": 0.3})

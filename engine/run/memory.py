@@ -19,8 +19,8 @@ _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
 
 
 def size(n: float) -> str:
-    """``n`` bytes for a message: ``2.29 GiB``, ``512 MiB``, ``48 kiB``."""
-    for unit, k in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("kiB", 2**10)):
+    """``n`` bytes for a message: ``2.29 GiB``, ``512 MiB``, ``48 KiB``."""
+    for unit, k in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
         if n >= k:
             return f"{n / k:.3g} {unit}"
     return f"{int(n)} bytes"
