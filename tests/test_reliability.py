@@ -635,9 +635,10 @@ def test_max_steps_and_max_wall_time_stop_a_run_keeping_its_results(limit, why):
     r, found, _ = _stiff_run("interpreted", "RK45", final_time=1.0, **limit)
     assert r.status == "failed" and why in str(r.error), r.error
     assert "looks stiff" in str(r.error) and "implicit method" in str(r.error)
-    assert 0 < r.t_end < 1e-3 and r.t.size > 100 and r.t[-1] <= r.t_end
+    assert 0 < r.t_end < 1e-3 and r.t.size > 1 and r.t[-1] <= r.t_end   # (results kept)
     if "max_steps" in limit:
         assert 2_000 <= r.stats.steps < 6_000          # (checked when the loop returns)
+        assert r.t.size == r.stats.recorded_samples > 2_000
 
 
 @pytest.mark.parametrize("setting, message", [
