@@ -63,8 +63,7 @@ def signal_matrix(t: np.ndarray, signals: Mapping[str, np.ndarray]) -> np.ndarra
 
 
 #: from this many values on, the CSV's text is made by two processes, half the rows each
-#: (the paper's run: 420,000 values, 0.25-0.45 s of ``repr`` in one process; the shortest
-#: text of a double is the whole cost, whichever way it is written)
+#: (the shortest text of a double is the whole cost; benchmarks/startup.py times both ways)
 CSV_SPLIT_VALUES = 100_000
 
 
@@ -77,7 +76,7 @@ def write_csv(path: str | os.PathLike, t: np.ndarray,
     data = signal_matrix(t, signals)
     header = ",".join(_csv_field(c) for c in ["t"] + column_names(signals))
     fn = shortest.library() if data.size else None
-    if fn is not None:             # (repr's bytes, ~10x faster on the paper's: shortest.py)
+    if fn is not None:             # (repr's bytes, by Ryū: shortest.py)
         with open(path, "wb") as fh:
             fh.write(header.encode("utf-8") + b"\n")
             shortest.write_rows(fh, data, fn)

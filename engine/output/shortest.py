@@ -1,15 +1,16 @@
 """The CSV's rows as machine code, or None: the numba-free side of engine/output/ryu.py.
 
 ``signals.csv`` holds every value as Python's ``repr`` writes it (the shortest decimal text
-that reads back to the same double, so nothing is lost). ``repr`` is David Gay's correctly
-rounded ``dtoa`` behind a Python call: about 1 µs a value on the hosts measured, 0.25-0.5 s of
-the paper's warm run (420,000 values), more than its kernel. No library among blocksim's
-dependencies formats an array of doubles that way (numpy's ``format_float_positional`` is
-Dragon4, one value per Python call, slower than ``repr``), so engine/output/ryu.py writes the
-same text with Ryū, compiled ahead of time into ``bskfmt_<key>.so`` beside the engine's
-libraries (`blocksim cache --warm` builds it; engine/native/aot_build.py). A run loads it
-with ctypes, without importing numba (:func:`rows_bytes`); without it (no C compiler, or not
+that reads back to the same double, so nothing is lost). ``repr``, one Python call a value,
+costs more than the paper's whole kernel, so engine/output/ryu.py writes the same bytes with
+Ryū, compiled ahead of time into ``bskfmt_<key>.so`` beside the engine's libraries
+(``blocksim cache --warm`` builds it; engine/native/aot_build.py), loaded with ctypes without
+importing numba (:func:`library`, :func:`write_rows`); without it (no C compiler, or not
 built yet) engine/output/results.py writes the rows with ``repr``, the same bytes.
+
+Kept over ``pyarrow.csv.write_csv``, measured by ``python benchmarks/csv_writer.py``
+(docs/performance.md, "The CSV writer"): pyarrow is slower, writes another text than
+``repr``'s, and is an optional extra, so this writer would be needed without it anyway.
 """
 from __future__ import annotations
 
