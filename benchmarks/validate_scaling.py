@@ -1,9 +1,9 @@
 """How the compile step (what ``blocksim validate`` runs) scales with the diagram's size.
 
 A chain of gains driven by a sine, of 1,000 and 4,000 blocks, read and compiled in this
-process (best of 3 each). The slope is (time at 4,000 / time at 1,000) / 4: 1 is linear; the
-size propagation used to sweep every link once per block of a chain (slope ~4 at these
-sizes, 10 s for 3,000 blocks), it now follows a work list.
+process (best of 3 each). The slope is (time at 4,000 / time at 1,000) / 4: 1 is linear, 4
+quadratic (what sweeping every link once per block of the chain would give; the size
+propagation follows a work list).
 
     python benchmarks/validate_scaling.py
 """

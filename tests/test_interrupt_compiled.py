@@ -1,8 +1,8 @@
 """Ctrl-C and SIGTERM stop a compiled run promptly and keep what it computed (issue 12).
 
-The compiled loop used to return to Python only every 20,000 events, so a run without events
-(or one creeping through zero crossings) ignored Ctrl-C until its end. It now also returns
-after a budget of work that the driver keeps at 20-100 ms a call (docs/solvers.md). The
+The compiled loop returns to Python after 20,000 events and also after a budget of work that
+the driver keeps at 20-100 ms a call (docs/solvers.md), so a run without events (or one
+creeping through zero crossings) stops on Ctrl-C as promptly as any other. The
 bound asserted below (5 s from the signal to the exit, results written) is generous against
 the measured figure (printed; ~0.1-0.3 s), and far below the run's own length (1e8 s of
 simulated time, about 26 minutes).

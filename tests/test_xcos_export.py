@@ -131,8 +131,8 @@ def test_the_papers_diagram_exports_its_domain_blocks_as_groups(tmp_path, capsys
     assert 'solver="0.0"' in text and 'integratorRelativeTolerance="1e-10"' in text
     for label in ("motor/qdd", "motor/Qe", "master/q", "rfpt/sigma", "tissue/Q", "record_every"):
         assert f'value="{label}"' in text, label
-    # and blocksim reads its own export back and runs it (its first second: the whole 30 s,
-    # compiled, was 43 s of the suite for the same check)
+    # and blocksim reads its own export back and runs it (its first second: the whole 30 s
+    # would compile the structure for the same check)
     model = blocksim.run(load_xcos(out), final_time=1.0)
     assert model.ok and model.t_end == 1.0 and model.t.size >= 999   # (dt = 1e-3)
 

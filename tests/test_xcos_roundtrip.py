@@ -137,7 +137,7 @@ def test_the_papers_diagram_exported_runs_in_xcos_with_blocksims_numbers(tmp_pat
         d = differences(model, x)
         # measured: q^M 8.78e-7 / 8.79e-6, q^S 7.88e-7 / 8.75e-6, Q_e 7.49e-8 / 8.33e-7
         assert _within(d, dt), (path.name, d)
-        # and Xcos's run of the export is Xcos's run of the lead's hand-built scicos diagram
+        # and Xcos's run of the export is Xcos's run of the hand-built scicos diagram
         # (tests/xcos/mrac.sce: GENSIN_f sources, its own 1e-2 log clock) to rounding; measured
         # q^M 6.3e-13 / 9.7e-13, q^S 6.6e-10 / 1.1e-10, Q_e 3.7e-10 / 1.0e-10
         hand = "mrac_dt" + f"{dt:.0e}".replace("e-0", "e-") + ".csv"

@@ -644,9 +644,9 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
 
     def propagate():
         """Sizes along the links to a fixed point, with a work list: a block is looked at
-        again only when one of its inputs got a size (linear in the diagram; sweeping every
-        link and block until nothing changed took a sweep per block of a chain: 3.3 s for
-        2,000 gains)."""
+        again only when one of its inputs got a size (linear in the diagram, where sweeping
+        every link and block until nothing changes takes a sweep per block of a chain;
+        benchmarks/validate_scaling.py)."""
         for (di, dp), (si, so, _) in driver.items():
             if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
                 in_size[(di, dp)] = out_size[(si, so)]

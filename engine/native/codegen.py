@@ -61,13 +61,14 @@ METHODS = {"RK4": 0, "RK8": 1, "RK45": 2, "DOP853": 4, "BDF": 5, "Radau": 6, "LS
 PYTHON_METHODS = ("RK4", "RK8", "RK45")
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
-#: the event's pass inlines its kernels too (the paper's diagram: 1.5 s more compile, its
-#: warm run 2.6x instead of 3.0-3.4x the hand-written loop; docs/performance.md)
+#: the event's pass inlines its kernels too: more compile, a faster run (docs/performance.md,
+#: "Tried and not kept")
 INLINE_EVENTS = True
 #: glue functions longer than this many statements are split into helpers; the first tier's
 #: (no kernel inlined: each statement a call, quick to compile) only past FIRST_TIER_CHUNK:
 #: the paper's event pass (25 statements) is then one function, not two parts and the
-#: function that calls them (its first run 2.7-3.1 s instead of 3.2-3.3 s)
+#: function that calls them, whose first run is slower (docs/performance.md, "Tried and
+#: not kept")
 CHUNK = 24
 FIRST_TIER_CHUNK = 64
 MAX_SOURCES = 62
