@@ -919,7 +919,7 @@ def main(argv: list[str] | None = None) -> int:
 
 #: the commands whose process may end at once when they return (no pools, no threads):
 #: the interpreter's own teardown after a compiled run (freeing numba's and LLVM's objects)
-#: took 0.3-0.45 s, a third of the paper's warm run end to end (docs/performance.md)
+#: is time the user waits for nothing (benchmarks/startup.py; docs/performance.md, "Start-up")
 FAST_EXIT = ("run", "validate", "blocks", "draw", "cache", "linearize", "trim")
 
 
