@@ -464,38 +464,62 @@ def compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model
 
 
 def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Model:
-    reg = registry or default_registry()
-    probs = ProblemList()
-    path = diagram.path
-    W = lambda line=None, block=None, port=None: Where(path, line, block, port)  # noqa: E731
+    """The compile step in its stages, each a function below: the blocks built, the links
+    resolved, the sizes propagated, the calls ordered, the signals and states laid out, the
+    delay lines and the recording. A stage reports every problem it finds to ``probs`` and
+    the next runs only when there are none (``raise_if_any``)."""
+    b = _build_blocks(diagram, registry or default_registry())
+    w = _wire(b)
+    b.probs.raise_if_any()
+    sizes = _SizePropagation(b, w).run()
+    b.probs.raise_if_any()
+    nodes, edges, calls = _order(b, w)
+    lay = _layout(b, w, sizes)
+    need = continuous_upstream(lay.cblocks,
+                               [cb.index for cb in lay.cblocks if cb.x.stop > cb.x.start])
+    record, rmode = _recording(b, w, lay)
+    warnings = _clock_checks(b, lay.cblocks) + _sample_time_warnings(lay.cblocks, diagram.path)
+    from blocksim.engine.diagram.figures import parse_figures
+    figures, fprobs = parse_figures(diagram.figures, diagram.figure_lines, diagram.path,
+                                    {r.name for r in record} | set(b.context))
+    b.probs.problems.extend(fprobs)
+    b.probs.raise_if_any()
+    return Model(
+        figures=figures, warnings=warnings, diagram=diagram,
+        context=MappingProxyType(b.context), blocks=lay.cblocks, n_sig=lay.n_sig,
+        x0=np.concatenate(lay.x_parts) if lay.x_parts else np.zeros(0),
+        z0=np.concatenate(lay.z_parts) if lay.z_parts else np.zeros(0),
+        calls=calls, solver=MappingProxyType(b.solver), record=record,
+        record_mode=MappingProxyType(rmode), delay_lines=_delay_lines(lay.cblocks),
+        event_targets=MappingProxyType({k: tuple(v) for k, v in w.event_targets.items()}),
+        port_graph=(tuple(nodes), tuple(edges)), rhs_blocks=frozenset(need),
+        by_name=MappingProxyType(b.index),
+        links=tuple(_plain_links(b.flat.links)), events=tuple(_plain_links(b.flat.events)))
 
-    failed_ctx: set[str] = set()
-    context = evaluate_context(diagram, probs, failed_ctx)
-    solver = _solver_settings(diagram, context, probs)
 
-    # ---- subsystems, blocks --------------------------------------------------------------
-    from blocksim.engine.compile.subsystems import flatten
-    flat = flatten(diagram, context, failed_ctx, reg, probs)
+@dataclass
+class _Blocks:
+    """The compile step's first stage: the context evaluated, the solver settings read, the
+    subsystems flattened and the blocks built (``instances``: flat block, block, params)."""
+    diagram: Diagram
+    registry: Registry
+    probs: ProblemList
+    context: dict
+    solver: dict
+    flat: Any
+    instances: list
+    index: dict          # block name -> its place in instances
 
-    instances: list[tuple[Any, Block, Any]] = []   # (flat block, block, params)
-    source = value_source(diagram)                 # (a bad value: where it came from)
-    for fb in flat.blocks:
-        if fb.failed and any(_names_used(v) & fb.failed for v in fb.spec.params.values()):
-            # uses a context entry whose problem is reported: nothing more to say here
-            # (and no "unknown name" for a name the context does have)
-            continue
-        built = build_block(fb, solver["semantics"],
-                            lambda line, msg, fb=fb: fb.origin.add(probs, line, msg, fb.name),
-                            None if fb.origin.chain else source)
-        if built is not None:
-            instances.append((fb, *built))
+    def where(self, line=None, block=None, port=None) -> Where:
+        return Where(self.diagram.path, line, block, port)
 
-    index = {fb.name: i for i, (fb, _, _) in enumerate(instances)}
-
-    # ---- links -------------------------------------------------------------------------
-    def port_of(ref, names: list[str], kind: str, link=None) -> int | None:
-        blk = instances[index[ref.block]][1]
+    def port_of(self, ref, names: list[str], kind: str, link=None) -> int | None:
+        """The index of the port ``ref`` names among ``names`` (a block's ports of one
+        ``kind``), or None with the problem reported: no such port (the near names, a link
+        written reversed), or a port left out where the block has several."""
+        blk = self.instances[self.index[ref.block]][1]
         add = ref.origin.add
+        probs = self.probs
         if ref.port is None:
             if len(names) == 1:
                 return 0
@@ -521,28 +545,68 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                              f"its {kind} ports are: {have}", ref.block, ref.port)
         return None
 
-    def leaf(ref):
-        return None if ref is None else index.get(ref.block)
+    def leaf(self, ref) -> int | None:
+        return None if ref is None else self.index.get(ref.block)
 
-    driver: dict[tuple[int, int], tuple[int, int, int | None]] = {}  # (b, in) -> (b, out, line)
+
+def _build_blocks(diagram: Diagram, reg: Registry) -> _Blocks:
+    probs = ProblemList()
+    failed_ctx: set[str] = set()
+    context = evaluate_context(diagram, probs, failed_ctx)
+    solver = _solver_settings(diagram, context, probs)
+    from blocksim.engine.compile.subsystems import flatten
+    flat = flatten(diagram, context, failed_ctx, reg, probs)
+    instances: list[tuple[Any, Block, Any]] = []
+    source = value_source(diagram)                 # (a bad value: where it came from)
+    for fb in flat.blocks:
+        if fb.failed and any(_names_used(v) & fb.failed for v in fb.spec.params.values()):
+            # uses a context entry whose problem is reported: nothing more to say here
+            # (and no "unknown name" for a name the context does have)
+            continue
+        built = build_block(fb, solver["semantics"],
+                            lambda line, msg, fb=fb: fb.origin.add(probs, line, msg, fb.name),
+                            None if fb.origin.chain else source)
+        if built is not None:
+            instances.append((fb, *built))
+    index = {fb.name: i for i, (fb, _, _) in enumerate(instances)}
+    return _Blocks(diagram, reg, probs, context, solver, flat, instances, index)
+
+
+@dataclass
+class _Wiring:
+    """The links resolved to ports: ``driver[(block, input)] = (block, output, line)`` and
+    the link written for it; the event links both ways; the recorded ports."""
+    driver: dict
+    link_of: dict
+    ev_drivers: dict        # (block, event input) -> [(block, event output)]
+    event_targets: dict     # (block, event output) -> [(block, event input)]
+    rec_ports: list         # (name, ref, block, output)
+
+
+def _wire(b: _Blocks) -> _Wiring:
+    """Every link, event link and recorded signal resolved to ports, each problem reported
+    once: an unknown port, an input driven twice, an input not connected, an event input not
+    activated (not for an input whose link has a problem of its own)."""
+    instances, probs, flat = b.instances, b.probs, b.flat
+    driver: dict[tuple[int, int], tuple[int, int, int | None]] = {}
     # inputs a link was written for whose source has a problem of its own (reported): they are
     # not also "not connected"
     attempted: set[tuple[int, int]] = set()
     link_of: dict[tuple[int, int], Any] = {}
     for link in flat.links:
-        si = leaf(link.src)
+        si = b.leaf(link.src)
         so = None
         if si is not None:
-            so = port_of(link.src, [o.name for o in instances[si][1].outputs_], "output",
-                         link)
+            so = b.port_of(link.src, [o.name for o in instances[si][1].outputs_], "output",
+                           link)
             ins = [p.name for p in instances[si][1].inputs]
             if so is None and link.src.port in ins:    # (reversed: said once, above)
                 attempted.add((si, ins.index(link.src.port)))
         for d in link.dsts:
-            di = leaf(d)
+            di = b.leaf(d)
             if di is None:
                 continue
-            dp = port_of(d, [p.name for p in instances[di][1].inputs], "input", link)
+            dp = b.port_of(d, [p.name for p in instances[di][1].inputs], "input", link)
             if dp is not None and (so is None or si is None):
                 attempted.add((di, dp))
             if dp is None or so is None or si is None:
@@ -573,15 +637,15 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
     event_targets: dict[tuple[int, int], list[tuple[int, int]]] = {}
     attempted_ev: set[tuple[int, int]] = set()
     for link in flat.events:
-        si = leaf(link.src)
+        si = b.leaf(link.src)
         so = None
         if si is not None:
-            so = port_of(link.src, instances[si][1].event_outputs, "event output")
+            so = b.port_of(link.src, instances[si][1].event_outputs, "event output")
         for d in link.dsts:
-            di = leaf(d)
+            di = b.leaf(d)
             if di is None:
                 continue
-            dp = port_of(d, instances[di][1].event_inputs, "event input")
+            dp = b.port_of(d, instances[di][1].event_inputs, "event input")
             if dp is not None and (so is None or si is None):
                 attempted_ev.add((di, dp))
             if dp is None or so is None or si is None:
@@ -601,52 +665,59 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
 
     rec_ports = []        # recorded signals: checked now, with the other reference problems
     for rname, ref in flat.record:
-        bi = index.get(ref.block)
+        bi = b.index.get(ref.block)
         if bi is None:
             continue
-        j = port_of(ref, [o.name for o in instances[bi][1].outputs_], "output")
+        j = b.port_of(ref, [o.name for o in instances[bi][1].outputs_], "output")
         if j is not None:
             rec_ports.append((rname, ref, bi, j))
+    return _Wiring(driver, link_of, ev_drivers, event_targets, rec_ports)
 
-    if probs:
-        probs.raise_if_any()
 
-    # ---- sizes -------------------------------------------------------------------------
-    in_size: dict[tuple[int, int], int | None] = {}
-    out_size: dict[tuple[int, int], int | None] = {}
-    # matrix shapes (rows, cols) where a block declares them; a port without one is a column
-    in_shape: dict[tuple[int, int], tuple[int, int]] = {}
-    out_shape: dict[tuple[int, int], tuple[int, int]] = {}
-    for i, (_, blk, _) in enumerate(instances):
-        for j, ip in enumerate(blk.inputs):
-            in_size[(i, j)] = ip.size if isinstance(ip.size, int) else None
-        for j, op in enumerate(blk.outputs_):
-            out_size[(i, j)] = op.size if isinstance(op.size, int) else None
-            if isinstance(op.shape, tuple):
-                out_shape[(i, j)] = (int(op.shape[0]), int(op.shape[1]))
-                out_size[(i, j)] = out_shape[(i, j)][0] * out_shape[(i, j)][1]
+class _SizePropagation:
+    """Every port's size (and a matrix port's (rows, cols) shape) from the blocks'
+    declarations along the links, to a fixed point; then the sizes checked (a link's two
+    ends, the largest port, each block's ``check_sizes``) and given to the blocks
+    (``blk.sizes``, ``blk.shapes``). :meth:`run` returns ``out_size``."""
 
-    def known_sizes(i):
-        blk = instances[i][1]
-        s = {ip.name: in_size[(i, j)] for j, ip in enumerate(blk.inputs)}
-        s.update({op.name: out_size[(i, j)] for j, op in enumerate(blk.outputs_)})
+    def __init__(self, b: _Blocks, w: _Wiring):
+        self.b, self.w = b, w
+        self.in_size: dict[tuple[int, int], int | None] = {}
+        self.out_size: dict[tuple[int, int], int | None] = {}
+        # matrix shapes (rows, cols) where a block declares them; a port without one is a
+        # column
+        self.in_shape: dict[tuple[int, int], tuple[int, int]] = {}
+        self.out_shape: dict[tuple[int, int], tuple[int, int]] = {}
+        for i, (_, blk, _) in enumerate(b.instances):
+            for j, ip in enumerate(blk.inputs):
+                self.in_size[(i, j)] = ip.size if isinstance(ip.size, int) else None
+            for j, op in enumerate(blk.outputs_):
+                self.out_size[(i, j)] = op.size if isinstance(op.size, int) else None
+                if isinstance(op.shape, tuple):
+                    shp = self.out_shape[(i, j)] = (int(op.shape[0]), int(op.shape[1]))
+                    self.out_size[(i, j)] = shp[0] * shp[1]
+        self.readers: dict[tuple[int, int], list[tuple[int, int]]] = {}
+        for (di, dp), (si, so, _) in w.driver.items():
+            self.readers.setdefault((si, so), []).append((di, dp))
+
+    def known_sizes(self, i) -> dict[str, int | None]:
+        blk = self.b.instances[i][1]
+        s = {ip.name: self.in_size[(i, j)] for j, ip in enumerate(blk.inputs)}
+        s.update({op.name: self.out_size[(i, j)] for j, op in enumerate(blk.outputs_)})
         return s
 
-    readers: dict[tuple[int, int], list[tuple[int, int]]] = {}
-    for (di, dp), (si, so, _) in driver.items():
-        readers.setdefault((si, so), []).append((di, dp))
+    def shapes_of(self, i) -> dict[str, tuple[int, int]]:
+        blk = self.b.instances[i][1]
+        return {ip.name: self.in_shape.get((i, j), (self.in_size[(i, j)], 1))
+                for j, ip in enumerate(blk.inputs) if self.in_size[(i, j)] is not None}
 
-    def shapes_of(i):
-        blk = instances[i][1]
-        return {ip.name: in_shape.get((i, j), (in_size[(i, j)], 1))
-                for j, ip in enumerate(blk.inputs) if in_size[(i, j)] is not None}
-
-    def output_size(i, blk, op):
+    def output_size(self, i, blk, op) -> int | None:
         """The size of output ``op`` of block ``i`` from what is known, or None (and its
         shape into out_shape, for a matrix output)."""
+        in_size, in_shape, out_shape = self.in_size, self.in_shape, self.out_shape
         j = blk.outputs_.index(op)
         if callable(op.shape):
-            shp = op.shape(shapes_of(i))
+            shp = op.shape(self.shapes_of(i))
             if shp is None:
                 return None
             out_shape[(i, j)] = (int(shp[0]), int(shp[1]))
@@ -665,37 +736,39 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
             try:
                 return in_size[(i, blk.in_index(op.size))]
             except KeyError:
-                return known_sizes(i).get(op.size)
+                return self.known_sizes(i).get(op.size)
         if callable(op.size):
-            return op.size(known_sizes(i))
+            return op.size(self.known_sizes(i))
         return None
 
-    def propagate():
+    def propagate(self) -> None:
         """Sizes along the links to a fixed point, with a work list: a block is looked at
         again only when one of its inputs got a size (linear in the diagram, where sweeping
         every link and block until nothing changes takes a sweep per block of a chain;
         benchmarks/validate_scaling.py)."""
-        for (di, dp), (si, so, _) in driver.items():
+        in_size, out_size = self.in_size, self.out_size
+        in_shape, out_shape = self.in_shape, self.out_shape
+        for (di, dp), (si, so, _) in self.w.driver.items():
             if in_size[(di, dp)] is None and out_size[(si, so)] is not None:
                 in_size[(di, dp)] = out_size[(si, so)]
             if (si, so) in out_shape:
                 in_shape[(di, dp)] = out_shape[(si, so)]
-        work = collections.deque(range(len(instances)))
+        work = collections.deque(range(len(self.b.instances)))
         queued = set(work)
         while work:
             i = work.popleft()
             queued.discard(i)
-            blk = instances[i][1]
+            blk = self.b.instances[i][1]
             got = False
             for j, op in enumerate(blk.outputs_):
                 if out_size[(i, j)] is not None:
                     continue
-                sz = output_size(i, blk, op)
+                sz = self.output_size(i, blk, op)
                 if sz is None:
                     continue
                 out_size[(i, j)] = int(sz)
                 got = True
-                for (di, dp) in readers.get((i, j), ()):
+                for (di, dp) in self.readers.get((i, j), ()):
                     if (i, j) in out_shape:
                         in_shape[(di, dp)] = out_shape[(i, j)]
                     if in_size[(di, dp)] is None:
@@ -708,47 +781,57 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                 work.append(i)          # (an output's size may follow from another's)
                 queued.add(i)
 
-    propagate()
-    while any(v is None for v in out_size.values()) or any(v is None for v in in_size.values()):
-        # a loop of inherited sizes: default the first open output (or input) to 1
-        k = next((k for k, v in out_size.items() if v is None), None)
-        if k is not None:
-            out_size[k] = 1
-        else:
-            k = next(k for k, v in in_size.items() if v is None)
-            in_size[k] = 1
-        propagate()
+    def run(self) -> dict[tuple[int, int], int]:
+        in_size, out_size = self.in_size, self.out_size
+        instances, probs = self.b.instances, self.b.probs
+        self.propagate()
+        while any(v is None for v in out_size.values()) or \
+                any(v is None for v in in_size.values()):
+            # a loop of inherited sizes: default the first open output (or input) to 1
+            k = next((k for k, v in out_size.items() if v is None), None)
+            if k is not None:
+                out_size[k] = 1
+            else:
+                k = next(k for k, v in in_size.items() if v is None)
+                in_size[k] = 1
+            self.propagate()
 
-    for (di, dp), (si, so, line) in driver.items():
-        dspec = instances[di][1].inputs[dp]
-        if in_size[(di, dp)] != out_size[(si, so)]:
-            sname = f"{instances[si][0].name}.{instances[si][1].outputs_[so].name}"
-            link_of[(di, dp)].origin.add(
-                probs, line, f"size mismatch: {sname} has size {out_size[(si, so)]}, the "
-                f"input expects {in_size[(di, dp)]}", instances[di][0].name, dspec.name)
-    for i, (fb, blk, params) in enumerate(instances):
-        blk.sizes = known_sizes(i)
-        blk.shapes = {ip.name: in_shape.get((i, j), (in_size[(i, j)], 1))
-                      for j, ip in enumerate(blk.inputs)}
-        blk.shapes.update({op.name: out_shape.get((i, j), (out_size[(i, j)], 1))
-                           for j, op in enumerate(blk.outputs_)})
-        big = {n: s for n, s in blk.sizes.items() if s is not None and s > MAX_PORT_SIZE}
-        if big:
-            n, s = next(iter(big.items()))
-            fb.origin.add(probs, fb.spec.line, f"port '{n}' would have size {s}; more than "
-                          f"{MAX_PORT_SIZE} elements is surely a mistake", fb.name, n)
-            continue
-        if probs:
-            continue
-        try:
-            msg = blk.check_sizes()
-        except Exception as exc:  # a user block's bug: still a clear message
-            msg = f"check_sizes() raised {type(exc).__name__}: {exc}"
-        if msg:
-            fb.origin.add(probs, fb.spec.line, msg, fb.name)
-    probs.raise_if_any()
+        for (di, dp), (si, so, line) in self.w.driver.items():
+            dspec = instances[di][1].inputs[dp]
+            if in_size[(di, dp)] != out_size[(si, so)]:
+                sname = f"{instances[si][0].name}.{instances[si][1].outputs_[so].name}"
+                self.w.link_of[(di, dp)].origin.add(
+                    probs, line, f"size mismatch: {sname} has size {out_size[(si, so)]}, the "
+                    f"input expects {in_size[(di, dp)]}", instances[di][0].name, dspec.name)
+        for i, (fb, blk, params) in enumerate(instances):
+            blk.sizes = self.known_sizes(i)
+            blk.shapes = {ip.name: self.in_shape.get((i, j), (in_size[(i, j)], 1))
+                          for j, ip in enumerate(blk.inputs)}
+            blk.shapes.update({op.name: self.out_shape.get((i, j), (out_size[(i, j)], 1))
+                               for j, op in enumerate(blk.outputs_)})
+            big = {n: s for n, s in blk.sizes.items() if s is not None and s > MAX_PORT_SIZE}
+            if big:
+                n, s = next(iter(big.items()))
+                fb.origin.add(probs, fb.spec.line, f"port '{n}' would have size {s}; more than "
+                              f"{MAX_PORT_SIZE} elements is surely a mistake", fb.name, n)
+                continue
+            if probs:
+                continue
+            try:
+                msg = blk.check_sizes()
+            except Exception as exc:  # a user block's bug: still a clear message
+                msg = f"check_sizes() raised {type(exc).__name__}: {exc}"
+            if msg:
+                fb.origin.add(probs, fb.spec.line, msg, fb.name)
+        return out_size
 
-    # ---- port graph, algebraic loops, order --------------------------------------------
+
+def _order(b: _Blocks, w: _Wiring) -> tuple[list, list, list[Call]]:
+    """The port graph (an output depends on its block's inputs as declared, an input on the
+    output that drives it; activation edges), its algebraic loops refused with the cycle
+    named, and the calls in topological generations: per generation, each block's outputs
+    of it in one call."""
+    instances, probs = b.instances, b.probs
     nodes: list = []
     edges: list = []
     for i, (spec, blk, _) in enumerate(instances):
@@ -760,14 +843,14 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                 edges.append((("i", i, k), ("o", i, j)))
         for k, _ in enumerate(blk.inputs):
             nodes.append(("i", i, k))
-    for (di, dp), (si, so, _) in driver.items():
+    for (di, dp), (si, so, _) in w.driver.items():
         edges.append((("o", si, so), ("i", di, dp)))
-    edges += _activation_edges(instances, event_targets, fb_of=lambda i: instances[i][0],
+    edges += _activation_edges(instances, w.event_targets, fb_of=lambda i: instances[i][0],
                                probs=probs)
     probs.raise_if_any()
     gens = order.generations(nodes, edges)     # (networkx's, remembered per graph)
     if gens is None:
-        _report_loops(nodes, edges, instances, probs, reg)
+        _report_loops(nodes, edges, instances, probs, b.registry)
     probs.raise_if_any()
 
     calls: list[Call] = []
@@ -778,8 +861,22 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                 per_block.setdefault(node[1], []).append(node[2])
         for bi in sorted(per_block):
             calls.append(Call(bi, tuple(sorted(per_block[bi]))))
+    return nodes, edges, calls
 
-    # ---- layout ------------------------------------------------------------------------
+
+@dataclass
+class _Layout:
+    """Where each output's values live in the signal vector, the blocks as compiled (their
+    slices of the signals and states, the rates), the initial states in parts."""
+    n_sig: int
+    out_slices: dict
+    cblocks: list
+    x_parts: list
+    z_parts: list
+
+
+def _layout(b: _Blocks, w: _Wiring, out_size) -> _Layout:
+    instances, probs, driver = b.instances, b.probs, w.driver
     n_sig = 0
     out_slices: dict[tuple[int, int], slice] = {}
     for i, (_, blk, _) in enumerate(instances):
@@ -810,7 +907,7 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
             in_src_block=[driver[(i, k)][0] for k in range(len(blk.inputs))],
             out=[out_slices[(i, j)] for j in range(len(blk.outputs_))],
             x=slice(nx_, nx_ + x0.size), z=slice(nz_, nz_ + z0.size),
-            event_in=[ev_drivers.get((i, k), []) for k in range(len(blk.event_inputs))])
+            event_in=[w.ev_drivers.get((i, k), []) for k in range(len(blk.event_inputs))])
         nx_ += x0.size
         nz_ += z0.size
         cblocks.append(cb)
@@ -822,59 +919,65 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         if msg:
             instances[cb.index][0].origin.add(probs, cb.line, msg, cb.name)
     probs.raise_if_any()
+    return _Layout(n_sig, out_slices, cblocks, x_parts, z_parts)
 
-    # RHS cone: CONT blocks whose outputs reach the inputs of blocks with continuous state
-    need = continuous_upstream(cblocks, [cb.index for cb in cblocks if cb.x.stop > cb.x.start])
 
-    # ---- delay lines -------------------------------------------------------------------
-    delay_lines = []
+def _delay_lines(cblocks: list[CBlock]) -> list[DelayLine]:
+    """A history line for each input a block reads in the past (``history_inputs``)."""
+    lines = []
     for cb in cblocks:
         for name in cb.block.history_inputs:
             k = cb.block.in_index(name)
             src = cb.in_src_block[k]
-            delay_lines.append(DelayLine(cb.index, k, cb.in_src[k], cb.in_src[k].stop -
-                                         cb.in_src[k].start,
-                                         cblocks[src].rate != CONT, cb.block.max_history))
+            lines.append(DelayLine(cb.index, k, cb.in_src[k], cb.in_src[k].stop -
+                                   cb.in_src[k].start,
+                                   cblocks[src].rate != CONT, cb.block.max_history))
+    return lines
 
-    # ---- recording ---------------------------------------------------------------------
+
+def _recording(b: _Blocks, w: _Wiring, lay: _Layout) -> tuple[list[RecordSpec], dict]:
+    """The recorded signals (the record section's, then each scope's input under its name)
+    and the recording's mode: the clocks it samples on, ``every``, ``decimate``."""
+    instances, probs, diagram = b.instances, b.probs, b.diagram
     record = []
-    for rname, ref, bi, j in rec_ports:
-        sl = out_slices[(bi, j)]
+    for rname, ref, bi, j in w.rec_ports:
+        sl = lay.out_slices[(bi, j)]
         record.append(RecordSpec(rname, str(ref), bi, j, sl, sl.stop - sl.start))
-    for cb in cblocks:   # scopes: their input, under their name
+    for cb in lay.cblocks:   # scopes: their input, under their name
         rname = getattr(cb.block, "records_as", None)
         if rname is None:
             continue
-        prefix = flat.prefix.get(cb.name, "")
+        prefix = b.flat.prefix.get(cb.name, "")
         if prefix and not rname.startswith(prefix):   # a scope inside a subsystem
             rname = prefix + rname
         if any(r.name == rname for r in record):
             fb = instances[cb.index][0]
             fb.origin.add(probs, cb.line, f"recorded name '{rname}' is used twice", cb.name)
             continue
-        src, so = driver[(cb.index, 0)][:2]
-        sl = out_slices[(src, so)]
+        src, so = w.driver[(cb.index, 0)][:2]
+        sl = lay.out_slices[(src, so)]
         ref = f"{instances[src][0].name}.{instances[src][1].outputs_[so].name}"
         record.append(RecordSpec(rname, ref, src, so, sl, sl.stop - sl.start))
     rmode = dict(diagram.record_mode)
     clocks = dict(diagram.record_clocks)
+    at = b.where(diagram.record_line)
     if "on" in rmode or clocks:
         def clock_of(on):
             ref = None
-            if isinstance(on, str) and on in index:
-                ref = FRef(on, None, diagram.record_line, Origin(path))
-            elif isinstance(on, str) and on.rpartition(".")[0] in index:
+            if isinstance(on, str) and on in b.index:
+                ref = FRef(on, None, diagram.record_line, Origin(diagram.path))
+            elif isinstance(on, str) and on.rpartition(".")[0] in b.index:
                 ref = FRef(on.rpartition(".")[0], on.rpartition(".")[2], diagram.record_line,
-                           Origin(path))
+                           Origin(diagram.path))
             if ref is None:
-                probs.add(W(diagram.record_line), f"record: 'on: {on}' must name a clock block")
+                probs.add(at, f"record: 'on: {on}' must name a clock block")
                 return None
-            eo = port_of(ref, instances[index[ref.block]][1].event_outputs, "event output")
-            return None if eo is None else (index[ref.block], eo)
+            eo = b.port_of(ref, instances[b.index[ref.block]][1].event_outputs, "event output")
+            return None if eo is None else (b.index[ref.block], eo)
         on = rmode.get("on", ())
         ons = list(on) if isinstance(on, (list, tuple)) else [on]
         if not ons and not clocks:
-            probs.add(W(diagram.record_line), "record: 'on' needs at least one clock")
+            probs.add(at, "record: 'on' needs at least one clock")
         pairs = [clock_of(o) for o in ons]
         by_name = {n: clock_of(c) for n, c in clocks.items()}
         allp = [p_ for p_ in pairs + list(by_name.values()) if p_ is not None]
@@ -885,21 +988,25 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
                   else r for r in record]
     if "every" in rmode:
         try:
-            fn, _ = _compile_value(rmode["every"], set(context))
-            ev = float(fn(context))
+            fn, _ = _compile_value(rmode["every"], set(b.context))
+            ev = float(fn(b.context))
             if not ev > 0:
                 raise ValueError(f"must be > 0, got {ev:g}")
             rmode["every"] = ev
         except (ExpressionError, ValueError, TypeError) as exc:
-            probs.add(W(diagram.record_line), f"record: 'every' {exc}")
+            probs.add(at, f"record: 'every' {exc}")
     if "decimate" in rmode:
         d = rmode["decimate"]
         if isinstance(d, bool) or not isinstance(d, int) or d < 1:
-            probs.add(W(diagram.record_line), f"record: 'decimate' must be an integer >= 1, "
-                                              f"got {d!r}")
-    # clocks: a period below the time tolerance would merge every tick with the next; a run
-    # of more than 1e9 ticks is legal but worth a word before it starts
+            probs.add(at, f"record: 'decimate' must be an integer >= 1, got {d!r}")
+    return record, rmode
+
+
+def _clock_checks(b: _Blocks, cblocks: list[CBlock]) -> list[str]:
+    """Clocks: a period below 10 x the time tolerance (its ticks would merge) is a problem;
+    a run of more than 1e9 ticks is legal but worth a warning before it starts."""
     warnings = []
+    solver, path = b.solver, b.diagram.path
     ttol = float(solver["time_tolerance"])
     span = float(solver["final_time"]) - float(solver["start_time"])
     for cb in cblocks:
@@ -908,35 +1015,21 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         try:
             sched = cb.block.schedule(cb.params)
         except Exception as exc:
-            probs.add(W(cb.line, cb.name), f"schedule() raised {type(exc).__name__}: {exc}")
+            b.probs.add(b.where(cb.line, cb.name),
+                        f"schedule() raised {type(exc).__name__}: {exc}")
             continue
         for eo, period, offset in sched:
             if math.isinf(period):
                 continue
             if not period > 10 * ttol:
-                probs.add(W(cb.line, cb.name, cb.block.event_outputs[eo]),
-                          f"period {period:g} s is not above 10 x the time tolerance "
-                          f"({ttol:g} s): ticks that close are one event")
+                b.probs.add(b.where(cb.line, cb.name, cb.block.event_outputs[eo]),
+                            f"period {period:g} s is not above 10 x the time tolerance "
+                            f"({ttol:g} s): ticks that close are one event")
             elif span / period > 1e9:
                 warnings.append(f"{path}: block '{cb.name}': {span / period:.3g} ticks until "
                                 f"final_time {solver['final_time']:g}; this run will take very "
                                 "long (about 0.4 ms per tick interpreted)")
-    warnings += _sample_time_warnings(cblocks, path)
-    from blocksim.engine.diagram.figures import parse_figures
-    figures, fprobs = parse_figures(diagram.figures, diagram.figure_lines, path,
-                                    {r.name for r in record} | set(context))
-    probs.problems.extend(fprobs)
-    probs.raise_if_any()
-
-    return Model(figures=figures, warnings=warnings,
-        diagram=diagram, context=MappingProxyType(context), blocks=cblocks, n_sig=n_sig,
-        x0=np.concatenate(x_parts) if x_parts else np.zeros(0),
-        z0=np.concatenate(z_parts) if z_parts else np.zeros(0),
-        calls=calls, solver=MappingProxyType(solver), record=record,
-        record_mode=MappingProxyType(rmode), delay_lines=delay_lines,
-        event_targets=MappingProxyType({k: tuple(v) for k, v in event_targets.items()}),
-        port_graph=(tuple(nodes), tuple(edges)), rhs_blocks=frozenset(need), by_name=MappingProxyType(index),
-        links=tuple(_plain_links(flat.links)), events=tuple(_plain_links(flat.events)))
+    return warnings
 
 
 def _plain_links(links):
