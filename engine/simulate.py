@@ -106,9 +106,21 @@ def run_model(model: Model, final_time: float | None = None,
             # same functions and names the block, never a wrong answer; but an error that
             # follows a Ctrl-C numba dropped is the Ctrl-C's (engine/native/interrupts.py)
             interrupts.check()
+            refused = _refusal(exc, model)   # (a user's code numba cannot compile: its
+            if refused is not None:          # block, file and line; `compiled` stops there)
+                if engine == "compiled":
+                    raise refused from None
+                if notice is not None:
+                    notice(f"{refused.problems[0]}; running interpreted")
+                return run_interpreted(model, final_time, progress)
             if notice is not None:
                 notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
             return run_interpreted(model, final_time, progress)
+
+
+def _refusal(exc: BaseException, model):
+    from blocksim.engine.native.usercode import refusal
+    return refusal(exc, model)
 
 
 def _short(exc: BaseException) -> str:

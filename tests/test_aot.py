@@ -208,6 +208,95 @@ def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
     assert not list(aot.directory().glob("*.lock"))        # (the build cleaned up)
 
 
+#: a user's plugin outside the palette (a file beside the diagram): a friction whose
+#: continuous state is a bristle's deflection, and a zero crossing where the speed changes
+#: sign (the mode: the side it slides to)
+PLUGIN = """
+import math
+import numpy as np
+from blocksim.engine.block import Block, Param
+
+
+class Bristle(Block):
+    type_name = "aot_bristle"
+    parameters = (Param("k", "float", 400.0), Param("Fc", "float", 1.0))
+
+    def setup(self, p):
+        self.add_input("v", size=1)
+        self.add_output("F", size=1, depends_on=())
+
+    def initial_continuous_state(self, p):
+        return np.zeros(1)
+
+    def initial_discrete_state(self, p):
+        return np.ones(1)
+
+    @property
+    def n_zero_crossings(self):
+        return 1
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.F[0] = -p.k * x[0]
+
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        dx[0] = u.v[0] * (1.0 - p.k * x[0] / p.Fc * z[0])
+
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        g[0] = u.v[0]
+
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if fresh:
+            z[0] = -1.0 if u.v[0] < 0 else 1.0
+        elif crossed[0] != 0:
+            z[0] = float(crossed[0])
+"""
+
+
+@pytest.mark.slow
+def test_a_plugin_structure_is_warm_on_its_second_run_and_equal_to_its_python_run(cache,
+                                                                                 tmp_path):
+    """A diagram with a user's block gets its library as a shipped one does: the background
+    build started by its first run loads the plugin file by itself (the generated code names
+    it, with its hash), and the second run loads the library without numba."""
+    (tmp_path / "bristle.py").write_text(PLUGIN)
+    path = tmp_path / "d.yaml"
+    path.write_text("blocksim: 1\nplugins: [bristle.py]\nblocks:\n"
+                    "  v: {type: sine, amplitude: 0.2, frequency: 3.0}\n"
+                    "  fr: {type: aot_bristle}\n  i: {type: integrator}\n"
+                    "links: [v.y -> fr.v, fr.F -> i.u]\n"
+                    "solver: {method: RK4, step: 1e-3, final_time: 4}\n"
+                    "record: {signals: {F: fr.F, I: i.y}}\n")
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1",
+           "BLOCKSIM_AOT_SPECIALISE": "0"}      # (the general loop's library: no new loop)
+
+    def run(out, engine="compiled"):
+        r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
+                            engine, "--out", str(out)], env=env, capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        return json.loads((out / "run.json").read_text())["solver"]
+
+    first = run(tmp_path / "o1")
+    assert first["engine"] == "compiled" and first["machine_code"] == "numba"
+    lib = aot.library_path(first["structure"])
+    deadline = time.monotonic() + 600
+    while not lib.exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert lib.exists()
+    second = run(tmp_path / "o2")
+    assert second["machine_code"] == "ahead-of-time" and "tier" not in second
+    assert run(tmp_path / "o3", "interpreted")["engine"] == "interpreted"
+    a, b, c = (np.load(tmp_path / o / "signals.npz") for o in ("o1", "o2", "o3"))
+    assert all(np.array_equal(a[k], b[k]) for k in a.files)
+    assert np.max(np.abs(b["F"])) > 0.9                # (it slid: the bristle saturated)
+    for k in b.files:       # (the same steps and crossings; as Python to rounding)
+        np.testing.assert_allclose(b[k], c[k], rtol=0, atol=1e-12, err_msg=k)
+
+
 def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, capsys):
     from blocksim import cli
     from blocksim.engine.compile.model import compile_diagram

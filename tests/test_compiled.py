@@ -283,12 +283,20 @@ def pyonly_diagram(folder: Path, name: str = "pyonly") -> Path:
     return d
 
 
-def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
+def test_a_block_numba_cannot_compile_is_refused_compiled_and_runs_interpreted_on_auto(
+        tmp_path, monkeypatch):
     d = pyonly_diagram(tmp_path)
+    model = blocksim.compile(blocksim.load(d))
+    with pytest.raises(blocksim.DiagramError) as exc:      # (compiled: never silently not)
+        simulate(model, engine="compiled")
+    assert exc.value.problems[0].where.block == "k"
+    assert "numba cannot compile outputs()" in str(exc.value) and "pyonly.py:" in str(exc.value)
     notes = []
-    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
+    monkeypatch.setattr(simulate_mod, "AUTO_WORK", 0)       # (auto: it would compile this)
+    res = simulate(model, engine="auto", notice=notes.append)
     assert res.ok and res.solver["engine"] == "interpreted"
     assert len(notes) == 1 and "interpreted" in notes[0] and "pyonly.py" in notes[0], notes
+    assert "block 'k'" in notes[0]
     np.testing.assert_allclose(res["y"], 2 * res["s"], rtol=0, atol=1e-15)
 
 

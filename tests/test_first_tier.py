@@ -270,18 +270,24 @@ def test_numbas_cache_folder_is_found_without_numba(tmp_path):
             tmp_path / "nb" / _CacheLocator.get_suitable_cache_subpath(str(f))
 
 
-def test_a_block_numba_cannot_compile_on_the_table_glue_runs_interpreted(tmp_path,
-                                                                         monkeypatch):
-    """Its adapter does not compile (with or without reference counting): the notice names
-    the plugin's file and the run is done as Python, as on the text glue."""
+def test_a_block_numba_cannot_compile_on_the_table_glue_is_refused_or_runs_interpreted(
+        tmp_path, monkeypatch):
+    """Its adapter does not compile (with or without reference counting): ``compiled`` is
+    an error naming the block and the plugin's file, ``auto`` runs it as Python with a
+    notice naming them, as on the text glue."""
     monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("BLOCKSIM_TRUST_CODE", "1")
     monkeypatch.setattr(aot, "background_builds", lambda: True)
     from test_compiled import pyonly_diagram
     d = pyonly_diagram(tmp_path, "pyonly_t")
+    model = blocksim.compile(blocksim.load(d))
+    with pytest.raises(blocksim.DiagramError) as exc:      # (compiled: never silently not)
+        simulate(model, engine="compiled", first_tier=True)
+    assert exc.value.problems[0].where.block == "k" and "pyonly_t.py:" in str(exc.value)
     notes = []
-    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append,
-                   first_tier=True)
+    from blocksim.engine import simulate as simulate_mod
+    monkeypatch.setattr(simulate_mod, "AUTO_WORK", 0)       # (auto: it would compile this)
+    res = simulate(model, engine="auto", notice=notes.append, first_tier=True)
     assert res.ok and res.solver["engine"] == "interpreted"
-    assert len(notes) == 1 and "pyonly_t.py" in notes[0], notes
+    assert len(notes) == 1 and "pyonly_t.py" in notes[0] and "block 'k'" in notes[0], notes
     np.testing.assert_allclose(res["y"], 2 * res["s"], rtol=0, atol=1e-15)

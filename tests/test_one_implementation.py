@@ -124,18 +124,23 @@ def test_a_plugin_written_once_runs_compiled_and_as_python_with_the_same_answer(
         assert np.all(np.abs(jumps - np.array(exact)) <= 0.01 + 1e-9)   # the record grid
 
 
+#: a write past a port once the run is under way (at the start, the compile step's first
+#: call of the function finds it before the run: engine/compile/checks.py)
+LATE_WRITE = "if t > 0.5:\n            y.m[1] = 999.0"
+
+
 @pytest.mark.parametrize("engine", ["compiled", "interpreted"])
 def test_a_write_past_a_port_stops_the_run_naming_the_block_file_and_line(tmp_path, engine):
-    path = _write(tmp_path, write_past="y.m[1] = 999.0")
+    path = _write(tmp_path, write_past=LATE_WRITE)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         r = blocksim.run(path, engine=engine, check=False)
-    assert r.status == "failed"
+    assert r.status == "failed" and 0.5 < r.error.time < 0.51
     msg = str(r.error)
     assert "'r'" in msg or " r:" in msg or "block r" in msg, msg
     assert "IndexError" in msg and "relay.py:" in msg, msg
-    line = PLUGIN.replace("WRITE_PAST", "y.m[1] = 999.0").splitlines().index(
-        "        y.m[1] = 999.0") + 1
+    line = PLUGIN.replace("WRITE_PAST", LATE_WRITE).splitlines().index(
+        "            y.m[1] = 999.0") + 1
     assert f"relay.py:{line}" in msg, msg
 
 
@@ -151,7 +156,7 @@ def test_an_old_style_callback_is_refused_before_anything_runs(tmp_path):
 
 def test_the_python_run_shows_the_traceback_into_the_blocks_code(tmp_path, capsys):
     from blocksim import cli
-    path = _write(tmp_path, write_past="y.m[1] = 999.0")
+    path = _write(tmp_path, write_past=LATE_WRITE)
     code = cli.main(["run", path, "--engine", "interpreted", "--traceback",
                      "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err

@@ -156,9 +156,7 @@ def test_state_without_derivatives_is_caught_at_compile_time(tmp_path):
 
 @pytest.mark.parametrize("engine", ["interpreted", "compiled"])
 @pytest.mark.parametrize("body, expected", [
-    ("y.y[1] = 1.0", "IndexError"),                          # past the port
     ("y.y[:] = np.zeros(3)", "ValueError"),                  # a wrong shape
-    ("y.y[0] = p.nothing", "AttributeError"),                # not a parameter
 ])
 def test_a_wrong_write_names_the_block_file_and_line(tmp_path, body, expected, engine):
     text = GOOD.replace("y.y[i] = p.k * u.u[i]", "y.y[i] = p.k * u.u[i]\n            " + body)
@@ -170,6 +168,22 @@ def test_a_wrong_write_names_the_block_file_and_line(tmp_path, body, expected, e
                          engine=engine)
     assert exc.value.block == "b" and exc.value.time == 0.0
     assert expected in str(exc.value) and f"wrong.py:{line}" in str(exc.value)
+
+
+@pytest.mark.parametrize("body, expected", [
+    ("y.y[1] = 1.0", "IndexError"),                          # past the port
+    ("y.y[0] = p.nothing", "AttributeError"),                # not a parameter
+])
+def test_a_wrong_write_found_at_the_start_is_refused_before_the_run(tmp_path, body,
+                                                                   expected):
+    """What a plugin's functions do wrong whatever their inputs (engine/compile/checks.py)
+    is found before anything runs, on either engine: the compile step calls them once."""
+    text = GOOD.replace("y.y[i] = p.k * u.u[i]", "y.y[i] = p.k * u.u[i]\n            " + body)
+    f = write(tmp_path, "wrong.py", text)
+    line = f.read_text().splitlines().index("        " + body) + 1
+    p = one_problem(diagram(tmp_path, "plugins: [wrong.py]"))
+    assert p.where.block == "b" and expected in p.message, p
+    assert f"wrong.py:{line}" in p.message
 
 
 class _nothing:
@@ -188,11 +202,10 @@ def test_a_write_past_the_state_names_the_block(tmp_path):
                             "        def derivatives(t, x, z, u, p, dx):\n"
                             "            for i in range(3):\n"
                             "                dx[i] = 0.0\n\n        @staticmethod", 1))
-    with pytest.raises(SimulationError) as exc:
-        blocksim.run(str(diagram(tmp_path, "plugins: [deriv.py]")), final_time=1,
-                     engine="interpreted")
-    assert exc.value.block == "b" and exc.value.time == 0.0
-    assert "derivatives() raised IndexError" in str(exc.value) and "deriv.py:" in str(exc.value)
+    p = one_problem(diagram(tmp_path, "plugins: [deriv.py]"))
+    assert p.where.block == "b"
+    assert "derivatives() reads or writes past" in p.message and "deriv.py:" in p.message
+    assert "IndexError" in p.message and "x: 2 (initial_continuous_state)" in p.message
 
 
 def test_an_update_past_the_discrete_state_names_the_block(tmp_path):
@@ -213,10 +226,10 @@ def test_an_update_past_the_discrete_state_names_the_block(tmp_path):
         links: [c.y -> b.u]
         events: [clk -> b]
         """)
-    with pytest.raises(SimulationError) as exc:
-        blocksim.run(str(d), final_time=1, engine="interpreted")
-    assert exc.value.block == "b"
-    assert "update() raised IndexError" in str(exc.value) and "upd.py:" in str(exc.value)
+    p = one_problem(d)
+    assert p.where.block == "b"
+    assert "update() reads or writes past" in p.message and "upd.py:" in p.message
+    assert "z: 1 (initial_discrete_state)" in p.message
 
 
 def test_user_plugin_file_from_examples(tmp_path, monkeypatch):

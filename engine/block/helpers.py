@@ -46,13 +46,18 @@ def register_numba() -> None:
     overload(history_span)(lambda H, line: _history_span_arrays)
 
 
-def _overload(fn):
+def _overload(fn, jit_options=None):
     import inspect
     from numba.extending import overload
-    names = ", ".join(inspect.signature(fn).parameters)
-    ns = {"_impl": fn}       # (numba wants the typing function's arguments by name)
-    exec(f"def _typing({names}):\n    return _impl\n", ns)
-    overload(fn)(ns["_typing"])
+    sig = inspect.signature(fn)
+    # (numba wants the typing function's arguments by name, with the implementation's
+    # defaults: they are given as the implementation's own, by name)
+    defaults = {n: q.default for n, q in sig.parameters.items()
+                if q.default is not inspect.Parameter.empty}
+    params = ", ".join(f"{n}=_d[{n!r}]" if n in defaults else n for n in sig.parameters)
+    ns = {"_impl": fn, "_d": defaults}
+    exec(f"def _typing({params}):\n    return _impl\n", ns)
+    overload(fn, jit_options=jit_options or {})(ns["_typing"])
 
 
 def compiled(**opts):

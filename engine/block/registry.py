@@ -150,6 +150,13 @@ def class_problem(cls) -> str | None:
     return None
 
 
+def is_user_code(fn) -> bool:
+    """Whether a block's compute function (or a function it calls) is a user's: its module
+    is not part of blocksim (a plugin file, a ``module:Class`` block, a plugin package)."""
+    mod = getattr(getattr(fn, "py_func", fn), "__module__", None) or ""
+    return not (mod == "blocksim" or mod.startswith("blocksim."))
+
+
 # ---- user Python files -------------------------------------------------------------------
 _PLUGIN_CACHE: dict[tuple[str, float], ModuleType] = {}
 
@@ -194,6 +201,43 @@ def load_plugin_file(path: str) -> ModuleType:
         raise PluginError(f"plugin file {where} failed to import: {type(exc).__name__}: "
                           f"{exc}", path, line) from None
     _PLUGIN_CACHE[(path, mtime)] = mod
+    return mod
+
+
+def file_digest(path: str) -> str:
+    """The hash of a file's bytes that names the code compiled from it (16 hex digits of
+    its SHA-256): part of the key of every structure that calls a function defined in it
+    (engine/native/codegen.py)."""
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()[:16]
+
+
+def plugin_module(name: str, path: str, digest: str) -> ModuleType:
+    """The module of a user's block code for the generated glue (engine/native/codegen.py,
+    ``import_lines``): the one this process has (it read the diagram), else the module of
+    that name if it imports (a ``module:Class`` block), else the plugin file ``path``
+    loaded (a process that did not read the diagram: the background build of a
+    structure's library, engine/native/aot.py). It was named by a run of a diagram that
+    asked for it, as the diagram's own code. ImportError when the file's hash is no longer
+    ``digest``: the plugin was edited after its structure's code was generated, and its
+    library would hold other code than its key names."""
+    mod = sys.modules.get(name)
+    if mod is None:
+        if name.startswith("blocksim_plugin_"):
+            try:
+                mod = load_plugin_file(path)
+            except PluginError as exc:
+                raise ImportError(str(exc)) from None
+        else:
+            mod = importlib.import_module(name)
+    file = getattr(mod, "__file__", None) or path
+    try:
+        now = file_digest(file)
+    except OSError as exc:
+        raise ImportError(f"{file}: {exc.strerror}") from None
+    if now != digest:
+        raise ImportError(f"{file} changed since this code was generated for it (a run "
+                          "of its diagram generates it again)")
     return mod
 
 

@@ -34,7 +34,8 @@ import numpy as np
 from blocksim.engine.block.api import Block, convert_param, make_params
 from blocksim.engine.diagram.reader import Diagram, LinkSpec, PortRef
 from blocksim.engine.errors import DiagramError, ExpressionError, ParameterError, ProblemList, Where
-from blocksim.engine.block.registry import Registry
+from blocksim.engine.block.registry import Registry, is_user_code
+from blocksim.engine.compile.checks import probe_problem, return_problem
 from blocksim.engine.compile.palette import default_registry
 from blocksim.engine.compile.subsystems import FRef, Origin
 from blocksim.engine.compile import order
@@ -632,7 +633,7 @@ def _compile_diagram(diagram: Diagram, registry: Registry | None = None) -> Mode
         except Exception as exc:
             fb.origin.add(probs, fb.spec.line, f"cannot build the initial state: {exc}", fb.name)
             continue
-        msg = _state_problem(blk, x0, z0)
+        msg = _state_problem(blk, x0, z0, float(solver["start_time"]))
         if msg:
             fb.origin.add(probs, fb.spec.line, msg + f" (class {type(blk).__name__} from "
                           f"{fb.plugin or type(blk).__module__})", fb.name)
@@ -816,11 +817,12 @@ def _signature_problem(blk: Block, fns) -> str | None:
         if name == "derivatives" and fns.derivatives_use_outputs:
             want = "t, x, z, u, p, y, dx"
         n = _n_parameters(fn)
-        if n is None:
-            continue
-        if n != len(want.split(", ")):
+        if n is not None and n != len(want.split(", ")):
             return (f"{name}() takes {n} argument(s); the API's is {name}({want}), computing "
                     "into its last argument (engine/block/api.py)")
+        msg = return_problem(name, fn)
+        if msg:
+            return msg
     return None
 
 
@@ -847,8 +849,9 @@ def _api_problem(blk: Block, cls) -> str | None:
     return _signature_problem(blk, fns)
 
 
-def _state_problem(blk: Block, x0, z0) -> str | None:
-    """After sizes are known: the declared states and surfaces have their functions."""
+def _state_problem(blk: Block, x0, z0, t0: float = 0.0) -> str | None:
+    """After sizes are known: the declared states and surfaces have their functions, and a
+    plugin's functions index what it declares (engine/compile/checks.py)."""
     from blocksim.engine.block.records import freeze, functions_of
     try:
         freeze(blk)             # derived() and the numbers' kinds, functions(): kept
@@ -870,6 +873,9 @@ def _state_problem(blk: Block, x0, z0) -> str | None:
         return (f"declares {nzc} zero-crossing surface(s) but does not define "
                 "zero_crossings(t, x, z, u, p, g) and select_modes(t, x, z, u, p, crossed, "
                 "fresh)")
+    if not fns.source and any(is_user_code(getattr(fns, f)) for f in _SIGNATURES
+                              if getattr(fns, f) is not None):
+        return probe_problem(blk, fns, x0, z0, t0)
     return None
 
 

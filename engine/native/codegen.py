@@ -51,6 +51,7 @@ import numpy as np
 from blocksim.engine.compile.model import CONT, Model, continuous_upstream, time_stamps
 from blocksim.engine.block.records import _encode, functions_of, glue_record, layout
 from blocksim.engine.run.schedule import Schedule
+from blocksim.engine.native import usercode
 
 #: the methods the loop has itself (engine/run/loop.py: its RK4, RK8, RK45 and DOP853, the
 #: implicit kernels of engine/run/implicit.py for BDF and Radau, and its automatic method for
@@ -249,6 +250,7 @@ class _Gen:
         self.kernels: list[dict[str, str | None]] = []  # per block: field -> local name
         self.use_y: list[bool] = []                     # per block: derivatives take y
         self.modules: set[str] = set()
+        self.functions: dict[str, Any] = {}             # local name -> block function
         self.inlined: set[str] = set()
         P_parts, self.poff = [], []
         self.rec_p: list[str] = []      # per block: the source building its p
@@ -296,10 +298,12 @@ class _Gen:
                     key = (mod, qn)
                     if key not in self.imports:
                         self.imports[key] = f"_k{len(self.imports)}"
-                        if not mod.startswith("blocksim."):     # a plugin: checked
+                        self.functions[self.imports[key]] = fn
+                        if usercode.is_user(fn) and not _check_none():  # a plugin: checked
                             self.checked.add(self.imports[key])
                     names[f] = self.imports[key]
-                    self.modules.add(mod)
+                    self.modules.update(usercode.modules_of(fn) if usercode.is_user(fn)
+                                        else (mod,))
             self.kernels.append(names)
             self.use_y.append(bool(k.derivatives_use_outputs))
         self.P = np.concatenate(P_parts) if P_parts else np.zeros(0)
@@ -395,12 +399,18 @@ class _Gen:
             else:
                 stmts.append([b])
         params = params.rstrip(")")
+        # a user's function inlined here is checked where it is compiled: in this function
+        # (numba applies a function's bounds checks to the code inlined into it)
+        check = any(f"{local}i(" in ln for local in self.checked_locals()
+                    for st in stmts for ln in st)
         if len(stmts) > self.chunk:
             calls = []
             for i in range(0, len(stmts), self.chunk):
                 part = f"{name}__{i // self.chunk}"
                 lines = [ln for st in stmts[i:i + self.chunk] for ln in st]
-                self.lines.append("@njit(cache=True)")
+                self.lines.append("@njit(cache=True, boundscheck=True)" if any(
+                    f"{local}i(" in ln for local in self.checked_locals() for ln in lines)
+                    else "@njit(cache=True)")
                 self.lines.append(f"def {part}({params}):")
                 self.lines += _histories(lines)
                 if flag:
@@ -415,7 +425,8 @@ class _Gen:
             # counting, which would incref and decref each array of H around each call)
             self.lines.append(f"@_glue({sig}, nrt=False)")
         else:
-            self.lines.append(f"@_glue({sig})")
+            self.lines.append(f"@_glue({sig}, boundscheck=True)" if check
+                              else f"@_glue({sig})")
         self.lines.append(f"def {header}:")
         self.lines += _histories([ln for st in stmts for ln in st])
         if flag:
@@ -428,6 +439,11 @@ class _Gen:
             self.lines.append("    pass")
         self.lines.append("")
         self.lines.append("")
+
+    def checked_locals(self):
+        """The locals of the block functions compiled with bounds checks."""
+        return [loc for loc in self.imports.values()
+                if loc in self.checked or _check_all()]
 
     def inline(self, local: str) -> str:
         """The kernel's dispatcher inlined at numba's IR level (for the derivatives' pass,
@@ -585,9 +601,9 @@ def _numba_version() -> str:
     return version("numba")
 
 
-def _module_hash(mod: str) -> str:
-    """Hash of a module's file, found without importing it (engine.cloop compiles when
-    imported): the key must not depend on what this process has imported so far."""
+def _module_file(mod: str) -> str:
+    """A module's file, found without importing it (engine/run/loop.py compiles when
+    imported)."""
     f = _MODULE_FILES.get(mod)
     if f is None:
         m = sys.modules.get(mod)
@@ -596,14 +612,22 @@ def _module_hash(mod: str) -> str:
             spec = importlib.util.find_spec(mod)
             f = spec.origin if spec is not None else None
         if f:       # (a module's file does not move within a process: found once)
-            _MODULE_FILES[mod] = f
+            _MODULE_FILES[mod] = f = os.path.abspath(f)
     if not f:
         raise Unsupported(f"kernel module {mod!r} has no file")
+    return f
+
+
+def _module_hash(mod: str) -> str:
+    """Hash of a module's file, found without importing it: the key must not depend on what
+    this process has imported so far."""
+    from blocksim.engine.block.registry import file_digest
+    f = _module_file(mod)
     st = os.stat(f)
     key = (f, st.st_mtime_ns, st.st_size)
     h = _FILE_HASHES.get(key)
     if h is None:       # (read once per file version: generate() runs for every run)
-        h = _FILE_HASHES[key] = hashlib.sha256(Path(f).read_bytes()).hexdigest()[:16]
+        h = _FILE_HASHES[key] = file_digest(f)
     return h
 
 
@@ -615,6 +639,12 @@ def _check_all() -> bool:
     """``BLOCKSIM_BOUNDSCHECK=1``: the built-in blocks' functions bounds-checked too (it is in
     the generated text, so in the cache key)."""
     return os.environ.get("BLOCKSIM_BOUNDSCHECK") == "1"
+
+
+def _check_none() -> bool:
+    """``BLOCKSIM_BOUNDSCHECK=0``: not even a plugin's functions bounds-checked (what the
+    checks cost is measured so: benchmarks/startup.py)."""
+    return os.environ.get("BLOCKSIM_BOUNDSCHECK") == "0"
 
 
 _HEAD_COMPILED = [
@@ -651,7 +681,7 @@ def generate(model: Model, final_time: float | None = None, python: bool = False
     the first tier, no block's kernel inlined, engine/simulate.py). The same arguments give
     the same plan (kept while the model lives)."""
     import weakref
-    key = (id(model), final_time, python, _check_all(), inline)
+    key = (id(model), final_time, python, os.environ.get("BLOCKSIM_BOUNDSCHECK"), inline)
     hit = _PLANS.get(key)
     if hit is not None and hit[0]() is model:
         return hit[1]
@@ -679,13 +709,12 @@ def _generate(model: Model, final_time: float | None, python: bool,
     body = g.generate()
     head = ["# generated by blocksim (engine/native/codegen.py) for one diagram structure;",
             "# the loop that calls these functions is engine/run/loop.py"]
+    if any(usercode.is_user_module(mod) for mod, _ in g.imports):
+        head.append("from blocksim.engine.block.registry import plugin_module as _plugin")
     for (mod, name), local in g.imports.items():
         if mod == "<src>":
             continue
-        top, _, attr = name.partition(".")
-        head.append(f"from {mod} import {top} as _raw{local}")
-        if attr:
-            head.append(f"_raw{local} = _raw{local}.{attr}")
+        head += import_lines(mod, name, f"_raw{local}")
         check = ", boundscheck=True" if local in g.checked or _check_all() else ""
         head.append(f"{local} = jitted(_raw{local}{check})")
     head.append("")
@@ -698,7 +727,10 @@ def _generate(model: Model, final_time: float | None, python: bool,
     for (mod, name), local in g.imports.items():
         if local in g.inlined:
             raw = name if mod == "<src>" else f"_raw{local}"
-            check = ", boundscheck=True" if local in g.checked or _check_all() else ""
+            if local in g.checked:      # (a user's: its helpers compiled too, jit.py)
+                head.append(f"{local}i = jitted({raw}, boundscheck=True, inline=True)")
+                continue
+            check = ", boundscheck=True" if _check_all() else ""
             head.append(f"{local}i = njit(inline='always'{check})({raw})")
     for rname, alias in g.records.items():
         head.append(f"from blocksim.engine.block.records import {rname} as {alias}")
@@ -719,6 +751,24 @@ def _generate(model: Model, final_time: float | None, python: bool,
                 C=g.constants(method, python),
                 python_text=python_text() if python else python_text,
                 modules=tuple(sorted(g.modules)))
+
+
+def import_lines(mod: str, name: str, alias: str) -> list[str]:
+    """The lines of generated code that bind ``alias`` to ``mod``'s ``name`` (a class, or
+    ``Class.function``). A user's module is found by its file (``_plugin``,
+    engine/block/registry.py: a plugin file is a module only in the process that read the
+    diagram), with the hash of the file this code was generated from: a background build
+    of the structure's library (engine/native/aot.py) loads it there, and refuses a file
+    edited since."""
+    top, _, attr = name.partition(".")
+    if usercode.is_user_module(mod):
+        path = _module_file(mod)
+        lines = [f"{alias} = _plugin({mod!r}, {path!r}, {_module_hash(mod)!r}).{top}"]
+    else:
+        lines = [f"from {mod} import {top} as {alias}"]
+    if attr:
+        lines.append(f"{alias} = {alias}.{attr}")
+    return lines
 
 
 _LOADED: dict[str, Any] = {}

@@ -31,7 +31,7 @@ def _as_python(f):
     return f
 
 
-def jitted(fn, boundscheck: bool = False):
+def jitted(fn, boundscheck: bool = False, inline: bool = False):
     return getattr(fn, "py_func", fn)
 
 
