@@ -174,9 +174,15 @@ def build_parser() -> argparse.ArgumentParser:
                                    "($BLOCKSIM_CACHE_DIR, default ~/.cache/blocksim).")
     c.add_argument("--clear", action="store_true", help="delete the cached code")
     c.add_argument("--warm", nargs="*", metavar="FILE",
-                   help="compile now what the first run would: the engine's loop (about a "
-                        "minute once per installation) and these diagrams' structures "
-                        "(default: the shipped diagrams/*.yaml)")
+                   help="compile now what the first run of these diagrams loads (default: "
+                        "the paper's, diagrams/mrac_master_slave.yaml), then the rest in the "
+                        "background (the engine's loop for new structures, sweeps, the "
+                        "shipped diagrams; once per installation)")
+    c.add_argument("--wait", action="store_true",
+                   help="with --warm: wait for the background part too")
+    c.add_argument("--progress", action="store_true",
+                   help="with --warm: draw the progress bar on stderr even when it is not "
+                        "a terminal")
     add_trust(c)
     c.set_defaults(func=cmd_cache)
 
@@ -396,7 +402,7 @@ def cmd_cache(args) -> int:
     if args.warm is not None:
         from blocksim.engine.native.interrupts import guard
         with guard():           # (a Ctrl-C in numba's callbacks is not lost)
-            return _warm(args.warm)
+            return _warm(args.warm, args.wait, args.progress)
     d = cache_dir()
     files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
     size = sum(p.stat().st_size for p in files)
@@ -420,102 +426,17 @@ def shipped_diagrams() -> list[Path]:
     return sorted(d.glob("*.yaml")) if d.is_dir() else []
 
 
-def _warm(files) -> int:
-    """``blocksim cache --warm [FILE ...]``: compile the engine's loop (numba caches it next
-    to engine/run/loop.py, once per installation), the call that runs a study's rows
-    (engine/run/batch.py) and each diagram's structure (its glue, and the blocks' functions
-    it calls), so that their first run only loads machine code."""
-    from blocksim.engine.native import aot
-    from blocksim.engine.errors import BlocksimError, DiagramError
-
-    t0 = time.perf_counter()
-    files = list(files) if files else shipped_diagrams()
-    n = _bytecode()
-    if n:
-        print(f"blocksim's bytecode: {n} modules", flush=True)
-    # the ahead-of-time libraries (engine/native/aot.py), built by a second process on the
-    # other core meanwhile: a warm run of these diagrams then loads them without numba; and
-    # a third builds their specialised loops meanwhile, which the second then links
-    # (otherwise compiled one after the other: the general loop, then each specialised one)
-    existing = [f for f in files if Path(f).exists()]
-    builder = aot.build_in_subprocess(["--beside-loops", *existing] if existing else [],
-                                      block=False) if aot.enabled() else None
-    loops = aot.build_in_subprocess(["--loops", *existing], block=False) \
-        if builder is not None and existing else None
-    from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
-    print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
-    t1 = time.perf_counter()
-    from blocksim.engine.run import batch  # noqa: F401  (a study's rows: `blocksim sweep`)
-    print(f"a study's rows: {time.perf_counter() - t1:.1f} s", flush=True)
-    from blocksim.engine.compile.model import compile_diagram
-    from blocksim.engine.native.codegen import Unsupported, cache_dir, generate, load_module
-    from blocksim.engine.diagram.reader import load
-    code = EXIT_OK
-    for f in files:
-        t1 = time.perf_counter()
-        try:
-            if not Path(f).exists():
-                raise _InputError(f"{f}: no such file")
-            model = compile_diagram(load(f))
-            load_module(generate(model))
-            _warm_table(model)
-        except DiagramError as exc:
-            for p in exc.problems:
-                _err(p)
-            code = EXIT_INPUT
-            continue
-        except (BlocksimError, _InputError) as exc:
-            _err(exc)
-            code = EXIT_INPUT
-            continue
-        except Unsupported as exc:
-            print(f"{f}: not compiled ({exc}; it runs interpreted)", flush=True)
-            continue
-        print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
-    if builder is not None:
-        rc = aot.wait(builder)
-        if loops is not None:
-            aot.wait(loops)
-        print(f"ahead-of-time libraries: {time.perf_counter() - t0:.1f} s"
-              + ("" if rc == 0 else " (some not built: those runs load through numba)"),
-              flush=True)
-    elif aot.enabled():
+def _warm(files, wait: bool = False, progress: bool = False) -> int:
+    """``blocksim cache --warm [FILE ...] [--wait] [--progress]``: engine/native/warmup.py
+    (with ahead-of-time libraries: the first runs' libraries now, the rest in the
+    background; without: numba's compiles, here)."""
+    from blocksim.engine.native import aot, warmup
+    if aot.enabled() and aot.compiler() is not None:
+        return warmup.warm(files, wait_all=wait, show=True if progress else None,
+                           report=_err)
+    if aot.enabled():
         print("ahead-of-time libraries: not built (no C compiler: runs load through numba)")
-    print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
-    return code
-
-
-def _bytecode() -> int:
-    """Write the bytecode of blocksim's modules (``__pycache__``, as ``pip install`` does for
-    a package it copies, but not for an editable one): with ``PYTHONDONTWRITEBYTECODE`` set,
-    as on our CI machines, Python would otherwise compile their text at every start (0.2 s of
-    a warm run there). Modules whose folder is read-only are left alone. Returns how many
-    have their bytecode (written now, or already up to date)."""
-    import compileall
-    import py_compile
-    root = Path(__file__).resolve().parent
-    count = 0
-    for path in [root / "__init__.py", root / "cli.py", *(root / "engine").rglob("*.py"),
-                 *(root / "blocks").rglob("*.py")]:
-        try:
-            if compileall.compile_file(str(path), quiet=2, invalidation_mode=
-                                       py_compile.PycInvalidationMode.TIMESTAMP):
-                count += 1
-        except OSError:
-            continue
-    return count
-
-
-def _warm_table(model) -> None:
-    """The table glue and the adapters of ``model``'s calls (engine/native/table.py):
-    a diagram edited from this one then runs its first run without compiling, unless it
-    makes a call of a kind none of these diagrams makes."""
-    from blocksim.engine.native import table
-    from blocksim.engine.native.codegen import Unsupported
-    try:
-        table.load(table.generate(model))
-    except Unsupported:
-        pass                    # (its edits run on the text glue's first tier)
+    return warmup.numba_only(files)
 
 
 def cmd_validate(args) -> int:

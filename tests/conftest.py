@@ -10,6 +10,13 @@ import os
 os.environ.setdefault("BLOCKSIM_AOT_BACKGROUND", "0")
 
 
+def pytest_configure(config):
+    """`blocksim cache --warm`'s background stage (engine/native/warmup.py), if it is still
+    compiling: waited for, so that the tests do not compile the engine a second time."""
+    from blocksim.engine.native import warmlock
+    warmlock.wait(lambda text: print(f"\n{text}", flush=True))
+
+
 #: the files whose tests take longest (minutes of numba and LLVM compiling on a 2-core VM,
 #: from ``--durations``): collected first, so that pytest-xdist (``-n auto --dist loadfile``,
 #: pyproject.toml), which hands a worker the next file in collection order when it is free,

@@ -196,13 +196,15 @@ def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
         return json.loads((out / "run.json").read_text())["solver"]
 
     first = run(tmp_path / "o1")
-    assert first["machine_code"] == "numba"
+    # (on the table glue's library, its kinds of call the adapters lack through numba)
+    assert first["machine_code"] == "ahead-of-time" and first["tier"].startswith("first")
     lib = aot.library_path(first["structure"])
     deadline = time.monotonic() + 600
     while not lib.exists() and time.monotonic() < deadline:
         time.sleep(0.5)
     assert lib.exists()
-    assert run(tmp_path / "o2")["machine_code"] == "ahead-of-time"
+    second = run(tmp_path / "o2")
+    assert second["machine_code"] == "ahead-of-time" and "tier" not in second
     a, b = np.load(tmp_path / "o1" / "signals.npz"), np.load(tmp_path / "o2" / "signals.npz")
     assert all(np.array_equal(a[k], b[k]) for k in a.files)
     assert not list(aot.directory().glob("*.lock"))        # (the build cleaned up)
@@ -280,8 +282,8 @@ def test_a_plugin_structure_is_warm_on_its_second_run_and_equal_to_its_python_ru
         assert r.returncode == 0, r.stderr
         return json.loads((out / "run.json").read_text())["solver"]
 
-    first = run(tmp_path / "o1")
-    assert first["engine"] == "compiled" and first["machine_code"] == "numba"
+    first = run(tmp_path / "o1")       # (the table glue's library; the plugin's calls
+    assert first["engine"] == "compiled" and first["tier"].startswith("first")  # numba's)
     lib = aot.library_path(first["structure"])
     deadline = time.monotonic() + 600
     while not lib.exists() and time.monotonic() < deadline:
@@ -303,10 +305,12 @@ def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, caps
     skeleton = ROOT / "diagrams" / "skeleton.yaml"
     plan = codegen.generate(compile_diagram(blocksim.load(skeleton)))
     assert not aot.library_path(plan.key).exists()
-    assert cli.main(["cache", "--warm", str(skeleton)]) == 0
-    assert "ahead-of-time libraries: " in capsys.readouterr().out
+    assert cli.main(["cache", "--warm", str(skeleton), "--wait"]) == 0
+    out = capsys.readouterr().out
+    assert "ahead-of-time libraries: " in out and "the rest: " in out
+    assert f"{skeleton}: its library (the general loop)" in out
     assert aot.library_path(plan.key).exists() and aot.load(plan.key) is not None
-    # (and its kinds of call for the table glue, by the second builder: --loops)
+    # (and its kinds of call for the table glue, by the background stage: --rest)
     from blocksim.engine.native import table
     model = compile_diagram(blocksim.load(skeleton))
     assert table.aot_addresses(table.generate(model)) is not None

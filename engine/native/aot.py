@@ -35,7 +35,8 @@ once, and a warm run then loads it with ``ctypes`` without importing numba.
   function per kind (:func:`adapter_libraries`): a new structure made of those kinds runs
   its first run without numba.
 
-Both objects are compiled by engine/native/aot_build.py in a separate process whose numba
+Both objects are compiled by engine/native/aot_build.py (the loop's with
+engine/native/aot_kernel.py, a file of the loop's key) in a separate process whose numba
 cache is an empty directory (numba links what a function calls as LLVM IR, which a cached
 function no longer has). Without a C compiler the libraries are not built and runs load
 through numba as before.
@@ -59,7 +60,7 @@ from blocksim.engine.native.paths import cache_dir
 
 #: the files whose text the loop's machine code depends on (a change rebuilds it)
 _SOURCES = ("engine/run/loop.py", "engine/run/implicit.py", "engine/run/abi.py",
-            "engine/native/views.py", "engine/native/aot_build.py")
+            "engine/native/views.py", "engine/native/aot_kernel.py")
 _ROOT = Path(__file__).resolve().parents[2]
 #: the key of the table glue's library (engine/native/table_glue.py: the loop with the
 #: glue that reads its calls from a table, for every structure's first run)

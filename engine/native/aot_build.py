@@ -1,14 +1,14 @@
-"""Building the ahead-of-time objects and libraries (numba; see engine/native/aot.py).
+"""Building the ahead-of-time libraries (numba; see engine/native/aot.py).
 
 Run as ``python -m blocksim.engine.native.aot_build [DIAGRAM ...]`` by
 :func:`engine.native.aot.build_in_subprocess`, in a process whose numba cache is empty:
 numba links what a function calls as LLVM IR, which a function loaded from its cache no
-longer has. The loop (``run_kernel``) gets an entry point, ``bsk_entry(table_i, table_f)``,
-that rebuilds its arguments from two flat tables (:func:`entry_source`); numba's own
-ahead-of-time code generator compiles it (position-independent code for the host CPU), and a
-structure's glue functions, one wrapper each, exported as ``bsk_g0`` ... ``bsk_g8``, and the
-loop in numba's calling convention as ``bsk_loop`` (what the rows of a study call); the
-system's C compiler links them with a shim of the few runtime functions numba's code calls.
+longer has. The loop's object is engine/native/aot_kernel.py's to build (its text is part of
+the loop's key; this file's is not); here a structure's glue functions are compiled into an
+object, one wrapper each, exported as ``bsk_g0`` ... ``bsk_g8``, and the system's C
+compiler links it with the loop's object and the runtime shim into the structure's library;
+also the table glue's library, the adapters' and the CSV writer's, and the two stages of
+`blocksim cache --warm` (``--first``, ``--rest``: engine/native/warmup.py).
 """
 from __future__ import annotations
 
@@ -18,408 +18,30 @@ import json
 import os
 import subprocess
 import sys
-import sysconfig
 from pathlib import Path
 
-from blocksim.engine.native.aot import (GLUE, _text, compiler, directory, kernel_key,
-                                          kernel_path, library_path, parse_specialisation,
-                                          specialisation)
-
-
-def specialized_source(cfg) -> str:
-    """engine/run/loop.py's text with the structure record's numbers as constants: each
-    ``C.cfg[0].<field>`` replaced by ``cfg``'s value of it (``abi.STRUCTURE_DTYPE``'s order),
-    nothing else changed (the loop reads its configuration through these names only)."""
-    import importlib.util
-    import re
-    from blocksim.engine.run.abi import STRUCTURE_DTYPE
-    names = STRUCTURE_DTYPE.names
-    if len(cfg) != len(names):
-        raise ValueError(f"a configuration of {len(names)} numbers, got {len(cfg)}")
-    path = importlib.util.find_spec("blocksim.engine.run.loop").origin
-    with open(path, encoding="utf-8") as fh:
-        text = fh.read()
-    for name, v in zip(names, cfg):
-        text = re.sub(r"\bC\.cfg\[0\]\." + name + r"\b", f"({int(v)})", text)
-    if "C.cfg[0]." in text:
-        raise ValueError("the loop reads a configuration field this does not know")
-    return text
-
-
-_SPECIALIZED: dict = {}
-
-
-def specialized_loop(spec: str):
-    """The loop module specialised to ``spec`` (:func:`specialized_source`), written next to
-    the libraries (``loop_<spec>_<key>.py``: numba's cache and tracebacks need a file) and
-    executed as a module of its own (made once per process)."""
-    import sys
-    import types
-    mod = _SPECIALIZED.get(spec)
-    if mod is not None:
-        return mod
-    text = specialized_source(parse_specialisation(spec))
-    path = directory() / f"loop_{spec}_{kernel_key()}.py"
-    if not path.exists() or path.read_text(encoding="utf-8") != text:
-        _write(path, text.encode())
-    name = "blocksim.engine.run._loop_" + spec.replace(".", "_")
-    mod = types.ModuleType(name)
-    mod.__file__ = str(path)
-    sys.modules[name] = mod
-    exec(compile(text, str(path), "exec"), mod.__dict__)
-    _SPECIALIZED[spec] = mod
-    return mod
-
-
-def entry_source() -> str:
-    """The text of ``bsk_entry``: the tables read back into the loop's arguments."""
-    from numba.core import types
-    from blocksim.engine.run import loop
-    lines = ["def bsk_entry(pi, pf):",
-             "    I = _a_i8(pi, I_N)",
-             "    F = _a_f8(pf, F_N)"]
-    ptr_types = {}
-    fn_types = {}
-    counters = {"i": 0, "f": 0, "v": 0}
-
-    def new_var():
-        counters["v"] += 1
-        return f"v{counters['v']}"
-
-    def build(t):
-        if isinstance(t, types.FunctionType):
-            k = fn_types.setdefault(str(t), (len(fn_types), t))[0]
-            v = new_var()
-            lines.append(f"    {v} = _fn{k}(I[{counters['i']}])")
-            counters["i"] += 1
-            return v
-        if isinstance(t, types.Array):
-            k = ptr_types.setdefault(str(t), (len(ptr_types), t))[0]
-            i = counters["i"]
-            shape = ", ".join(f"I[{i + 1 + d}]" for d in range(t.ndim))
-            v = new_var()
-            lines.append(f"    {v} = _a{k}(I[{i}], {shape})")
-            counters["i"] += 1 + t.ndim
-            return v
-        if isinstance(t, types.NamedTuple):
-            parts = [build(e) for e in t.types]
-            v = new_var()
-            cls = t.instance_class
-            key = f"_nt{len(names)}_{cls.__name__}"
-            key = next((k for k, c in names.items() if c is cls), key)
-            lines.append(f"    {v} = {key}({', '.join(parts)})")
-            names[key] = cls
-            return v
-        if isinstance(t, types.BaseTuple):
-            parts = [build(e) for e in t.types]
-            v = new_var()
-            lines.append(f"    {v} = ({', '.join(parts)},)")
-            return v
-        if t == types.float64:
-            v = f"F[{counters['f']}]"
-            counters["f"] += 1
-            return v
-        if t == types.int64:
-            v = f"I[{counters['i']}]"
-            counters["i"] += 1
-            return v
-        raise TypeError(f"aot: no table entry for {t}")
-
-    names: dict = {}
-    args = [build(a) for a in loop.RUN_SIG.args]
-    lines.append(f"    run_kernel({', '.join(args)})")
-    lines.append("    return 0")
-    return "\n".join(lines) + "\n", names, ptr_types, fn_types, counters["i"], counters["f"]
-
-
-def _array_of(aty):
-    """An intrinsic ``(address, *shape) -> aty``: ``aty`` (a C-contiguous array type) over
-    the memory at an address, with the given shape and no owner (no reference counting, as
-    views.strip)."""
-    from numba.core import types
-    from numba.extending import intrinsic
-    from numba.np.arrayobj import make_array, populate_array
-
-    def typer(typingctx, addr, *shape):
-        def codegen(context, builder, sig, args):
-            intp = context.get_value_type(types.intp)
-            itemsize = context.get_abi_sizeof(context.get_data_type(aty.dtype))
-            data_t = context.get_data_type(aty.dtype).as_pointer()
-            out = make_array(aty)(context, builder)
-            dims = [context.cast(builder, v, ty, types.intp)
-                    for v, ty in zip(args[1:], sig.args[1:])]
-            strides = []
-            acc = intp(itemsize)
-            for d in reversed(dims):
-                strides.insert(0, acc)
-                acc = builder.mul(acc, d)
-            populate_array(out, data=builder.inttoptr(args[0], data_t), shape=dims,
-                           strides=strides, itemsize=intp(itemsize), meminfo=None)
-            return out._getvalue()
-        return aty(types.int64, *shape), codegen
-    # (numba's intrinsics take a fixed number of arguments: one per dimension)
-    if aty.ndim == 1:
-        return intrinsic(lambda typingctx, addr, n0: typer(typingctx, addr, n0))
-    if aty.ndim == 2:
-        return intrinsic(lambda typingctx, addr, n0, n1: typer(typingctx, addr, n0, n1))
-    return intrinsic(lambda typingctx, addr, n0, n1, n2: typer(typingctx, addr, n0, n1, n2))
-
-
-def _intrinsics(ptr_types, fn_types):
-    from numba.core import types
-    from blocksim.engine.native.views import function_at
-    ns = {}
-    ns["_a_i8"] = _array_of(types.int64[::1])
-    ns["_a_f8"] = _array_of(types.float64[::1])
-    for _, (k, aty) in ptr_types.items():
-        ns[f"_a{k}"] = _array_of(aty)
-    for _, (k, fty) in fn_types.items():
-        ns[f"_fn{k}"] = function_at(fty)
-    return ns
-
-
-def _aot_library(name: str):
-    from numba.core.registry import cpu_target
-    ctx = cpu_target.target_context.with_aot_codegen(name, cpu_name="host")
-    return ctx, ctx.codegen().create_library(name)
-
-
-def _flags():
-    from numba.core.compiler import Flags
-    flags = Flags()
-    flags.no_compile = True
-    flags.no_cpython_wrapper = True
-    flags.no_cfunc_wrapper = True
-    return flags
-
-
-def _export(library, cres, symbol, exports):
-    fn = cres.library.get_function(cres.fndesc.llvm_func_name)
-    fn.name = symbol
-    exports.append(symbol)
-
-
-def _finish(library, exports) -> bytes:
-    from llvmlite.binding import Linkage
-    library.finalize()
-    for fn in library.get_defined_functions():
-        if fn.name not in exports:
-            if fn.linkage in {Linkage.private, Linkage.internal}:
-                fn.visibility = "default"
-            else:
-                fn.visibility = "hidden"
-    return library.emit_native_object()
-
-
-_SHIM = r"""
-/* What numba's runtime gives its JIT code, for the ahead-of-time objects: the GIL and
-   nextafter helpers, and the part of NRT (numba/core/runtime/nrt.cpp) that the inline
-   reference counting of an array a block allocates calls: a MemInfo with its data in the
-   same allocation, and its destruction at the last reference. */
-#include <Python.h>
-#include <math.h>
-#include <stdint.h>
-#include <stdlib.h>
-#include <string.h>
-typedef void (*dtor_t)(void *ptr, size_t size, void *info);
-typedef struct { size_t refct; dtor_t dtor; void *dtor_info; void *data; size_t size;
-                 void *external_allocator; } MemInfo;       /* NRT's layout */
-void numba_gil_ensure(PyGILState_STATE *state) { *state = PyGILState_Ensure(); }
-void numba_gil_release(PyGILState_STATE *state) { PyGILState_Release(*state); }
-double numba_nextafter(double a, double b) { return nextafter(a, b); }
-float numba_nextafterf(float a, float b) { return nextafterf(a, b); }
-PyObject *numba_unpickle(const char *data, int n, const char *hashed) {
-    (void)data; (void)n; (void)hashed;   /* an exception's details: the caller reruns the
-                                            run through numba, which reports it */
-    Py_INCREF(Py_None);
-    return Py_None;
-}
-static void no_dtor(void *ptr, size_t size, void *info) { (void)ptr; (void)size; (void)info; }
-void *NRT_MemInfo_alloc_aligned(size_t size, unsigned align) {
-    if (align < 16) align = 16;
-    char *base = (char *)malloc(sizeof(MemInfo) + size + align);
-    if (!base) return NULL;
-    MemInfo *mi = (MemInfo *)base;
-    uintptr_t data = ((uintptr_t)(base + sizeof(MemInfo)) + align - 1) & ~(uintptr_t)(align - 1);
-    mi->refct = 1; mi->dtor = no_dtor; mi->dtor_info = NULL; mi->data = (void *)data;
-    mi->size = size; mi->external_allocator = NULL;
-    return mi;
-}
-void *NRT_MemInfo_alloc_safe_aligned(size_t size, unsigned align) {
-    return NRT_MemInfo_alloc_aligned(size, align);
-}
-void NRT_MemInfo_call_dtor(MemInfo *mi) {
-    if (mi->dtor) mi->dtor(mi->data, mi->size, mi->dtor_info);
-    free(mi);
-}
-
-/* The loop's tables from its arguments, what engine/native/aot.py's Library.run does in
-   Python (numpy's .ctypes.data costs ~2.5 us an array, and the paper's run passes 84):
-   called through ctypes.PyDLL (the GIL held). ``args``: the arguments after the glue's
-   places, tuples flattened in order; ``leaves``: per leaf a tuple (kind, ndim, itemsize,
-   format) with kind 0 an array (its data pointer then its shape into I; checked of that
-   many dimensions, C-contiguous, of that item size and buffer format), 1 a float (into F),
-   2 an integer (into I). Returns the next place in I, or -1 with a Python exception set
-   (a TypeError naming the leaf). */
-static int bsk_fill(PyObject *v, PyObject *leaves, Py_ssize_t *li, int64_t *I, double *F,
-                    Py_ssize_t *ii, Py_ssize_t *fi) {
-    if (PyTuple_Check(v)) {
-        Py_ssize_t n = PyTuple_GET_SIZE(v);
-        for (Py_ssize_t k = 0; k < n; k++)
-            if (bsk_fill(PyTuple_GET_ITEM(v, k), leaves, li, I, F, ii, fi) < 0) return -1;
-        return 0;
-    }
-    if (*li >= PyTuple_GET_SIZE(leaves)) {
-        PyErr_SetString(PyExc_TypeError, "aot: more arguments than the loop's signature");
-        return -1;
-    }
-    PyObject *leaf = PyTuple_GET_ITEM(leaves, *li);
-    long kind = PyLong_AsLong(PyTuple_GET_ITEM(leaf, 0));
-    (*li)++;
-    if (kind == 1) {
-        double d = PyFloat_AsDouble(v);
-        if (d == -1.0 && PyErr_Occurred()) return -1;
-        F[(*fi)++] = d;
-        return 0;
-    }
-    if (kind == 2) {
-        long long q = PyLong_AsLongLong(v);
-        if (q == -1 && PyErr_Occurred()) return -1;
-        I[(*ii)++] = (int64_t)q;
-        return 0;
-    }
-    long ndim = PyLong_AsLong(PyTuple_GET_ITEM(leaf, 1));
-    Py_ssize_t itemsize = PyLong_AsSsize_t(PyTuple_GET_ITEM(leaf, 2));
-    const char *format = PyBytes_AsString(PyTuple_GET_ITEM(leaf, 3));
-    if (format == NULL) return -1;
-    Py_buffer b;
-    if (PyObject_GetBuffer(v, &b, PyBUF_RECORDS_RO) < 0) return -1;
-    int ok = b.ndim == ndim && b.itemsize == itemsize && b.format != NULL &&
-             strcmp(b.format, format) == 0 && PyBuffer_IsContiguous(&b, 'C');
-    if (ok) {
-        I[(*ii)++] = (int64_t)(intptr_t)b.buf;
-        for (int k = 0; k < b.ndim; k++) I[(*ii)++] = (int64_t)b.shape[k];
-    }
-    PyBuffer_Release(&b);
-    if (!ok) {
-        PyErr_Format(PyExc_TypeError, "aot: argument %zd is not a C-order array of %ld "
-                     "dimension(s) and format %s", *li, ndim, format);
-        return -1;
-    }
-    return 0;
-}
-
-Py_ssize_t bsk_marshal(PyObject *args, PyObject *leaves, int64_t *I, double *F,
-                       Py_ssize_t ii) {
-    Py_ssize_t li = 0, fi = 0;
-    if (bsk_fill(args, leaves, &li, I, F, &ii, &fi) < 0) return -1;
-    if (li != PyTuple_GET_SIZE(leaves)) {
-        PyErr_SetString(PyExc_TypeError, "aot: the loop's arguments do not match its signature");
-        return -1;
-    }
-    return ii;
-}
-"""
-
-
-# ---- building (numba) ---------------------------------------------------------------------
-def _walk_types(t, out):
-    from numba.core import types
-    if isinstance(t, types.FunctionType):
-        out.append(["fn"])
-    elif isinstance(t, types.Array):
-        out.append(["arr", _dtype_text(t.dtype), t.ndim])
-    elif isinstance(t, types.BaseTuple):
-        for e in t.types:
-            _walk_types(e, out)
-    elif t == types.float64:
-        out.append(["f8"])
-    elif t == types.int64:
-        out.append(["i8"])
-    else:
-        raise TypeError(f"aot: no table entry for {t}")
-
-
-def _dtype_text(dt) -> str:
-    from numba.np.numpy_support import as_dtype
-    return _text(as_dtype(dt))
-
-
-def layout() -> list:
-    from blocksim.engine.run import loop
-    out: list = []
-    for a in loop.RUN_SIG.args:
-        _walk_types(a, out)
-    return out
-
-
-def build_kernel(d: Path, spec: str | None = None) -> Path:
-    """The loop's object file (the general loop, or the one specialised to ``spec``) and the
-    runtime shim's, in ``d`` (returns the object's path)."""
-    from numba.core import types
-    from numba.core.compiler import compile_extra
-    from numba.core.compiler_lock import global_compiler_lock
-    from numba.core.registry import cpu_target
-    from blocksim.engine.run import loop
-    src, names, ptr_types, fn_types, n_i, n_f = entry_source()
-    ns = dict(names)
-    ns.update(_intrinsics(ptr_types, fn_types))
-    kernel = loop.run_kernel if spec is None else specialized_loop(spec).run_kernel
-    ns.update(run_kernel=kernel, I_N=n_i, F_N=n_f)
-    exec(compile(src, "<bsk_entry>", "exec"), ns)
-    key = kernel_key()
-    obj = d / kernel_path(spec).name
-    with global_compiler_lock:
-        ctx, library = _aot_library("bsk_kernel")
-        exports: list = []
-        cres = compile_extra(cpu_target.typing_context, ctx, ns["bsk_entry"],
-                             (types.int64, types.int64), types.int64, _flags(), locals={},
-                             library=library)
-        _export(library, cres, "bsk_entry", exports)
-        # the loop itself in numba's calling convention, what a first-class function value
-        # calls (engine/run/batch.py's rows call it so): a wrapper that calls it, so that
-        # the loop is not compiled a second time
-        args = ", ".join(f"a{j}" for j in range(len(loop.RUN_SIG.args)))
-        wns = {"_d": kernel}
-        exec(f"def bsk_loop({args}):\n    _d({args})\n", wns)
-        cres = compile_extra(cpu_target.typing_context, ctx, wns["bsk_loop"],
-                             loop.RUN_SIG.args, loop.RUN_SIG.return_type, _flags(), locals={},
-                             library=library)
-        _export(library, cres, "bsk_loop", exports)
-        _write(obj, _finish(library, exports))
-    _build_shim(d)
-    _write(d / f"layout_{key}.json", json.dumps({"layout": layout(), "n_i": n_i, "n_f": n_f}).encode())
-    return obj
-
-
-def _build_shim(d: Path) -> None:
-    """The runtime shim's object (``shim_<key>.o``, :data:`_SHIM`)."""
-    key = kernel_key()
-    # (this process's own copy of the shim's text: `blocksim cache --warm` builds the loops
-    # in two processes at once, and a compiler must not read a half-written file)
-    c = d / f"shim.{os.getpid()}.c"
-    c.write_text(_SHIM)
-    cc = compiler()
-    try:
-        subprocess.run(cc + ["-c", "-fPIC", "-O2", "-I", sysconfig.get_paths()["include"],
-                             str(c), "-o", str(d / f"shim_{key}.{os.getpid()}.o")],
-                       check=True, capture_output=True)
-        os.replace(d / f"shim_{key}.{os.getpid()}.o", d / f"shim_{key}.o")
-    finally:
-        c.unlink(missing_ok=True)
+from blocksim.engine.native.aot import (GLUE, compiler, directory, kernel_key, kernel_path,
+                                          library_path, specialisation)
+from blocksim.engine.native.aot_kernel import (  # noqa: F401  (the loop's object: its file)
+    _aot_library, _array_of, _build_shim, _building, _export, _finish, _flags, _write,
+    build_kernel, entry_source, layout, specialized_loop, specialized_source)
 
 
 def _missing(key: str, specs) -> tuple:
     return tuple(s for s in dict.fromkeys(specs) if not library_path(key, s).exists())
 
 
-def build_glue(plan, d: Path) -> None:
+def build_glue(plan, d: Path, specs=None) -> None:
     """The shared libraries of ``plan``'s structure: with the general loop, and with the
-    loop specialised to its configuration when it has one (see :func:`link_glue`)."""
+    loop specialised to its configuration when it has one (``specs``: those of them; see
+    :func:`link_glue`)."""
     from blocksim.engine.native import codegen
-    specs = _missing(plan.key, (None, specialisation(plan.C[0])))
-    if specs:
-        link_glue(plan.key, codegen.load_module(plan), d, specs)
+    every = (None, specialisation(plan.C[0]))
+    todo = _missing(plan.key, every if specs is None else specs)
+    if todo:
+        later = set(_missing(plan.key, every)) - set(todo)   # (another stage's to link)
+        link_glue(plan.key, lambda: _glue_module(codegen.write_source(plan)), d, todo,
+                  keep=bool(later))
 
 
 def build_glue_of_key(key: str, d: Path) -> None:
@@ -431,34 +53,83 @@ def build_glue_of_key(key: str, d: Path) -> None:
     specs = _missing(key, (None, spec or None))
     if specs:
         path = codegen.cache_dir() / "kernels" / f"bsk_{key}.py"
-        link_glue(key, codegen._exec(f"bsk_{key}", path), d, specs)
+        link_glue(key, lambda: _glue_module(path), d, specs)
 
 
-def link_glue(key: str, mod, d: Path, specs=(None,)) -> None:
-    """The glue functions of ``mod`` compiled into an object, linked with the loop's (built
-    first if missing) into the structure's library; one library per entry of ``specs``
-    (None: the general loop; else the loop specialised to it), from the one glue object."""
+def _glue_module(path: Path):
+    """A structure's glue module executed without numba compiling its functions (each is
+    compiled once, into the library's object, by :func:`link_glue`)."""
+    from blocksim.engine.native import codegen, jit
+    was, jit.SPLIT = jit.SPLIT, jit.Split(compile_only=())
+    try:
+        return codegen._exec(path.stem, path)
+    finally:
+        jit.SPLIT = was
+
+
+def link_glue(key: str, mod, d: Path, specs=(None,), keep: bool = False) -> None:
+    """The glue functions of ``mod`` (a module, or a function that makes it) compiled into
+    an object (kept from an earlier build of the structure when it is there), linked with
+    the loop's into the structure's library; one library per entry of ``specs`` (None: the
+    general loop; else the loop specialised to it), from the one glue object: those whose
+    loop is built first, then each missing loop is built and linked. ``keep``: the object
+    stays for a library of the structure built later (`blocksim cache --warm`'s two
+    stages)."""
+    kkey = kernel_key()
+    gobj = d / f"glue_{key}_{kkey}.o"
+    with _building(gobj):
+        specs = [s for s in specs if not library_path(key, s).exists()]
+        if not specs:               # (another builder linked them meanwhile)
+            return
+        if not gobj.exists():
+            glue_object(key, mod() if callable(mod) else mod, gobj)
+        try:
+            for spec in sorted(specs, key=lambda s: not kernel_path(s).exists()):
+                if not kernel_path(spec).exists():
+                    progress("start", f"loop-{spec or 'general'}")
+                    build_kernel(d, spec)
+                    progress("done", f"loop-{spec or 'general'}")
+                _link(library_path(key, spec), [kernel_path(spec), gobj, d / f"shim_{kkey}.o"])
+        finally:
+            if not keep:
+                gobj.unlink(missing_ok=True)
+
+
+def glue_object(key: str, mod, out: Path) -> None:
+    """The glue functions of ``mod`` compiled into the object ``out``, each behind its
+    exported wrapper ``bsk_g<i>``."""
     from numba.core.compiler_lock import global_compiler_lock
     from blocksim.engine.run import loop
-    kkey = kernel_key()
-    for spec in specs:
-        if not kernel_path(spec).exists():
-            build_kernel(d, spec)
     sigs = (loop.SIG_PASS, loop.SIG_PASS, loop.SIG_PASS, loop.SIG_RHS, loop.SIG_SURF,
             loop.SIG_SELECT, loop.SIG_EVENT_CALLS, loop.SIG_EVENT_UPDATES, loop.SIG_EXT)
+    progress("start", f"glue-{key}")
     with global_compiler_lock:
         ctx, library = _aot_library(f"bsk_{key}")
         exports: list = []
         for i, (name, sig) in enumerate(zip(GLUE, sigs)):
             fn = loop.none_ext if name == "_external" else getattr(mod, name)
             _compile_export(ctx, library, fn, sig, f"bsk_g{i}", exports)
-        gobj = d / f"glue_{key}_{kkey}.o"
-        _write(gobj, _finish(library, exports))
+        _write(out, _finish(library, exports))
+    progress("done", f"glue-{key}")
+
+
+def progress(event: str, what: str) -> None:
+    """A line of `blocksim cache --warm`'s progress (``$BLOCKSIM_WARM_STATUS``, the status
+    file engine/native/warmup.py reads), when it is watching."""
+    path = os.environ.get("BLOCKSIM_WARM_STATUS")
+    if not path:
+        return
+    import time
+    line = json.dumps({"event": event, "what": what, "t": time.time(),
+                       "pid": os.getpid()}) + "\n"
     try:
-        for spec in specs:
-            _link(library_path(key, spec), [kernel_path(spec), gobj, d / f"shim_{kkey}.o"])
-    finally:
-        gobj.unlink(missing_ok=True)
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            os.write(fd, line.encode())
+        finally:
+            os.close(fd)
+    except OSError:
+        pass
 
 
 def _compile_export(ctx, library, fn, sig, symbol: str, exports: list) -> None:
@@ -472,16 +143,26 @@ def _compile_export(ctx, library, fn, sig, symbol: str, exports: list) -> None:
     # per pass, whose by-value arguments were copied again: the paper's run 252 -> 243 ns a
     # tick); a body that needs numba's runtime (an allocation) cannot be inlined into this
     # wrapper, which has none: it is called
-    for d_ in (njit(inline="always")(getattr(fn, "py_func", fn)), fn):
+    # (a glue function compiled with bounds checks, one a user's block function is inlined
+    # into, keeps them in the wrapper it is inlined into)
+    flags = _flags()
+    flags.boundscheck = bool(getattr(fn, "targetoptions", {}).get("boundscheck"))
+
+    def wrapped(d_):
         ns = {"_d": d_}
         exec(f"def _w({args}):\n    return _d({args})\n", ns)
-        try:
-            cres = compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
-                                 sig.return_type, _flags(), locals={}, library=library)
-            break
-        except Exception:
-            if d_ is fn:
-                raise
+        return compile_extra(cpu_target.typing_context, ctx, ns["_w"], sig.args,
+                             sig.return_type, flags, locals={}, library=library)
+    try:
+        cres = wrapped(njit(inline="always")(getattr(fn, "py_func", fn)))
+    except Exception:
+        # (the glue's modules are executed without numba's JIT compile, _glue_module: a
+        # function that needs numba's runtime, an allocation, is compiled by it first, with
+        # its runtime, then linked in; compiled as the wrapper's callee it would inherit the
+        # wrapper's flags, which have none)
+        if hasattr(fn, "compile") and not fn.signatures:
+            fn.compile(sig.args)
+        cres = wrapped(fn)
     _export(library, cres, symbol, exports)
 
 
@@ -590,21 +271,32 @@ def _formatter(d: Path) -> int:
 
 
 def _prune(d: Path) -> None:
-    """Remove what belongs to another version of the loop (its objects and libraries)."""
+    """Remove what belongs to the versions of the loop this installation built before (its
+    objects and libraries): each installation (the folder blocksim runs from) records the
+    loop it builds for (``install_<hash>.key``), and a version another installation still
+    records is kept (several installations, venvs or checkouts, may share a cache)."""
     key = kernel_key()
+    root = str(Path(__file__).resolve().parents[2])
+    mine = d / f"install_{hashlib.sha1(root.encode()).hexdigest()[:12]}.key"
+    try:
+        old = [k for k in mine.read_text().split() if k != key]
+    except OSError:
+        old = []
+    _write(mine, key.encode())
+    kept = set()
+    for rec in d.glob("install_*.key"):
+        try:
+            kept.update(rec.read_text().split())
+        except OSError:
+            pass
+    gone = [k for k in old if k not in kept]
     for p in d.iterdir():
         stem = p.name.rsplit(".", 1)[0]
-        if p.suffix in (".o", ".so", ".json", ".py") and not stem.endswith(key):
+        if p.suffix in (".o", ".so", ".json", ".py") and any(stem.endswith(k) for k in gone):
             try:
                 p.unlink()
             except OSError:
                 pass
-
-
-def _write(path: Path, data: bytes) -> None:
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
 
 
 def _table_on() -> bool:
@@ -613,45 +305,117 @@ def _table_on() -> bool:
     return os.environ.get("BLOCKSIM_TABLE_TIER", "1") != "0"
 
 
+def _first(argv, d: Path) -> int:
+    """``--first [--with-formatter] DIAGRAM ...``: the library each diagram's first run
+    loads (its loop specialised to its configuration when it has one, else the general
+    loop), the loops it needs built first, and the CSV writer; the glue objects are kept
+    for the other libraries, which ``--rest`` links (`blocksim cache --warm`'s first
+    stage, engine/native/warmup.py)."""
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.diagram.reader import load
+    from blocksim.engine.native.codegen import Unsupported, generate
+    formatter = argv[:1] == ["--with-formatter"]
+    code = 0
+    for f in argv[1:] if formatter else argv:
+        try:
+            plan = generate(compile_diagram(load(f)))
+            build_glue(plan, d, (specialisation(plan.C[0]),))
+        except Unsupported:
+            continue
+        except Exception as exc:    # (its first run loads through numba)
+            print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+            code = 1
+    if formatter:
+        progress("start", "formatter")
+        code |= _formatter(d)
+        progress("done", "formatter")
+    return code
+
+
+def _rest(argv, d: Path) -> int:
+    """``--rest DIAGRAM ...``: what ``--first`` leaves (`blocksim cache --warm`'s second
+    stage, in the background): the general loop, every library of the diagrams, the table
+    glue's library and the adapters of the diagrams' kinds of call, the CSV writer if it is
+    missing."""
+    from blocksim.engine.compile.model import compile_diagram
+    from blocksim.engine.diagram.reader import load
+    from blocksim.engine.native.codegen import Unsupported, generate
+    code = 0
+    if not kernel_path().exists():
+        progress("start", "loop-general")
+        try:
+            build_kernel(d)
+        except Exception as exc:        # (no library at all: every run loads through numba)
+            print(f"aot: the loop's object not built ({type(exc).__name__}: {exc})",
+                  file=sys.stderr)
+            return 1
+        _prune(d)
+        progress("done", "loop-general")
+    models = []
+    for f in argv:
+        try:
+            models.append(compile_diagram(load(f)))
+            build_glue(generate(models[-1]), d)
+        except Unsupported:
+            continue
+        except Exception as exc:
+            print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+            code = 1
+    if models and _table_on():
+        try:
+            progress("start", "table")
+            build_table(d)
+            progress("done", "table")
+            progress("start", "adapters")
+            build_adapters(d, models)
+            progress("done", "adapters")
+        except Exception as exc:
+            print(f"aot: the table glue not built ({type(exc).__name__}: {exc})",
+                  file=sys.stderr)
+            code = 1
+    return code | _formatter(d)
+
+
 def _main(argv) -> int:
     """``python -m blocksim.engine.native.aot_build [DIAGRAM ...] [--key KEY ...]``: the
     loop's object, and a library per diagram's structure, or per structure key whose glue the
     cache holds (run by engine/native/aot.py in a process with an empty numba cache).
-    ``--loops DIAGRAM ...``: only the specialised loops' objects of those diagrams (a second
-    process of `blocksim cache --warm`, while the first builds the general loop; it also
-    builds those diagrams' adapters for the table glue, which the first, given
-    ``--beside-loops``, then leaves to it)."""
+    ``--loops DIAGRAM ...``: only the specialised loops' objects of those diagrams, their
+    adapters for the table glue and the CSV writer. ``--first`` and ``--rest``: the two
+    stages of `blocksim cache --warm` (:func:`_first`, :func:`_rest`)."""
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.native.codegen import Unsupported, generate
     from blocksim.engine.diagram.reader import load
     d = directory()
     d.mkdir(parents=True, exist_ok=True)
     code = 0
-    if argv[:1] == ["--loops"]:
-        models = []
-        for f in argv[1:]:
-            try:
-                models.append(compile_diagram(load(f)))
-                spec = specialisation(generate(models[-1]).C[0])
-                if spec is not None and not kernel_path(spec).exists():
-                    build_kernel(d, spec)
-            except Unsupported:
-                continue
-            except Exception as exc:    # (the library build compiles it then, or runs stay
-                print(f"aot: {f}: its loop not built ({type(exc).__name__}: {exc})",
-                      file=sys.stderr)  # on the general loop)
-                code = 1
-        if models and _table_on():      # (the first runs of these diagrams' edits)
-            try:
-                build_adapters(d, models)
-            except Exception as exc:    # (those runs load the adapters through numba)
-                print(f"aot: the table glue's adapters not built ({type(exc).__name__}: "
-                      f"{exc})", file=sys.stderr)
-                code = 1
-        return code | _formatter(d)
-    loops = argv[:1] == ["--beside-loops"]     # (a --loops builder runs beside this one)
-    argv = argv[1:] if loops else argv
     try:
+        if argv[:1] == ["--first"]:
+            return _first(argv[1:], d)
+        if argv[:1] == ["--rest"]:
+            return _rest(argv[1:], d)
+        if argv[:1] == ["--loops"]:
+            models = []
+            for f in argv[1:]:
+                try:
+                    models.append(compile_diagram(load(f)))
+                    spec = specialisation(generate(models[-1]).C[0])
+                    if spec is not None and not kernel_path(spec).exists():
+                        build_kernel(d, spec)
+                except Unsupported:
+                    continue
+                except Exception as exc:    # (the library build compiles it then, or runs
+                    print(f"aot: {f}: its loop not built ({type(exc).__name__}: {exc})",
+                          file=sys.stderr)  # stay on the general loop)
+                    code = 1
+            if models and _table_on():      # (the first runs of these diagrams' edits)
+                try:
+                    build_adapters(d, models)
+                except Exception as exc:    # (those runs load the adapters through numba)
+                    print(f"aot: the table glue's adapters not built ({type(exc).__name__}: "
+                          f"{exc})", file=sys.stderr)
+                    code = 1
+            return code | _formatter(d)
         if not kernel_path().exists():
             try:
                 build_kernel(d)
@@ -677,14 +441,12 @@ def _main(argv) -> int:
         if models and _table_on():      # (the first runs of these diagrams' edits)
             try:
                 build_table(d)
-                if not loops:           # (else the second builder builds the adapters)
-                    build_adapters(d, models)
+                build_adapters(d, models)
             except Exception as exc:    # (those runs load the table glue through numba)
                 print(f"aot: the table glue not built ({type(exc).__name__}: {exc})",
                       file=sys.stderr)
                 code = 1
-        if not loops:                   # (else the second builder builds it)
-            code |= _formatter(d)
+        code |= _formatter(d)
     finally:                            # (a background build cleans up after itself)
         import shutil
         for var in ("BLOCKSIM_AOT_LOCK", "BLOCKSIM_AOT_TMP"):

@@ -14,9 +14,13 @@ are compiled as numba overloads (:func:`prepare`).
 """
 from __future__ import annotations
 
-from numba import njit
+from blocksim.engine.native import warmlock
 
-from blocksim.engine.block.helpers import register_numba
+warmlock.wait_for_warmup()  # (`blocksim cache --warm` compiling in the background: not twice)
+
+from numba import njit  # noqa: E402
+
+from blocksim.engine.block.helpers import register_numba  # noqa: E402
 
 register_numba()          # (the helpers' overloads: before anything here compiles block code)
 

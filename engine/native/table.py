@@ -269,13 +269,19 @@ def load(tp: TablePlan, addrs: dict[str, int] | None = None) -> Plan:
 
 
 def _jit_addresses(tp: TablePlan) -> dict[str, int]:
-    missing = [k for k in tp.kinds.values() if k.key not in _ADAPTERS and not _compiled(k)
+    return _addresses_of(list(tp.kinds.values()))
+
+
+def _addresses_of(kinds: list[Kind]) -> dict[str, int]:
+    """The adapters of ``kinds`` through numba: compiled (half of the new ones by a forked
+    copy of this process) or loaded from its cache."""
+    missing = [k for k in kinds if k.key not in _ADAPTERS and not _compiled(k)
                and not _compiled(k, True)]
     if len(missing) > 1 and codegen.can_fork():     # (half of them compiled by a copy)
         with codegen.beside(lambda: [_adapter_address(k) for k in missing[1::2]]) as forked:
             for k in missing[0::2] if forked else missing:
                 _adapter_address(k)
-    return {key: _adapter_address(k) for key, k in tp.kinds.items()}
+    return {k.key: _adapter_address(k) for k in kinds}
 
 
 def table_of(tp: TablePlan, addrs: dict[str, int]) -> np.ndarray:
@@ -303,19 +309,29 @@ def table_of(tp: TablePlan, addrs: dict[str, int]) -> np.ndarray:
 def aot_addresses(tp: TablePlan) -> dict[str, int] | None:
     """The adapters of ``tp``'s kinds in the ahead-of-time adapter libraries
     (engine/native/aot.py, ``adapter_libraries``: `blocksim cache --warm` builds the
-    shipped diagrams' kinds), or None when one is in none of them (the run then loads
-    them through numba)."""
+    shipped diagrams' kinds); a kind none of them holds (a user's block, a new kind of call)
+    compiled through numba (or loaded from its cache), when the table glue's library is
+    there to call it: the loop and every other call still run ahead of time, and the run
+    costs the compile of that block's calls only. None without adapter libraries or the
+    table glue's library (the run then loads the table glue and every adapter through
+    numba)."""
     from blocksim.engine.native import aot
     libs = aot.adapter_libraries()
-    out = {}
-    for key in tp.kinds:
+    if not libs:
+        return None
+    out, missing = {}, []
+    for key, kind in tp.kinds.items():
         for lib in libs:
             addr = lib.get(key)
             if addr is not None:
                 out[key] = addr
                 break
         else:
+            missing.append(kind)
+    if missing:
+        if aot.load(aot.TABLE) is None:
             return None
+        out.update(_addresses_of(missing))
     return out
 
 

@@ -31,7 +31,7 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 def library_path() -> Path:
     """``bskfmt_<ryu.py's hash>_<the loop's key>.so`` in the engine's library folder (the
-    loop's key holds numba's version, this Python, this CPU and aot_build.py: a library of
+    loop's key holds numba's version, this Python, this CPU and aot_kernel.py: a library of
     another loop's version is removed with the loop's, aot_build._prune)."""
     from blocksim.engine.native.aot import directory, kernel_key
     h = hashlib.sha256((_ROOT / "engine/output/ryu.py").read_bytes()).hexdigest()[:12]
