@@ -29,7 +29,14 @@ def test_the_tutorial_has_commands_and_files():
     assert kinds.count("sh") >= 6
     files = [t.splitlines()[0] for k, t in blocks() if k in ("yaml", "python")]
     assert files == ["# file: my/soft_coulomb.yaml", "# file: my/soft_coulomb.py",
-                     "# file: my/compare.py"]
+                     "# file: my/compare.py", "# file: my/bristle_friction.py",
+                     "# file: my/check_bristle.py", "# file: my/tissue_cutting.py"]
+
+
+def test_the_worked_examples_are_the_files_in_examples():
+    for name in ("bristle_friction.py", "tissue_cutting.py"):
+        (text,) = [t for k, t in blocks() if t.startswith(f"# file: my/{name}\n")]
+        assert text.split("\n", 1)[1] == (ROOT / "examples" / "plugins" / name).read_text()
 
 
 def test_the_diff_shown_is_the_one_line_of_the_diagram():
@@ -39,6 +46,7 @@ def test_the_diff_shown_is_the_one_line_of_the_diagram():
     assert minus[0] in (ROOT / "diagrams" / "mrac_master_slave.yaml").read_text().splitlines()
 
 
+@pytest.mark.slow
 def test_every_command_of_the_tutorial_runs(tmp_path):
     shutil.copytree(ROOT / "diagrams", tmp_path / "diagrams")
     env = dict(os.environ)
@@ -76,7 +84,7 @@ def test_every_command_of_the_tutorial_runs(tmp_path):
         assert mine[changed[0]].startswith("  tissue:")
     # the three ways agree, and differ from the paper's tissue
     assert (tmp_path / "my" / "compare.png").stat().st_size > 1000
-    summary = outputs[-1][1]
+    summary = next(out for line, out in outputs if line.startswith("python my/compare.py"))
     spread = float(re.search(r"differ by at most (\S+) rad", summary).group(1))
     assert spread <= 1e-9
     errs = dict(re.findall(r"^(runs/\w+): max \|qN - qS\| = (\S+) rad", summary, re.M))
@@ -84,3 +92,6 @@ def test_every_command_of_the_tutorial_runs(tmp_path):
     assert float(errs["runs/paper"]) != pytest.approx(float(errs["runs/expr"]), rel=1e-6)
     listing = next(out for line, out in outputs if line.startswith("blocksim blocks soft"))
     assert "soft_coulomb" in listing and "vc" in listing
+    # the worked example's closed-form check, on both engines
+    check = next(out for line, out in outputs if line.startswith("python my/check_bristle"))
+    assert check.count("largest error") == 2 and "compiled:" in check

@@ -5,6 +5,7 @@ when it can be found there, during it otherwise; numba's refusals name the block
 helper runs compiled as it runs in Python."""
 from __future__ import annotations
 
+import textwrap
 import warnings
 from pathlib import Path
 
@@ -136,6 +137,22 @@ def _fix(old: str, new: str) -> str:
     return BRISTLE.replace(old, new)
 
 
+#: two surfaces, the first only written: what a block with zero crossings declares
+_SURFACES = """    @property
+    def n_zero_crossings(self):
+        return 2
+
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        g[0] = u.v[0]
+
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        pass
+
+    def setup(self, p):"""
+
+
 @pytest.mark.parametrize("engine", ["interpreted", "compiled"])
 @pytest.mark.parametrize("plugin, marker, words", [
     (_fix("        y.F[0] = -sat(p.k * x[0], p.Fc)\n",
@@ -148,7 +165,17 @@ def _fix(old: str, new: str) -> str:
      "y.F[0] = -sat", ("outputs() reads or writes past", "x: 0 (initial_continuous_state)")),
     (_fix("        y.F[0] = -sat(p.k * x[0], p.Fc)\n", "        y.F[0] = -sat(p.K * x[0], p.Fc)\n"),
      "y.F[0] = -sat", ("AttributeError", "p k, Fc, mistake, after")),
-], ids=["returns-a-value", "state-too-large", "state-undeclared", "no-such-parameter"])
+    (_fix("        y.F[0] = -sat(p.k * x[0], p.Fc)\n",
+          "        y.F = -sat(p.k * x[0], p.Fc)  # ASSIGNS\n"),
+     "ASSIGNS", ("outputs() assigns a port", "y.<port>[i] = ...")),
+    (_fix("        dx[0] = u.v[0] * (1.0", "        dx[0] = u.v * (1.0"),
+     "dx[0] = u.v * (", ("derivatives() uses an array as a number", "u.<port>[0]")),
+    (_fix("    def setup(self, p):", _SURFACES.replace("    @property\n", "")),
+     "n_zero_crossings", ("n_zero_crossings is a method: make it a @property",)),
+    (_fix("    def setup(self, p):", _SURFACES.replace("return 2", "return 0")),
+     "n_zero_crossings", ("declares no surface: n_zero_crossings is 0",)),
+], ids=["returns-a-value", "state-too-large", "state-undeclared", "no-such-parameter",
+        "assigns-a-port", "array-as-a-number", "surfaces-a-method", "surfaces-undeclared"])
 def test_a_mistake_in_what_a_block_declares_is_refused_before_the_run(tmp_path, engine, plugin,
                                                                       marker, words):
     path = _diagram(tmp_path, plugin=plugin)
@@ -158,25 +185,12 @@ def test_a_mistake_in_what_a_block_declares_is_refused_before_the_run(tmp_path, 
     assert p.where.block == "fr" and p.where.line == _line(DIAGRAM, "  fr:"), p
     for w in words:
         assert w in p.message, p.message
-    line = _line(plugin, marker)
-    assert (f"bristle.py:{line}" in p.message or
-            (marker == "dx[0] = u.v[0]" and "bristle.py:" in p.message)), p.message
+    if marker in ("ASSIGNS", "dx[0] = u.v * (", "RETURNS", "y.F[0] = -sat"):
+        assert f"bristle.py:{_line(plugin, marker)}" in p.message, p.message
 
 
 def test_surfaces_declared_and_written_must_agree(tmp_path):
-    plugin = BRISTLE.replace("    def setup(self, p):", '''    @property
-    def n_zero_crossings(self):
-        return 2
-
-    @staticmethod
-    def zero_crossings(t, x, z, u, p, g):
-        g[0] = u.v[0]
-
-    @staticmethod
-    def select_modes(t, x, z, u, p, crossed, fresh):
-        pass
-
-    def setup(self, p):''')
+    plugin = _fix("    def setup(self, p):", _SURFACES)
     with pytest.raises(DiagramError) as exc:
         blocksim.compile(_diagram(tmp_path, plugin=plugin))
     msg = str(exc.value)
@@ -215,3 +229,134 @@ def test_code_numba_refuses_runs_interpreted_on_auto_saying_so(tmp_path, monkeyp
     assert code == 0 and "(interpreted)" in out
     assert err.startswith("notice: ") and "block 'fr': numba cannot compile outputs()" in err
     assert "running interpreted" in err and err.count("\n") == 1
+
+
+# ---- the worked examples of docs/compose-a-block.md --------------------------------------
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "plugins"
+
+
+def _example_diagram(tmp_path, plugin: str, block: str, qd: str, final: float,
+                     record: str, step: float = 1e-4) -> str:
+    import shutil
+    shutil.copy(EXAMPLES / plugin, tmp_path / plugin)
+    d = tmp_path / "ex.yaml"
+    d.write_text(textwrap.dedent(f"""
+        blocksim: 1
+        blocks:
+          qd: {qd}
+          fr: {block}
+        links: [qd.y -> fr.qd]
+        solver: {{method: RK4, step: {step}, final_time: {final}}}
+        record: {{every: {step}, signals: {record}}}
+        """))
+    return str(d)
+
+
+def _bristle_closed_form(t, v, p):
+    """The elasto-plastic bristle's deflection z(t) and rate dz/dt from z(0) = 0 at a
+    constant speed v > 0 (docs/compose-a-block.md, section 5): z = v t while elastic (up to
+    z_ba); then dz/dt = v (1 - (z - z_ba) z / ((z_max - z_ba) z_max)) = -(v/D)(z - r1)(z - r2)
+    with r1 = z_max, r2 = z_ba - z_max, D = (z_max - z_ba) z_max: (z - r1)/(z - r2) =
+    K exp(-lambda (t - t1)), K = (z_ba - r1)/(z_ba - r2), lambda = v (r1 - r2) / D."""
+    fss = p["Fc"] + (p["Fs"] - p["Fc"]) * np.exp(-(v / p["vs"]) ** 2)
+    zmax, zba = fss / p["sigma0"], p["z_ba"]
+    t1 = zba / v
+    r1, r2, D = zmax, zba - zmax, (zmax - zba) * zmax
+    K = (zba - r1) / (zba - r2)
+    e = np.exp(-v * (r1 - r2) / D * np.maximum(t - t1, 0.0))
+    z = np.where(t <= t1, v * t, (r1 - r2 * K * e) / (1 - K * e))
+    rate = np.where(t <= t1, v, -(v / D) * (z - r1) * (z - r2))
+    return z, rate
+
+
+BRISTLE_P = dict(sigma0=1e5, sigma1=300.0, sigma2=50.0, Fc=10.0, Fs=15.0, vs=0.01, z_ba=5e-5)
+
+
+def test_the_elasto_plastic_bristle_follows_its_closed_form(tmp_path):
+    """At a constant speed its deflection rises at the speed's rate while elastic, then
+    tends to the steady deflection z_max = f_ss(v) / sigma0 along the closed form, and its
+    force is -(sigma0 z + sigma1 dz/dt + sigma2 v)."""
+    v = 0.002
+    params = ", ".join(f"{k}: {val!r}" for k, val in BRISTLE_P.items())
+    d = _example_diagram(tmp_path, "bristle_friction.py",
+                         f"{{type: bristle_friction.py:ElastoPlastic, {params}, nu: 1, S: 1}}",
+                         f"{{type: constant, value: {v}}}", 0.3, "{z: fr.z, F: fr.F}")
+    r = blocksim.run(d, engine="interpreted")
+    z, rate = _bristle_closed_form(r.t, v, BRISTLE_P)
+    zmax = (10.0 + 5.0 * np.exp(-0.2 ** 2)) / 1e5            # (f_ss(0.002) / sigma0)
+    assert r["z"][-1] == pytest.approx(zmax, rel=2e-4)        # (9 time constants on)
+    assert r.t[np.argmax(r["z"] > BRISTLE_P["z_ba"])] == pytest.approx(0.025, abs=2e-4)
+    np.testing.assert_allclose(r["z"], z, rtol=0, atol=1e-9 * zmax)
+    F = -(BRISTLE_P["sigma0"] * z + BRISTLE_P["sigma1"] * rate + BRISTLE_P["sigma2"] * v)
+    np.testing.assert_allclose(r["F"], F, rtol=0, atol=1e-9 * abs(F[-1]))
+
+
+def test_the_elasto_plastic_bristle_unloads_elastically(tmp_path):
+    """After the speed reverses, alpha is 0 (z and v of opposite signs): z falls at the
+    speed's rate, through 0 and on to -z_ba, with no sliding (no drift)."""
+    v, t_rev = 0.002, 0.3
+    params = ", ".join(f"{k}: {val!r}" for k, val in BRISTLE_P.items())
+    d = _example_diagram(tmp_path, "bristle_friction.py",
+                         f"{{type: bristle_friction.py:ElastoPlastic, {params}, nu: 1, S: 1}}",
+                         f"{{type: step, time: {t_rev}, before: {v}, after: {-v}}}", 0.45,
+                         "{z: fr.z}")
+    r = blocksim.run(d, engine="interpreted")
+    z_rev = _bristle_closed_form(np.array([t_rev]), v, BRISTLE_P)[0][0]
+    later = r.t > t_rev + 1e-9
+    expect = z_rev - v * (r.t[later] - t_rev)             # (elastic down to -z_ba)
+    elastic = expect >= -BRISTLE_P["z_ba"]
+    np.testing.assert_allclose(r["z"][later][elastic], expect[elastic], rtol=0,
+                               atol=1e-9 * z_rev)
+    assert r["z"][-1] < -BRISTLE_P["z_ba"]                 # (then it slides the other way)
+
+
+def test_the_tissue_cutting_law_latches_its_mode_at_the_crossing(tmp_path):
+    """At a constant speed the tissue deflects as v t until k d = F_cut, at t_cut = F_cut /
+    (k v), located by the engine; then the cut mode stays set, after the speed reverses too,
+    and the force is the cutting force."""
+    v, k, F_cut, c, c_cut, v_cut = 0.004, 2e4, 20.0, 50.0, 200.0, 1e-3
+    t_cut = F_cut / (k * v)                                 # 0.25 s
+    d = _example_diagram(tmp_path, "tissue_cutting.py",
+                         f"{{type: tissue_cutting.py:TissueCutting, k: {k}, F_cut: {F_cut}, "
+                         f"c: {c}, c_cut: {c_cut}, v_cut: {v_cut}, nu: 1, S: 1}}",
+                         f"{{type: step, time: 0.4, before: {v}, after: {-v}}}", 0.6,
+                         "{F: fr.F, cut: fr.cut}", step=1e-3)
+    r = blocksim.run(d, engine="interpreted")
+    assert r.stats.zero_crossings == 1
+    before, after = r.t < t_cut - 1e-9, r.t > t_cut + 1e-9
+    np.testing.assert_array_equal(r["cut"][before], 0.0)
+    np.testing.assert_array_equal(r["cut"][after], 1.0)      # (also past the reversal)
+    np.testing.assert_allclose(r["F"][before], -(k * v * r.t[before] + c * v), rtol=1e-12,
+                               atol=1e-9)
+    vv = np.where(r.t[after] < 0.4, v, -v)
+    np.testing.assert_allclose(r["F"][after], -(F_cut * np.tanh(vv / v_cut) + c_cut * vv),
+                               rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("plugin, block, engines", [
+    ("bristle_friction.py", "{type: bristle_friction.py:ElastoPlastic, nu: nu, S: S}",
+     ("interpreted",)),      # (compiled: the tutorial's check, on a smaller structure)
+    ("tissue_cutting.py", "{type: tissue_cutting.py:TissueCutting, nu: nu, S: S}",
+     ("compiled", "interpreted"))])
+def test_each_worked_example_swaps_into_the_papers_diagram(tmp_path, plugin, block, engines):
+    """The tutorial's last step: the example as the paper's tissue runs, compiled and as
+    Python the same run."""
+    import shutil
+    shutil.copy(EXAMPLES / plugin, tmp_path / plugin)
+    paper = (Path(__file__).resolve().parents[1] / "diagrams" / "mrac_master_slave.yaml")
+    text = paper.read_text().replace(
+        "  tissue:   {type: tissue_friction, Aw: Aw, Bw: Bw, Cw: Cw, Dw: Dw, nu: nu, S: S}",
+        f"  tissue:   {block}")
+    assert block in text
+    d = tmp_path / "mrac.yaml"
+    d.write_text(text)
+    kw = dict(set={"dt": 1e-3, "final_time": 1.0})
+    runs = {e: _run(str(d), e, **kw) for e in engines}
+    for e, (r, notes) in runs.items():
+        assert r.ok and r.solver["engine"] == e, notes
+        assert np.max(np.abs(r["Q_ext"])) > 1e-3            # (the tissue pushed back)
+    if len(runs) == 2:
+        rc, ri = runs["compiled"][0], runs["interpreted"][0]
+        for k in ri.signals:
+            np.testing.assert_allclose(rc[k], ri[k], rtol=1e-9, atol=1e-9, err_msg=k)

@@ -10,7 +10,9 @@
   a block outside blocksim is called once, as Python, at the start of the run (the initial
   states, every input 0, the parameters' values, on copies): one that reads or writes past
   a port, a state or its surfaces (an ``IndexError``), that names a port, a parameter or a
-  global that does not exist (``AttributeError``, ``NameError``), or that leaves an entry of
+  global that does not exist (``AttributeError``, ``NameError``), that assigns a port instead
+  of writing into it (``y.F = f``), that uses an array as a number (``math.tanh(u.qd)``), or
+  that leaves an entry of
   ``dx`` or ``g`` unwritten (a state or a surface the block declares but never computes), is
   refused with the block, its file and line. A call that raises anything else proves nothing here
   (an input of 0 may be outside the law's domain) and is left to the run, whose bounds
@@ -27,6 +29,11 @@ import numpy as np
 
 from blocksim.engine.block.records import record
 
+#: numpy's words for an array where a number was meant (``math.tanh(u.qd)``, ``y.F[0] =
+#: u.qd``): the same mistake whatever the inputs
+_ARRAY_AS_NUMBER = ("only 0-dimensional arrays can be converted",
+                    "only length-1 arrays can be converted",
+                    "setting an array element with a sequence")
 #: what each compute function writes, for the messages
 _INTO = {"outputs": "the output ports: y.<port>[i] = ...",
          "state_outputs": "the output ports: y.<port>[i] = ...",
@@ -71,15 +78,19 @@ def where(fn, line: int | None = None) -> str:
 
 
 def _frame(exc: BaseException) -> str:
-    """`` at file:line`` of the innermost frame of ``exc`` in a user's file ('' if none)."""
+    """`` at file:line`` of the compute function's line where ``exc`` came from, and of the
+    innermost line in a user's file when that is in a helper it called ('' if none)."""
     import traceback
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    found = ""
-    for fr in traceback.extract_tb(exc.__traceback__):
-        f = os.path.abspath(fr.filename)
-        if not f.startswith(here + os.sep) and fr.lineno:
-            found = f" at {f}:{fr.lineno}"
-    return found
+    mine = [fr for fr in traceback.extract_tb(exc.__traceback__)
+            if fr.lineno and not os.path.abspath(fr.filename).startswith(here + os.sep)]
+    if not mine:
+        return ""
+    first, last = mine[0], mine[-1]
+    text = f" at {os.path.abspath(first.filename)}:{first.lineno}"
+    if last is not first:
+        text += f" (in {last.name}(), at {os.path.abspath(last.filename)}:{last.lineno})"
+    return text
 
 
 def probe_problem(blk, fns, x0: np.ndarray, z0: np.ndarray, t0: float) -> str | None:
@@ -137,10 +148,19 @@ def probe_problem(blk, fns, x0: np.ndarray, z0: np.ndarray, t0: float) -> str | 
                         f"{_frame(exc)} (IndexError: {exc}), called at the start with its "
                         f"inputs 0; the sizes are {_sizes(blk, x0, z0, nzc)}")
             except (AttributeError, NameError) as exc:
+                if "can't set attribute" in str(exc) or "has no setter" in str(exc):
+                    return (f"{name}() assigns a port{_frame(exc)} ({exc}): write into its "
+                            f"array, y.<port>[i] = ... (a port is a 1-D array)")
                 return (f"{name}() raised {type(exc).__name__}{_frame(exc)}: {exc}, called "
                         f"at the start with its inputs 0 (u has the fields "
                         f"{', '.join(u._fields) or 'none'}, y {_fields(blk)}, p "
                         f"{', '.join(p._fields) or 'none'})")
+            except (ValueError, TypeError) as exc:
+                if not any(m in str(exc) for m in _ARRAY_AS_NUMBER):
+                    continue            # (proves nothing: see the docstring)
+                return (f"{name}() uses an array as a number{_frame(exc)} ({exc}): a port, "
+                        f"a state and a vector parameter are 1-D arrays, take an element "
+                        f"(u.<port>[0], x[i])")
             except Exception:  # noqa: BLE001 - proves nothing (see the docstring)
                 continue
             if out is not None:

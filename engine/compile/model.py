@@ -865,6 +865,9 @@ def _state_problem(blk: Block, x0, z0, t0: float = 0.0) -> str | None:
     if x0.size and fns.derivatives is None:
         return (f"has a continuous state of size {x0.size} but does not define "
                 "derivatives(t, x, z, u, p, dx)")
+    if callable(blk.n_zero_crossings):
+        return ("n_zero_crossings is a method: make it a @property (or a class attribute, "
+                "n_zero_crossings = 1)")
     try:
         nzc = int(blk.n_zero_crossings)
     except Exception as exc:  # noqa: BLE001
@@ -873,6 +876,12 @@ def _state_problem(blk: Block, x0, z0, t0: float = 0.0) -> str | None:
         return (f"declares {nzc} zero-crossing surface(s) but does not define "
                 "zero_crossings(t, x, z, u, p, g) and select_modes(t, x, z, u, p, crossed, "
                 "fresh)")
+    if not nzc and (fns.zero_crossings is not None or fns.select_modes is not None) \
+            and not fns.source and is_user_code(fns.zero_crossings or fns.select_modes):
+        return ("defines zero_crossings() / select_modes() but declares no surface: "
+                "n_zero_crossings is 0, so the engine never calls them (give the block the "
+                "property n_zero_crossings, returning how many surfaces zero_crossings "
+                "writes)")
     if not fns.source and any(is_user_code(getattr(fns, f)) for f in _SIGNATURES
                               if getattr(fns, f) is not None):
         return probe_problem(blk, fns, x0, z0, t0)
