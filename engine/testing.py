@@ -69,6 +69,9 @@ def function(blk, name: str, compiled: bool = False):
                   "history_span": history_span}
             exec(compile(fns.source, "<blocksim generated source>", "exec"), ns)
             fn = ns[fn]
+        else:               # (a user's plain helpers compiled too, as in a diagram)
+            from blocksim.engine.native.jit import prepare
+            prepare(fn, True)
         j = _JIT[key] = njit(boundscheck=True)(fn)
     return j
 

@@ -360,3 +360,25 @@ def test_each_worked_example_swaps_into_the_papers_diagram(tmp_path, plugin, blo
         rc, ri = runs["compiled"][0], runs["interpreted"][0]
         for k in ri.signals:
             np.testing.assert_allclose(rc[k], ri[k], rtol=1e-9, atol=1e-9, err_msg=k)
+
+
+@pytest.mark.slow
+def test_engine_testing_calls_a_block_with_helpers_compiled_as_in_a_diagram():
+    """engine.testing's compiled=True compiles a plugin's plain helpers as the engine does:
+    the worked example's outputs and derivatives, both ways, at a point past z_ba."""
+    import importlib.util
+    from blocksim.engine.testing import call_derivatives, call_outputs, instantiate
+    spec = importlib.util.spec_from_file_location("bristle_example",
+                                                  EXAMPLES / "bristle_friction.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    b, p = instantiate(mod.ElastoPlastic, {"qd": 1}, nu=1.0, S=1.0, **BRISTLE_P)
+    x, v = [1e-4], 0.002
+    zmax = (10.0 + 5.0 * np.exp(-0.2 ** 2)) / 1e5
+    rate = v * (1 - (1e-4 - 5e-5) / (zmax - 5e-5) * 1e-4 / zmax)   # (alpha linear)
+    for compiled in (False, True):
+        Q, F, z = call_outputs(b, p, [v], x=x, compiled=compiled)
+        assert z[0] == 1e-4
+        assert F[0] == pytest.approx(-(1e5 * 1e-4 + 300.0 * rate + 50.0 * v), rel=1e-12)
+        dx = call_derivatives(b, p, x, [v], compiled=compiled)
+        assert dx[0] == pytest.approx(rate, rel=1e-12)
