@@ -171,3 +171,32 @@ def test_cache_warm_compiles_the_diagrams_it_is_given(tmp_path, monkeypatch, cap
     assert "no such file" in capsys.readouterr().err
     assert [p.name for p in cli.shipped_diagrams()] == ["mrac_master_slave.yaml",
                                                         "skeleton.yaml"]
+
+
+def test_the_warm_ups_bar_says_what_it_compiles_and_how_far_along(tmp_path, monkeypatch):
+    """engine/native/warmup.py's bar, from a status file as the builders write it: the items
+    done count their usual cost, one under way its time so far (at most 95 % of its cost),
+    and the bar names what is being compiled."""
+    import io
+    import time as _time
+    from blocksim.engine.native import warmup, warmlock
+    monkeypatch.setenv("BLOCKSIM_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("BLOCKSIM_WARM_STATUS", raising=False)
+    t = _time.time()
+    items = ["loop-c0.0.4.1.1.0.1.1.1.0.1.0.0", "glue-abc", "formatter"]
+    warmlock._NAMES["abc"] = "mrac_master_slave.yaml"
+    for kind, what, dt in (("start", items[1], -20.0), ("done", items[1], -14.0),
+                           ("start", items[0], -15.0)):
+        with open(warmlock.status_path(), "a") as fh:
+            fh.write(json.dumps({"event": kind, "what": what, "t": t + dt, "pid": 1}) + "\n")
+    bar = warmup.Bar(items, stream=io.StringIO())
+    frac, running = bar.fraction(warmlock.read_status(), t)
+    cost = warmup.COST
+    assert frac == pytest.approx((cost["glue"] + 15.0) / (cost["glue"] + cost["loop-spec"]
+                                                         + cost["formatter"]), rel=1e-6)
+    assert running == ["the loop specialised to RK4"]
+    with bar:
+        _time.sleep(0.6)
+    out = bar.stream.getvalue()
+    assert "\r[" in out and "%" in out and "now: the loop specialised to RK4" in out
+    assert warmlock.busy() is False           # (no background stage holds the lock)
