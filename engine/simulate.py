@@ -35,9 +35,10 @@ def simulate(model: Model, final_time: float | None = None,
     """Run a compiled model once. The model is not changed; run it again for another run.
 
     ``engine``: ``interpreted`` (the reference), ``compiled`` (one numba kernel,
-    :mod:`engine.native.codegen`; falls back to the interpreted engine with a notice when
-    the diagram cannot compile) or ``auto`` (compiled when the run is long enough to pay for
-    compiling, or already cached). ``first_tier``: see :func:`simulate_compiled`.
+    :mod:`engine.native.codegen`; a DiagramError when the diagram cannot compile) or
+    ``auto`` (compiled when the run is long enough to pay for compiling, or already cached;
+    interpreted, with a notice, when it cannot compile). ``first_tier``: see
+    :func:`simulate_compiled`.
     """
     return run_model(model, final_time, progress, engine, notice, first_tier)
 
@@ -81,10 +82,11 @@ def run_model(model: Model, final_time: float | None = None,
               progress: Callable[[float, float], None] | None = None, engine: str = "auto",
               notice: Callable[[str], None] | None = None,
               first_tier: bool = False) -> Result:
-    """Run on the engine asked for. ``compiled`` falls back to the interpreted engine with a
-    one-line notice when the diagram cannot be compiled; ``auto`` compiles when the run is
-    long (:data:`AUTO_WORK`) or its code is cached, and says so when it would have compiled
-    but cannot."""
+    """Run on the engine asked for. ``compiled`` raises a :class:`DiagramError` when the
+    diagram cannot be compiled (a user's code numba refuses: the block, file and line,
+    engine/native/usercode.py); ``auto`` compiles when the run is long (:data:`AUTO_WORK`)
+    or its code is cached, and says so when it would have compiled but cannot. A compiled
+    run in which a block raises is redone interpreted (a notice), which names the block."""
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r} (one of {', '.join(ENGINES)})")
     if engine == "interpreted":
@@ -92,7 +94,12 @@ def run_model(model: Model, final_time: float | None = None,
     try:
         plan = generate(model, final_time)
     except Unsupported as exc:
-        if notice is not None and (engine == "compiled" or _long(model, final_time)):
+        if engine == "compiled":        # (asked for: never run otherwise without saying so)
+            from blocksim.engine.errors import DiagramError, Problem, Where
+            raise DiagramError(Problem(Where(model.diagram.path), f"the compiled engine "
+                                       f"cannot run this diagram: {exc}; --engine "
+                                       "interpreted runs it")) from None
+        if notice is not None and _long(model, final_time):
             notice(f"compiled engine not used: {exc}; running interpreted")
         return run_interpreted(model, final_time, progress)
     if engine == "auto" and not (is_cached(plan) or expected_work(plan) >= AUTO_WORK):

@@ -383,3 +383,23 @@ def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
     assert len(notes) == 1 and "refuses" in notes[0] and "interpreted" in notes[0]
     assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
     assert res.t.size > 40 and res.t[-1] <= 0.51
+
+
+def test_compiled_refuses_a_diagram_its_engine_cannot_run_and_auto_runs_it(monkeypatch):
+    """A structure the compiled engine does not take (codegen.Unsupported): asked for
+    ``compiled``, an error saying so (never a run on another engine without it); ``auto``
+    runs it interpreted."""
+    model = blocksim.compile(str(ROOT / "diagrams" / "skeleton.yaml"))
+    real = simulate_mod.generate
+
+    def generate(m, final_time=None, python=False, inline=True):
+        if not python:
+            raise codegen.Unsupported("a reason the compiled engine has")
+        return real(m, final_time, python=python, inline=inline)
+    monkeypatch.setattr(simulate_mod, "generate", generate)
+    with pytest.raises(blocksim.DiagramError) as exc:
+        simulate(model, engine="compiled")
+    assert "cannot run this diagram: a reason the compiled engine has" in str(exc.value)
+    assert "--engine interpreted" in str(exc.value)
+    r = simulate(model, engine="auto")
+    assert r.ok and r.solver["engine"] == "interpreted"

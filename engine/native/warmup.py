@@ -224,11 +224,12 @@ def warm(files, *, wait_all: bool = False, show: bool | None = None,
         wait(lambda text: print(f"note: {text}", file=sys.stderr, flush=True))
     plans = _plans(rest_files, lambda p: bad.append(p) or report(p))
     first = [p for p in plans if str(p[0]) in first_files]
-    status_path().parent.mkdir(parents=True, exist_ok=True)
-    status_path().write_text("")
     items, spec_files, general_files = _first_items(first)
     if not _rest_items(plans):          # (everything built: no background stage)
         plans = []
+    if items or plans:                  # (a new warm-up's status; else the last one's stays)
+        status_path().parent.mkdir(parents=True, exist_ok=True)
+        status_path().write_text("")
     was = {k: os.environ.get(k) for k in ("BLOCKSIM_WARM_STATUS", WARMING)}
     os.environ["BLOCKSIM_WARM_STATUS"] = str(status_path())     # (the builders report there,
     os.environ[WARMING] = "1"                                   # and wait for no one)
