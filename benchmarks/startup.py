@@ -24,7 +24,16 @@ command line), measured here from the parent:
   structures (4 to 6 more blocks), and ``new_structure_text_over_table``, their ratio;
 - ``new_structure_full_s``: the same run where no library can follow (a fresh
   ``BLOCKSIM_CACHE_DIR``, without the loop's object): the full glue compiled at once;
+- ``readme_s``: ``warm_cmd_s`` plus ``first_run_s`` (now with ``--plot``, as the README's
+  first command runs it): that command but its ``pip install``; ``warm_rest_s``: the
+  warm-up's background stage after that (``blocksim cache --warm --wait``), and the
+  warm-up's items, when each started and how long it took (its status file);
 - ``warm_s``: the run with everything cached, best of ``--repeat`` (the spread is printed);
+- ``plugin_first_s``, ``plugin_second_s``, ``plugin_edit_s``: the paper's diagram with its
+  tissue law a user's plugin file (the same law): its first run, its second (best of
+  ``--repeat``, alternated with the paper's warm run: ``plugin_second_over_paper``), a run
+  after editing the plugin; ``boundscheck_cost``: the plugin structure's kernel with its
+  bounds checks over without them (``BLOCKSIM_BOUNDSCHECK=0``), in one process, alternated;
 - ``xcos_s``: ``scilab-cli -nb -f tests/xcos/mrac.sce`` (the paper's diagram in scicos, LSodar,
   dt = 1e-4, logged every 1e-3 s as the YAML diagram records), best of ``--repeat``, when
   ``scilab-cli`` is installed;
@@ -193,6 +202,128 @@ def load_text() -> str:
         return "load average unknown"
 
 
+def warm_split(cache: Path) -> None:
+    """Where `blocksim cache --warm`'s time went: each item of its status file (engine/
+    native/warmup.py), when it started and how long it took, by process."""
+    import json
+    events = []
+    for line in (cache / "warm.status").read_text().splitlines():
+        try:
+            events.append(json.loads(line))
+        except ValueError:
+            continue
+    if not events:
+        return
+    t0 = min(e["t"] for e in events)
+    started = {}
+    rows = []
+    for e in events:
+        if e["event"] == "start":
+            started[e["what"]] = e
+        elif e["event"] == "done" and e["what"] in started:
+            b = started.pop(e["what"])
+            rows.append((b["t"] - t0, e["t"] - b["t"], e["what"], e["pid"]))
+    print("  the warm-up's items (start, seconds, item, process):")
+    for start, dur, what, pid in sorted(rows):
+        print(f"    {start:6.1f} {dur:6.1f}  {what[:40]:40s} {pid}")
+
+
+#: a user's plugin for the figures below: the paper's tissue law (blocks/friction.py's
+#: TissueFriction) in a file of its own, so that its runs compute what the paper's do
+USER_TISSUE = '''
+from blocksim.engine.block import Block, Param
+
+
+class UserTissue(Block):
+    """The paper's tissue drag (eq. 4), as a user writes it in a file of their own."""
+
+    type_name = "user_tissue"
+    parameters = (Param("Aw", "float", 30.0), Param("Bw", "float", 0.2),
+                  Param("Cw", "float", 30.0), Param("Dw", "float", 0.2),
+                  Param("nu", "float", 0.1), Param("S", "float", 0.05))
+
+    def setup(self, p):
+        self.add_input("qd")
+        self.add_output("Q", size="qd")
+        self.add_output("F", size="qd")
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        k = p.nu * p.S
+        for i in range(y.F.size):
+            w = p.nu * u.qd[i]
+            r = w / p.Dw
+            f = -(p.Cw * (r / (1.0 + abs(r))) - p.Aw * r ** 3 / (1.0 + (w / p.Bw) ** 4))
+            y.F[i] = f
+            y.Q[i] = k * f
+'''
+
+_KERNEL = r"""
+import os, time, blocksim
+from blocksim.engine.compile.model import compile_diagram
+m = compile_diagram(blocksim.load(PATH))
+best = {}
+for _ in range(REPEAT):
+    for check in ("", "0"):
+        os.environ["BLOCKSIM_BOUNDSCHECK"] = check
+        r = blocksim.run(m, engine="compiled")
+        assert r.solver["machine_code"] == "ahead-of-time", r.solver
+        best[check] = min(best.get(check, 1e9), r.stats.wall_time)
+print("KERNEL", best[""], best["0"])
+"""
+
+
+def plugin_figures(bs, work: Path, env: dict, res: dict, paper_run, repeat: int) -> None:
+    """The paper's diagram with its tissue block a user's plugin (:data:`USER_TISSUE`): its
+    first run, its second (the library the first one's background build made), a run after
+    editing the plugin's code, each end to end beside the paper's warm run; and what the
+    plugin's bounds checks cost in the kernel (its library with and without them, in one
+    process, alternated)."""
+    folder = work / "plugin"
+    folder.mkdir()
+    (folder / "user_tissue.py").write_text(USER_TISSUE)
+    text = DIAGRAM.read_text().replace(
+        "  tissue:   {type: tissue_friction,", "  tissue:   {type: user_tissue.py:UserTissue,")
+    path = folder / "mrac_user.yaml"
+    path.write_text(text)
+    benv = dict(env, BLOCKSIM_AOT_BACKGROUND="1")
+    run = bs + ["run", str(path), "--out", str(work / "out_plugin")]
+    res["plugin_first_s"] = timed(run, benv, cwd=ROOT)
+    wait_for_builds(work / "blocksim" / "aot")
+    seconds, papers = [], []
+    for _ in range(repeat):       # (alternated with the paper's warm run)
+        seconds.append(timed(run, benv, cwd=ROOT))
+        papers.append(timed(paper_run, env, cwd=ROOT))
+    res["plugin_second_s"] = min(seconds)
+    res["plugin_paper_warm_s"] = min(papers)
+    res["plugin_second_over_paper"] = min(seconds) / min(papers)
+    (folder / "user_tissue.py").write_text(USER_TISSUE.replace("1.0 + abs(r)",
+                                                               "1.0 + 1.0 * abs(r)"))
+    res["plugin_edit_s"] = timed(run, benv, cwd=ROOT)
+    wait_for_builds(work / "blocksim" / "aot")
+    print(f"a user's plugin block (the paper's tissue law in a file of the user's): first run "
+          f"{res['plugin_first_s']:.2f} s, second run {min(seconds):.2f} s (runs: "
+          f"{', '.join(f'{v:.2f}' for v in seconds)}) against the paper's warm "
+          f"{min(papers):.2f} s ({res['plugin_second_over_paper']:.2f}x, target 1.5x); after "
+          f"editing the plugin {res['plugin_edit_s']:.2f} s (target < 3 s)")
+    # the bounds checks' cost: the plugin's structure checked (as it runs) and unchecked
+    # (BLOCKSIM_BOUNDSCHECK=0: another structure, its library built here first)
+    timed(run, dict(benv, BLOCKSIM_BOUNDSCHECK="0"), cwd=ROOT)
+    wait_for_builds(work / "blocksim" / "aot")
+    timed(run, dict(benv, BLOCKSIM_BOUNDSCHECK="0"), cwd=ROOT)   # (it loads the library)
+    code = f"PATH = {str(path)!r}\nREPEAT = {max(repeat, 3)}\n" + _KERNEL
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"the bounds checks' runs failed:\n{r.stderr}")
+    line = [ln for ln in r.stdout.splitlines() if ln.startswith("KERNEL")][-1].split()
+    checked, unchecked = float(line[1]), float(line[2])
+    res["boundscheck_kernel_s"], res["no_boundscheck_kernel_s"] = checked, unchecked
+    res["boundscheck_cost"] = checked / unchecked
+    print(f"  its bounds checks: the run's kernel {checked:.4f} s checked against "
+          f"{unchecked:.4f} s unchecked (best of {max(repeat, 3)}, alternated): "
+          f"{checked / unchecked:.3f}x")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=5, help="runs of each warm figure (best)")
@@ -201,6 +332,8 @@ def main() -> None:
     ap.add_argument("--cold-first-run", action="store_true",
                     help="also time the first run with both caches empty and no warm-up")
     ap.add_argument("--no-xcos", action="store_true", help="skip Xcos even if installed")
+    ap.add_argument("--no-plugin", action="store_true",
+                    help="skip the diagram with a user's plugin block")
     args = ap.parse_args()
     bs = blocksim_exe()
     print(f"{load_text()} (before); {os.cpu_count()} cores; python {sys.version.split()[0]}")
@@ -224,15 +357,24 @@ def main() -> None:
             if "--warm" in helptext:
                 res["warm_cmd_s"] = timed(bs + ["cache", "--warm"], fresh, cwd=ROOT)
                 print(f"blocksim cache --warm (both caches empty) : {res['warm_cmd_s']:7.2f} s")
-                res["first_run_s"] = timed(run, fresh, cwd=ROOT)
-                print(f"first run after it (README's first run)   : "
+                res["first_run_s"] = timed(run + ["--plot"], fresh, cwd=ROOT)
+                print(f"first run after it (README's, --plot)     : "
                       f"{res['first_run_s']:7.2f} s   target < 15 s")
+                res["readme_s"] = res["warm_cmd_s"] + res["first_run_s"]
+                print(f"  the README's first command but pip       : {res['readme_s']:7.2f} s"
+                      "   target < 90 s with pip")
+                if "--wait" in helptext:   # (the background stage, to its end)
+                    res["warm_rest_s"] = timed(bs + ["cache", "--warm", "--wait"], fresh,
+                                               cwd=ROOT)
+                    print(f"  its background stage, after that         : "
+                          f"{res['warm_rest_s']:7.2f} s more")
+                    warm_split(work / "blocksim")
             else:        # (a blocksim before `cache --warm`: its first run is the cold one)
                 res["first_run_s"] = timed(run, fresh, cwd=ROOT)
                 print(f"first run (both caches empty, no --warm)  : "
                       f"{res['first_run_s']:7.2f} s   target < 15 s")
         else:                     # (the caches filled as the README's install line does)
-            timed(bs + ["cache", "--warm", str(DIAGRAM)], fresh, cwd=ROOT)
+            timed(bs + ["cache", "--warm", str(DIAGRAM), "--wait"], fresh, cwd=ROOT)
         # -- a new structure: the user's cache (the loop's object built by cache --warm),
         # a diagram edited into a structure it has not compiled (the paper with i + 1 more
         # blocks): its first run compiles the first tier, and starts its library's build in
@@ -274,6 +416,9 @@ def main() -> None:
         res["warm_s"] = min(warm)
         print(f"warm, end to end                          : {min(warm):7.2f} s   "
               f"(runs: {', '.join(f'{v:.2f}' for v in warm)})   target < 1 s")
+        # -- a diagram with a user's plugin block, beside the paper's warm run
+        if not args.no_plugin:
+            plugin_figures(bs, work, fresh, res, run, args.repeat)
         # the same, the machine code loaded by numba (no ahead-of-time library)
         jit = [timed(run, {**fresh, "BLOCKSIM_AOT": "0"}, cwd=ROOT)
                for _ in range(max(1, min(args.repeat, 3)))]
@@ -321,8 +466,9 @@ def main() -> None:
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"{load_text()} (after)")
-    order = ("first_run_s", "warm_cmd_s", "cold_first_run_s", "new_structure_s",
-             "new_structure_text_s", "new_structure_full_s", "warm_s", "xcos_s")
+    order = ("first_run_s", "warm_cmd_s", "readme_s", "warm_rest_s", "cold_first_run_s",
+             "new_structure_s", "new_structure_text_s", "new_structure_full_s", "warm_s",
+             "plugin_first_s", "plugin_second_s", "plugin_edit_s", "xcos_s")
     head = [f"{k}={res[k]:.3g}" for k in order if k in res]
     if "xcos_s" in res:
         head.append(f"xcos_over_warm={res['xcos_s'] / res['warm_s']:.3g}")

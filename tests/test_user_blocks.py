@@ -382,3 +382,22 @@ def test_engine_testing_calls_a_block_with_helpers_compiled_as_in_a_diagram():
         assert F[0] == pytest.approx(-(1e5 * 1e-4 + 300.0 * rate + 50.0 * v), rel=1e-12)
         dx = call_derivatives(b, p, x, [v], compiled=compiled)
         assert dx[0] == pytest.approx(rate, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_without_bounds_checks_a_write_past_a_port_goes_unnoticed(shared, monkeypatch):
+    """What the checks catch (BLOCKSIM_BOUNDSCHECK=0 turns them off, to measure what they
+    cost: benchmarks/startup.py): the same mistake then runs to its end compiled, on the
+    full glue and on the table glue, writing into the signal beside the port."""
+    from blocksim.engine.native import aot
+    from blocksim.engine.simulate import simulate_compiled
+    monkeypatch.setenv("BLOCKSIM_BOUNDSCHECK", "0")
+    model = blocksim.compile(_diagram(shared, 1))
+    full = simulate_compiled(model)
+    assert full.ok and full.solver["engine"] == "compiled" and "tier" not in full.solver
+    from blocksim.engine import simulate as simulate_mod
+    monkeypatch.setattr(aot, "background_builds", lambda: True)
+    monkeypatch.setattr(aot, "load", lambda *a, **k: None)    # (no library: the table glue,
+    monkeypatch.setattr(simulate_mod, "is_cached", lambda plan: False)   # a first run)
+    table = simulate_compiled(model, first_tier=True)
+    assert table.ok and table.solver["tier"] == "first (a table of calls)"

@@ -727,8 +727,9 @@ def _generate(model: Model, final_time: float | None, python: bool,
     for (mod, name), local in g.imports.items():
         if local in g.inlined:
             raw = name if mod == "<src>" else f"_raw{local}"
-            if local in g.checked:      # (a user's: its helpers compiled too, jit.py)
-                head.append(f"{local}i = jitted({raw}, boundscheck=True, inline=True)")
+            if mod != "<src>" and usercode.is_user_module(mod):  # (its helpers: jit.py)
+                check = ", boundscheck=True" if local in g.checked else ""
+                head.append(f"{local}i = jitted({raw}{check}, inline=True)")
                 continue
             check = ", boundscheck=True" if _check_all() else ""
             head.append(f"{local}i = njit(inline='always'{check})({raw})")

@@ -157,13 +157,13 @@ def _kind(g: _TableGen, text: str, versions: str) -> Kind:
                      if re.search(rf"^def {re.escape(name)}\(", src, re.M)]
             head.append(f"{new} = njit(inline='always'{check})({name})")
         else:
-            user = local in g.checked
+            user = usercode.is_user_module(mod)
             modules.update(usercode.modules_of(g.functions[local]) if user else (mod,))
             plugin = "from blocksim.engine.block.registry import plugin_module as _plugin"
             if user and plugin not in head:
                 head.append(plugin)
             head += codegen.import_lines(mod, name, f"_raw{new}")
-            head.append(f"{new} = jitted(_raw{new}, boundscheck=True, inline=True)" if user
+            head.append(f"{new} = jitted(_raw{new}{check}, inline=True)" if user
                         else f"{new} = njit(inline='always'{check})(_raw{new})")
     head.append(f"_ZI = np.zeros({ZMAX}, dtype=np.int64)")
     # (numba applies the bounds checks of the function a call is inlined into)
