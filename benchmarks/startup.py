@@ -311,7 +311,7 @@ def plugin_figures(bs, work: Path, env: dict, res: dict, paper_run, repeat: int)
     timed(run, dict(benv, BLOCKSIM_BOUNDSCHECK="0"), cwd=ROOT)
     wait_for_builds(work / "blocksim" / "aot")
     timed(run, dict(benv, BLOCKSIM_BOUNDSCHECK="0"), cwd=ROOT)   # (it loads the library)
-    code = f"PATH = {str(path)!r}\nREPEAT = {max(repeat, 3)}\n" + _KERNEL
+    code = f"PATH = {str(path)!r}\nREPEAT = {max(repeat, 10)}\n" + _KERNEL
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     if r.returncode != 0:
         raise SystemExit(f"the bounds checks' runs failed:\n{r.stderr}")
@@ -320,7 +320,7 @@ def plugin_figures(bs, work: Path, env: dict, res: dict, paper_run, repeat: int)
     res["boundscheck_kernel_s"], res["no_boundscheck_kernel_s"] = checked, unchecked
     res["boundscheck_cost"] = checked / unchecked
     print(f"  its bounds checks: the run's kernel {checked:.4f} s checked against "
-          f"{unchecked:.4f} s unchecked (best of {max(repeat, 3)}, alternated): "
+          f"{unchecked:.4f} s unchecked (best of {max(repeat, 10)}, alternated): "
           f"{checked / unchecked:.3f}x")
 
 

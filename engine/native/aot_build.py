@@ -209,7 +209,7 @@ def build_adapters(d: Path, models) -> None:
                 kinds[key] = k
     if not kinds:
         return
-    from blocksim.engine.native.table_glue import ADAPT
+    from blocksim.engine.native.table_abi import ADAPT
     name = hashlib.sha256(" ".join(sorted(kinds)).encode()).hexdigest()[:16]
     with global_compiler_lock:
         ctx, library = _aot_library(f"bska_{name}")

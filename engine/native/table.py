@@ -125,7 +125,7 @@ _HEAD = ["import math", "import numpy as np", "from numba import njit",
          "from blocksim.engine.block.helpers import bc, history_at, history_span",
          "from blocksim.engine.native.views import hist as _H, view as _V, view2 as _V2",
          "from blocksim.engine.native.jit import jitted  # noqa: F401  (the helpers' overloads)",
-         "from blocksim.engine.native.table_glue import ADAPT", ""]
+         "from blocksim.engine.native.table_abi import ADAPT", ""]
 
 
 def _kind(g: _TableGen, text: str, versions: str) -> Kind:
@@ -176,7 +176,7 @@ def _kind(g: _TableGen, text: str, versions: str) -> Kind:
     for mod in sorted(modules | {"blocksim.engine.block.helpers",
                                  "blocksim.engine.native.views",
                                  "blocksim.engine.block.records",
-                                 "blocksim.engine.native.table_glue"}):
+                                 "blocksim.engine.native.table_abi"}):
         h.update(codegen._module_hash(mod).encode())
     h.update(versions.encode())
     return Kind(key=h.hexdigest()[:24], source=source)

@@ -33,9 +33,10 @@ from blocksim.engine.native.table import LISTS, WORDS
 from blocksim.engine.native.views import at, function_at, ints, ivec
 from blocksim.engine.run.loop import (SIG_EVENT_CALLS, SIG_EVENT_UPDATES, SIG_PASS, SIG_RHS,
                                       SIG_SELECT, SIG_SURF, _f8, _hd, _i1, _p)
-#: an adapter: (t, x, z, sig, P, Hd, its offsets, M, dx or g, dirs)
-ADAPT = types.void(_f8, _p, _p, _p, _p, _hd, types.CPointer(types.int64), types.int64, _p,
-                   _i1)
+from blocksim.engine.native.table_abi import ADAPT  # noqa: E402  (an adapter's signature)
+
+assert ADAPT == types.void(_f8, _p, _p, _p, _p, _hd, types.CPointer(types.int64),
+                           types.int64, _p, _i1)   # (the loop's types)
 _adapter = function_at(types.FunctionType(ADAPT))
 
 
