@@ -25,6 +25,8 @@ from blocksim.engine.simulate import simulate, simulate_compiled
 
 PAPER = str(Path(__file__).resolve().parents[1] / "diagrams" / "mrac_master_slave.yaml")
 
+pytestmark = pytest.mark.slow   # (new structures compiled)
+
 
 def _adapters(cache: Path) -> Path:
     """``cache`` (a new blocksim cache) holding the adapters that `blocksim cache --warm`
@@ -286,7 +288,7 @@ def test_a_block_numba_cannot_compile_on_the_table_glue_is_refused_or_runs_inter
     assert exc.value.problems[0].where.block == "k" and "pyonly_t.py:" in str(exc.value)
     notes = []
     from blocksim.engine import simulate as simulate_mod
-    monkeypatch.setattr(simulate_mod, "AUTO_WORK", 0)       # (auto: it would compile this)
+    monkeypatch.setattr(simulate_mod, "auto_watch", lambda *a, **k: None)  # (auto: compiled)
     res = simulate(model, engine="auto", notice=notes.append, first_tier=True)
     assert res.ok and res.solver["engine"] == "interpreted"
     assert len(notes) == 1 and "pyonly_t.py" in notes[0] and "block 'k'" in notes[0], notes

@@ -11,6 +11,7 @@ import importlib.util
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import blocksim
 from blocksim.engine.simulate import simulate
@@ -25,6 +26,7 @@ def _bench():
     return mod
 
 
+@pytest.mark.slow
 def test_diagram_equals_a_hand_written_loop_of_the_same_equations():
     bench = _bench()
     dt, tf = 1e-3, 3.0
@@ -37,7 +39,7 @@ def test_diagram_equals_a_hand_written_loop_of_the_same_equations():
                                     "Cw", "Dw"))
     C = tuple(float(c[k]) for k in ("Lambda_S", "Kc", "Bc", "Ac", "adaptive"))
     ht, hq, hu = bench.hand_loop(int(round(tf / dt)), dt, P, C, 1)
-    r = simulate(model)
+    r = simulate(model, engine="interpreted")
     assert r.ok
     n = ht.size
     assert np.allclose(r.t[:n], ht, rtol=0, atol=1e-12)
@@ -51,6 +53,7 @@ def test_diagram_equals_a_hand_written_loop_of_the_same_equations():
     assert np.abs(r["qS"][:n] - hq_off).max() > 1e-4
 
 
+@pytest.mark.slow
 def test_the_tight_baseline_computes_the_same_run():
     """benchmarks/mrac.py's allocation-free loop (issue 15's baseline) is the same
     computation as its first hand-written loop, not a cheaper one."""

@@ -222,7 +222,7 @@ def test_code_numba_refuses_stops_a_compiled_run_naming_the_block(tmp_path, caps
 
 def test_code_numba_refuses_runs_interpreted_on_auto_saying_so(tmp_path, monkeypatch, capsys):
     from blocksim.engine import simulate
-    monkeypatch.setattr(simulate, "AUTO_WORK", 0)          # (auto would compile this run)
+    monkeypatch.setattr(simulate, "auto_watch", lambda *a, **k: None)  # (auto: compiled)
     path = _diagram(tmp_path, plugin=UNCOMPILABLE)
     code = cli.main(["run", path, "--out", str(tmp_path / "o")])
     out, err = capsys.readouterr()

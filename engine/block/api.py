@@ -38,6 +38,13 @@ code, and pdb works there). Each one computes **into** its last arguments, as Dr
     (falling) or 0 per surface. It may also set ``x`` to the bound a mode holds it at (the
     integrator's limits: set exactly, not integrated onto it); the engine restarts the solver
     after a mode choice, as after any state jump.
+``jacobians(t, x, z, u, p, A, B, C, D)`` (optional)
+    the block's exact linearization at ``(t, x, z, u)``, for ``blocksim linearize``
+    (engine/analysis): ``A = d(dx/dt)/dx``, ``B = d(dx/dt)/du``, ``C = dy/dx``,
+    ``D = dy/du``, written into zeroed arrays; ``u`` is the inputs stacked in port order
+    (columns of B and D), ``y`` the outputs stacked in port order (rows of C and D). Read the
+    modes in ``z`` as ``outputs`` does. Without it the linearization differentiates the
+    block's ``outputs`` and ``derivatives`` numerically (docs/linearize.md).
 
 The arguments:
 
@@ -201,6 +208,8 @@ class Functions:
     update: Callable | str | None = None
     zero_crossings: Callable | str | None = None
     select_modes: Callable | str | None = None
+    #: the exact Jacobians (not called by a run: engine/analysis reads them)
+    jacobians: Callable | str | None = None
     derivatives_use_outputs: bool = False
     source: str = ""
 
@@ -215,6 +224,17 @@ class Block:
     #: the Xcos block this one mirrors, if any
     xcos: ClassVar[str] = ""
     parameters: ClassVar[tuple[Param, ...]] = ()
+    #: outputs whose direct feedthrough depends on the parameters, with the rule in words
+    #: (``{"y": "direct feedthrough only if D has a nonzero entry"}``): the listings
+    #: (``blocksim blocks``, docs/blocks.md) print it instead of what one example shows
+    feedthrough_rules: ClassVar[dict[str, str]] = {}
+    #: the parameter holding the period the block assumes between activations of its first
+    #: event input (a discrete PID's ``Ts``): the compile step warns when the clock driving
+    #: that input ticks at another period
+    sample_time_param: ClassVar[str] = ""
+    #: parameter values the listings build the block with, for required parameters or
+    #: where the defaults alone do not make a valid block
+    doc_example: ClassVar[dict[str, Any]] = {}
 
     def __init__(self, name: str, params: Any, context: dict | None = None):
         self.name = name
@@ -319,6 +339,10 @@ class Block:
     def select_modes(t, x, z, u, p, crossed, fresh):
         pass
 
+    @staticmethod
+    def jacobians(t, x, z, u, p, A, B, C, D):
+        pass
+
     def schedule(self, p) -> list[tuple[int, float, float]]:
         return []
 
@@ -336,18 +360,14 @@ class Block:
         cls = type(self)
         return Functions(**{f: (getattr(cls, f) if getattr(cls, f) is not getattr(Block, f)
                                 else None) for f in FUNCTION_NAMES},
+                         jacobians=(cls.jacobians if cls.jacobians is not Block.jacobians
+                                    else None),
                          derivatives_use_outputs=cls.derivatives_use_outputs)
 
     # -- introspection --------------------------------------------------------------------
     @property
     def has_update(self) -> bool:
         return self.functions().update is not None
-
-    def out_index(self, name: str) -> int:
-        for i, o in enumerate(self.outputs_):
-            if o.name == name:
-                return i
-        raise KeyError(name)
 
     def in_index(self, name: str) -> int:
         for i, o in enumerate(self.inputs):

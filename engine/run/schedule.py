@@ -96,8 +96,15 @@ class Schedule:
         self.all_calls = [call_tuple(c) for c in m.calls]
         rate = [cb.rate for cb in blocks]
         self.cont_calls = [ct for ct in self.all_calls if rate[ct[0]] == CONT]
+        # under semantics: xcos the start also evaluates the discrete blocks without a state
+        # or an event input of their own (the combinational readers of a discrete block, which
+        # inherit its activation), as Xcos's initialisation does: before the first tick a
+        # gain of a unit delay shows its initial output times the gain (docs/semantics.md)
+        xcos_init = s.get("semantics") == "xcos"
         self.init_calls = [ct for ct in self.all_calls if rate[ct[0]] in (CONST, CONT)
-                           or blocks[ct[0]].block.holds_output]
+                           or blocks[ct[0]].block.holds_output
+                           or (xcos_init and blocks[ct[0]].z.stop == blocks[ct[0]].z.start
+                               and not blocks[ct[0]].block.event_inputs)]
         self.rhs_calls = [ct for ct in self.cont_calls if ct[0] in m.rhs_blocks]
         full = {c[0] for c in self.rhs_calls if c[1] is self.fns[c[0]].outputs}
         self.deriv = []
@@ -203,11 +210,27 @@ class Schedule:
 
     def _rhs(self, t, y):
         self._pass(self.rhs_calls, t, y)
+        return self._derivatives(t, y, self.deriv)
+
+    def _select_fresh(self, bi, t, x):
+        """Block ``bi`` chooses its modes from its inputs, as at the start and after an
+        event (``fresh``): engine/analysis, at an operating point it moved to."""
+        cb = self.m.blocks[bi]
+        crossed = np.zeros(cb.block.n_zero_crossings, dtype=np.int64)
+        try:
+            self.fns[bi].select_modes(t, x[cb.x], self.z[cb.z], self.u[bi], self.p[bi],
+                                      crossed, True)
+        except Exception as exc:
+            raise self._block_error(bi, "select_modes", exc, t) from exc
+
+    def _derivatives(self, t, y, entries):
+        """dx/dt of the blocks of ``entries`` (items of ``self.deriv``) from the signals as
+        they are (0 for the other states): engine/analysis reads one block's or all."""
         z = self.z
-        dx = np.empty(y.size)
+        dx = np.zeros(y.size)
         bi = None
         try:
-            for bi, fn, _, ins, xs, zs, _, use_y, pre in self.deriv:
+            for bi, fn, _, ins, xs, zs, _, use_y, pre in entries:
                 p, u = self.p[bi], self.u[bi]
                 yb = self.y[bi] if use_y else None
                 if yb is None:
@@ -219,28 +242,6 @@ class Schedule:
         except Exception as exc:
             raise self._block_error(bi, "derivatives", exc, t) from exc
         return dx
-
-    def _surfaces(self, t, x):
-        g = np.empty(self.n_zc)
-        z = self.z
-        bi = None
-        try:
-            for bi, fns, _, ins, xs, zs, gs, _ in self.zc_blocks:
-                fns.zero_crossings(t, x[xs], z[zs], self.u[bi], self.p[bi], g[gs])
-        except Exception as exc:
-            raise self._block_error(bi, "zero_crossings", exc, t) from exc
-        return g
-
-    def _select(self, bi, t, x, crossed):
-        cb = self.m.blocks[bi]
-        fresh = crossed is None
-        if fresh:
-            crossed = np.zeros(cb.block.n_zero_crossings, dtype=np.int64)
-        try:
-            self.fns[bi].select_modes(t, x[cb.x], self.z[cb.z], self.u[bi], self.p[bi],
-                                      np.asarray(crossed, dtype=np.int64), fresh)
-        except Exception as exc:
-            raise self._block_error(bi, "select_modes", exc, t) from exc
 
     def _check_finite(self, t, x):
         """Raise the error naming the block that made a non-finite value."""

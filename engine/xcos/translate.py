@@ -9,16 +9,29 @@ Every block that cannot be mapped is collected with its path in the diagram, and
 """
 from __future__ import annotations
 
+import math
+import os
 import re
 from dataclasses import dataclass, field
 
+import blocksim.engine.xcos.display as display
 import blocksim.engine.xcos.scilab as scilab
-from blocksim.engine.xcos.mapping import MAPPERS, STRUCTURAL, Mapped, Params, Unmapped, yaml_value
+from blocksim.engine.xcos.mapping import MAPPERS, STRUCTURAL, Mapped, Params, Unmapped
 from blocksim.engine.xcos.mapping import Rule
 from blocksim.engine.xcos.xcosfile import XBlock, XDiagram
+from blocksim.engine.xcos.yamltext import Block, Commented, EmitError, Flow, dump
 
-SINKS = ("TOWS_c", "CSCOPE", "CMSCOPE", "AFFICH_m")
+SINKS = display.SINKS
+#: blocks that run code of their own (a Scilab function, C or Fortran), which blocksim's
+#: translator does not read
+CODE_BLOCKS = {"scifunc_block_m", "scifunc_block", "CBLOCK", "CBLOCK4", "c_block",
+               "fortran_block", "GENERIC", "generic_block", "generic_block2", "generic_block3",
+               "DEBUG", "DEBUG_SCICOS", "SUPER_f_code"}
+MODELICA_SOLVERS = {100: "IDA", 101: "DDaskr (Newton)", 102: "DDaskr (GMRes)"}
 SPLITS = ("SPLIT_f", "CLKSPLIT_f", "IMPSPLIT_f")
+#: Xcos's goto/from pairs (a link drawn by tag): dissolved like split blocks
+FROMS = {"FROM": "GOTO", "CLKFROM": "CLKGOTO"}
+TAGS = ("FROM", "GOTO", "CLKFROM", "CLKGOTO", "GotoTagVisibility", "CLKGotoTagVisibility")
 PORT_BLOCKS = ("IN_f", "OUT_f", "CLKINV_f", "CLKOUTV_f")
 #: Xcos's solver numbers (scs_m.props.tol(6)) -> blocksim method
 SOLVERS = {0: ("LSODA", "LSodar"), 1: ("BDF", "CVODE BDF/Newton"),
@@ -32,12 +45,25 @@ def _Rule(fn):
     return Rule(lambda b, P: fn(b, P), "clock", "")
 
 
+#: what Xcos takes for a diagram attribute the file does not give (ScicosParameters)
+XCOS_DEFAULTS = {"finalIntegrationTime": 1.0e5, "integratorAbsoluteTolerance": 1e-6,
+                 "integratorRelativeTolerance": 1e-6, "toleranceOnTime": 1e-10,
+                 "solver": 1.0}
+_POSITIVE = ("finalIntegrationTime", "integratorRelativeTolerance",
+             "integratorAbsoluteTolerance", "toleranceOnTime", "maximumStepSize",
+             "maxIntegrationTimeInterval")
+_JAVA_DOUBLE = re.compile(r"[-+]?(NaN|Infinity|(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)[dDfF]?")
+
+
 class ImportError_(Exception):
     """The diagram cannot be imported: ``problems`` lists (path, message) for every block."""
 
-    def __init__(self, source: str, problems: list[tuple[str, str]]):
+    def __init__(self, source: str, problems: list[tuple[str, str]], unmapped=(),
+                 refusals=()):
         self.source = source
         self.problems = problems
+        self.unmapped = list(unmapped)     # the interface functions with no mapping
+        self.refusals = set(refusals)      # "modelica", "code": why no mapping can exist
         super().__init__("\n".join(f"{source}: block '{p}': {m}" for p, m in problems))
 
 
@@ -47,6 +73,7 @@ class Imported:
     subsystems: dict            # file name -> YAML text
     notes: list = field(default_factory=list)
     n_blocks: int = 0
+    sinks: list = field(default_factory=list)   # (Xcos block id, gui, recorded signal names)
 
 
 _BAD = re.compile(r"[^A-Za-z0-9_]")
@@ -69,7 +96,7 @@ class _Level:
         self.mapped: dict[str, Mapped] = {}    # block id -> mapping
         self.port: dict[str, tuple[XBlock, str, int]] = {}
         self.src_of: dict[str, str] = {}
-        self.lines: list[str] = []
+        self.figures: dict = {}
 
     def where(self, b: XBlock) -> str:
         n = self.names.get(b.id) or b.label or b.gui
@@ -78,16 +105,19 @@ class _Level:
     def problem(self, b: XBlock, msg: str):
         self.tr.problems.append((self.where(b), msg))
 
-    def run(self) -> str:
+    def run(self) -> dict:
         xd = self.xd
+        self.tr.notes.extend(f"{self.path}{n}" for n in xd.notes)
         used = set()
         counts: dict[str, int] = {}
         for b in xd.blocks:
             for p in b.ports:
                 self.port[p.id] = (b, p.kind, p.ordering)
-            if b.gui in SPLITS or (self.is_sub and b.gui in PORT_BLOCKS):
+            if b.gui in SPLITS or b.gui in TAGS or (self.is_sub and b.gui in PORT_BLOCKS):
                 continue
-            base = _name_of(b.label)
+            if b.gui in display.ANNOTATIONS:
+                continue
+            base = display.name_of(b.label, b)
             if not base or base in used:
                 stem = base or _name_of(b.gui.lower()) or "block"
                 counts[stem] = counts.get(stem, 0) + 1
@@ -102,6 +132,8 @@ class _Level:
             if s in self.port and self.port[s][1] in ("in", "evin"):
                 s, t = t, s                      # a link drawn from its target
             self.src_of[t] = s
+        self.zero_inputs: dict = {}
+        self.ignored = self.unconnected()
         rename = {}
         blocks_yaml = []
         records, rec_clocks, sinks = [], set(), []
@@ -110,7 +142,27 @@ class _Level:
             [b for b in xd.blocks if b.gui == "EVTDLY_c"]   # after the clocks that feed them
         for b in order:
             self.tr.n_blocks += 1
-            if b.gui in SPLITS or (self.is_sub and b.gui in PORT_BLOCKS):
+            if b.gui in FROMS and self.goto_of(b) is None:
+                self.problem(b, f"its tag {_tag(b)!r} has no {FROMS[b.gui]} in the same diagram "
+                                "level (a scoped or global tag across superblocks is not "
+                                "mapped)")
+                continue
+            if b.gui in SPLITS or b.gui in TAGS or (self.is_sub and b.gui in PORT_BLOCKS):
+                continue
+            why = self.unmappable(b)
+            if why:
+                self.problem(b, why)
+                continue
+            if b.id in self.ignored:
+                self.tr.notes.append(f"{self.where(b)}: {self.ignored[b.id]}: Xcos ignores the "
+                                     "block (\"Block is ignored because of undefined "
+                                     "input(s)\"), and so does the import")
+                continue
+            if b.gui in display.ANNOTATIONS:
+                text = display.annotation_text(b)
+                if text:
+                    self.tr.annotations.append(f"{self.path}{text}" if not self.path else
+                                               f"{self.path.rstrip('/')}: {text}")
                 continue
             if b.gui in SINKS:
                 sinks.append(b)
@@ -119,16 +171,29 @@ class _Level:
                 self.superblock(b, blocks_yaml)
                 continue
             if b.gui in PORT_BLOCKS:
-                self.problem(b, "a port block outside a superblock")
+                # a superblock's inside saved as a diagram (the palette's *_internal files):
+                # Xcos simulates it (measured: no error); an input reads 0, as a blocksim
+                # subsystem run on its own holds its inputs at 0, an output is not kept
+                if b.gui == "IN_f":
+                    m = Mapped("constant", {"value": 0}, [], ["y"])
+                    self.mapped[b.id] = m
+                    blocks_yaml.append((self.names[b.id], Commented(
+                        Flow(type="constant", value=0), above=f"Xcos IN_f {self.port_number(b)}"
+                        " outside a superblock: an input of the diagram, held at 0")))
+                self.tr.notes.append(f"{self.where(b)}: a superblock's port outside a "
+                                     "superblock" + (": an input held at 0" if b.gui == "IN_f"
+                                                     else ": ignored"))
                 continue
             r = MAPPERS.get(b.gui)
             if b.gui == "EVTDLY_c":
                 r = _Rule(self.event_delay)
             if r is None:
+                self.tr.unmapped.append(b.gui)
                 self.problem(b, "no blocksim mapping for this Xcos block"
                              + (" (a superblock's port block)" if b.gui in STRUCTURAL else ""))
                 continue
             P = Params(b, rename)
+            P.known = set(self.visible) | {k for k, _ in getattr(self, "inner_context", [])}
             try:
                 m = r.fn(b, P)
             except Unmapped as exc:
@@ -138,16 +203,70 @@ class _Level:
             self.mapped[b.id] = m
             for note in m.notes:
                 self.tr.notes.append(f"{self.where(b)}: {note}")
-            params = "".join(f", {k}: {yaml_value(v)}" for k, v in m.params.items())
             label = f" '{b.label}'" if b.label else ""
-            blocks_yaml.append(f"  # Xcos {b.gui}{label}")
-            blocks_yaml.append(f"  {self.names[b.id]}: {{type: {m.type}{params}}}")
+            blocks_yaml.append((self.names[b.id], Commented(Flow(type=m.type, **m.params),
+                                                            above=f"Xcos {b.gui}{label}")))
+        # an unconnected input Xcos accepts reads 0 (a constant of its size)
+        self.zeros: dict = {}
+        used = set(self.names.values())
+        for bid, ports in self.zero_inputs.items():
+            if bid not in self.mapped:
+                continue
+            for k, size in sorted(ports.items()):
+                n = f"{self.names[bid]}_u{k}_zero"
+                while n in used:
+                    n += "_"
+                used.add(n)
+                self.zeros[(bid, k)] = n
+                value = [0] * size if size and size > 1 else 0
+                blocks_yaml.append((n, Commented(Flow(type="constant", value=value),
+                                                 above=f"input {k} of {self.names[bid]}: not "
+                                                       "connected in Xcos, which reads 0")))
+                self.tr.notes.append(f"{self.path}{self.names[bid]}: input {k} is not "
+                                     "connected: it reads 0, as in Xcos")
         for b in sinks:                   # after every block is mapped: they read its ports
             self.sink(b, records, rec_clocks)
         links, events, sub_in, sub_out, sub_evin = self.connections()
-        out = []
-        return self.emit(out, blocks_yaml, links, events, records, rec_clocks, sub_in,
-                         sub_out, sub_evin)
+        return self.emit(blocks_yaml, links, events, records, rec_clocks, sub_in, sub_out,
+                         sub_evin)
+
+    def unconnected(self) -> dict:  # (and self.zero_inputs: block id -> {input: size})
+        """The blocks Xcos ignores: a data input not connected, or driven by an ignored block
+        (measured: Xcos warns and simulates the rest; docs/semantics.md)."""
+        ignored: dict[str, str] = {}
+        changed = True
+        while changed:
+            changed = False
+            for b in self.xd.blocks:
+                if b.id in ignored or b.gui in SPLITS or b.gui in TAGS or \
+                        b.gui in display.ANNOTATIONS:
+                    continue
+                if any(p.implicit for p in b.ports):
+                    continue                # a Modelica block: refused as one
+                for p in b.port_list("in"):
+                    d = self.raw_driver(p.id)
+                    if d is None and p.ordering not in self.zero_inputs.get(b.id, {}) and \
+                            self.size_known(b, p):
+                        self.zero_inputs.setdefault(b.id, {})[p.ordering] = p.size
+                        continue
+                    if d is None or d[0].id in ignored:
+                        ignored[b.id] = f"input {p.ordering} is not connected" if d is None \
+                            else f"input {p.ordering} is driven by an ignored block"
+                        changed = True
+                        break
+        return ignored
+
+    def size_known(self, b: XBlock, p) -> bool:
+        """Xcos keeps a block with an unconnected input whose size it can tell (a fixed size,
+        or a size variable a connected input of the block shares) and that input reads
+        0; any other unconnected input makes it ignore the block (measured, semantics.md)."""
+        size = -1 if p.size is None else p.size      # (Xcos leaves out a size of -1)
+        if b.gui in ("SUPER_f", "DSUPER") or size == 0:
+            return False
+        if size > 0:
+            return True
+        return any(q is not p and q.kind == "in" and (-1 if q.size is None else q.size) == size
+                   and self.raw_driver(q.id) is not None for q in b.ports)
 
     def event_delay(self, b: XBlock, P: Params) -> Mapped:
         """EVTDLY_c: a clock when it is one (see STRUCTURAL in mapping.py)."""
@@ -182,10 +301,28 @@ class _Level:
         if src is None or src not in self.port or depth > 10_000:
             return None
         b, kind, order = self.port[src]
+        through = self.through(b)
+        if through is not False:
+            return self.raw_driver(through, depth + 1) if through else None
+        return b, kind, order
+
+    def through(self, b: XBlock):
+        """The input port a split block or a FROM passes on (None: it has none), or False
+        for any other block."""
         if b.gui in SPLITS:
             ins = b.port_list("in") + b.port_list("evin")
-            return self.raw_driver(ins[0].id, depth + 1) if ins else None
-        return b, kind, order
+            return ins[0].id if ins else None
+        if b.gui in FROMS:
+            g = self.goto_of(b)
+            ins = (g.port_list("in") + g.port_list("evin")) if g is not None else []
+            return ins[0].id if ins else None
+        return False
+
+    def goto_of(self, b: XBlock):
+        if not hasattr(self, "_gotos"):
+            self._gotos = {(g.gui, _tag(g)): g for g in self.xd.blocks
+                           if g.gui in FROMS.values()}
+        return self._gotos.get((FROMS[b.gui], _tag(b)))
 
     # -- ports and links ---------------------------------------------------------------------
     def port_name(self, b: XBlock, kind: str, order: int) -> str | None:
@@ -208,9 +345,9 @@ class _Level:
         if src not in self.port:
             return None
         b, kind, order = self.port[src]
-        if b.gui in SPLITS:
-            ins = b.port_list("in") + b.port_list("evin")
-            return self.driver(ins[0].id, depth + 1) if ins else None
+        through = self.through(b)
+        if through is not False:
+            return self.driver(through, depth + 1) if through else None
         if self.is_sub and b.gui in ("IN_f", "CLKINV_f"):
             return ("subin", self.port_number(b))
         name = self.names.get(b.id)
@@ -236,6 +373,8 @@ class _Level:
                 if self.is_sub and b.gui in ("OUT_f", "CLKOUTV_f"):
                     for p in b.port_list("in") + b.port_list("evin"):
                         d = self.driver(p.id)
+                        if d is None and self.unmapped_driver(p.id):
+                            continue
                         if d is None or d[0] != "block":
                             self.problem(b, "an output port not driven by a block")
                         else:
@@ -254,6 +393,8 @@ class _Level:
                         continue
                     d = self.driver(p.id)
                     target = f"{name}.{pn}"
+                    if d is None and kind == "in" and (b.id, p.ordering) in self.zeros:
+                        d = ("block", self.zeros[(b.id, p.ordering)], "y")
                     if d is None:
                         continue        # reported by blocksim's compile step, with the port
                     if d[0] == "subin":
@@ -265,15 +406,34 @@ class _Level:
         return data, ev, sub_in, sub_out, sub_evin
 
     # -- special blocks ------------------------------------------------------------------------
+    def unmappable(self, b: XBlock) -> str:
+        """Why a block can never be imported (Modelica, its own code), or ""."""
+        eq = b.values.get("equations")
+        modelica = any(p.implicit for p in b.ports) or (
+            eq is not None and eq[0] == "tlist" and len(eq[1]) > 1)
+        if modelica:
+            self.tr.refusals.add("modelica")
+            return ("a Modelica (implicit) block: blocksim has no acausal equations or DAE "
+                    "solver (Xcos compiles it with Modelica and runs IDA)")
+        if b.gui in CODE_BLOCKS:
+            self.tr.refusals.add("code")
+            return ("a block running its own Scilab, C or Fortran code, which blocksim does "
+                    "not translate or run")
+        return ""
+
     def sink(self, b: XBlock, records: list, clocks: set):
+        spec = SINKS[b.gui]
         ins = b.port_list("in")
+        base = self.names[b.id]
         if b.gui == "TOWS_c":
-            var = (b.exprs or ["", "A"])[1] if b.exprs and len(b.exprs) > 1 else "A"
-            names = [_name_of(var) or self.names[b.id]]
-        elif len(ins) == 1:
-            names = [self.names[b.id]]
+            var = b.exprs[1] if b.exprs and len(b.exprs) > 1 else "A"
+            names = [display.name_of(var) or base]
         else:
-            names = [f"{self.names[b.id]}_{k + 1}" for k in range(len(ins))]
+            names = display.signal_names(base, spec, len(ins))
+        if spec.note:
+            self.tr.notes.append(f"{self.where(b)}: {spec.note}")
+        if not names:
+            return
         clock = None
         for p in b.port_list("evin"):
             d = self.driver(p.id)
@@ -282,15 +442,37 @@ class _Level:
                 clocks.add(d[1])
             elif d is not None:
                 self.problem(b, "a sink activated from a superblock's event input is not mapped")
+            elif self.unmapped_driver(p.id):
+                return
+        kept = []
         for p, n in zip(ins, names):
             d = self.driver(p.id)
             if d is None:
-                self.problem(b, f"input {p.ordering} is not connected")
+                if not self.unmapped_driver(p.id):
+                    self.problem(b, f"input {p.ordering} is not connected")
                 continue
             if d[0] == "subin":
                 self.problem(b, "a sink fed straight from a superblock input is not mapped")
                 continue
-            records.append((n, f"{d[1]}.{d[2]}", b, clock))
+            taken = {r[0] for r in records}
+            k, unique = 2, n
+            while unique in taken:
+                unique, k = f"{n}_{k}", k + 1
+            records.append((unique, f"{d[1]}.{d[2]}", b, clock))
+            kept.append(unique)
+        fig = display.figure_of(b, spec, kept, display.plain_text(b.label) or base) \
+            if len(kept) == len(names) else None
+        if fig is not None:
+            self.figures[base] = fig
+        if kept:
+            prefix = self.path.replace("/", ".")
+            self.tr.sinks.append((b.id, b.gui, [prefix + n for n in kept]))
+
+    def unmapped_driver(self, port_id: str) -> bool:
+        """Is the port driven by a block that was not imported (already reported)?"""
+        d = self.raw_driver(port_id)
+        return d is not None and d[0].id not in self.mapped and d[0].gui not in (
+            "SUPER_f", "DSUPER", "IN_f", "CLKINV_f")
 
     def superblock(self, b: XBlock, blocks_yaml: list):
         if b.child is None:
@@ -309,20 +491,23 @@ class _Level:
         try:
             inner_ctx = scilab.context_entries(b.child.context)
         except scilab.ScilabSyntaxError as exc:
-            self.problem(b, f"its context: {exc}")
+            self.tr.notes.append(f"{self.where(b)}: its context script is not translated "
+                                 f"({exc}): its blocks take the values Xcos saved")
         names = list(dict.fromkeys(self.visible + [k for k, _ in mask]))
         lvl = _Level(self.tr, b.child, f"{self.path}{name}/", names, True)
         lvl.inner_context = inner_ctx
         lvl.mask = {k for k, _ in mask}
-        text = lvl.run()
+        doc = lvl.run()
         fname = self.tr.sub_file(self.path + name)
-        self.tr.subsystems[fname] = text
+        self.tr.subsystems[fname] = doc
         values = dict(mask)
-        passed = "".join(f", {k}: {yaml_value(values[k]) if k in values else k}" for k in names)
-        blocks_yaml.append(f"  # Xcos {b.gui}{(' ' + repr(b.label)) if b.label else ''}: "
-                           f"the subsystem {fname}"
-                           + (" (a masked superblock)" if mask else ""))
-        blocks_yaml.append(f"  {name}: {{type: {yaml_value(fname)}{passed}}}")
+        spec = Flow(type=fname)
+        for k in names:
+            spec[k] = values[k] if k in values else k
+        label = f" '{b.label}'" if b.label else ""
+        blocks_yaml.append((name, Commented(spec, above=f"Xcos {b.gui}{label}: the subsystem "
+                                            f"{fname}" + (" (a masked superblock)" if mask
+                                                          else ""))))
         self.mapped[b.id] = Mapped("subsystem",
                                    inputs=[f"in{k + 1}" for k in range(len(b.port_list('in')))],
                                    outputs=[f"out{k + 1}" for k in
@@ -346,7 +531,7 @@ class _Level:
             return None
         out = []
         for k, v in zip(names, vals):
-            if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", k):
+            if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", k):
                 self.problem(b, f"mask parameter name {k!r} is not a valid name")
                 return None
             try:
@@ -356,79 +541,69 @@ class _Level:
                 return None
         return out
 
-    # -- text --------------------------------------------------------------------------------
-    def emit(self, out, blocks_yaml, links, events, records, rec_clocks, sub_in, sub_out,
-             sub_evin) -> str:
+    # -- data --------------------------------------------------------------------------------
+    def emit(self, blocks_yaml, links, events, records, rec_clocks, sub_in, sub_out,
+             sub_evin) -> dict:
+        """The level's YAML document as data (written by engine/xcos/yamltext.py)."""
         tr = self.tr
-        out.append("blocksim: 1")
-        title = self.xd.title or tr.title
-        out.append(f"title: {yaml_value(title)}")
+        doc = {"blocksim": 1, "title": str(self.xd.title or tr.title)}
         if self.is_sub:
-            out.append("subsystem:")
-            out.append(f"  doc: {yaml_value('Xcos superblock ' + self.path.rstrip('/'))}")
+            sub = {"doc": "Xcos superblock " + self.path.rstrip("/")}
             if self.visible:
-                out.append("  parameters:   # the mask's, and the context names of the diagram "
-                           "that uses it")
+                params = {}
                 for k in self.visible:
                     what = "mask parameter" if k in getattr(self, "mask", ()) else \
                         "context of the parent"
-                    out.append(f"    {k}: {{doc: {what}}}")
+                    params[k] = Flow(doc=what)
+                sub["parameters"] = Commented(params, after="the mask's, and the context "
+                                              "names of the diagram that uses it")
             if sub_in:
-                out.append("  inputs:")
-                for k in sorted(sub_in):
-                    out.append(f"    in{k}: {yaml_value(sub_in[k])}")
+                sub["inputs"] = {f"in{k}": list(sub_in[k]) for k in sorted(sub_in)}
             outs = {k: v for k, v in sub_out.items() if not v[1]}
             evouts = {k: v for k, v in sub_out.items() if v[1]}
             if outs:
-                out.append("  outputs:")
-                for k in sorted(outs):
-                    out.append(f"    out{k}: {outs[k][0]}")
+                sub["outputs"] = {f"out{k}": outs[k][0] for k in sorted(outs)}
             if sub_evin:
-                out.append("  event_inputs:")
-                for k in sorted(sub_evin):
-                    out.append(f"    evin{k}: {yaml_value(sub_evin[k])}")
+                sub["event_inputs"] = {f"evin{k}": list(sub_evin[k]) for k in sorted(sub_evin)}
             if evouts:
-                out.append("  event_outputs:")
-                for k in sorted(evouts):
-                    out.append(f"    evout{k}: {evouts[k][0]}")
+                sub["event_outputs"] = {f"evout{k}": evouts[k][0] for k in sorted(evouts)}
+            doc["subsystem"] = sub
             ctx = getattr(self, "inner_context", [])
         else:
             ctx = tr.context
         if ctx:
-            out.append("context:            # the Xcos context script")
-            for k, v in ctx:
-                out.append(f"  {k}: {yaml_value(v)}")
-        out.append("blocks:")
-        out.extend(blocks_yaml or ["  {}"])
-        if not blocks_yaml:
-            out[-2] = "blocks: {}"
-            out.pop()
+            doc["context"] = Commented(dict(ctx), after="the Xcos context script")
+        doc["blocks"] = Flow() if not blocks_yaml else dict(blocks_yaml)
         if links:
-            out.append("links:")
-            for s, ts in links.items():
-                out.append(f"  - {s} -> {', '.join(ts)}")
+            doc["links"] = Block(f"{s} -> {', '.join(ts)}" for s, ts in links.items())
         if events:
-            out.append("events:")
-            for s, ts in events.items():
-                out.append(f"  - {s} -> {', '.join(ts)}")
+            doc["events"] = Block(f"{s} -> {', '.join(ts)}" for s, ts in events.items())
         if not self.is_sub:
-            out.extend(tr.solver_lines())
+            doc["solver"] = tr.solver_data()
         if records:
-            out.append("record:")
+            rec = {}
             several = not self.is_sub and len(rec_clocks) > 1
             if not self.is_sub and len(rec_clocks) == 1:
-                out.append(f"  on: {sorted(rec_clocks)[0]}")
-            out.append("  signals:" + ("          # each on the clock of its Xcos sink"
-                                       if several else ""))
+                rec["on"] = sorted(rec_clocks)[0]
+            signals = {}
             seen = set()
             for n, ref, b, clk in records:
                 if n in seen:
                     self.problem(b, f"a second sink records the name '{n}'")
                     continue
                 seen.add(n)
-                val = f"{{from: {ref}, on: {clk}}}" if several and clk else ref
-                out.append(f"    {n}: {val}        # Xcos {b.gui}")
-        return "\n".join(out) + "\n"
+                val = Flow({"from": ref, "on": clk}) if several and clk else ref
+                signals[n] = Commented(val, after=f"Xcos {b.gui}")
+            rec["signals"] = Commented(signals, after="each on the clock of its Xcos sink"
+                                       if several else "")
+            doc["record"] = rec
+        if not self.is_sub and tr.annotations:
+            doc = {k: doc[k] for k in ("blocksim", "title")} | {
+                "description": "\n".join(tr.annotations)} | {
+                k: v for k, v in doc.items() if k not in ("blocksim", "title")}
+        if self.figures:
+            doc["figures"] = Commented(self.figures, after="the Xcos scopes")
+        return doc
 
 
 class _Translator:
@@ -442,47 +617,92 @@ class _Translator:
         self.subsystems: dict = {}
         self.n_blocks = 0
         self.context = []
+        self.display_name = os.path.basename(source)
+        self.annotations: list[str] = []      # the TEXT_f texts
+        self.unmapped: list[str] = []         # interface functions with no mapping
+        self.refusals: set[str] = set()       # "modelica", "code", "solver"
+        self.sinks: list = []                 # (Xcos block id, gui, recorded names)
 
-    def solver_lines(self) -> list[str]:
-        p = self.xd.props
+    def prop(self, key: str, default: float | None) -> float | None:
+        """An XcosDiagram attribute as a number (Java's Double.toString text); missing: the
+        default Xcos takes; unreadable: a problem naming the attribute."""
+        text = self.xd.props.get(key)
+        if text is None:
+            return default
+        if not _JAVA_DOUBLE.fullmatch(text.strip()):
+            self.problems.append(("(diagram)", f"attribute {key}={text!r} is not a number"))
+            return default
+        v = float(text.strip().rstrip("dDfF"))
+        if key in _POSITIVE and not (v > 0 and math.isfinite(v)):
+            if key == "finalIntegrationTime" or v != 0:
+                self.problems.append(("(diagram)", f"attribute {key}={text!r} must be a "
+                                                   "positive finite number"))
+            return default
+        return v
 
-        def num(k, default=None):
-            try:
-                return float(p[k])
-            except (KeyError, ValueError):
-                return default
-        tf = num("finalIntegrationTime", 30.0)
-        kind = int(num("solver", 0) or 0)
+    def solver_data(self) -> Commented:
+        tf = self.prop("finalIntegrationTime", XCOS_DEFAULTS["finalIntegrationTime"])
+        kind = self.prop("solver", XCOS_DEFAULTS["solver"])
+        kind = int(kind) if kind is not None and float(kind).is_integer() else -1
         if kind not in SOLVERS:
-            self.problems.append(("(diagram)", f"Xcos solver {kind} (IDA, for implicit "
-                                               "Modelica blocks) has no blocksim equivalent"))
+            if kind in MODELICA_SOLVERS:
+                self.refusals.add("modelica")
+            self.problems.append(("(diagram)", f"Xcos solver {kind} ({MODELICA_SOLVERS[kind]},"
+                                               " for implicit Modelica blocks) has no blocksim "
+                                               "equivalent" if kind in MODELICA_SOLVERS else
+                                  f"unknown Xcos solver {kind}"))
             kind = 0
         method, xname = SOLVERS[kind]
-        s = [f"solver:              # Xcos: {xname} (solver {kind})",
-             f"  method: {method}", f"  final_time: {yaml_value(_num(tf))}",
-             "  semantics: xcos     # Xcos's numbers where blocksim's exact semantics differ "
-             "(docs/semantics.md); exact: blocksim's"]
+        s = {"method": method, "final_time": _num(tf),
+             "semantics": Commented("xcos", after="Xcos's numbers where blocksim's exact "
+                                    "semantics differ (docs/semantics.md); exact: blocksim's")}
         for key, name in (("integratorRelativeTolerance", "rtol"),
                           ("integratorAbsoluteTolerance", "atol"),
-                          ("toleranceOnTime", "time_tolerance")):
-            v = num(key)
+                          ("toleranceOnTime", "time_tolerance"),
+                          ("maximumStepSize", "max_step")):
+            v = self.prop(key, XCOS_DEFAULTS.get(key))
             if v is not None and v > 0:
-                s.append(f"  {name}: {yaml_value(_num(v))}")
-        h = num("maximumStepSize")
-        if h is not None and h > 0:
-            s.append(f"  max_step: {yaml_value(_num(h))}")
-        return s
+                s[name] = _num(v)
+        if kind == 6 and s.get("max_step"):
+            # Xcos's "Runge-Kutta 4(5)" is the classical RK4 at a fixed step, the maximum
+            # step size (docs/xcos.md, the export's solver table)
+            s["method"] = "RK4"
+            s["step"] = s.pop("max_step")
+            xname = "Runge-Kutta 4(5), fixed step"
+        self.prop("maxIntegrationTimeInterval", None)      # checked, not used
+        self.prop("realTimeScaling", None)
+        return Commented(s, after=f"Xcos: {xname} (solver {kind})")
 
     def run(self) -> Imported:
         try:
             self.context = scilab.context_entries(self.xd.context)
         except scilab.ScilabSyntaxError as exc:
-            self.problems.append(("(context)", str(exc)))
+            self.context = []
+            self.notes.append(f"the context script is not translated ({exc}): the parameters "
+                              "that use its names take the values Xcos computed and saved in "
+                              "each block")
         top = _Level(self, self.xd, "", [k for k, _ in self.context], False)
-        text = top.run()
+        doc = top.run()
         if self.problems:
-            raise ImportError_(self.source, self.problems)
-        return Imported(text, self.subsystems, self.notes, self.n_blocks)
+            raise ImportError_(self.source, self.problems, self.unmapped, self.refusals)
+        header = [f"Imported from {self.display_name} by `blocksim import` ({self.n_blocks} "
+                  "Xcos blocks).",
+                  "Semantics: xcos (solver.semantics): Xcos's numbers where blocksim's exact "
+                  "semantics differ (docs/semantics.md)."]
+        try:
+            text = dump(doc, header, self.source)
+            subs = {f: dump(d, [f"Imported from {self.display_name}: a superblock."], f)
+                    for f, d in self.subsystems.items()}
+        except EmitError as exc:
+            raise ImportError_(self.source, [("(output)", f"{exc}; nothing is written (a bug "
+                                              "of blocksim's importer)")]) from None
+        return Imported(text, subs, self.notes, self.n_blocks, self.sinks)
+
+
+def _tag(b: XBlock) -> str:
+    """A GOTO's or FROM's tag (its first dialog value, a Scilab string or a bare word)."""
+    t = (b.exprs or [""])[0].strip()
+    return t[1:-1] if len(t) >= 2 and t[0] == t[-1] and t[0] in "'\"" else t
 
 
 def _num(v: float):
