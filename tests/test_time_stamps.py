@@ -95,9 +95,10 @@ def test_a_pure_function_of_time_is_computed_once_per_time():
     t + h: a pure source is computed twice a step (and once at the start), the same source
     not declared pure at every call: 4 a step and the passes at the recorded samples."""
     n = 10
-    CALLS.update(pure=0, plain=0)
-    pure = run_interpreted(_model("test_counted_sine", n))
-    plain = run_interpreted(_model("test_plain_sine", n))
+    models = _model("test_counted_sine", n), _model("test_plain_sine", n)
+    CALLS.update(pure=0, plain=0)       # (the compile step called them once: checks.py)
+    pure = run_interpreted(models[0])
+    plain = run_interpreted(models[1])
     assert pure.status == plain.status == "ok"
     assert CALLS["pure"] == 1 + 2 * n
     assert CALLS["plain"] >= 4 * n + n
