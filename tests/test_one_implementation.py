@@ -127,7 +127,7 @@ def test_a_plugin_written_once_runs_compiled_and_as_python_with_the_same_answer(
 
 #: a write past a port once the run is under way (at the start, the compile step's first
 #: call of the function finds it before the run: engine/compile/checks.py)
-LATE_WRITE = "if t > 0.5:\n            y.m[1] = 999.0"
+LATE_WRITE = "if t > 0.05:\n            y.m[1] = 999.0"
 
 
 @pytest.mark.parametrize("engine", ["compiled", "interpreted"])
@@ -136,7 +136,7 @@ def test_a_write_past_a_port_stops_the_run_naming_the_block_file_and_line(tmp_pa
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         r = blocksim.run(path, engine=engine, check=False)
-    assert r.status == "failed" and 0.5 < r.error.time < 0.51
+    assert r.status == "failed" and 0.05 < r.error.time < 0.051
     msg = str(r.error)
     assert "'r'" in msg or " r:" in msg or "block r" in msg, msg
     assert "IndexError" in msg and "relay.py:" in msg, msg

@@ -388,9 +388,13 @@ def test_engine_testing_calls_a_block_with_helpers_compiled_as_in_a_diagram():
 def test_without_bounds_checks_a_write_past_a_port_goes_unnoticed(shared, monkeypatch):
     """What the checks catch (BLOCKSIM_BOUNDSCHECK=0 turns them off, to measure what they
     cost: benchmarks/startup.py): the same mistake then runs to its end compiled, on the
-    full glue and on the table glue, writing into the signal beside the port."""
+    full glue and on the table glue, writing into the signal beside the port; the checked
+    machine code, compiled first, is not what it loads (numba's disk cache does not tell the
+    two apart: engine/native/jit.py caches a function in its own mode only)."""
     from blocksim.engine.native import aot
     from blocksim.engine.simulate import simulate_compiled
+    checked, _ = _run(_diagram(shared, 1), "compiled")
+    assert checked.status == "failed"
     monkeypatch.setenv("BLOCKSIM_BOUNDSCHECK", "0")
     model = blocksim.compile(_diagram(shared, 1))
     full = simulate_compiled(model)

@@ -37,7 +37,10 @@ def jitted(fn, boundscheck: bool = False, inline: bool = False):
         return fn
     d = _JITTED.get((fn, boundscheck, inline))
     if d is None:
-        cache = prepare(fn, boundscheck)
+        from blocksim.engine.native import usercode
+        # (numba's cache key leaves the bounds checks out: only a function's own mode is
+        # cached, checked for a user's, unchecked for ours, so neither loads the other's)
+        cache = prepare(fn, boundscheck) and boundscheck == usercode.is_user(fn)
         opts = {"inline": "always"} if inline else {"cache": cache}
         d = _JITTED[(fn, boundscheck, inline)] = njit(boundscheck=boundscheck, **opts)(fn)
     return d
