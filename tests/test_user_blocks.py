@@ -201,17 +201,29 @@ def test_surfaces_declared_and_written_must_agree(tmp_path):
 #: code numba's nopython mode does not take (a % format): the interpreted engine runs it
 UNCOMPILABLE = _fix("        y.F[0] = -sat(p.k * x[0], p.Fc)\n",
                     "        y.F[0] = -sat(p.k * x[0], p.Fc) + 0.0 * len('%.3f' % t)  # FMT\n")
+#: an f-string with a format spec: refused by numba's bytecode analysis, before typing (its
+#: error is not one of numba's NumbaErrors)
+FSTRING = _fix("        dx[0] = u.v[0] * (1.0",
+               "        if t > 1e9:\n            print(f'{t:.3f}')  # FMT\n"
+               "        dx[0] = u.v[0] * (1.0")
 
 
-def test_code_numba_refuses_stops_a_compiled_run_naming_the_block(tmp_path, capsys):
-    path = _diagram(tmp_path, plugin=UNCOMPILABLE)
+@pytest.mark.parametrize("plugin, what, reason, code", [
+    (UNCOMPILABLE, "outputs()", "mod(", "'%.3f' % t"),
+    pytest.param(FSTRING, "derivatives()", "format spec in f-strings not supported yet",
+                 "print(f'{t:.3f}')", marks=pytest.mark.slow),   # (its glue compiled first)
+], ids=["percent-format", "f-string-format-spec"])
+def test_code_numba_refuses_stops_a_compiled_run_naming_the_block(tmp_path, capsys, plugin,
+                                                                  what, reason, code):
+    path = _diagram(tmp_path, plugin=plugin)
     with pytest.raises(DiagramError) as exc:
         blocksim.run(path, engine="compiled")
     (p,) = exc.value.problems
     assert p.where.block == "fr" and p.where.line == _line(DIAGRAM, "  fr:")
-    line = _line(UNCOMPILABLE, "# FMT")
-    assert "numba cannot compile outputs()" in p.message and f"bristle.py:{line}" in p.message
-    assert "mod(" in p.message and "'%.3f' % t" in p.message    # (numba's reason, the code)
+    line = _line(plugin, "# FMT")
+    assert f"numba cannot compile {what}" in p.message and f"bristle.py:{line}" in p.message
+    assert reason in p.message and code in p.message    # (numba's reason, the code)
+    assert "Raised from" not in p.message
     assert "--engine interpreted" in p.message
     code = cli.main(["run", path, "--engine", "compiled", "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err

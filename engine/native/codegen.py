@@ -854,8 +854,7 @@ def _load_or_compile(plan: Plan, d: Path, name: str, path: Path):
         return _exec_split(name, path, plan) if _split_ok(plan) else _exec(name, path)
     except Exception as first:     # an unreadable cache (a crash while it was written, a
         # disk error): numba's files of this module and its blocks go, and it compiles anew
-        from numba.core.errors import NumbaError
-        if isinstance(first, NumbaError):
+        if isinstance(first, usercode.compile_errors()):
             raise                  # (code numba cannot compile: compiling again changes nothing)
         sys.modules.pop(name, None)
         _forget(d, name, plan.modules)

@@ -96,7 +96,15 @@ def one_file(fn) -> bool:
 # ---- numba's reasons --------------------------------------------------------------------
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 _FILE_LINE = re.compile(r'File "([^"]+)", line (\d+)')
-_AT = re.compile(r" at (\S+) \((\d+)\)")
+_AT = re.compile(r" (?:at|Raised from) (\S+) \((\d+)\)")
+
+
+def compile_errors() -> tuple:
+    """The exceptions numba raises for code it does not compile: its errors, and the
+    bytecode it refuses before typing (an f-string with a format spec), which is not one of
+    them."""
+    from numba.core.errors import NumbaError, UnsupportedBytecodeError
+    return (NumbaError, UnsupportedBytecodeError)
 
 
 def compile_failure(exc: BaseException, places) -> tuple[str, str | None, int | None, str]:
@@ -116,7 +124,7 @@ def compile_failure(exc: BaseException, places) -> tuple[str, str | None, int | 
         if ln.endswith("found for signature:") and i + 1 < len(body):
             reason = ln[:-1].rstrip() + " " + body[i + 1].lstrip("> ").strip()
         break
-    reason = reason[:240]
+    reason = re.sub(r"\s*Raised from \S+ \(\d+\)", "", reason)[:240]  # (the place: below)
     absolute = [(f, int(n)) for f, n in _AT.findall(text)]
     found: tuple[str | None, int | None] = (None, None)
     code = ""
@@ -141,6 +149,9 @@ def compile_failure(exc: BaseException, places) -> tuple[str, str | None, int | 
             if path is not None:
                 found = (path, n)
                 break
+        if found[0] is not None:    # (no code shown by numba: the line itself)
+            import linecache
+            code = linecache.getline(found[0], found[1]).strip()
     return reason or type(exc).__name__, found[0], found[1], code
 
 
@@ -192,10 +203,10 @@ def refusal(exc: BaseException, model):
     and its file and line, numba's reason and the line of code; None when ``exc`` is not a
     numba compile error about a user's code (it is then an error of another kind)."""
     try:
-        from numba.core.errors import NumbaError
+        errors = compile_errors()
     except ImportError:             # pragma: no cover - (numba is a dependency)
         return None
-    if not isinstance(exc, NumbaError):
+    if not isinstance(exc, errors):
         return None
     from blocksim.engine.block.records import functions_of
     from blocksim.engine.errors import DiagramError, Problem, Where
