@@ -40,13 +40,13 @@ def simulate(model: Model, *, final_time: float | None = None,
 
     ``engine``: ``auto`` (the default, as everywhere: compiled or interpreted by their
     measured costs, counting the compile once per process and the runs still to come,
-    :func:`auto_watch`), ``interpreted`` (the reference) or ``compiled`` (one numba kernel,
-    :mod:`engine.native.codegen`; falls back to the interpreted engine with a notice when
-    the diagram cannot compile). ``progress(t, final_time)`` is called as the run goes,
-    ``notice(text)`` with what the user should know (a fallback). ``first_tier``: see
-    :func:`simulate_compiled`. ``record_dir``: where a recording that does not fit in
-    memory is streamed (:class:`_Recording`; default: a temporary folder, removed once its
-    arrays are mapped).
+    :func:`auto_watch`; interpreted, with a notice, when the diagram cannot compile),
+    ``interpreted`` (the reference) or ``compiled`` (one numba kernel,
+    :mod:`engine.native.codegen`; a DiagramError when the diagram cannot compile).
+    ``progress(t, final_time)`` is called as the run goes, ``notice(text)`` with what the
+    user should know (a fallback). ``first_tier``: see :func:`simulate_compiled`.
+    ``record_dir``: where a recording that does not fit in memory is streamed
+    (:class:`_Recording`; default: a temporary folder, removed once its arrays are mapped).
     """
     return run_model(model, final_time=final_time, progress=progress, engine=engine,
                      notice=notice, first_tier=first_tier, record_dir=record_dir)
@@ -217,10 +217,12 @@ def run_model(model: Model, *, final_time: float | None = None,
               progress: Callable[[float, float], None] | None = None, engine: str = "auto",
               notice: Callable[[str], None] | None = None,
               first_tier: bool = False, record_dir=None) -> Result:
-    """Run on the engine asked for. ``compiled`` falls back to the interpreted engine with a
-    one-line notice when the diagram cannot be compiled; ``auto`` runs compiled or
-    interpreted by their costs (:func:`auto_watch`), and says so when a long run would have
-    compiled but cannot."""
+    """Run on the engine asked for. ``compiled`` raises a :class:`DiagramError` when the
+    diagram cannot be compiled (a user's code numba refuses: the block, file and line,
+    engine/native/usercode.py); ``auto`` runs compiled or interpreted by their costs
+    (:func:`auto_watch`), and says so when a long run would have compiled but cannot. A
+    compiled run in which a block raises is redone interpreted (a notice), which names the
+    block."""
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r} (one of {', '.join(ENGINES)})")
     if engine == "interpreted":
@@ -229,7 +231,12 @@ def run_model(model: Model, *, final_time: float | None = None,
     try:
         plan = _plan(model, final_time)
     except Unsupported as exc:
-        if notice is not None and (engine == "compiled" or _long(model, final_time)):
+        if engine == "compiled":        # (asked for: never run otherwise without saying so)
+            from blocksim.engine.errors import DiagramError, Problem, Where
+            raise DiagramError(Problem(Where(model.diagram.path), f"the compiled engine "
+                                       f"cannot run this diagram: {exc}; --engine "
+                                       "interpreted runs it")) from None
+        if notice is not None and _long(model, final_time):
             notice(f"compiled engine not used: {exc}; running interpreted")
         return run_interpreted(model, final_time=final_time, progress=progress, notice=notice,
                                record_dir=record_dir)
@@ -253,6 +260,13 @@ def run_model(model: Model, *, final_time: float | None = None,
             # same functions and names the block, never a wrong answer; but an error that
             # follows a Ctrl-C numba dropped is the Ctrl-C's (engine/native/interrupts.py)
             interrupts.check()
+            refused = _refusal(exc, model)   # (a user's code numba cannot compile: its
+            if refused is not None:          # block, file and line; `compiled` stops there)
+                if engine == "compiled":
+                    raise refused from None
+                if notice is not None:
+                    notice(f"{refused.problems[0]}; running interpreted")
+                return run_interpreted(model, final_time=final_time, progress=progress)
             if notice is not None:
                 notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
             return run_interpreted(model, final_time=final_time, progress=progress, notice=notice,
@@ -286,6 +300,11 @@ def _plan(model: Model, final_time: float | None) -> Plan:
                                  and len(full.C) == len(plan.C)
                                  and all(np.array_equal(a, b) for a, b in zip(full.C, plan.C)))
     return plan if ok else generate(model, final_time)
+
+
+def _refusal(exc: BaseException, model):
+    from blocksim.engine.native.usercode import refusal
+    return refusal(exc, model)
 
 
 def _short(exc: BaseException) -> str:
