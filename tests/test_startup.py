@@ -203,3 +203,14 @@ def test_the_warm_ups_bar_says_what_it_compiles_and_how_far_along(tmp_path, monk
     out = bar.stream.getvalue()
     assert "\r[" in out and "%" in out and "now: the loop specialised to RK4" in out
     assert warmlock.busy() is False           # (no background stage holds the lock)
+    # the loop built by its own process (--kernel) while the glue's builder waited for it:
+    # both say start and done; it counts once, and is no longer under way
+    for kind, what, dt in (("start", items[0], -9.0), ("done", items[0], -2.0),
+                           ("done", items[0], -1.0), ("start", items[2], -1.0)):
+        with open(warmlock.status_path(), "a") as fh:
+            fh.write(json.dumps({"event": kind, "what": what, "t": t + dt, "pid": 2}) + "\n")
+    frac, running = bar.fraction(warmlock.read_status(), t)
+    assert frac == pytest.approx((cost["glue"] + cost["loop-spec"] + 1.0) /
+                                 (cost["glue"] + cost["loop-spec"] + cost["formatter"]),
+                                 rel=1e-6)
+    assert running == ["the CSV writer"]

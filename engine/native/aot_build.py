@@ -313,22 +313,48 @@ def _first(argv, d: Path) -> int:
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.diagram.reader import load
     from blocksim.engine.native.codegen import Unsupported, generate
+    from blocksim.engine.native import aot
     formatter = argv[:1] == ["--with-formatter"]
     code = 0
+    plans = []
     for f in argv[1:] if formatter else argv:
         try:
-            plan = generate(compile_diagram(load(f)))
-            build_glue(plan, d, (specialisation(plan.C[0]),))
+            plans.append((f, generate(compile_diagram(load(f)))))
         except Unsupported:
             continue
         except Exception as exc:    # (its first run loads through numba)
             print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
             code = 1
+    # the loops (the longest items) each in a process of its own, on the other core, while
+    # this one compiles the CSV writer and the glue; linking waits for a loop's lock
+    loops = []
+    for spec in dict.fromkeys(specialisation(plan.C[0]) for _, plan in plans):
+        if not kernel_path(spec).exists():
+            loops.append(aot.build_in_subprocess(["--kernel", spec or "general"], block=False))
     if formatter:
         progress("start", "formatter")
         code |= _formatter(d)
         progress("done", "formatter")
+    for f, plan in plans:
+        try:
+            build_glue(plan, d, (specialisation(plan.C[0]),))
+        except Exception as exc:
+            print(f"aot: {f}: not built ({type(exc).__name__}: {exc})", file=sys.stderr)
+            code = 1
+    for p in loops:
+        if p is not None:
+            code |= aot.wait(p)
     return code
+
+
+def _kernel(spec: str | None, d: Path) -> int:
+    """``--kernel SPEC|general``: the loop's object alone (:func:`_first`'s other process)."""
+    if kernel_path(spec).exists():
+        return 0
+    progress("start", f"loop-{spec or 'general'}")
+    build_kernel(d, spec)
+    progress("done", f"loop-{spec or 'general'}")
+    return 0
 
 
 def _rest(argv, d: Path) -> int:
@@ -391,6 +417,8 @@ def _main(argv) -> int:
     try:
         if argv[:1] == ["--first"]:
             return _first(argv[1:], d)
+        if argv[:1] == ["--kernel"] and len(argv) == 2:
+            return _kernel(None if argv[1] == "general" else argv[1], d)
         if argv[:1] == ["--rest"]:
             return _rest(argv[1:], d)
         if argv[:1] == ["--loops"]:

@@ -7,7 +7,9 @@ Two stages:
    ahead-of-time library its first run loads (its glue linked with the loop specialised to
    its configuration when it has one, else with the general loop: engine/native/aot_build.py
    ``--first``), and the CSV writer; with no diagram given, the README's first run's
-   (``diagrams/mrac_master_slave.yaml``). One builder per kind of loop, at normal priority.
+   (``diagrams/mrac_master_slave.yaml``). One builder per kind of loop, at normal priority;
+   each compiles the CSV writer and the glue while each loop it needs (the longest item)
+   compiles in a process of its own (``--kernel``), on the other core.
 2. **The rest** (in the background at low priority; ``--wait`` waits for it): the general
    loop's object, every library of the diagrams (the shipped ones when none is given), the
    table glue's library and its adapters (``--rest``), and numba's own compile of the loop,
@@ -73,14 +75,15 @@ class Bar:
     def fraction(self, events, now: float) -> tuple[float, list[str]]:
         total = sum(COST[_kind(w)] for w in self.items) or 1.0
         done, running = 0.0, []
-        started = {}
+        started, finished = {}, set()
         for e in events:            # (the file begins with this warm-up)
-            if e.get("what") not in self.items:
-                continue
+            if e.get("what") not in self.items or e["what"] in finished:
+                continue            # (a builder that waited for another's item says it too)
             if e["event"] == "start":
                 started[e["what"]] = e["t"]
             elif e["event"] == "done":
                 started.pop(e["what"], None)
+                finished.add(e["what"])
                 done += COST[_kind(e["what"])]
         for what, t in started.items():
             done += min(now - t, 0.95 * COST[_kind(what)])
