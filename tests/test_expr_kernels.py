@@ -266,6 +266,34 @@ def test_helpers_match_numpy_exactly():
                 assert same, (s, a, b, got, ref)
 
 
+def test_whole_powers_are_numbas_own_products_as_python_too():
+    """``x ** n`` for a literal whole n up to 8 becomes the helper p<n>, whose plain-Python
+    run (the interpreted engine) gives numba's ``x ** n`` bit for bit; Python's ``**`` on the
+    same numbers (libm's pow) would differ in the last bit for most x once n >= 3."""
+    from blocksim.engine.diagram.expr import WHOLE_POWER_MAX
+    x = np.concatenate([np.random.default_rng(7).standard_normal(20_000) * 7,
+                        [0.0, -0.0, 1.0, -1.0, np.inf, -np.inf, 1e-200, 1e200]])
+
+    @njit
+    def numba_powers(v, out):
+        for i in range(v.size):
+            out[0, i], out[1, i], out[2, i], out[3, i] = v[i] ** 1, v[i] ** 2, v[i] ** 3, v[i] ** 4
+            out[4, i], out[5, i], out[6, i], out[7, i] = v[i] ** 5, v[i] ** 6, v[i] ** 7, v[i] ** 8
+    want = np.zeros((WHOLE_POWER_MAX, x.size))
+    numba_powers(x, want)
+    pows = 0
+    with np.errstate(over="ignore"):        # (1e200 ** 2: inf, as compiled)
+        for n in range(1, WHOLE_POWER_MAX + 1):
+            ns = {"njit": lambda **kw: (lambda f: f)}
+            exec(_K_HELPERS[f"p{n}"].replace("_xk_TAG_", "_xk_"), ns)
+            got = np.array([ns[f"_xk_p{n}"](np.float64(v)) for v in x])
+            assert np.array_equal(got, want[n - 1], equal_nan=True), n
+            pows += int((np.array([np.float64(v) ** n for v in x]) != want[n - 1]).sum())
+    assert pows > 1000                  # (what the helpers are for)
+    tr = translate_expression(compile_expression("(u1 - c) ** 3 + a ** 2", ALLOWED), NAMES)
+    assert "**" not in tr.value() and "p3(" in tr.value() and "p2(" in tr.value()
+
+
 def test_names_shadowing_constants_and_all_literals():
     e = compile_expression("e * pi + inf", {"e"})
     tr = translate_expression(e, {"e": KernelName("p[0]")}, tag="S")

@@ -620,6 +620,28 @@ _K_MATH = {
 _K_HELPER_FUNCS = {"sign": "sign", "min": "min", "max": "max", "sigma2": "sg",
                    "floor": "floor", "ceil": "ceil", "round": "round", "sat": "clip"}
 
+#: whole powers x ** n up to this n are multiplied out (helpers p1 .. p8)
+WHOLE_POWER_MAX = 8
+
+
+def _whole_power_source(n: int) -> str:
+    """The helper ``p<n>``: x ** n multiplied out in the order numba's own ``x ** n`` takes
+    for a literal n (square and multiply, numba's static_power_impl), so that the compiled
+    and the interpreted engine agree to the bit: Python's ``**`` calls libm's pow, which
+    rounds x ** 2 otherwise than x * x about once in a thousand arguments."""
+    body, a, k, m = [], "x", 0, n
+    while m:
+        if m & 1:
+            body.append(f"    r = {a}" if len(body) == k else f"    r = r * {a}")
+        m >>= 1
+        if m:
+            k += 1
+            body.append(f"    a{k} = {a} * {a}")
+            a = f"a{k}"
+    return ('\n@njit(error_model="numpy")\n'
+            f"def _xk_TAG_p{n}(x):\n" + "\n".join(body) + "\n    return r\n")
+
+
 #: the helpers' source (``_xk_TAG_`` becomes the helper's name prefix); LLVM inlines them.
 #: Their names are fixed (no hash): every source defines them identically, so a module
 #: holding several expression blocks' sources compiles each helper once.
@@ -711,6 +733,7 @@ def _xk_TAG_mod(a, b):
     return mod
 """,
 }
+_K_HELPERS.update({f"p{n}": _whole_power_source(n) for n in range(1, WHOLE_POWER_MAX + 1)})
 
 
 class ExprKernel:
@@ -802,11 +825,10 @@ class _Translator:
         if op is ast.Div and isinstance(b, _KConst) and b.v != 0.0:
             return _KOp(_K_BINOPS[op], [a, b])      # cannot raise: a plain division
         if (op is ast.Pow and isinstance(b, _KConst) and float(b.v).is_integer()
-                and 0 < b.v <= 8):
-            # a small whole power: numba multiplies (1 ns) where pow() takes 13 ns; the same
-            # value as np.power to an ulp
-            n = int(b.v)
-            return _KOp(lambda x: f"(({x}) ** {n})", [a])
+                and 0 < b.v <= WHOLE_POWER_MAX):
+            # a small whole power: multiplied (1 ns where pow() takes 13 ns), by a helper
+            # that both engines compute alike (_whole_power_source)
+            return _KOp(None, [a], helper=f"p{int(b.v)}")
         if op in _K_HELPER_BINOPS:
             return _KOp(None, [a, b], helper=_K_HELPER_BINOPS[op])
         return _KOp(_K_BINOPS[op], [a, b])

@@ -53,6 +53,33 @@ else:
     # caller's, and nothing here allocates (numba refuses to compile an allocation then)
     njit = functools.partial(numba.njit, _nrt=False)
 
+if PYTHON:
+    def _div(a, b):
+        """a / b as the compiled kernels divide: numba divides by a complex number with
+        CPython's algorithm (_Py_c_quot), numpy's complex128 with another that rounds
+        otherwise."""
+        if isinstance(b, complex):
+            return complex(a) / complex(b)
+        return a / b
+else:
+    @njit(cache=True, inline='always')
+    def _div(a, b):
+        return a / b
+
+
+@njit(cache=True, inline='always')
+def _ipow(x, k):
+    """x ** k for a whole k >= 0, as numba computes it (square and multiply), on both runs
+    (Python's ``**`` calls libm's pow, which rounds otherwise)."""
+    r = 1.0
+    while k != 0:
+        if k & 1:
+            r *= x
+        k >>= 1
+        x *= x
+    return r
+
+
 EPS = 2.220446049250313e-16
 BDF_NEWTON_MAXITER = 4
 RADAU_NEWTON_MAXITER = 6
@@ -162,7 +189,7 @@ def _lu_factor(A, piv):
                 tmp = A[k, j]
                 A[k, j] = A[p, j]
                 A[p, j] = tmp
-        inv = 1.0 / A[k, k]
+        inv = _div(1.0, A[k, k])
         for i in range(k + 1, n):
             A[i, k] *= inv
             lik = A[i, k]
@@ -191,7 +218,7 @@ def _lu_solve(A, piv, b):
         s = b[i]
         for j in range(i + 1, n):
             s -= A[i, j] * b[j]
-        b[i] = s / A[i, i]
+        b[i] = _div(s, A[i, i])
 
 
 #: the complex system of Radau's transformed Newton iteration uses the same two functions
@@ -441,7 +468,7 @@ def _bdf_newton(rhs, t_new, c, tol, z, sig, P, H, W, S):
         else:
             rate = -1.0
         if rate >= 0.0 and (rate >= 1.0 or
-                            rate ** (BDF_NEWTON_MAXITER - k) / (1.0 - rate) * dy_norm > tol):
+                            _ipow(rate, BDF_NEWTON_MAXITER - k) / (1.0 - rate) * dy_norm > tol):
             break
         for j in range(n):
             y[j] += dy[j]
@@ -756,7 +783,7 @@ def _radau_newton(rhs, t, h, tol, z, sig, P, H, W, S):
         dW_norm = np.sqrt(s2 / (3 * n))
         if dW_norm_old >= 0.0:
             rate = dW_norm / dW_norm_old if dW_norm_old > 0.0 else np.inf
-        if rate >= 0.0 and (rate >= 1.0 or rate ** (RADAU_NEWTON_MAXITER - k) / (1.0 - rate)
+        if rate >= 0.0 and (rate >= 1.0 or _ipow(rate, RADAU_NEWTON_MAXITER - k) / (1.0 - rate)
                             * dW_norm > tol):
             break
         for j in range(n):

@@ -371,8 +371,10 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     d1 = 0.0
     for i in range(y0.size):
         sc = atol + abs(y0[i]) * rtol
-        d0 += (y0[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
+        v = y0[i] / sc
+        d0 += v * v
+        v = f0[i] / sc
+        d1 += v * v
     d0 = np.sqrt(d0 / y0.size)
     d1 = np.sqrt(d1 / y0.size)
     if d0 < 1e-5 or d1 < 1e-5:
@@ -387,7 +389,8 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     d2 = 0.0
     for i in range(y0.size):
         sc = atol + abs(y0[i]) * rtol
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
+        v = (f1[i] - f0[i]) / sc
+        d2 += v * v
     d2 = np.sqrt(d2 / y0.size) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -606,8 +609,10 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                     a5 += K[j, i] * RK_E[j]
                     a3 += K[j, i] * RK_E[NSTAGES + 1 + j]
                 sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-                e5 += (a5 / sc) ** 2
-                e3 += (a3 / sc) ** 2
+                a5 /= sc
+                a3 /= sc
+                e5 += a5 * a5
+                e3 += a3 * a3
             if e5 == 0.0 and e3 == 0.0:
                 err = 0.0
             else:
@@ -634,8 +639,10 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                 num = 0.0
                 den = 0.0
                 for i in range(n):
-                    num += (K[NSTAGES, i] - K[NSTAGES - 1, i]) ** 2
-                    den += (ynew[i] - tmp[i]) ** 2
+                    dk = K[NSTAGES, i] - K[NSTAGES - 1, i]
+                    dd = ynew[i] - tmp[i]
+                    num += dk * dk
+                    den += dd * dd
                 if den > 0 and h_abs * np.sqrt(num / den) > 3.25:
                     st.n_nonstiff = 0
                     st.n_stiff += 1
@@ -768,8 +775,9 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IS):
             out[i] = yb[i]
         return
     s = (tq - a) / h
-    h00 = (1 + 2 * s) * (1 - s) ** 2
-    h10 = s * (1 - s) ** 2
+    r2 = (1 - s) * (1 - s)
+    h00 = (1 + 2 * s) * r2
+    h10 = s * r2
     h01 = s * s * (3 - 2 * s)
     h11 = s * s * (s - 1)
     f0 = _row(K, 0)
