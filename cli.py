@@ -81,12 +81,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--final-time", type=_number_or_expr, metavar="T",
                    help="simulate until T (overrides solver.final_time)")
     r.add_argument("--solver", metavar="NAME",
-                   help="solver method: LSODA, RK45, DOP853, Radau, BDF, RK4 or RK8")
+                   help="solver method (`blocksim solvers` lists them): auto (the default, "
+                        "automatic), RK45, DOP853, Radau, BDF, RK4, RK8 (blocksim's, on both "
+                        "engines); LSODA (ODEPACK's), scipy.RK45, scipy.DOP853, scipy.Radau, "
+                        "scipy.BDF (scipy's, interpreted only)")
     r.add_argument("--engine", choices=("auto", "compiled", "interpreted"), default="auto",
                    help="compiled: fuse the diagram into one numba kernel (cached on disk); "
                         "interpreted: the same loop and block code as plain Python (the run "
                         "to debug in); auto (default): compiled when the run is long enough "
-                        "to pay for compiling, or already cached")
+                        "to pay for compiling, or already cached (the solver method is the "
+                        "same either way; scipy's methods run interpreted)")
     r.add_argument("--traceback", action="store_true",
                    help="when a block's own code raised, also print the Python traceback "
                         "into it (with --engine interpreted; pdb's breakpoint() works there)")
@@ -128,6 +132,11 @@ def build_parser() -> argparse.ArgumentParser:
                         "library: folders)")
     b.set_defaults(func=cmd_blocks)
 
+    sv = sub.add_parser("solvers", help="list the solver methods",
+                        description="The solver methods: each name one algorithm, and the "
+                                    "engines that run it (docs/solvers.md).")
+    sv.set_defaults(func=cmd_solvers)
+
     d = sub.add_parser("draw", help="draw a picture of a diagram",
                        description="Draw the diagram: blocks as boxes, data links as solid "
                                    "arrows, activation links dashed red.")
@@ -161,7 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--final-time", type=_number_or_expr, metavar="T",
                     help="the final time to write (overrides solver.final_time)")
     ex.add_argument("--solver", metavar="NAME",
-                    help="solver method to write: LSODA (Xcos's LSodar), BDF (CVODE BDF), RK4 "
+                    help="solver method to write: auto or LSODA (Xcos's LSodar), BDF (CVODE "
+                         "BDF), RK4 "
                          "(Xcos's fixed-step Runge-Kutta); the others become LSodar")
     ex.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
     ex.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
@@ -260,10 +270,11 @@ class Progress:
 # -- commands --------------------------------------------------------------------------------
 def cmd_run(args) -> int:
     from blocksim.engine.output.results import update_run_info, write_results
-    from blocksim.engine.simulate import simulate
+    from blocksim.engine.simulate import check_engine, simulate
 
     wall0 = time.perf_counter()
     model, overrides = _load_model(args)
+    check_engine(model, args.engine)       # (a method the engine lacks: before anything)
     out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
     lock = _claim_output(out_dir)          # (before the run: a bad --out costs nothing)
     bar = Progress()
@@ -646,6 +657,22 @@ def cmd_blocks(args) -> int:
     return EXIT_OK
 
 
+def cmd_solvers(args) -> int:
+    from blocksim.engine.compile.model import (SCIPY_METHODS, SOLVER_ALGORITHMS, SOLVER_ALIASES,
+                                               SOLVER_DEFAULTS)
+
+    rows = [(name, "interpreted" if name in SCIPY_METHODS else "compiled, interpreted",
+             algo + (" (the default)" if name == SOLVER_DEFAULTS["method"] else ""))
+            for name, algo in SOLVER_ALGORITHMS.items()]
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    for name, engines, algo in [("method", "engines", "algorithm")] + rows:
+        print(f"{name:<{w0}}  {engines:<{w1}}  {algo}")
+    for alias, name in SOLVER_ALIASES.items():
+        print(f"({alias} is {name})")
+    return EXIT_OK
+
+
 # -- entry point -----------------------------------------------------------------------------
 def main(argv: list[str] | None = None) -> int:
     from blocksim.engine.errors import BlocksimError, DiagramError, SimulationError
@@ -696,7 +723,7 @@ def main(argv: list[str] | None = None) -> int:
 #: the commands whose process may end at once when they return (no pools, no threads):
 #: the interpreter's own teardown after a compiled run (freeing numba's and LLVM's objects)
 #: took 0.3-0.45 s, a third of the paper's warm run end to end (docs/performance.md)
-FAST_EXIT = ("run", "validate", "blocks", "draw", "cache")
+FAST_EXIT = ("run", "validate", "blocks", "solvers", "draw", "cache")
 
 
 def entry() -> None:

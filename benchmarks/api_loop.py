@@ -37,7 +37,7 @@ script or a notebook starts:
 ``cost_*``: the auto engine's one-time costs (engine/simulate.py's constants), each measured
 in a fresh process: numba's import, its registries and the compiled loop loaded from its
 cache, the structure's code from numba's cache and from its ahead-of-time library, the
-interpreted loop made from its text, scipy's solvers.
+interpreted loop made from its text.
 
 Ends with ``RESULT key=value ...``; absolute times depend on the machine's load (printed).
 """
@@ -120,7 +120,7 @@ def phase_costs() -> dict:
     """The auto engine's one-time costs (engine/simulate.py's constants), in a fresh process:
     numba's import, its registries and the compiled loop from its cache, a structure's code
     from numba's cache and from its ahead-of-time library (in another fresh process, below),
-    the interpreted loop made from its text, scipy's solvers."""
+    the interpreted loop made from its text."""
     import blocksim
     from blocksim.engine.native import codegen
     m = blocksim.compile(DIAGRAM)
@@ -136,7 +136,6 @@ def phase_costs() -> dict:
     timed("cost_load_s", lambda: codegen.load_module(plan))
     from blocksim.engine.run import pymode
     timed("cost_py_loop_s", pymode.loop)
-    timed("cost_scipy_s", lambda: __import__("scipy.integrate"))
     return out
 
 
@@ -185,7 +184,7 @@ def phase_new() -> dict:
 def phase_xcos() -> dict:
     import blocksim
     xcos = os.environ["API_LOOP_XCOS"]
-    yaml_kw = {"solver": {"method": "LSODA"}}
+    yaml_kw = {"solver": {"method": "auto"}}      # (the import's method for LSodar)
     blocksim.run(xcos)
     blocksim.run(MRAC, **yaml_kw)
     out = {"xcos_s": float("inf"), "yaml_s": float("inf"), "xcos_run_s": float("inf"),
@@ -260,7 +259,7 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             xcos = Path(tmp) / "mrac.xcos"
             subprocess.run([sys.executable, "-m", "blocksim.cli", "export", str(MRAC),
-                            "--solver", "LSODA", "--out", str(xcos)], check=True,
+                            "--solver", "auto", "--out", str(xcos)], check=True,
                            capture_output=True)
             res.update(child("xcos", dict(os.environ, API_LOOP_XCOS=str(xcos))))
         res["xcos_over_yaml"] = res["xcos_s"] / res["yaml_s"]

@@ -38,7 +38,7 @@ JUNK = [None, True, False, 0, -1, 1e308, -1e-320, float("nan"), "", "x", "1/0", 
 WORDS = ["run", "validate", "blocks", "draw", "sweep", "cache", "--set", "--final-time",
          "--solver", "--engine", "--rtol", "--atol", "--max-step", "--out", "--plot",
          "--traceback", "--trust-code", "--grid", "--metric", "--markdown", "--diagram",
-         "k=1", "T=0.02", "x", "0", "-1", "1e-300", "nan", "LSODA", "RK4", "compiled",
+         "k=1", "T=0.02", "x", "0", "-1", "1e-300", "nan", "LSODA", "auto", "RK4", "compiled",
          "interpreted", "gain", "m=max(y)", "T=1,2", "="]
 
 

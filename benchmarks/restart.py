@@ -47,7 +47,7 @@ def run_reinit(method):
 
 def run_new(method):
     f, u = make_rhs()
-    cls = {"LSODA": LSODA, "RK45": RK45}[method]
+    cls = {"LSODA": LSODA, "scipy.RK45": RK45}[method]
     y = np.zeros(2)
     t = 0.0
     for k in range(N):
@@ -72,17 +72,18 @@ def timed(fn, *a):
 
 def main():
     figures = {}
-    for method in ("LSODA", "RK45"):
+    for method in ("LSODA", "scipy.RK45"):
         t_re, y_re = timed(run_reinit, method)
         t_new, y_new = timed(run_new, method)
         diff = float(np.abs(y_re - y_new).max())
         ratio = t_new / t_re
-        print(f"{method:6s} re-initialised: {t_re / N * 1e6:7.1f} us/tick   new solver each "
+        key = method.lower().removeprefix("scipy.")
+        print(f"{method:10s} re-initialised: {t_re / N * 1e6:7.1f} us/tick   new solver each "
               f"tick: {t_new / N * 1e6:7.1f} us/tick   new/reinit = {ratio:5.2f}   "
               f"|difference| = {diff:.2e}")
-        figures[f"{method.lower()}_ratio"] = round(ratio, 2)
-        figures[f"{method.lower()}_reinit_us"] = round(t_re / N * 1e6, 1)
-        figures[f"{method.lower()}_diff"] = f"{diff:.1e}"
+        figures[f"{key}_ratio"] = round(ratio, 2)
+        figures[f"{key}_reinit_us"] = round(t_re / N * 1e6, 1)
+        figures[f"{key}_diff"] = f"{diff:.1e}"
     print("RESULT " + " ".join(f"{k}={v}" for k, v in figures.items()))
 
 

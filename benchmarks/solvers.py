@@ -1,16 +1,19 @@
-"""Every solver method compiled, against the plain-Python run with scipy's solver of the same
-name, on the example diagrams (diagrams/examples/), and the paper's run with LSODA.
+"""Every solver method of blocksim's own on both engines, against scipy's solver of the same
+algorithm on the interpreted engine, on the example diagrams (diagrams/examples/), and the
+paper's run with the automatic method.
 
 For each example and method: wall time of the warm compiled run (the structure's code loaded,
-best of 3) and of the plain-Python run (scipy's solver behind the loop's external-solver seam,
-one run), their ratio, steps and f evaluations of each, and each one's error against the
-example's independent reference (tests/test_examples.py: scipy's Radau 10^4 tighter, the exact
-zero-order-hold discretisation, the stick-slip solved phase by phase). Explicit methods are not
-run on Robertson and Van der Pol (stiff: millions of steps), and the plain-Python run of the
+best of 3), of the interpreted run of the same method (the loop's own, as Python: the same
+steps as compiled) and of the interpreted run of scipy's counterpart (``scipy.<method>``, and
+ODEPACK's ``LSODA`` for ``auto``, behind the loop's external-solver seam), one run each; the
+ratios interpreted / compiled and interpreted own / scipy's; steps of each; and each one's
+error against the example's independent reference (tests/test_examples.py: scipy's Radau 10^4
+tighter, the exact zero-order-hold discretisation, the stick-slip solved phase by phase).
+Explicit methods are not run on Robertson and Van der Pol (stiff: millions of steps), and the
 DC motor is cut to its first 0.2 s (2,000 ticks; the compiled run is timed on the same span).
 
 Then the paper's diagram (diagrams/mrac_master_slave.yaml) at dt = 1e-4 and 1e-3 with
-``--solver LSODA --rtol 1e-10 --atol 1e-10``: the compiled kernel against the compiled RK4
+``--solver auto --rtol 1e-10 --atol 1e-10``: the compiled kernel against the compiled RK4
 run (the diagram's own solver) and ``blocksim run`` end to end; and, where ``scilab-cli`` is
 installed and tests/xcos/mrac.sce exists, Xcos 6.1 (LSodar, the same tolerances) end to end,
 side by side.
@@ -91,30 +94,37 @@ def examples(T, quick, figures):
     def err_belt(r):
         return np.abs(r["x"] - T._at(belt, r.t)[0]).max()
 
-    cases = [("robertson.yaml", err_rob, ("LSODA", "BDF", "Radau"), {}),
-             ("vanderpol_stiff.yaml", err_vdp, ("LSODA", "BDF", "Radau"), {}),
-             ("dc_motor_fast_pole.yaml", err_motor, ("LSODA", "RK45", "DOP853", "BDF", "Radau"),
+    cases = [("robertson.yaml", err_rob, ("auto", "BDF", "Radau"), {}),
+             ("vanderpol_stiff.yaml", err_vdp, ("auto", "BDF", "Radau"), {}),
+             ("dc_motor_fast_pole.yaml", err_motor, ("auto", "RK45", "DOP853", "BDF", "Radau"),
               {"final_time": 0.2}),
-             ("belt_stick_slip.yaml", err_belt, ("LSODA", "RK45", "DOP853", "BDF", "Radau"), {})]
-    print(f"{'example':22s} {'method':6s} {'compiled':>10s} {'python+scipy':>12s} {'ratio':>7s} "
-          f"{'steps c/p':>15s} {'f evals c/p':>17s} {'error c':>9s} {'error p':>9s}")
+             ("belt_stick_slip.yaml", err_belt, ("auto", "RK45", "DOP853", "BDF", "Radau"), {})]
+    print(f"{'example':20s} {'method':6s} {'compiled':>9s} {'interp.':>8s} {'scipy':>8s} "
+          f"{'i/c':>6s} {'i/scipy':>7s} {'steps c=i/scipy':>17s} {'error c':>8s} "
+          f"{'scipy':>8s}  (scipy's: the interpreted engine's scipy.<method>; LSODA for auto)")
     for name, err, methods, cut in cases:
         for method in methods:
-            m = _model(name, method, **cut)
+            ref = "LSODA" if method == "auto" else f"scipy.{method}"
+            m, ms = _model(name, method, **cut), _model(name, ref, **cut)
             simulate(m, engine="compiled")                    # (load / compile the structure)
             wc, rc = _best(lambda: simulate(m, engine="compiled"), 1 if quick else 3)
             t0 = time.perf_counter()
-            rp = simulate(m, engine="interpreted")
-            wp = time.perf_counter() - t0
-            assert rc.ok and rp.ok, (name, method, rc.error, rp.error)
-            ec, ep = err(rc), err(rp)
+            ri = simulate(m, engine="interpreted")
+            wi = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            rs = simulate(ms, engine="interpreted")
+            ws = time.perf_counter() - t0
+            assert rc.ok and ri.ok and rs.ok, (name, method, rc.error, ri.error, rs.error)
+            # (one algorithm on both engines: the same steps, the same values to rounding)
+            assert ri.stats.steps == rc.stats.steps, (name, method)
+            ec, es = err(rc), err(rs)
             key = f"{name.split('.')[0].split('_')[0]}_{method.lower()}"
-            figures[f"{key}_ratio"] = round(wp / wc)
+            figures[f"{key}_interpreted_over_compiled"] = round(wi / wc)
+            figures[f"{key}_interpreted_over_scipy"] = round(wi / ws, 2)
             figures[f"{key}_err"] = f"{ec:.1e}"
-            print(f"{name.split('.')[0]:22s} {method:6s} {wc * 1e3:8.1f}ms {wp:11.2f}s "
-                  f"{wp / wc:7.0f} {rc.stats.steps:7d}/{rp.stats.steps:<7d} "
-                  f"{rc.stats.rhs_evaluations:8d}/{rp.stats.rhs_evaluations:<8d} "
-                  f"{ec:9.1e} {ep:9.1e}")
+            print(f"{name.split('.')[0]:20s} {method:6s} {wc * 1e3:7.1f}ms {wi:7.2f}s "
+                  f"{ws:7.2f}s {wi / wc:6.0f} {wi / ws:7.2f} "
+                  f"{rc.stats.steps:8d}/{rs.stats.steps:<8d} {ec:8.1e} {es:8.1e}")
 
 
 def _wait_for_background_builds(limit_s: float = 600.0) -> None:
@@ -130,7 +140,7 @@ def paper(quick, figures):
     d = blocksim.load(yaml)
     dts = (1e-3,) if quick else (1e-4, 1e-3)
     for dt in dts:
-        tight = d.with_overrides({"dt": dt}, {"method": "LSODA", "rtol": 1e-10, "atol": 1e-10})
+        tight = d.with_overrides({"dt": dt}, {"method": "auto", "rtol": 1e-10, "atol": 1e-10})
         rk4 = d.with_overrides({"dt": dt}, None)
         ml, mr = blocksim.compile(tight), blocksim.compile(rk4)
         simulate(ml, engine="compiled")
@@ -139,14 +149,14 @@ def paper(quick, figures):
         wr, rr = _best(lambda: simulate(mr, engine="compiled"))
         diff = np.abs(rl["qS"] - rr["qS"]).max()
         tag = f"dt{dt:.0e}".replace("-0", "-")
-        print(f"paper dt={dt:g}: LSODA 1e-10 compiled {wl:.3f} s ({rl.stats.steps} steps, "
+        print(f"paper dt={dt:g}: auto 1e-10 compiled {wl:.3f} s ({rl.stats.steps} steps, "
               f"{rl.stats.restarts} restarts, {rl.stats.method_switches} switches), RK4 compiled "
-              f"{wr:.3f} s; LSODA/RK4 = {wl / wr:.2f}; max |q^S diff| = {diff:.1e} rad")
-        figures[f"paper_{tag}_lsoda_s"] = round(wl, 3)
-        figures[f"paper_{tag}_lsoda_over_rk4"] = round(wl / wr, 2)
+              f"{wr:.3f} s; auto/RK4 = {wl / wr:.2f}; max |q^S diff| = {diff:.1e} rad")
+        figures[f"paper_{tag}_auto_s"] = round(wl, 3)
+        figures[f"paper_{tag}_auto_over_rk4"] = round(wl / wr, 2)
         # end to end, as a user runs it
         cmd = [sys.executable, "-m", "blocksim.cli", "run", str(yaml), "--set", f"dt={dt}",
-               "--solver", "LSODA", "--rtol", "1e-10", "--atol", "1e-10", "--out",
+               "--solver", "auto", "--rtol", "1e-10", "--atol", "1e-10", "--out",
                f"/tmp/blocksim_bench_solvers_{os.getpid()}"]
         # (warm the caches as the README's install line does: the structure's library too)
         subprocess.run([sys.executable, "-m", "blocksim.cli", "cache", "--warm", str(yaml)],

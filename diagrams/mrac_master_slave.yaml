@@ -119,9 +119,10 @@ events:
   - clk -> h_qM, h_qdM, h_qddM, h_qS, h_qdS, h_eI, h_qddS, h_req
 
 # RK4 with one step per controller cycle (h = dt): the clock restarts the solver every cycle
-# anyway. At dt = 1e-4 it agrees with LSODA at rtol 1e-10 to 1e-7 rad, where LSODA at the
-# paper's rtol 1e-6 is off by 4.8e-4 rad (docs/reproduction.md); it is also what the compiled
-# engine runs. The paper's LSodar: --solver LSODA (interpreted).
+# anyway. At dt = 1e-3 over 5 s it agrees with ODEPACK's LSODA at rtol 1e-10 to 1e-7 rad,
+# where LSODA at the paper's rtol 1e-6 is off by 4.8e-4 rad (docs/reproduction.md). The
+# paper's LSodar is LSODA with root finding: --solver LSODA (interpreted); blocksim's
+# automatic method, compiled: --solver auto.
 solver: {method: RK4, step: dt, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: final_time}
 
 record:

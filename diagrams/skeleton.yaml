@@ -17,7 +17,7 @@ links:
   - hold.y -> delay.u
 events:
   - clk -> hold
-solver: {method: LSODA, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: 1}
+solver: {method: auto, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: 1}
 record:
   on: clk
   signals:

@@ -11,14 +11,15 @@ from typing import Callable
 
 import numpy as np
 
-from blocksim.engine.compile.model import CHATTER_WINDOW, Model
+from blocksim.engine.compile.model import (CHATTER_WINDOW, SOLVER_ALGORITHMS, Model,
+                                          interpreted_only)
 from blocksim.engine.compile.rebind import initial_signals
 from blocksim.engine.native import codegen
 from blocksim.engine.native import interrupts as _interrupts
 from blocksim.engine.native.interrupts import guard
 from blocksim.engine.native.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
-from blocksim.engine.errors import SimulationError
+from blocksim.engine.errors import DiagramError, Problem, SimulationError, Where
 from blocksim.engine.run import abi, pymode
 from blocksim.engine.run.result import Result, Stats
 from blocksim.engine.run.schedule import Schedule
@@ -90,8 +91,7 @@ def expected_work(plan: Plan) -> float:
 #: registries and the compiled loop from its cache; a structure's machine code from numba's
 #: cache or its ahead-of-time library (which needs no numba); compiling a new structure's glue
 #: (a base and a part per call of a block; ``blocksim run``'s first tier, which compiles next
-#: to nothing of the structure, in their place); the interpreted loop made from its text; and
-#: scipy's solvers, which the interpreted run of LSODA, DOP853, Radau and BDF steps with
+#: to nothing of the structure, in their place); and the interpreted loop made from its text
 NUMBA_IMPORT_S = 0.2
 NUMBA_LOAD_S = 0.4
 LOAD_S = 0.05
@@ -100,7 +100,6 @@ COMPILE_S = 2.5
 COMPILE_CALL_S = 0.3
 FIRST_TIER_S = 1.5
 PY_LOOP_S = 0.05
-SCIPY_S = 0.3
 #: the interpreted engine's least cost per unit of :func:`expected_work` (the paper's
 #: diagram under RK4: 3.5 us; one with an adaptive solver costs up to 100 times more, which
 #: only the run's measured progress shows) and the compiled kernel's speed-up (100-1,000x)
@@ -146,13 +145,11 @@ def compile_cost(plan: Plan, *, first_tier: bool = False) -> float:
 
 def interpreted_cost(plan: Plan) -> float:
     """The seconds this process needs before ``plan``'s structure runs interpreted: numba's
-    import, the interpreted loop and scipy's solvers, each once per process."""
+    import and the interpreted loop, each once per process (a scipy method, which only the
+    interpreted engine has, never comes here: :func:`run_model` runs it interpreted)."""
     s = 0.0 if "numba" in sys.modules else NUMBA_IMPORT_S
     if "blocksim.engine.run._loop_python" not in sys.modules:
         s += PY_LOOP_S
-    if (plan.run.m.n_x and plan.method in ("LSODA", "DOP853", "Radau", "BDF")
-            and "scipy.integrate" not in sys.modules):
-        s += SCIPY_S
     return s
 
 
@@ -218,6 +215,12 @@ def run_model(model: Model, *, final_time: float | None = None,
         raise ValueError(f"unknown engine {engine!r} (one of {', '.join(ENGINES)})")
     if engine == "interpreted":
         return run_interpreted(model, final_time=final_time, progress=progress)
+    check_engine(model, engine)
+    why = interpreted_only(model.solver["method"])
+    if why is not None:     # (scipy's: the interpreted engine's alone, never another method)
+        if notice is not None and _long(model, final_time):
+            notice(why + "; running interpreted")
+        return run_interpreted(model, final_time=final_time, progress=progress)
     try:
         plan = _plan(model, final_time)
     except Unsupported as exc:
@@ -243,6 +246,16 @@ def run_model(model: Model, *, final_time: float | None = None,
             if notice is not None:
                 notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
             return run_interpreted(model, final_time=final_time, progress=progress)
+
+
+def check_engine(model: Model, engine: str) -> None:
+    """Raise :class:`DiagramError` (the file and the line of ``solver.method``) when
+    ``engine`` cannot run the model's solver method: a scipy method on the compiled engine,
+    which would otherwise be another algorithm (docs/solvers.md, "Names")."""
+    why = interpreted_only(model.solver["method"])
+    if why is not None and engine == "compiled":
+        line = model.diagram.solver_lines.get("method")
+        raise DiagramError(Problem(Where(model.diagram.path, line), why))
 
 
 #: the structures (glue keys) whose plans :func:`_plan` derives, each checked once against
@@ -485,6 +498,7 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
     return Result(t=t, signals=out, stats=st, status=status, error=error,
                   t_end=float(final["t"]) if status != "ok" else tf,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
+                          "algorithm": SOLVER_ALGORITHMS.get(m.solver["method"], ""),
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None
                                                 else "ahead-of-time",

@@ -108,7 +108,7 @@ def _same(a, b):
     assert da == db
 
 
-@pytest.mark.parametrize("method", ["RK4", "LSODA", "Radau", "BDF", "DOP853", "RK45"])
+@pytest.mark.parametrize("method", ["RK4", "auto", "Radau", "BDF", "DOP853", "RK45"])
 def test_the_paper_computes_the_same_loaded_ahead_of_time(cache, monkeypatch, method):
     kw = dict(final_time=1.0, solver={"method": method} if method == "RK4" else
               {"method": method, "rtol": 1e-8, "atol": 1e-8})
@@ -346,7 +346,7 @@ def test_the_specialised_loop_is_the_loops_text_with_its_configuration_as_consta
     assert len(changed) > 20
     assert all("C.cfg[0]." in a for a, _ in changed)
     assert "    METHOD = (0)" in out and "    NSTAGES = (4)" in out
-    assert aot.specialisation(np.array([0, abi.AUTO] + [0] * 11)) is None      # (LSODA)
+    assert aot.specialisation(np.array([0, abi.AUTO] + [0] * 11)) is None      # (auto)
     with pytest.raises(ValueError):
         aot_build.specialized_source(cfg[:-1])
 

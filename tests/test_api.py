@@ -89,7 +89,7 @@ def test_solver_settings_on_a_compiled_model_take_effect():
     fresh = blocksim.run(SKELETON, solver={"method": "RK4", "step": 1e-3}, final_time=0.1,
                          engine="interpreted")
     same_run(r, fresh)
-    assert m.solver["method"] == "LSODA"
+    assert m.solver["method"] == "auto"
 
 
 def test_compile_of_a_model_with_set_is_the_model_with_those_values():

@@ -243,7 +243,7 @@ def test_ramp_values_broadcast(params, compiled):
         assert y(blk, p, t, compiled).tolist() == exact, t
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45", "DOP853"])
+@pytest.mark.parametrize("method", ["auto", "RK45", "DOP853", "LSODA"])
 def test_ramp_integrated(method):
     d = blocksim.loads(f"""
 blocksim: 1
@@ -323,7 +323,7 @@ def pulse_integral(t, a, T, w, d):
     return a * (k * w * T + np.minimum(s - k * T, w * T))
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45"])
+@pytest.mark.parametrize("method", ["auto", "RK45", "LSODA"])
 def test_pulse_integrated(method):
     d = blocksim.loads(f"""
 blocksim: 1

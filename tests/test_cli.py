@@ -78,7 +78,8 @@ def test_run_skeleton_writes_the_three_files_matching_the_api(tmp_path, capsys):
     assert info["title"].startswith("Xcos skeleton")
     assert info["context"] == {"f": 5, "T": 0.01, "dt": 0.001}
     assert info["overrides"] == {}
-    assert info["solver"]["method"] == "LSODA" and info["solver"]["final_time"] == 1.0
+    assert info["solver"]["method"] == "auto" and info["solver"]["final_time"] == 1.0
+    assert info["solver"]["algorithm"] == "Dormand-Prince 5(4) <-> Radau IIA (5), automatic"
     assert info["statistics"]["recorded_samples"] == 1000
     assert info["statistics"]["events"] == ref.stats.events
     assert info["t_end"] == 1.0
@@ -124,6 +125,50 @@ def test_final_time_and_solver_options(tmp_path, capsys):
         ("RK45", 1e-8, 1e-9, 0.005, 0.5)
 
 
+def test_a_scipy_method_on_the_compiled_engine_exits_2_pointing_to_auto(tmp_path, capsys):
+    out = tmp_path / "o"
+    code, _, err = run_cli(capsys, "run", SKELETON, "--solver", "LSODA", "--engine",
+                           "compiled", "--out", out)
+    assert code == 2 and not out.exists()                   # (refused before anything)
+    assert err.count("\n") == 1 and "LSODA is ODEPACK's" in err and "'auto'" in err
+    code, _, err = run_cli(capsys, "run", SKELETON, "--solver", "scipy.Radau", "--engine",
+                           "compiled", "--out", out)
+    assert code == 2 and "scipy.Radau" in err and "'Radau'" in err
+
+
+def test_lsoda_runs_interpreted_on_the_auto_engine_with_a_notice_when_long(
+        tmp_path, capsys, monkeypatch):
+    from blocksim.engine import simulate as sim
+    out = tmp_path / "o"
+    code, _, err = run_cli(capsys, "run", SKELETON, "--solver", "LSODA", "--out", out)
+    assert code == 0 and "notice" not in err                # (a short run: no notice)
+    s = json.loads((out / "run.json").read_text())["solver"]
+    assert (s["method"], s["engine"]) == ("LSODA", "interpreted")
+    assert s["algorithm"] == "ODEPACK's LSODA (Adams <-> BDF, automatic), through scipy"
+    monkeypatch.setattr(sim, "AUTO_WORK", 1)               # (as if it were long)
+    code, _, err = run_cli(capsys, "run", SKELETON, "--solver", "LSODA", "--out", out)
+    notes = [ln for ln in err.splitlines() if ln.startswith("notice:")]
+    assert code == 0 and len(notes) == 1
+    assert "'auto'" in notes[0] and "running interpreted" in notes[0]
+
+
+def test_solvers_lists_every_method_with_its_algorithm_and_engines(capsys):
+    from blocksim.engine.compile.model import SCIPY_METHODS, SOLVER_ALGORITHMS
+    code, out, _ = run_cli(capsys, "solvers")
+    assert code == 0
+    rows = {ln.split()[0]: ln for ln in out.splitlines()[1:] if not ln.startswith("(")}
+    assert list(rows) == list(SOLVER_ALGORITHMS)
+    for name, algo in SOLVER_ALGORITHMS.items():
+        assert algo in rows[name]
+        assert ("compiled" in rows[name]) == (name not in SCIPY_METHODS)
+    assert "(the default)" in rows["auto"] and "(scipy.LSODA is LSODA)" in out
+    # the run command's help names every method too
+    help_text = " ".join(cli.build_parser()._subparsers._group_actions[0]
+                         .choices["run"].format_help().split())
+    for name in SOLVER_ALGORITHMS:
+        assert name in help_text, name
+
+
 def test_vector_signal_gets_one_column_per_element(tmp_path, capsys):
     p = write(tmp_path, "vec", """
         blocksim: 1
@@ -163,9 +208,11 @@ BLOWUP = """
       i: {type: integrator}
     links:
       - s.y -> i.u
-    solver: {final_time: 2, rtol: 1e-3, atol: 1e-3}
+    solver: {method: Radau, final_time: 2, rtol: 1e-3, atol: 1e-3}
     record: {every: 0.01, signals: {s: s.y, x: i.y}}
     """
+# (Radau's step underflows at the pole, t = 1; RK45, and auto while non-stiff, step across it
+# at this tolerance, as scipy's RK45 does: the stages never land near enough)
 
 
 def test_failed_run_exits_1_and_keeps_the_partial_results(tmp_path, capsys):

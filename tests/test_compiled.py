@@ -2,10 +2,12 @@
 
 Every example diagram, and small diagrams that exercise each part of the loop (solvers, zero
 crossings, continuous and piecewise-constant delays, breakpoints, every recording mode,
-decimation, failures), is run both ways. Agreement: the same sample times exactly, and values
-within 1e-9 absolute + 1e-9 relative (docs/performance.md): both engines do the same
-arithmetic in the same order, except numpy's dot products in RK45 (summation order), so what
-differs is rounding.
+decimation, failures), is run both ways. Both engines run the same method (the loop's own:
+docs/solvers.md, "Names") with the same arithmetic in the same order, so they take the same
+steps and what can differ is rounding in a block's own code (Python's ``x ** 3`` calls libm's
+pow where numba multiplies). Agreement: the same sample times exactly and values within
+1e-9 absolute + 1e-9 relative; on each method, the same steps and counters
+(test_each_method_takes_the_same_steps_on_both_engines).
 """
 from __future__ import annotations
 
@@ -106,18 +108,9 @@ solver: {method: METHOD, rtol: 1e-8, atol: 1e-10, max_step: 0.01, step: 1e-3, fi
                                     "on: clk\n  decimate: 3\n  signals: {x: integ.y, d: sum.y}"])
 @pytest.mark.slow
 def test_zero_crossings_delays_and_recording(method, record):
-    """RK45 chooses its steps from error norms whose rounding differs (numpy's dot products
-    against plain loops: 6e-12 s in a step time after 8 steps), so its steps drift apart:
-    the grid and clock recordings are compared to the tolerance's order instead."""
-    if method == "RK45" and record.startswith("signals"):
-        pytest.skip("RK45's step times differ by rounding; compared on grids below")
     text = PLANT.replace("METHOD", method) + "record:\n  " + record + "\n"
     ri, rc = both(model_of(text))
-    if method == "RK45":
-        assert_same(ri, rc, tol=1e-6, same_steps=False)
-        assert abs(ri.stats.steps - rc.stats.steps) < 0.1 * ri.stats.steps
-    else:
-        assert_same(ri, rc)
+    assert_same(ri, rc)
     assert rc.stats.zero_crossings >= 4            # the integrator hits both limits
 
 
@@ -238,25 +231,65 @@ def test_a_failure_keeps_what_was_computed():
     assert str(rc.error) == str(ri.error)
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45", "DOP853", "Radau", "BDF"])
+def _counters(r):
+    d = r.stats.as_dict()
+    d.pop("wall_time")
+    return d
+
+
+ROBERTSON = ROOT / "diagrams" / "examples" / "robertson.yaml"
+
+
+@pytest.mark.parametrize("method, diagram", [
+    *((m, "plant") for m in codegen.METHODS), *((m, "robertson") for m in ("auto", "Radau",
+                                                                          "BDF"))])
 @pytest.mark.slow
-def test_every_adaptive_method_runs_compiled_without_a_notice(method):
-    # issue 12: no solver falls back to the interpreted run; the compiled methods are the
-    # loop's own, the plain-Python run's are scipy's (the reference), to the tolerance
-    # (over one second: 100 ticks and crossings; the plain-Python run is scipy's solver,
-    # Radau's 25 s over three seconds, 5.4 s over one)
-    m = model_of(PLANT.replace("METHOD", method).replace("final_time: 3", "final_time: 1")
-                 + "record: {every: 0.01, signals: {x: integ.y}}\n")
+def test_each_method_takes_the_same_steps_on_both_engines(method, diagram):
+    """One name, one algorithm (docs/solvers.md): the interpreted engine runs the loop's own
+    method as Python, the implicit kernels too, with the compiled engine's arithmetic, so both
+    take the same steps, the same f evaluations, Jacobians and factorisations, and the values
+    agree to rounding (measured: to the bit). On the plant (zero crossings, delays, 100 ticks
+    in 1 s) and on Robertson (stiff: auto switches to Radau there)."""
+    if diagram == "plant":
+        m = model_of(PLANT.replace("METHOD", method).replace("final_time: 3", "final_time: 1")
+                     + "record: {signals: {x: integ.y, y: lag.y, d: delay.y}}\n")
+    else:
+        m = blocksim.compile(blocksim.load(ROBERTSON), solver={"method": method})
     notes = []
     rc = simulate(m, engine="compiled", notice=notes.append)
     assert rc.ok and rc.solver["engine"] == "compiled" and notes == []
     ri = simulate(m, engine="interpreted")
-    assert np.array_equal(rc.t, ri.t)                  # the grid: times the code sets
-    # rtol 1e-8, atol 1e-10 on |x| <= 0.3 with zero crossings and delays: measured on [0, 3]
-    # 3.4e-8 (LSODA), 3.0e-8 (BDF), 3.6e-12 (Radau), 5e-16 (DOP853), 0 (RK45: the same
-    # code); on [0, 1] 1.2e-8, 8.5e-9, 2.7e-12, 2.8e-16, 0
-    assert np.abs(rc["x"] - ri["x"]).max() < 1e-6
-    assert rc.stats.steps > 0 and rc.stats.zero_crossings >= 3 and rc.stats.events == 100
+    assert ri.ok and ri.solver["engine"] == "interpreted"
+    assert _counters(ri) == _counters(rc)
+    assert np.array_equal(ri.t, rc.t)
+    for k in rc.keys():
+        np.testing.assert_allclose(ri[k], rc[k], rtol=1e-12, atol=1e-15, err_msg=k)
+    assert rc.solver["algorithm"] == ri.solver["algorithm"]
+    if diagram == "plant":
+        assert rc.stats.zero_crossings >= 3 and rc.stats.events == 100
+    else:
+        assert rc.stats.jacobians > 0
+        assert rc.stats.method_switches == (1 if method == "auto" else 0)
+
+
+@pytest.mark.parametrize("method", ["auto", "RK45", "DOP853", "Radau", "BDF"])
+@pytest.mark.slow
+def test_each_adaptive_method_agrees_with_scipys_to_the_tolerance(method):
+    """The loop's own methods against scipy's, an independent implementation (scipy's
+    classes; ODEPACK's LSODA for auto), on the interpreted engine, which alone runs them:
+    equal to the tolerance, not to the digit."""
+    text = (PLANT.replace("final_time: 3", "final_time: 1")
+            + "record: {every: 0.01, signals: {x: integ.y}}\n")
+    ref = "LSODA" if method == "auto" else f"scipy.{method}"
+    rc = simulate(model_of(text.replace("METHOD", method)), engine="compiled")
+    rs = simulate(model_of(text.replace("METHOD", ref)), engine="interpreted")
+    assert rc.ok and rs.ok and rs.solver["method"] == ref
+    assert np.array_equal(rc.t, rs.t)                  # the grid: times the code sets
+    # rtol 1e-8, atol 1e-10 on |x| <= 0.3 with zero crossings and delays: measured on [0, 1]
+    # 1.2e-8 (auto against LSODA), 8.5e-9 (BDF), 2.7e-12 (Radau), 9.4e-14 (RK45), 2.8e-16
+    # (DOP853)
+    assert np.abs(rc["x"] - rs["x"]).max() < 1e-6
+    assert rc.stats.zero_crossings >= 3 and rs.stats.events == rc.stats.events == 100
 
 
 def pyonly_diagram(folder: Path, name: str = "pyonly") -> Path:

@@ -157,13 +157,11 @@ DELAY_SINE = """
     """
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45"])
+@pytest.mark.parametrize("method", ["auto", "RK45", "LSODA"])
 @pytest.mark.parametrize("T, hmax", [(0.3, 0.1), (0.3, 0.02), (1e-3, 0.1)])
 @pytest.mark.slow
 def test_time_delay_of_continuous_sine(T, hmax, method):
-    # (the interpreted engine: its LSODA is ODEPACK's, whose step sizes the bounds below
-    # describe; the compiled engine's LSODA is the automatic method)
-    r = run(DELAY_SINE.format(T=T, method=method, hmax=hmax), engine="interpreted")
+    r = run(DELAY_SINE.format(T=T, method=method, hmax=hmax))
     t, y = r.t, r["y"]
     # reads within the time tolerance (1e-10) of the start read the start (engine/history.py)
     before = t < T - 1e-10
@@ -176,7 +174,8 @@ def test_time_delay_of_continuous_sine(T, hmax, method):
     # The history of a continuous input is a cubic through 4 nodes per solver step, so its
     # error is bounded by the step, not by rtol: max|f''''|/4! * max|s(s-1/3)(s-2/3)(s-1)|
     # * h^4 = 81/24 * 0.01235 * h^4 (4.2e-6 at h = 0.1; RK45 takes such steps here, as the
-    # sine is not a state its error control sees; LSODA's steps are shorter: 4e-7).
+    # sine is not a state its error control sees, and so does auto, non-stiff here; LSODA's
+    # steps are shorter: 4e-7).
     bound = 81 / 24 * 0.01235 * h ** 4 + 1e-8
     after = t >= T
     err = np.abs(y[after] - np.sin(3 * (t[after] - T) + 0.2)).max()

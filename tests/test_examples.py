@@ -47,7 +47,7 @@ def robertson_ref():
 @pytest.mark.parametrize("method", [None, "BDF", "Radau"])
 @pytest.mark.slow
 def test_robertson(robertson_ref, method):
-    r = run("robertson.yaml", method)          # None: the diagram's default, LSODA
+    r = run("robertson.yaml", method)          # None: the diagram's default, auto
     Y = robertson_ref(r.t)
     # measured: 1.2e-6 (BDF), 1.3e-8 (Radau) in y1 and y3; y2 (at most 3.6e-5): 4e-10
     assert np.abs(r["y1"] - Y[0]).max() < 1e-5
@@ -90,10 +90,10 @@ def test_vanderpol_stiff(vdp_ref, method, dt_jump, end):
     ref_jumps = _zeros(tt, vdp_ref(tt)[0])
     jumps = _zeros(r.t, r["x1"])
     assert ref_jumps.size == jumps.size == 3
-    # the relaxation jumps (period ~807 s) at the right times: measured 3.4e-3 s (LSODA,
+    # the relaxation jumps (period ~807 s) at the right times: measured 3.4e-3 s (auto,
     # Radau), 0.15 s (BDF, as scipy's own BDF at this tolerance)
     assert np.abs(jumps - ref_jumps).max() < dt_jump
-    # measured: 3.8e-7 (LSODA), 7.3e-7 (Radau), 2.2e-4 (BDF)
+    # measured: 3.8e-7 (auto), 7.3e-7 (Radau), 2.2e-4 (BDF)
     assert abs(r["x1"][-1] - vdp_ref(3000.0)[0]) < end
     if method is None:
         assert r.stats.method_switches >= 2     # stiff on the slow branches, not at the jumps
@@ -129,7 +129,7 @@ def test_dc_motor_fast_pole(method, tol):
     X, dt = _motor_ref()
     r = run("dc_motor_fast_pole.yaml", method)
     ref = X[np.rint(r.t / dt).astype(int)]
-    # measured (LSODA, Radau): q 1.7e-14 rad, qd 2.8e-13 rad/s, Qe 1.4e-10 N m; BDF, restarted
+    # measured (auto, Radau): q 1.7e-14 rad, qd 2.8e-13 rad/s, Qe 1.4e-10 N m; BDF, restarted
     # at order 1 at each of the 20,000 ticks: 4.1e-6, 4.1e-5, 9.7e-9
     for name, col, t in zip(("q", "qd", "Qe"), range(3), tol):
         assert np.abs(r[name] - ref[:, col]).max() < t, name
@@ -177,7 +177,7 @@ def _at(pieces, tt):
     return out
 
 
-@pytest.mark.parametrize("method", [None, "LSODA", "Radau", "DOP853"])
+@pytest.mark.parametrize("method", [None, "auto", "Radau", "DOP853"])
 @pytest.mark.slow
 def test_belt_stick_slip(method):
     pieces = _belt_ref()
@@ -214,8 +214,9 @@ record: {signals: {x: x.y, v: v.y}}
 """
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4"])
-@pytest.mark.parametrize("engine", ["compiled", "interpreted"])
+@pytest.mark.parametrize("method, engine", [
+    *((m, e) for m in ("auto", "RK45", "DOP853", "Radau", "BDF", "RK4")
+      for e in ("compiled", "interpreted")), ("LSODA", "interpreted")])
 @pytest.mark.slow
 def test_a_true_sign_chatters_and_the_run_stops_naming_the_block(method, engine):
     """A Coulomb sign(v) at rest switches back and forth at ever later instants; the run

@@ -96,19 +96,19 @@ def test_tissue_slips_and_the_reference_material_does_not(coarse):
     assert tissue.argmax() not in (0, len(tissue) - 1)   # ...after a rising phase
 
 
-def test_lsoda_and_fixed_step_rk4_agree():
-    """The same run with LSODA at a tight tolerance, with the diagram's RK4 at one step per
-    tick (h = dt) and with RK4 at 1e-4 s (ten steps per tick): they agree to 1e-6 rad. At the
-    paper's tolerances (1e-6) LSODA's own error over 5 s is ~5e-4 rad, still 200 times below
-    the tracking error."""
-    tight = run(dt=1e-3, final_time=5, solver={"method": "LSODA", "rtol": 1e-10,
+def test_the_automatic_method_and_fixed_step_rk4_agree():
+    """The same run with the automatic method at a tight tolerance, with the diagram's RK4 at
+    one step per tick (h = dt) and with RK4 at 1e-4 s (ten steps per tick): they agree to
+    1e-6 rad (measured 5.5e-10). At the paper's tolerances (1e-6) it takes the same steps,
+    one per tick (the clock bounds them, not the error): the same run (measured: equal)."""
+    tight = run(dt=1e-3, final_time=5, solver={"method": "auto", "rtol": 1e-10,
                                                "atol": 1e-12})
     rk4 = run(dt=1e-3, final_time=5)
     rk4_fine = run(dt=1e-3, final_time=5, solver={"method": "RK4", "step": 1e-4})
-    paper = run(dt=1e-3, final_time=5, solver={"method": "LSODA"})
+    paper = run(dt=1e-3, final_time=5, solver={"method": "auto"})
     assert rk4.solver["method"] == "RK4" and rk4.solver["step"] == 1e-3
     for r in (rk4, rk4_fine):
         assert tight.ok and r.ok and np.array_equal(tight.t, r.t)
         assert np.abs(tight["qS"] - r["qS"]).max() < 1e-6     # rad (|q^S| reaches 10)
         assert np.abs(tight["U"] - r["U"]).max() < 1e-4       # V (|U| reaches 140)
-    assert np.abs(paper["qS"] - tight["qS"]).max() < 2e-3
+    assert np.abs(paper["qS"] - tight["qS"]).max() < 1e-6

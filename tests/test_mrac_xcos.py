@@ -2,7 +2,8 @@
 the same model from Xcos 6.1's palette (EXPRESSION, INTEGRAL_m, SAMPHOLD_m, SATURATION,
 TIME_DELAY, CLOCK_c) and runs it with LSodar at atol = rtol = 1e-10; mrac_dt<dt>.csv is its
 output at both cycle times. blocksim runs diagrams/mrac_master_slave.yaml compiled with
-``--solver LSODA --rtol 1e-10 --atol 1e-10``.
+``--solver auto --rtol 1e-10 --atol 1e-10`` (its automatic method: Dormand-Prince 5(4), the
+problem not being stiff).
 
 How close is "as closely as LSodar allows": the master arm is a linear ODE driven by sines,
 so its exact solution is known to 1e-13 (scipy's DOP853 at rtol 1e-13). LSodar's own error on
@@ -33,13 +34,13 @@ def _master_exact():
 
 
 @pytest.mark.parametrize("dt, lsodar_err", [("1e-3", 8.8e-7), ("1e-4", 8.8e-6)])
-def test_the_papers_diagram_with_lsoda_matches_xcos(dt, lsodar_err):
+def test_the_papers_diagram_with_the_automatic_method_matches_xcos(dt, lsodar_err):
     X = np.loadtxt(ROOT / "tests" / "xcos" / f"mrac_dt{dt}.csv", delimiter=",", comments="#")
     assert X.shape == (3000, 5)                # t = 0, 0.01, ..., 29.99 (tf not executed)
     d = blocksim.load(ROOT / "diagrams" / "mrac_master_slave.yaml")
     notes = []
     m = blocksim.compile(d.with_overrides({"dt": float(dt)},
-                                          {"method": "LSODA", "rtol": 1e-10, "atol": 1e-10}))
+                                          {"method": "auto", "rtol": 1e-10, "atol": 1e-10}))
     r = simulate(m, engine="compiled", notice=notes.append)
     assert r.ok and r.solver["engine"] == "compiled" and notes == []
     assert r.stats.restarts == round(30 / float(dt)) - 1

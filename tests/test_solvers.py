@@ -1,5 +1,6 @@
 """Solvers: accuracy of every method in a diagram, and the engine/solver seam
-(engine.solvers.Integrator) tested directly, over every method."""
+(engine.solvers.Integrator, scipy's solvers behind the loop) tested directly, over each of
+scipy's methods."""
 import math
 import textwrap
 
@@ -8,11 +9,13 @@ import pytest
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
 import blocksim
-from blocksim.engine.compile.model import SOLVER_METHODS
+from blocksim.engine.compile.model import SCIPY_METHODS, SOLVER_ALGORITHMS, SOLVER_METHODS
+from blocksim.engine.native import codegen
 from blocksim.engine.run.solvers import METHODS, Integrator
 
-ADAPTIVE = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
-SCIPY_CLASS = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF}
+ADAPTIVE = ("auto", "RK45", "DOP853", "Radau", "BDF") + SCIPY_METHODS
+SCIPY_CLASS = {"LSODA": LSODA, "scipy.RK45": RK45, "scipy.DOP853": DOP853,
+               "scipy.Radau": Radau, "scipy.BDF": BDF}
 
 
 def load(text):
@@ -20,9 +23,11 @@ def load(text):
 
 
 def test_every_method_is_tested():
-    assert set(METHODS) == set(SCIPY_CLASS)
-    # a diagram's methods: scipy's behind the seam, and the loop's own
-    assert set(SOLVER_METHODS) == set(METHODS) | {"RK4", "RK8"}
+    assert set(METHODS) == set(SCIPY_CLASS) == set(SCIPY_METHODS)
+    # a diagram's methods: the loop's own (both engines), and scipy's behind the seam
+    assert set(SOLVER_METHODS) == set(codegen.METHODS) | set(SCIPY_METHODS)
+    assert set(ADAPTIVE) == set(SOLVER_METHODS) - {"RK4", "RK8"}
+    assert set(SOLVER_ALGORITHMS) == set(SOLVER_METHODS)
 
 
 # ---- accuracy in a diagram -------------------------------------------------------------
@@ -48,17 +53,19 @@ def osc_error(**solver):
     return max(np.abs(r["x"] - np.cos(r.t)).max(), np.abs(r["v"] - np.sin(r.t)).max())
 
 
-# global error over 10 s relative to rtol (measured: LSODA 3.3, RK45 1.1, DOP853 0.7,
-# Radau 0.002, BDF 68): a factor ~30 of margin, and tighter rtol must give a smaller error
-OSC_FACTOR = {"LSODA": 100, "RK45": 100, "DOP853": 100, "Radau": 10, "BDF": 1000}
+# global error over 10 s relative to rtol (measured: auto and RK45 1.1, DOP853 0.7, Radau
+# 0.0025, BDF 68, LSODA 3.3; scipy's classes as the loop's own methods of their names): a
+# factor ~30 of margin, and tighter rtol must give a smaller error
+OSC_FACTOR = {"auto": 100, "RK45": 100, "DOP853": 100, "Radau": 10, "BDF": 1000, "LSODA": 100}
 
 
 @pytest.mark.parametrize("method", ADAPTIVE)
 def test_harmonic_oscillator(method):
     tight = osc_error(method=method, rtol=1e-9, atol=1e-12)
-    assert tight < OSC_FACTOR[method] * 1e-9
+    factor = OSC_FACTOR[method.removeprefix("scipy.")]
+    assert tight < factor * 1e-9
     loose = osc_error(method=method, rtol=1e-6, atol=1e-9)
-    assert loose < OSC_FACTOR[method] * 1e-6
+    assert loose < factor * 1e-6
     assert tight < loose / 10            # rtol is used, not ignored
 
 
@@ -129,7 +136,7 @@ SAMPLED = load("""
     """)
 
 
-@pytest.mark.parametrize("method", ["LSODA", "RK45"])
+@pytest.mark.parametrize("method", ["auto", "RK45", "LSODA"])
 def test_integral_of_sampled_sine(method):
     r = blocksim.run(SAMPLED, solver={"method": method})
     t, x = r.t, r["x"]
@@ -175,7 +182,7 @@ def test_integrator_rejects_unknown_method():
         Integrator("RK23", f_osc, 2, 1e-6, 1e-6)
 
 
-RESTART_HOT = ("RK45", "DOP853")
+RESTART_HOT = ("scipy.RK45", "scipy.DOP853")
 
 
 @pytest.mark.parametrize("method", [m for m in METHODS if m not in RESTART_HOT])
@@ -261,12 +268,11 @@ def test_extend_continues_without_restart(method):
     assert a.t == 2.0 and a.nsteps > n_before
     exact = np.array([np.cos(2.0), -np.sin(2.0)])
     assert np.abs(a.y - exact).max() < 1e-6
-    if method in ADAPTIVE:
-        # continuing: the step after extend() is not a cold start's first, tiny step
-        c = make(method)
-        c.restart(1.0, a.y, 2.0)
-        c.step()
-        assert h_after_extend > 3 * (c.t - 1.0)
+    # continuing: the step after extend() is not a cold start's first, tiny step
+    c = make(method)
+    c.restart(1.0, a.y, 2.0)
+    c.step()
+    assert h_after_extend > 3 * (c.t - 1.0)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -281,7 +287,7 @@ def test_integrator_max_step(method):
     assert max(hs) <= 0.03 * (1 + 1e-12)
 
 
-@pytest.mark.parametrize("method", ADAPTIVE)
+@pytest.mark.parametrize("method", METHODS)
 def test_integrator_rtol_is_used(method):
     errs = []
     for rtol in (1e-5, 1e-9):

@@ -294,6 +294,17 @@ def test_metrics_and_names_are_checked_before_anything_runs(growth, tmp_path, ca
         assert not out.exists()                    # nothing ran, nothing written
 
 
+def test_a_scipy_method_on_the_compiled_engine_is_refused_before_anything_runs(tmp_path,
+                                                                                capsys):
+    d = tmp_path / "lsoda.yaml"
+    d.write_text(GROWTH.lstrip().replace("method: RK4, step: 1e-2", "method: LSODA"))
+    out = tmp_path / "out"
+    code, _, err = run_cli(capsys, "sweep", d, "--grid", "a=1,2", "--metric", "e=final(x)",
+                           "--workers", "1", "--engine", "compiled", "--out", out)
+    assert code == 2 and "LSODA is ODEPACK's" in err and "'auto'" in err
+    assert not out.exists()
+
+
 # -- kept signals, study files, plots ---------------------------------------------------------
 def test_keep_signals_decimated(growth, tmp_path):
     s = grid_study(growth, keep_signals=True, every=0.1)

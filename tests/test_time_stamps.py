@@ -133,7 +133,7 @@ def test_which_blocks_are_stamped():
         assert f"    if sig[{s}] != t:" in src and f"sig[{s}] = t" in src
 
 
-@pytest.mark.parametrize("method", ["RK4", "LSODA"])
+@pytest.mark.parametrize("method", ["RK4", "auto"])
 @pytest.mark.slow
 def test_the_papers_run_is_the_same_without_stamps(method, monkeypatch):
     """Compiled, with the stamps and with every block computed at every call (a structure

@@ -463,8 +463,9 @@ def test_unknown_solver_method():
           method: RK23
         """)
     assert p.where == Where("d.yaml", 5)
-    assert p.message == ("unknown solver method 'RK23'; choose one of LSODA, RK45, DOP853, "
-                         "Radau, BDF, RK4, RK8")
+    assert p.message == ("unknown solver method 'RK23'; choose one of auto, RK45, DOP853, "
+                         "Radau, BDF, RK4, RK8, LSODA, scipy.RK45, scipy.DOP853, scipy.Radau, "
+                         "scipy.BDF")
 
 
 def test_solver_method_case_insensitive():
@@ -474,6 +475,18 @@ def test_solver_method_case_insensitive():
         solver: {method: rk45}
         """)
     assert m.solver["method"] == "RK45"
+
+
+@pytest.mark.parametrize("given, method", [("AUTO", "auto"), ("lsoda", "LSODA"),
+                                           ("scipy.LSODA", "LSODA"),
+                                           ("SciPy.radau", "scipy.Radau")])
+def test_solver_method_names_and_their_one_alias(given, method):
+    m = compiles(f"""
+        blocksim: 1
+        blocks: {{}}
+        solver: {{method: {given}}}
+        """)
+    assert m.solver["method"] == method
 
 
 def test_bad_solver_settings():

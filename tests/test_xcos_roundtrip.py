@@ -1,7 +1,7 @@
 """Issue 14's round trip for the paper's diagram: YAML -> .xcos -> Xcos run -> blocksim's numbers.
 
 ``diagrams/mrac_master_slave.yaml`` is exported (``blocksim export``, its domain blocks written
-as groups of Xcos palette blocks, engine/xcos/groups.py) with LSODA at rtol = atol = 1e-10,
+as groups of Xcos palette blocks, engine/xcos/groups.py) with auto at rtol = atol = 1e-10,
 which the export writes as Xcos's LSodar at 1e-10; its ``record: every: 1e-3`` becomes a
 CLOCK_c(1e-3) driving the TOWS_c. Xcos opens the file (``importXcosDiagram``) and simulates it
 (``scicos_simulate``), and its q^S, q^M, Q_e are compared with blocksim's compiled run of the
@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 HAVE_SCILAB = shutil.which("scilab-adv-cli") is not None and shutil.which("xvfb-run") is not None
 needs_scilab = pytest.mark.skipif(not HAVE_SCILAB, reason="Scilab (scilab-adv-cli) and "
                                   "xvfb-run are not installed: Xcos cannot run the export")
-LSODA = {"method": "LSODA", "rtol": 1e-10, "atol": 1e-10}
+AUTO = {"method": "auto", "rtol": 1e-10, "atol": 1e-10}
 SIGNALS = ("qM", "qS", "Qe")
 
 RUN = """
@@ -61,7 +61,7 @@ end
 
 def _paper(dt, params=None):
     d = blocksim.load(ROOT / "diagrams" / "mrac_master_slave.yaml")
-    return blocksim.compile(d.with_overrides({"dt": dt, **(params or {})}, LSODA))
+    return blocksim.compile(d.with_overrides({"dt": dt, **(params or {})}, AUTO))
 
 
 def xcos_runs(files: dict, names=SIGNALS):

@@ -5,7 +5,7 @@
 #   q'' = (Q_e - b q') / Theta,   L Q_e' = -R Q_e - K^2 q' + K U     (no load arm: m = 0)
 #   U   = Kp (q_ref - q[k]) - Kd q'[k]     held between ticks (sample-and-hold)
 #
-# The default method (LSODA) runs compiled and switches to BDF on the stiff coil.
+# The default method (auto) switches from Dormand-Prince 5(4) to Radau IIA on the stiff coil.
 # Run:  blocksim run diagrams/examples/dc_motor_fast_pole.yaml --plot
 blocksim: 1
 title: DC motor with a fast electrical pole under a 1e-4 s digital PD controller

@@ -5,9 +5,9 @@
 #   y2' =  0.04 y1 - 1e4 y2 y3 - 3e7 y2^2
 #   y3' =                        3e7 y2^2          y(0) = (1, 0, 0),  y1 + y2 + y3 = 1
 #
-# No solver method is named: the default, LSODA, runs compiled (blocksim's automatic method
-# starts explicit, detects the stiffness and switches to BDF). Try --set method=... with
-# Radau or BDF; an explicit method (RK45) takes millions of steps here.
+# No solver method is named: the default, auto (blocksim's automatic method), starts
+# explicit (Dormand-Prince 5(4)), detects the stiffness and switches to Radau IIA. Try
+# --solver Radau or BDF; an explicit method (RK45) takes millions of steps here.
 # Run:  blocksim run diagrams/examples/robertson.yaml --plot
 blocksim: 1
 title: Robertson's stiff chemical kinetics

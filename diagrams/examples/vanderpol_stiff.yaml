@@ -3,7 +3,7 @@
 #
 #   x1' = x2,   x2' = mu (1 - x1^2) x2 - x1,    x(0) = (2, 0)
 #
-# The default method (LSODA) runs compiled: explicit while it may, BDF where it must.
+# The default method (auto): Dormand-Prince 5(4) while it may, Radau IIA where it must.
 # Run:  blocksim run diagrams/examples/vanderpol_stiff.yaml --plot
 blocksim: 1
 title: Van der Pol oscillator, mu = 1000

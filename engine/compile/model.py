@@ -47,8 +47,31 @@ MAX_PORT_SIZE = 10_000_000
 #: a step or a step bound that would take more steps than this over the run is refused (a
 #: typo such as max_step: 5e-324 would otherwise hang; docs/diagram-format.md)
 MAX_STEPS = 1e10
-SOLVER_METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF", "RK4", "RK8")
-SOLVER_DEFAULTS = {"method": "LSODA", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
+#: the solver methods and the algorithm each names (docs/solvers.md, "Names"; run.json's
+#: ``solver.algorithm``): one algorithm per name, the same on every engine that has it. The
+#: loop's own (engine/run/loop.py, implicit.py) run on both engines; scipy's (SCIPY_METHODS:
+#: ODEPACK's LSODA, and scipy's classes as references) on the interpreted engine only
+SOLVER_ALGORITHMS = {
+    "auto": "Dormand-Prince 5(4) <-> Radau IIA (5), automatic",
+    "RK45": "Dormand-Prince 5(4)",
+    "DOP853": "Dormand-Prince 8(5,3)",
+    "Radau": "Radau IIA (5)",
+    "BDF": "NDF/BDF, variable order 1-5",
+    "RK4": "Runge-Kutta 4, fixed step",
+    "RK8": "Runge-Kutta 8 (DOP853's 8th-order formula), fixed step",
+    "LSODA": "ODEPACK's LSODA (Adams <-> BDF, automatic), through scipy",
+    "scipy.RK45": "scipy's RK45 (Dormand-Prince 5(4))",
+    "scipy.DOP853": "scipy's DOP853 (Dormand-Prince 8(5,3))",
+    "scipy.Radau": "scipy's Radau (Radau IIA (5))",
+    "scipy.BDF": "scipy's BDF (NDF/BDF, variable order 1-5)",
+}
+SOLVER_METHODS = tuple(SOLVER_ALGORITHMS)
+#: the methods only the interpreted engine runs (scipy's, behind the loop's external-solver
+#: seam, engine/run/solvers.py)
+SCIPY_METHODS = ("LSODA", "scipy.RK45", "scipy.DOP853", "scipy.Radau", "scipy.BDF")
+#: other spellings of a method (scipy's LSODA is ODEPACK's: one algorithm, two names)
+SOLVER_ALIASES = {"scipy.LSODA": "LSODA"}
+SOLVER_DEFAULTS = {"method": "auto", "rtol": 1e-6, "atol": 1e-6, "max_step": math.inf,
                    "first_step": None, "step": None, "final_time": 10.0, "start_time": 0.0,
                    "time_tolerance": 1e-10, "chatter_window": None, "chatter_count": 100,
                    "semantics": "exact"}
@@ -58,6 +81,20 @@ SEMANTICS = ("exact", "xcos")
 #: the chattering window when none is set: zero crossings each closer than this to the one
 #: before, ``chatter_count`` times in a row, stop the run (docs/semantics.md, "Chattering")
 CHATTER_WINDOW = 1e-9
+
+
+def interpreted_only(method: str) -> str | None:
+    """Why the compiled engine does not run ``method`` (one of SCIPY_METHODS), pointing to
+    the compiled method nearest to it; None for the loop's own methods."""
+    if method not in SCIPY_METHODS:
+        return None
+    if method == "LSODA":
+        return ("solver method LSODA is ODEPACK's (through scipy), which only the interpreted "
+                "engine runs; the compiled automatic method is 'auto' (Dormand-Prince 5(4) "
+                "<-> Radau IIA (5))")
+    own = method.partition(".")[2]
+    return (f"solver method {method} is scipy's class, a reference only the interpreted "
+            f"engine runs; the loop's own {own} is '{own}' (both engines)")
 
 
 @dataclass(frozen=True)
@@ -1107,7 +1144,9 @@ def _solver_settings(diagram: Diagram, context, probs: ProblemList) -> dict[str,
             if not isinstance(v, str):
                 probs.add(Where(diagram.path, line), f"solver method must be text, got {v!r}")
                 continue
-            match = {m.lower(): m for m in SOLVER_METHODS}.get(v.lower())
+            names = {m.lower(): m for m in SOLVER_METHODS}
+            names.update({a.lower(): m for a, m in SOLVER_ALIASES.items()})
+            match = names.get(v.lower())
             if match is None:
                 probs.add(Where(diagram.path, line), f"unknown solver method '{v}'; choose "
                                                      f"one of {', '.join(SOLVER_METHODS)}")

@@ -17,7 +17,7 @@ A diagram is a YAML mapping::
       - hold.y -> delay.u
     events:                          # activation links, clock -> blocks (event ports)
       - clk -> hold
-    solver: {method: LSODA, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: 1}
+    solver: {method: auto, rtol: 1e-6, atol: 1e-6, max_step: 1e-2, final_time: 1}
     record:                          # what is kept, and under which names
       on: clk                        # or `every: 1e-3`, or nothing: every solver step and event
       signals: {y: delay.y}

@@ -48,17 +48,17 @@ from typing import Any
 
 import numpy as np
 
-from blocksim.engine.compile.model import CONT, Model, continuous_upstream, time_stamps
+from blocksim.engine.compile.model import (CONT, Model, continuous_upstream, interpreted_only,
+                                          time_stamps)
 from blocksim.engine.block.records import _encode, functions_of, glue_record, layout
 from blocksim.engine.run.schedule import Schedule
 
-#: the methods the loop has itself (engine/run/loop.py: its RK4, RK8, RK45 and DOP853, the
-#: implicit kernels of engine/run/implicit.py for BDF and Radau, and its automatic method for
-#: LSODA); the plain-Python run takes scipy's own for the last four, through the loop's
-#: external-solver seam (METHOD 3), as the reference
-METHODS = {"RK4": 0, "RK8": 1, "RK45": 2, "DOP853": 4, "BDF": 5, "Radau": 6, "LSODA": 7}
-#: the methods the plain-Python run takes from the loop itself
-PYTHON_METHODS = ("RK4", "RK8", "RK45")
+#: the methods the loop has itself, and their codes (engine/run/abi.py): its RK4, RK8, RK45
+#: and DOP853, the implicit kernels of engine/run/implicit.py for BDF and Radau, and its
+#: automatic method ``auto``; both engines run them (the interpreted engine as Python). The
+#: scipy methods (compile.model.SCIPY_METHODS) are the interpreted engine's alone, through the
+#: loop's external-solver seam (code 3)
+METHODS = {"RK4": 0, "RK8": 1, "RK45": 2, "DOP853": 4, "BDF": 5, "Radau": 6, "auto": 7}
 #: the derivatives' pass inlines its kernels up to this many calls (the paper's diagram: 17)
 INLINE_MAX_CALLS = 100_000
 #: the event's pass inlines its kernels too (the paper's diagram: 1.5 s more compile, its
@@ -170,8 +170,8 @@ def _tableau(method: str):
         dc = _dop853_coefficients()
         ns = dc.N_STAGES
         return (dc.A, dc.B, dc.C, np.concatenate([dc.E5, dc.E3]), dc.D, ns)
-    if method in ("RK45", "LSODA", "BDF", "Radau"):
-        # (LSODA: the automatic method's non-stiff phase; BDF and Radau: shapes only)
+    if method not in ("RK4", "RK8"):
+        # (auto: its non-stiff phase; BDF, Radau and scipy's methods: shapes only)
         return RK45_A, RK45_B, RK45_C, RK45_E, RK45_P, 6
     if method == "RK8":
         dc = _dop853_coefficients()
@@ -563,7 +563,7 @@ class _Gen:
         if rec.mode == "on":
             keys = [key for key, _, _ in run.sources]
             on_src = sum(1 << keys.index(tuple(o)) for o in rec.on_all if tuple(o) in keys)
-        code = METHODS[method] if (method in PYTHON_METHODS or not python) else 3
+        code = METHODS.get(method, 3)     # (3: scipy's, the interpreted engine's alone)
         cfg = np.array([run.n_zc, code, ns, len(run.sources), len(run.lines),
                         len(run.cont_lines), int(bool(run.need_step_pass)),
                         int(bool(run.grid_only)), mode, on_src, self.crit,
@@ -668,11 +668,8 @@ def _generate(model: Model, final_time: float | None, python: bool,
     s = model.solver
     run = Schedule(model, final_time)
     method = s["method"]
-    if model.n_x == 0:
-        method = "RK4" if method not in METHODS else method
     if method not in METHODS and not python:
-        raise Unsupported(f"solver {method} is not in the compiled engine (it has "
-                          f"{', '.join(METHODS)})")
+        raise Unsupported(interpreted_only(method) or f"unknown solver method {method!r}")
     if len(run.sources) > MAX_SOURCES:
         raise Unsupported(f"more than {MAX_SOURCES} event sources")
     g = _Gen(model, run, inline)

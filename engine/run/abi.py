@@ -67,8 +67,9 @@ ROOM = 8
 #: the bound; take one step (the new state into ``out``, returns the new time, NaN if the
 #: solver failed); write the last step's dense output at ``t`` into ``out``
 EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
-#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]; AUTO: the automatic
-#: non-stiff/stiff method that runs for LSODA (Dormand-Prince 5(4) <-> BDF)
+#: the solver methods the loop knows (C[0][1]); EXTERNAL: scipy's, through FN[8] (the
+#: interpreted engine's alone); AUTO: the automatic method ``auto``, Dormand-Prince 5(4)
+#: while non-stiff, Radau IIA (5) while stiff (AUTO_STIFF)
 RK4, RK8, RK45, EXTERNAL, DOP853, BDF, RADAU, AUTO = 0, 1, 2, 3, 4, 5, 6, 7
 #: the automatic method's stiff member (docs/solvers.md: why Radau IIA rather than BDF)
 AUTO_STIFF = RADAU

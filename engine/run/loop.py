@@ -18,12 +18,15 @@ Every array belongs to the caller, the solver's work arrays too, and is used her
 its reference count (``run_kernel``): the loop allocates nothing, and returns with status
 GROW when a history line or the recording needs more room.
 
-Solvers. Every method is the loop's own and runs both ways: RK4 and RK8 (fixed step), RK45 and
-DOP853 (scipy's Dormand-Prince pairs, their step control and dense output), Radau and BDF
-(engine/run/implicit.py), and the automatic method (RK45 while non-stiff, Radau while stiff).
-The plain-Python run can instead take scipy's own solver for an adaptive method, reached
-through ``FN[8]``, the *external solver* seam (``EXT_*`` operations: restart, extend, step,
-dense output; engine/run/solvers.py): the reference the loop's methods are tested against.
+Solvers. Every method of blocksim's own is the loop's and runs both ways, the same arithmetic
+in the same order: RK4 and RK8 (fixed step), RK45 and DOP853 (scipy's Dormand-Prince pairs,
+their step control and dense output), Radau and BDF (engine/run/implicit.py, as Python too in
+the plain-Python run), and ``auto``, the automatic method (RK45 while non-stiff, Radau while
+stiff). The plain-Python run alone can take a scipy solver instead (``LSODA``, ODEPACK's, and
+the ``scipy.*`` references), reached through ``FN[8]``, the *external solver* seam (``EXT_*``
+operations: restart, extend, step, dense output; engine/run/solvers.py). A whole power is
+written as a product here and in engine/run/implicit.py: numba multiplies ``x ** 2`` out where
+Python calls libm's pow, which rounds otherwise, and the two runs would part in the last bit.
 """
 import warnings
 
@@ -41,7 +44,11 @@ try:
     PYTHON = __blocksim_python__        # noqa: F821  (set by engine.run.pymode)
 except NameError:
     PYTHON = False
-from blocksim.engine.run import implicit
+if PYTHON:      # (the implicit kernels as Python too: they call the Python glue's f)
+    from blocksim.engine.run.pymode import implicit_module
+    implicit = implicit_module()
+else:
+    from blocksim.engine.run import implicit
 from blocksim.engine.run.abi import (  # noqa: F401  (the loop's records and codes)
     AUTO, AUTO_STIFF, BDF, BREAK_OVERFLOW, CHATTER, COUNTERS, DOP853, EXT_DENSE, EXT_EXTEND,
     EXT_RESTART, EXT_STEP, EXTERNAL, GROW, NONFINITE, OK, PAUSED, RADAU, RK4, RK45, RK8, ROOM,

@@ -96,3 +96,11 @@ def loop():
     import importlib.util
     path = importlib.util.find_spec("blocksim.engine.run.loop").origin
     return python_module(path, "blocksim.engine.run._loop_python")
+
+
+def implicit_module():
+    """The implicit kernels (engine/run/implicit.py) as Python, for the loop as Python: they
+    call the diagram's derivative function, which is Python there."""
+    import importlib.util
+    path = importlib.util.find_spec("blocksim.engine.run.implicit").origin
+    return python_module(path, "blocksim.engine.run._implicit_python")

@@ -22,7 +22,7 @@ class Stats:
     root_find_evaluations: int = 0
     jacobians: int = 0         # Jacobians evaluated (the implicit methods, by differences)
     lu_decompositions: int = 0  # Newton matrices factorised (the implicit methods)
-    method_switches: int = 0   # the automatic method (LSODA) changing non-stiff <-> stiff
+    method_switches: int = 0   # the automatic method (auto) changing non-stiff <-> stiff
     recorded_samples: int = 0
     wall_time: float = 0.0
 

@@ -3,9 +3,11 @@
 The loop needs four things from a solver it does not have itself: start (or restart) at
 ``(t, y)`` with a bound it must not step past, take one step, give a dense output of the last
 step, and continue past a bound that turned out to be harmless. :class:`Integrator` provides
-them over scipy's ``OdeSolver`` classes (LSODA, the default and the paper's LSodar, DOP853,
-Radau, BDF; and RK45, the reference the loop's own Dormand-Prince is tested against). The
-loop's own methods (RK4, RK8, RK45) are written once, in the loop, for both runs.
+them over scipy's ``OdeSolver`` classes, for the interpreted engine's methods that are not the
+loop's own (compile.model.SCIPY_METHODS, docs/solvers.md): ``LSODA`` (ODEPACK's, the method
+Xcos's LSodar is a variant of) and the references ``scipy.RK45``, ``scipy.DOP853``,
+``scipy.Radau`` and ``scipy.BDF`` that the loop's own methods of those names are tested
+against.
 
 Restarts. A clock tick that changes what the derivatives read is a discontinuity: the solver
 must restart there. Xcos restarts LSodar cold (order 1, fresh history). Building a scipy solver
@@ -32,9 +34,10 @@ import math
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
-#: scipy's methods (the loop's own RK4, RK8 and RK45 are in engine/run/loop.py; scipy's RK45
-#: stays here as the reference the loop's is tested against)
-METHODS = ("LSODA", "RK45", "DOP853", "Radau", "BDF")
+#: scipy's classes by the method names that run them (compile.model.SCIPY_METHODS)
+CLASSES = {"LSODA": LSODA, "scipy.RK45": RK45, "scipy.DOP853": DOP853, "scipy.Radau": Radau,
+           "scipy.BDF": BDF}
+METHODS = tuple(CLASSES)
 
 
 class SolverFailure(Exception):
@@ -67,8 +70,7 @@ class Integrator:
     def _new(self, t, y, t_bound):
         if self.n == 0:
             raise ValueError("a solver needs a state (the loop paces a stateless diagram)")
-        m = self.method
-        cls = {"LSODA": LSODA, "RK45": RK45, "DOP853": DOP853, "Radau": Radau, "BDF": BDF}[m]
+        cls = CLASSES[self.method]
         kw = dict(rtol=self.rtol, atol=self.atol, max_step=self.max_step)
         if self.first_step is not None:
             kw["first_step"] = min(self.first_step, t_bound - t)
@@ -78,7 +80,7 @@ class Integrator:
         """Cold start at ``(t, y)``: the derivative may have jumped at ``t``."""
         s = self.s
         y = np.array(y, dtype=float)
-        if s is None or self.n == 0 or self.method in ("Radau", "BDF"):
+        if s is None or self.n == 0 or self.method in ("scipy.Radau", "scipy.BDF"):
             if s is not None:
                 self._nfev_done += getattr(s, "nfev", 0)
             self.s = self._new(t, y, t_bound)

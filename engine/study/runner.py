@@ -100,9 +100,11 @@ def prepare(study: Study, engine: str = "auto", batch: bool = True):
     signals), and has no figures: a run records nothing it does not use."""
     from blocksim.engine.compile.model import compile_diagram
     from blocksim.engine.study.metrics import check_metrics, for_metrics
+    from blocksim.engine.simulate import check_engine
     study.check()
     model = compile_diagram(study.load_diagram())
     check_metrics(study.metrics, model)
+    check_engine(model, engine)         # (a scipy method on the compiled engine: refused)
     diagram = study.load_diagram()
     if not study.keep_signals:
         diagram = for_metrics(diagram, study.metrics)

@@ -243,11 +243,12 @@ class _Writer:
 
 def xcos_solver(solver) -> tuple[int, float, str]:
     """(Xcos solver number, its maximum step size, what it is) for blocksim's solver settings:
-    LSODA -> LSodar (0), BDF -> CVODE BDF/Newton (1), RK4 -> Xcos's fixed-step Runge-Kutta 4
-    (6: its step is the maximum step size, so the RK4 step); the adaptive Runge-Kutta and
-    implicit methods (RK45, DOP853, Radau) and RK8 have no adaptive counterpart in Xcos (its
-    Dormand-Prince and implicit RK are fixed-step): LSodar at the diagram's tolerances."""
-    method = str(solver.get("method") or "LSODA")
+    auto and LSODA -> LSodar (0), BDF -> CVODE BDF/Newton (1), RK4 -> Xcos's fixed-step
+    Runge-Kutta 4 (6: its step is the maximum step size, so the RK4 step); the adaptive
+    Runge-Kutta and implicit methods (RK45, DOP853, Radau, scipy's) and RK8 have no adaptive
+    counterpart in Xcos (its Dormand-Prince and implicit RK are fixed-step): LSodar at the
+    diagram's tolerances."""
+    method = str(solver.get("method") or "auto")
     hmax = float(solver.get("max_step") or 0.0)
     hmax = hmax if math.isfinite(hmax) else 0.0
     if method == "RK4":
@@ -257,7 +258,7 @@ def xcos_solver(solver) -> tuple[int, float, str]:
         return 6, float(step), f"Runge-Kutta 4(5) (fixed step {float(step):g})"
     if method == "BDF":
         return 1, hmax, "CVODE BDF/Newton"
-    if method == "LSODA":
+    if method in ("auto", "LSODA"):
         return 0, hmax, "LSodar"
     return 0, hmax, f"LSodar (Xcos has no adaptive {method})"
 

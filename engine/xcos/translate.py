@@ -20,10 +20,11 @@ from blocksim.engine.xcos.xcosfile import XBlock, XDiagram
 SINKS = ("TOWS_c", "CSCOPE", "CMSCOPE", "AFFICH_m")
 SPLITS = ("SPLIT_f", "CLKSPLIT_f", "IMPSPLIT_f")
 PORT_BLOCKS = ("IN_f", "OUT_f", "CLKINV_f", "CLKOUTV_f")
-#: Xcos's solver numbers (scs_m.props.tol(6)) -> blocksim method
-SOLVERS = {0: ("LSODA", "LSodar"), 1: ("BDF", "CVODE BDF/Newton"),
-           2: ("BDF", "CVODE BDF/functional"), 3: ("LSODA", "CVODE Adams/Newton"),
-           4: ("LSODA", "CVODE Adams/functional"), 5: ("RK45", "Dormand-Prince"),
+#: Xcos's solver numbers (scs_m.props.tol(6)) -> blocksim method (Xcos's automatic and Adams
+#: solvers -> blocksim's automatic method, compiled; ``LSODA`` is ODEPACK's, interpreted only)
+SOLVERS = {0: ("auto", "LSodar"), 1: ("BDF", "CVODE BDF/Newton"),
+           2: ("BDF", "CVODE BDF/functional"), 3: ("auto", "CVODE Adams/Newton"),
+           4: ("auto", "CVODE Adams/functional"), 5: ("RK45", "Dormand-Prince"),
            6: ("RK45", "Runge-Kutta 4(5)"), 7: ("Radau", "implicit Runge-Kutta"),
            8: ("Radau", "Crank-Nicolson")}
 
