@@ -167,6 +167,33 @@ def test_the_export_is_xml_blocksim_reads_back(tmp_path):
     assert np.abs(np.asarray(r1["Y"]) - np.asarray(r2["Y"])).max() < 1e-12
 
 
+def test_the_export_keeps_the_context_and_the_expressions_that_use_it(tmp_path):
+    """A round trip reads like the original: the context as Xcos's context script, each
+    top-level parameter as the expression the diagram wrote (Scilab text)."""
+    from blocksim.engine.diagram.yamlio import load_yaml
+    from blocksim.engine.xcos import import_file
+    out = tmp_path / "ctx.xcos"
+    out.write_bytes(export_model(blocksim.compile(load_xcos(FILES / "shared" / "context.zcos"))))
+    text = out.read_text()
+    assert '<add value="a = 2"' in text and '<add value="w = 3"' in text
+    doc = load_yaml(import_file(out).main, "ctx.yaml")
+    assert doc["context"] == {"a": 2, "w": 3}
+    b = doc["blocks"]
+    assert b["gensin_f1"]["amplitude"] == "a" and b["gensin_f1"]["frequency"] == "w"
+    assert b["gainblk1"]["gain"] == "a" and b["integral_m1"]["initial"] == "-a / w"
+    # (one engine for both: `auto` may take either, and the two agree to rounding, not bits)
+    r0 = blocksim.run(load_xcos(FILES / "shared" / "context.zcos"), final_time=0.5,
+                      engine="interpreted")
+    r1 = blocksim.run(load_xcos(out), set={"a": 2}, final_time=0.5, engine="interpreted")
+    assert np.array_equal(np.asarray(r0["Y"]), np.asarray(r1["Y"]))
+
+
+def test_a_context_is_written_in_the_order_scilab_runs_it():
+    from blocksim.engine.xcos.export import context_script
+    assert context_script({"b": "2*a", "a": 3, "v": [1, 2]}) == ["a = 3", "v = [1 2]",
+                                                                   "b = (2*a)"]
+
+
 DISCRETE_TF = """
 blocksim: 1
 title: discrete transfer functions
@@ -193,6 +220,42 @@ def test_a_discrete_transfer_function_exports_as_dlr_and_reads_back_as_itself(tm
     assert "discrete_transfer_function" in types and "discrete_state_space" not in types
     r1, r2 = blocksim.run(model), blocksim.run(back)
     assert np.array_equal(np.asarray(r1["Y"]), np.asarray(r2["Y"]))
+
+
+@needs_scilab
+@pytest.mark.slow
+def test_an_exported_context_runs_in_xcos_with_the_same_output(tmp_path):
+    model = blocksim.compile(load_xcos(FILES / "shared" / "context.zcos"), set={"a": 1.5})
+    out = tmp_path / "ctx.xcos"
+    out.write_bytes(export_model(model))
+    assert '<add value="a = 1.5"' in out.read_text()
+    x = _xcos_runs(tmp_path, [(out, "Y")])[out]
+    r = blocksim.run(model)
+    assert np.array_equal(x[:, 0], r.t)
+    assert np.abs(x[:, 1:] - np.asarray(r["Y"])).max() < 3e-8     # Xcos's own error, 2.3e-8
+
+
+def test_the_export_keeps_subsystems_as_superblocks(tmp_path):
+    """Each subsystem instance becomes a SUPER_f of the same name holding its blocks, its
+    ports IN_f / OUT_f / CLKINV_f / CLKOUTV_f where links cross it: imported back, the
+    diagram has the original's superblocks (nested ones too) and runs the same."""
+    from blocksim.engine.diagram.yamlio import load_yaml
+    from blocksim.engine.xcos import import_file
+    src = FILES / "superblocks.zcos"
+    out = tmp_path / "sb.xcos"
+    out.write_bytes(export_model(blocksim.compile(load_xcos(src))))
+    imp = import_file(out, lambda p: f"sb.{p.replace('/', '.')}.yaml")
+    orig = import_file(src, lambda p: f"sb.{p.replace('/', '.')}.yaml")
+    assert sorted(imp.subsystems) == sorted(orig.subsystems) == [
+        "sb.controller.plant.yaml", "sb.controller.yaml", "sb.sampler.yaml", "sb.ticker.yaml"]
+    top = load_yaml(imp.main, "sb.yaml")
+    assert top["blocks"]["controller"]["type"] == "sb.controller.yaml"
+    inner = load_yaml(imp.subsystems["sb.controller.yaml"], "c.yaml")
+    assert inner["blocks"]["plant"]["type"] == "sb.controller.plant.yaml"
+    a = blocksim.run(load_xcos(src))
+    b = blocksim.run(load_xcos(out))
+    assert np.array_equal(a.t, b.t)
+    assert np.abs(np.asarray(a["Y"]) - np.asarray(b["Y"])).max() < 1e-12
 
 
 @needs_scilab
