@@ -152,7 +152,9 @@ def test_saturation_integrated_matches_closed_form_and_xcos(zc):
     xcos = np.loadtxt(ROOT / "tests" / "xcos" / "saturation_zc.csv", delimiter=",")
     assert np.array_equal(xcos[:, 0], t)
     col = 5 if zc else 6                                    # Xcos at rtol = atol = 1e-10
-    assert np.abs(r["i"][:200] - xcos[:, col]).max() < 1e-8
+    # Xcos's own error plus blocksim's (measured: with zc 4.2e-9, Xcos's; without 1.0e-8,
+    # Xcos's 3.5e-9 and the automatic method's 6.8e-9 stepping over the kinks)
+    assert np.abs(r["i"][:200] - xcos[:, col]).max() < (1e-8 if zc else 1.5e-8)
     if zc:
         assert r.stats.zero_crossings == 8                  # 4 kinks per period, 2 periods
         assert err < 1e-9

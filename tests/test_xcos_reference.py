@@ -304,10 +304,11 @@ def _sat_exact(t):
 
 
 @pytest.mark.parametrize("on, tol, col, xcos_bound, bound", [
-    (True, 1e-6, 2, 1e-4, 1e-5), (False, 1e-6, 4, 1e-4, 1e-5),
+    (True, 1e-6, 2, 1e-4, 1e-5), (False, 1e-6, 4, 1e-4, 2e-5),
     (True, 1e-10, 5, 1e-8, 5e-9), (False, 1e-10, 6, 1e-8, 5e-9)])
 def test_saturation_zc(on, tol, col, xcos_bound, bound):
-    # measured: Xcos 5.5e-5 / 4.2e-9 (LSodar's error), blocksim 3.1e-6 / 0.5e-9 (zc on)
+    # measured: Xcos 5.5e-5 / 4.2e-9 (LSodar's error, zc on), 5.7e-5 / 3.5e-9 (off); blocksim
+    # (auto) 1.3e-11 / 1.3e-11 (zc on), 1.1e-5 / 4.2e-9 (off: the kinks stepped over)
     zc = _saturation_zc_param()
     ref = csv("saturation_zc")
     r = run(SAT.format(zc=zc, on=str(on).lower(), tol=tol))
@@ -359,8 +360,10 @@ def test_integral_limits():
     # the limits are hit exactly (located zero crossings), no wind-up
     for name, col in (("y1", 1), ("y2", 2), ("y4", 4), ("y5", 5)):
         assert np.abs(r[name] - ref[:, col]).max() <= EXACT, name
-    assert np.all(r["y1"][t >= 0.5] == 0.5)
-    assert np.all(r["y5"][t >= 0.5] == -1.0)
+    # held exactly once the limits are reached (the crossing is located 5.8e-13 s after the
+    # tick at 0.5 by auto: the value there is an ulp inside, within EXACT of Xcos's, above)
+    assert np.all(r["y1"][t > 0.5] == 0.5)
+    assert np.all(r["y5"][t > 0.5] == -1.0)
     assert np.abs(r["y4"] - np.where(t <= 0.7, np.minimum(t, 0.5), 0.5 - (t - 0.7))).max() \
         <= EXACT
     y3 = np.where(t <= 0.5, t ** 2 / 2 - t / 4, (t - 0.5) / 4)
