@@ -98,7 +98,8 @@ def run(diagram: Diagram | Model | str | os.PathLike, *,
         set: Mapping[str, Any] | None = None,  # noqa: A002
         final_time: float | None = None, solver: Mapping[str, Any] | None = None,
         engine: str = "auto", check: bool = True,
-        progress: Callable[[float, float], None] | None = None) -> Result:
+        progress: Callable[[float, float], None] | None = None,
+        record_dir: str | os.PathLike | None = None) -> Result:
     """Run a diagram, a file or a compiled :class:`Model` once and return its
     :class:`Result` (``r["y"]``, ``r.t``, ``r.stats``, ``r.context``: the values used).
 
@@ -110,7 +111,11 @@ def run(diagram: Diagram | Model | str | os.PathLike, *,
     the runs still to come; docs/solvers.md, "Engines"), ``compiled`` or ``interpreted``
     (the reference, where a block's code runs as Python). ``check``: a failed run raises
     :class:`SimulationError` (its partial results on ``exc.result``); otherwise
-    ``r.status`` and ``r.error`` say. ``progress``: called with ``(t, final_time)``."""
+    ``r.status`` and ``r.error`` say. ``progress``: called with ``(t, final_time)``.
+    ``record_dir``: a recording too large for the memory this process can get is streamed
+    to disk there (default: a temporary folder, removed once its files are mapped), and the
+    result's arrays are read-only memory maps of its files, read as they are used
+    (docs/reliability.md, "Memory")."""
     import warnings
 
     from blocksim.engine.compile.model import Model
@@ -127,7 +132,8 @@ def run(diagram: Diagram | Model | str | os.PathLike, *,
     model = compile(diagram, set=set, solver=solver)
     res = simulate(model, final_time=None if final_time is None else float(final_time),
                    engine=engine, progress=progress,
-                   notice=lambda msg: warnings.warn(msg, stacklevel=3))
+                   notice=lambda msg: warnings.warn(msg, stacklevel=3),
+                   record_dir=record_dir)
     _library_for_next_time(res)
     if check and res.error is not None:
         res.error.result = res

@@ -73,8 +73,10 @@ def structure(blk, params) -> tuple:
     return (type(blk), tuple(fields), kern, bool(fns.derivatives_use_outputs), fns.source,
             tuple((i.name, i.size) for i in blk.inputs),
             tuple((o.name, o.size, o.depends_on) for o in blk.outputs_),
-            tuple(sorted(blk.sizes.items())),
-            tuple(blk.event_inputs), tuple(blk.event_outputs), bool(blk.time_dependent),
+            tuple(sorted(blk.sizes.items())), tuple(sorted(blk.shapes.items())),
+            tuple(blk.event_inputs), tuple(blk.event_outputs),
+            tuple(sorted(blk.event_output_kinds.items())), blk.final_time(params),
+            bool(blk.time_dependent), bool(blk.activates_itself),
             bool(getattr(blk, "pure_time", False)),
             bool(blk.holds_output), tuple(blk.history_inputs), blk.max_history,
             blk.min_history, int(blk.n_zero_crossings), bool(blk.has_update),
@@ -202,6 +204,7 @@ class Rebinder:
                 return None
             blk, params_b = built
             blk.sizes = dict(cb.block.sizes)
+            blk.shapes = dict(cb.block.shapes)     # (the compile step's, as the sizes)
             try:
                 if blk.check_sizes():
                     return None

@@ -42,6 +42,9 @@ class Result:
     t_end: float = 0.0
     solver: dict[str, Any] = field(default_factory=dict)
     context: dict[str, Any] = field(default_factory=dict)
+    #: a recording streamed to disk (engine/run/recording.py's Stream): then ``t`` and the
+    #: signals are read-only memory maps of its files, read as they are used
+    stream: Any = None
     #: the run's last state: ``x``, ``z`` and the signal vector ``signals`` at ``t_end``
     #: (an operating point for engine/analysis: held outputs as the run left them)
     final: dict[str, np.ndarray] | None = None
