@@ -323,12 +323,20 @@ def pyonly_diagram(folder: Path, name: str = "pyonly") -> Path:
     return d
 
 
-def test_a_block_numba_cannot_compile_runs_interpreted_with_a_notice(tmp_path):
+def test_a_block_numba_cannot_compile_is_refused_compiled_and_runs_interpreted_on_auto(
+        tmp_path, monkeypatch):
     d = pyonly_diagram(tmp_path)
+    model = blocksim.compile(blocksim.load(d))
+    with pytest.raises(blocksim.DiagramError) as exc:      # (compiled: never silently not)
+        simulate(model, engine="compiled")
+    assert exc.value.problems[0].where.block == "k"
+    assert "numba cannot compile outputs()" in str(exc.value) and "pyonly.py:" in str(exc.value)
     notes = []
-    res = simulate(blocksim.compile(blocksim.load(d)), engine="compiled", notice=notes.append)
+    monkeypatch.setattr(simulate_mod, "auto_watch", lambda *a, **k: None)  # (auto: compiled)
+    res = simulate(model, engine="auto", notice=notes.append)
     assert res.ok and res.solver["engine"] == "interpreted"
     assert len(notes) == 1 and "interpreted" in notes[0] and "pyonly.py" in notes[0], notes
+    assert "block 'k'" in notes[0]
     np.testing.assert_allclose(res["y"], 2 * res["s"], rtol=0, atol=1e-15)
 
 
@@ -419,3 +427,23 @@ def test_a_block_that_raises_in_the_compiled_run_reruns_interpreted(tmp_path):
     assert len(notes) == 1 and "refuses" in notes[0] and "interpreted" in notes[0]
     assert res.status == "failed" and res.error.block == "r" and "refuses" in str(res.error)
     assert res.t.size > 40 and res.t[-1] <= 0.51
+
+
+def test_compiled_refuses_a_diagram_its_engine_cannot_run_and_auto_runs_it(monkeypatch):
+    """A structure the compiled engine does not take (codegen.Unsupported): asked for
+    ``compiled``, an error saying so (never a run on another engine without it); ``auto``
+    runs it interpreted."""
+    model = blocksim.compile(str(ROOT / "diagrams" / "skeleton.yaml"))
+    real = simulate_mod.generate
+
+    def generate(m, final_time=None, python=False, inline=True):
+        if not python:
+            raise codegen.Unsupported("a reason the compiled engine has")
+        return real(m, final_time, python=python, inline=inline)
+    monkeypatch.setattr(simulate_mod, "generate", generate)
+    with pytest.raises(blocksim.DiagramError) as exc:
+        simulate(model, engine="compiled")
+    assert "cannot run this diagram: a reason the compiled engine has" in str(exc.value)
+    assert "--engine interpreted" in str(exc.value)
+    r = simulate(model, engine="auto")
+    assert r.ok and r.solver["engine"] == "interpreted"

@@ -69,8 +69,7 @@ def signal_matrix(t: np.ndarray, signals: Mapping[str, np.ndarray]) -> np.ndarra
 
 
 #: from this many values on, the CSV's text is made by two processes, half the rows each
-#: (the paper's run: 420,000 values, 0.25-0.45 s of ``repr`` in one process; the shortest
-#: text of a double is the whole cost, whichever way it is written)
+#: (the shortest text of a double is the whole cost; benchmarks/startup.py times both ways)
 CSV_SPLIT_VALUES = 100_000
 
 
@@ -101,7 +100,7 @@ def write_csv(path: str | os.PathLike, t: np.ndarray,
     # ~10 times their bytes: smaller blocks)
     rows = max(4096, CSV_BLOCK_BYTES // (8 * width * (1 if fn is not None else 8)))
     parts = blocks(rows) if blocks is not None else _row_blocks(t, signals, rows)
-    if fn is not None:             # (repr's bytes, ~10x faster on the paper's: shortest.py)
+    if fn is not None:             # (repr's bytes, by Ryū: shortest.py)
         with open(path, "wb") as fh:
             fh.write(header.encode("utf-8") + b"\n")
             for bt, bs in parts:
