@@ -12,14 +12,16 @@ from typing import Callable
 
 import numpy as np
 
-from blocksim.engine.compile.model import CHATTER_WINDOW, Model
+from blocksim.engine.compile.model import (CHATTER_WINDOW, SOLVER_ALGORITHMS, Model,
+                                          interpreted_only)
 from blocksim.engine.compile.rebind import initial_signals
 from blocksim.engine.native import codegen
 from blocksim.engine.native import interrupts as _interrupts
 from blocksim.engine.native.interrupts import guard
 from blocksim.engine.native.codegen import (Plan, Unsupported, generate, is_cached,
                                               load_module, load_python, python_path)
-from blocksim.engine.errors import SimulationError, StiffnessWarning
+from blocksim.engine.errors import (DiagramError, Problem, SimulationError, StiffnessWarning,
+                                    Where)
 from blocksim.engine.run import abi, pymode
 from blocksim.engine.run import memory as _memory
 from blocksim.engine.run import recording as _recording
@@ -97,8 +99,7 @@ def expected_work(plan: Plan) -> float:
 #: registries and the compiled loop from its cache; a structure's machine code from numba's
 #: cache or its ahead-of-time library (which needs no numba); compiling a new structure's glue
 #: (a base and a part per call of a block; ``blocksim run``'s first tier, which compiles next
-#: to nothing of the structure, in their place); the interpreted loop made from its text; and
-#: scipy's solvers, which the interpreted run of LSODA, DOP853, Radau and BDF steps with
+#: to nothing of the structure, in their place); and the interpreted loop made from its text
 NUMBA_IMPORT_S = 0.2
 NUMBA_LOAD_S = 0.4
 LOAD_S = 0.05
@@ -107,7 +108,6 @@ COMPILE_S = 2.5
 COMPILE_CALL_S = 0.3
 FIRST_TIER_S = 1.5
 PY_LOOP_S = 0.05
-SCIPY_S = 0.3
 #: the interpreted engine's least cost per unit of :func:`expected_work` (the paper's
 #: diagram under RK4: 3.5 us; one with an adaptive solver costs up to 100 times more, which
 #: only the run's measured progress shows) and the compiled kernel's speed-up (100-1,000x)
@@ -153,13 +153,11 @@ def compile_cost(plan: Plan, *, first_tier: bool = False) -> float:
 
 def interpreted_cost(plan: Plan) -> float:
     """The seconds this process needs before ``plan``'s structure runs interpreted: numba's
-    import, the interpreted loop and scipy's solvers, each once per process."""
+    import and the interpreted loop, each once per process (a scipy method, which only the
+    interpreted engine has, never comes here: :func:`run_model` runs it interpreted)."""
     s = 0.0 if "numba" in sys.modules else NUMBA_IMPORT_S
     if "blocksim.engine.run._loop_python" not in sys.modules:
         s += PY_LOOP_S
-    if (plan.run.m.n_x and plan.method in ("LSODA", "DOP853", "Radau", "BDF")
-            and "scipy.integrate" not in sys.modules):
-        s += SCIPY_S
     return s
 
 
@@ -228,6 +226,13 @@ def run_model(model: Model, *, final_time: float | None = None,
     if engine == "interpreted":
         return run_interpreted(model, final_time=final_time, progress=progress, notice=notice,
                                record_dir=record_dir)
+    check_engine(model, engine)
+    why = interpreted_only(model.solver["method"])
+    if why is not None:     # (scipy's: the interpreted engine's alone, never another method)
+        if notice is not None and _long(model, final_time):
+            notice(why + "; running interpreted")
+        return run_interpreted(model, final_time=final_time, progress=progress, notice=notice,
+                               record_dir=record_dir)
     try:
         plan = _plan(model, final_time)
     except Unsupported as exc:
@@ -271,6 +276,16 @@ def run_model(model: Model, *, final_time: float | None = None,
                 notice(f"the compiled run stopped ({_short(exc)}); running interpreted")
             return run_interpreted(model, final_time=final_time, progress=progress, notice=notice,
                                    record_dir=record_dir)
+
+
+def check_engine(model: Model, engine: str) -> None:
+    """Raise :class:`DiagramError` (the file and the line of ``solver.method``) when
+    ``engine`` cannot run the model's solver method: a scipy method on the compiled engine,
+    which would otherwise be another algorithm (docs/solvers.md, "Names")."""
+    why = interpreted_only(model.solver["method"])
+    if why is not None and engine == "compiled":
+        line = model.diagram.solver_lines.get("method")
+        raise DiagramError(Problem(Where(model.diagram.path, line), why))
 
 
 #: the structures (glue keys) whose plans :func:`_plan` derives, each checked once against
@@ -559,6 +574,7 @@ def _result(t, out, stream, st, status, error, final, tf, m, max_step, python, l
     return Result(t=t, signals=out, stats=st, status=status, error=error, stream=stream,
                   t_end=float(final["t"]) if status != "ok" else tf, final=last,
                   solver={**dict(m.solver), "final_time": tf, "max_step_used": max_step,
+                          "algorithm": SOLVER_ALGORITHMS.get(m.solver["method"], ""),
                           "engine": "interpreted" if python else "compiled",
                           **({} if python else {"machine_code": "numba" if lib is None
                                                 else "ahead-of-time",
@@ -951,7 +967,7 @@ class _Watch:
                     f"solver {self.method}: the problem looks stiff at t = {t:.6g}: "
                     f"{STIFF_STEPS} steps in a row at the method's stability boundary "
                     f"(Hairer's test: |λ| ≈ {lam:.3g} 1/s, steps of {h:.3g} s{left}). An "
-                    "implicit method (solver method: Radau, BDF or LSODA) takes far fewer "
+                    "implicit method (solver method: Radau, BDF or auto) takes far fewer "
                     "steps; the run goes on (the solver settings max_steps and max_wall_time "
                     "stop it)"))
 
@@ -966,7 +982,7 @@ class _Watch:
         if why is not None:
             raise SimulationError(f"solver {self.method} stopped: {why}"
                                   + (f"; {self.warned}: use an implicit method (Radau, BDF "
-                                     "or LSODA)" if self.warned else ""), float(state.t))
+                                     "or auto)" if self.warned else ""), float(state.t))
 
 
 #: steps in a row (fewer than 6 others between) at an explicit method's stability boundary

@@ -614,7 +614,7 @@ def test_a_stiff_problem_on_an_explicit_method_is_warned_once_and_goes_on(engine
     assert len(found) == 1, [str(x.message) for x in found]
     assert 0.7e9 < lams[0] < 1.3e9                       # the estimate: λ itself
     msg = str(found[0].message)
-    assert f"solver {method}" in msg and "Radau, BDF or LSODA" in msg and "max_steps" in msg
+    assert f"solver {method}" in msg and "Radau, BDF or auto" in msg and "max_steps" in msg
     _, quiet, _ = _stiff_run(engine, method, lam="1")    # not stiff: no word
     assert not quiet
 
