@@ -7,8 +7,8 @@ import os
 import sys
 import time as _time
 from pathlib import Path
-from types import SimpleNamespace
-from typing import Callable
+from dataclasses import dataclass
+from typing import Any, Callable
 
 import numpy as np
 
@@ -437,16 +437,12 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
             plan, lib, loop, mod, glue, tier, spec = _machine_code(model, final_time, plan,
                                                                    first_tier)
     r = prepare_run(model, plan, python, record_dir=record_dir)
-    run, m, t0, tf = r.run, r.m, r.t0, r.tf
-    recording = r.recording
-    x, z, sig, P, H, L = r.x, r.z, r.sig, r.P, r.H, r.L
-    rec, rec_t, rec_v, rec_idx = r.rec, r.rec_t, r.rec_v, r.rec_idx
-    state, S_loop, IW, IS_loop = r.state, r.S_loop, r.IW, r.IS_loop
-    structure, arrays, clocks, breaks, dirs = r.structure, r.arrays, r.clocks, r.breaks, r.dirs
-    work = r.work
-    settings, budget, max_step, h_fixed = r.settings, r.budget, r.max_step, r.h_fixed
+    m, t0, tf, recording, state = r.m, r.t0, r.tf, r.recording, r.state
+    x, z, sig, P = r.x, r.z, r.sig, r.P
+    # (what the loop's returns replace: grown buffers, the adapted work budget)
+    H, rec_t, rec_v, settings, budget = r.H, r.rec_t, r.rec_v, r.settings, r.budget
     holder = [H]          # the history arrays the external solver's f reads (they may grow)
-    ext = (_external(plan, m, z, sig, P, holder, state, h_fixed) if python
+    ext = (_external(plan, m, z, sig, P, holder, state, r.h_fixed) if python
            else None if lib is not None else loop.none_ext)
     if lib is not None:
         glue = (None,) * 8
@@ -468,8 +464,8 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
         while True:
             c0 = _time.perf_counter()
             (lib.run if lib is not None else loop.run_kernel)(
-                *glue, ext, structure, arrays, H, abi.Recording(rec_t, rec_v, rec_idx), clocks,
-                breaks, work, settings, S_loop, IW, IS_loop)
+                *glue, ext, r.structure, r.arrays, H, abi.Recording(rec_t, rec_v, r.rec_idx),
+                r.clocks, r.breaks, r.work, settings, r.S_loop, r.IW, r.IS_loop)
             interrupts.check()    # (a Ctrl-C numba dropped while it loaded or bound the code)
             code = int(state.status)
             if state.overflow:     # (never seen; run_model reruns it interpreted)
@@ -481,7 +477,7 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
                 state.status = abi.OK
                 if recording.short(rec_t, state):     # (or stream it: _Recording)
                     rec_t, rec_v = recording.room(rec_t, rec_v, state)
-                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), L)
+                H, rec_t, rec_v = _grow(H, rec_t, rec_v, int(state.n_rec), r.L)
                 holder[0] = H
                 continue
             if code == abi.PAUSED:  # report progress, then go on
@@ -503,8 +499,9 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
             if code == 0:
                 solver_watch.warn(state)     # (a run too short to pause is warned too)
             if code != 0:
-                run.H = H
-                error = _failure(run, code, float(state.t_fail), x, z, sig, plan.method, dirs,
+                r.run.H = H
+                error = _failure(r.run, code, float(state.t_fail), x, z, sig, plan.method,
+                                 r.dirs,
                                  getattr(ext, "failure", None),
                                  (settings.chatter_count, settings.chatter_window))
                 status = "failed"
@@ -561,7 +558,7 @@ def simulate_compiled(model: Model, *, final_time: float | None = None,
             if progress is not None and status == "ok":
                 progress(tf, tf)
             last = {"x": x.copy(), "z": z.copy(), "signals": sig[:m.n_sig].copy()}
-            return _result(t, out, stream, st, status, error, final, tf, m, max_step, python,
+            return _result(t, out, stream, st, status, error, final, tf, m, r.max_step, python,
                            lib, tier, plan, spec, last)
         except KeyboardInterrupt:
             interrupts.handled()
@@ -590,7 +587,7 @@ def _result(t, out, stream, st, status, error, final, tf, m, max_step, python, l
 
 
 def prepare_run(model: Model, plan: Plan, python: bool = False,
-                budget: int | None = None, record_dir=False) -> SimpleNamespace:
+                budget: int | None = None, record_dir=False) -> RunArrays:
     """The arrays and records of one run of ``model`` in the loop (engine/run/loop.py),
     made as the loop expects them: states, signals, histories, clocks, breakpoint queues,
     recording buffers, the solver's work arrays, the settings and the state record.
@@ -607,64 +604,57 @@ def prepare_run(model: Model, plan: Plan, python: bool = False,
                               f"get {_memory.available().describe()})", plan.run.t0) from None
 
 
-def _prepare_run(model, plan, python, budget, record_dir) -> SimpleNamespace:
-    run = plan.run
-    m = model
-    s = m.solver
-    t0, tf, ttol = run.t0, run.tf, run.ttol
+@dataclass
+class RunArrays:
+    """The arrays and records of one run in the loop, as :func:`prepare_run` makes them
+    (the loop's arguments are engine/run/abi.py's records of them)."""
+    run: Any                 # the plan's schedule (engine/run/schedule.py)
+    m: Model
+    t0: float
+    tf: float
+    x: np.ndarray            # continuous states
+    z: np.ndarray            # discrete states
+    sig: np.ndarray          # signals
+    P: np.ndarray            # parameters
+    H: tuple                 # the delay lines' histories (t0, t1, values, meta, fmeta)
+    L: int                   # how many delay lines
+    rec: Any                 # the schedule's recording plan
+    recording: Any           # where the samples go (:class:`_Recording`)
+    rec_t: np.ndarray        # the recording's buffers: times, values (a row per entry)
+    rec_v: np.ndarray
+    rec_idx: np.ndarray
+    S: np.ndarray            # the loop's state record (abi.STATE_DTYPE), carried across its
+    state: Any               # returns; ``state`` the same memory read by name
+    S_loop: Any              # what the loop is given (a record view as Python)
+    IS: np.ndarray           # the implicit kernels' scalars (abi.IMPLICIT_STATE_DTYPE)
+    IS_loop: Any
+    IW: Any                  # the implicit kernels' work arrays
+    work: Any                # the solver's work arrays (abi.Work), kept across pauses
+    structure: Any           # abi.Structure
+    arrays: Any              # abi.Arrays
+    clocks: Any              # abi.Clocks
+    breaks: Any              # abi.Breaks
+    dirs: np.ndarray         # the zero-crossing surfaces' directions
+    settings: Any            # abi.Settings
+    budget: int              # the work between the loop's pauses
+    max_step: float
+    h_fixed: float           # a fixed-step method's step
+
+
+def _prepare_run(model, plan, python, budget, record_dir) -> RunArrays:
+    run, m, s = plan.run, model, model.solver
+    t0, tf = run.t0, run.tf
     x = m.x0.astype(float).copy()
     z = m.z0.astype(float).copy()
     sig = initial_signals(m)
-    # histories
-    L = len(run.lines)
-    width = 4 * max([dl.size for dl, _ in run.lines] or [1])
-    cap = codegen.HIST_CAP
-    H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
-         np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
-         np.zeros((max(L, 1), 2)))
-    for li, (dl, _) in enumerate(run.lines):
-        H[3][li, 3] = dl.size
-        H[3][li, 4] = (2 if m.solver.get("semantics") == "xcos" else 1) \
-            if dl.piecewise_constant else 0
-        H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
-        H[4][li, 1] = ttol
+    H, L, width = _histories(run, m)
     dl_last = np.zeros((max(L, 1), width // 4))
-    # clocks
-    S = len(run.sources)
-    ck = np.zeros(max(S, 1), dtype=np.int64)
-    cnext = np.full(max(S, 1), np.inf)
-    per = np.full(max(S, 1), np.inf)
-    off = np.zeros(max(S, 1))
-    finite_periods = []
-    for i, (key, period, offset) in enumerate(run.sources):
-        per[i], off[i] = period, offset
-        if key in run.k:
-            ck[i] = run.k[key]
-            cnext[i] = run.next_t[key]
-        if math.isfinite(period):
-            finite_periods.append(period)
-    lb = np.full(max(L, 1), np.nan)
-    bcap = 16
-    for li, d in run.line_break.items():
-        lb[li] = d
-        bcap = max(bcap, 16 + 2 * S + (int(math.ceil(d / min(finite_periods))) * 2
-                                       if finite_periods else 0))
-    bq = np.zeros((max(L, 1), bcap))
-    bqh = np.zeros(max(L, 1), dtype=np.int64)
-    bqt = np.zeros(max(L, 1), dtype=np.int64)
-    # recording
+    ck, cnext, per, off = _clock_arrays(run)
+    breaks = _break_queues(run, L, per)
     rec = run.rec
     rec_idx = rec.index.astype(np.int64) if rec.active else np.zeros(0, dtype=np.int64)
-    every = float(rec.every) if rec.mode == "every" else 0.0
-    if rec.mode == "every":
-        ncap = int((tf - t0) / every) + 4
-    elif rec.mode == "on":
-        ncap = rec.clock_capacity(t0, tf)
-    else:
-        ncap = codegen.REC_CAP
-    # (the "every" grid and a clock's ticks fit from the start; abi.ROOM is kept free)
-    ncap = max(16, ncap // max(rec.decimate, 1) + 4 + 2 * abi.ROOM)
-    recording = _Recording(rec, run, m, rec_idx.size, ncap, record_dir)
+    recording = _Recording(rec, run, m, rec_idx.size, _recording_capacity(rec, t0, tf),
+                           record_dir)
     rec_t, rec_v = recording.buffers()       # (rec_v: a row per entry, engine/run/abi.py)
     # the state carried across the loop's returns (its progress, flags, counters): a record
     S = np.zeros(1, abi.STATE_DTYPE)
@@ -679,24 +669,20 @@ def _prepare_run(model, plan, python, budget, record_dir) -> SimpleNamespace:
     h_fixed = float(step) if step is not None else (max_step if math.isfinite(max_step)
                                                     else 1e-3)
     h_fixed = min(h_fixed, max_step)
-    cw = s.get("chatter_window")
-    chatter_window = float(cw) if cw is not None else CHATTER_WINDOW * max(1.0, abs(tf - t0))
     # the loop pauses after this much work (f evaluations + output passes) within steps, so
-    # that Ctrl-C and the progress bar are served between its calls; adapted below so that a
-    # call lasts 20-100 ms whatever a pass costs; a structure run again (a sweep) starts
-    # with the budget its last run ended with (each call of the loop costs ~1 ms of numba
-    # resolving the glue's function addresses)
+    # that Ctrl-C and the progress bar are served between its calls; adapted by
+    # simulate_compiled so that a call lasts 20-100 ms whatever a pass costs; a structure
+    # run again (a sweep) starts with the budget its last run ended with (each call of the
+    # loop costs ~1 ms of numba resolving the glue's function addresses)
     budget = (_BUDGETS.get((plan.key, python), 2_000 if python else 20_000)
               if budget is None else budget)
-    first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
     P = np.ascontiguousarray(plan.P)
-    # the solver's work arrays (abi.Work), kept across pauses
     n, nz = m.n_x, run.n_zc
     mx = max([dl.size for dl, _ in run.lines] or [1])
     work = abi.Work(np.zeros((plan.C[0][2] + 4, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-                      np.zeros((n, 7)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
-                      np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
-                      np.zeros((max(L, 1), mx)))
+                    np.zeros((n, 7)), np.zeros(n), np.zeros(n), np.zeros(nz), np.zeros(nz),
+                    np.zeros(nz), np.zeros(z.size), np.zeros((max(L, 1), mx)),
+                    np.zeros((max(L, 1), mx)))
     cfg = np.zeros(1, abi.STRUCTURE_DTYPE)
     for name, v in zip(abi.STRUCTURE_DTYPE.names, plan.C[0]):
         cfg[name] = v
@@ -705,19 +691,88 @@ def _prepare_run(model, plan, python, budget, record_dir) -> SimpleNamespace:
     arrays = abi.Arrays(P, x, z, sig, dl_last, zc_sign, dirs)
     den, seq, grp = _xcos_clocks(m, run, ck, cnext, per, off)
     clocks = abi.Clocks(ck, cnext, per, off, den, seq, grp)
-    breaks = abi.Breaks(bq, bqh, bqt, lb)
-    settings = abi.Settings(t0, tf, ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
-                              max_step, first_step, every, int(max(rec.decimate, 1)),
-                              PY_CHUNK_EVENTS if python else codegen.CHUNK_EVENTS,
-                              chatter_window,
-                              int(s.get("chatter_count") or 100), budget)
-    # the implicit kernels' work arrays and scalars (engine/run/implicit.py), kept across pauses
-    IW = abi.make_implicit_work(n)
+    settings = _settings(s, run, rec, h_fixed, max_step, budget, python)
     IS = np.zeros(1, abi.IMPLICIT_STATE_DTYPE)
-    IS_loop = IS.view(np.recarray) if python else IS
-    # (the plain-Python loop reads the state by name through the record view)
-    S_loop = S.view(np.recarray) if python else S
-    return SimpleNamespace(**{k: v for k, v in locals().items() if k not in ("model", "python")})
+    return RunArrays(
+        run=run, m=m, t0=t0, tf=tf, x=x, z=z, sig=sig, P=P, H=H, L=L, rec=rec,
+        recording=recording, rec_t=rec_t, rec_v=rec_v, rec_idx=rec_idx, S=S, state=state,
+        # (the plain-Python loop reads the records by name, through their record views)
+        S_loop=S.view(np.recarray) if python else S, IS=IS,
+        IS_loop=IS.view(np.recarray) if python else IS, IW=abi.make_implicit_work(n),
+        work=work, structure=structure, arrays=arrays, clocks=clocks, breaks=breaks,
+        dirs=dirs, settings=settings, budget=budget, max_step=max_step, h_fixed=h_fixed)
+
+
+def _histories(run, m) -> tuple[tuple, int, int]:
+    """The delay lines' history arrays (t0, t1, values, meta, fmeta: engine/run/history.py),
+    how many lines, and the values' row width."""
+    L = len(run.lines)
+    width = 4 * max([dl.size for dl, _ in run.lines] or [1])
+    cap = codegen.HIST_CAP
+    H = (np.zeros((max(L, 1), cap)), np.zeros((max(L, 1), cap)),
+         np.zeros((max(L, 1), cap, width)), np.zeros((max(L, 1), 5), dtype=np.int64),
+         np.zeros((max(L, 1), 2)))
+    for li, (dl, _) in enumerate(run.lines):
+        H[3][li, 3] = dl.size
+        H[3][li, 4] = (2 if m.solver.get("semantics") == "xcos" else 1) \
+            if dl.piecewise_constant else 0
+        H[4][li, 0] = np.inf if dl.max_delay is None else float(dl.max_delay)
+        H[4][li, 1] = run.ttol
+    return H, L, width
+
+
+def _clock_arrays(run):
+    """Each event source's tick count, next time, period and offset."""
+    S = len(run.sources)
+    ck = np.zeros(max(S, 1), dtype=np.int64)
+    cnext = np.full(max(S, 1), np.inf)
+    per = np.full(max(S, 1), np.inf)
+    off = np.zeros(max(S, 1))
+    for i, (key, period, offset) in enumerate(run.sources):
+        per[i], off[i] = period, offset
+        if key in run.k:
+            ck[i] = run.k[key]
+            cnext[i] = run.next_t[key]
+    return ck, cnext, per, off
+
+
+def _break_queues(run, L: int, per: np.ndarray):
+    """The delay lines' queues of breakpoints (a delayed discontinuity ahead), each long
+    enough for the ticks of the fastest clock within its delay."""
+    finite = per[np.isfinite(per)]
+    lb = np.full(max(L, 1), np.nan)
+    bcap = 16
+    for li, d in run.line_break.items():
+        lb[li] = d
+        bcap = max(bcap, 16 + 2 * len(run.sources) +
+                   (int(math.ceil(d / finite.min())) * 2 if finite.size else 0))
+    return abi.Breaks(np.zeros((max(L, 1), bcap)), np.zeros(max(L, 1), dtype=np.int64),
+                      np.zeros(max(L, 1), dtype=np.int64), lb)
+
+
+def _recording_capacity(rec, t0: float, tf: float) -> int:
+    """The recording buffers' first length: the "every" grid and a clock's ticks fit from
+    the start (abi.ROOM kept free); otherwise they grow."""
+    if rec.mode == "every":
+        ncap = int((tf - t0) / float(rec.every)) + 4
+    elif rec.mode == "on":
+        ncap = rec.clock_capacity(t0, tf)
+    else:
+        ncap = codegen.REC_CAP
+    return max(16, ncap // max(rec.decimate, 1) + 4 + 2 * abi.ROOM)
+
+
+def _settings(s, run, rec, h_fixed: float, max_step: float, budget: int, python: bool):
+    """The loop's settings record (abi.Settings) from the solver settings."""
+    cw = s.get("chatter_window")
+    chatter_window = float(cw) if cw is not None else \
+        CHATTER_WINDOW * max(1.0, abs(run.tf - run.t0))
+    first_step = float(s["first_step"]) if s.get("first_step") is not None else -1.0
+    every = float(rec.every) if rec.mode == "every" else 0.0
+    return abi.Settings(run.t0, run.tf, run.ttol, h_fixed, float(s["rtol"]), float(s["atol"]),
+                        max_step, first_step, every, int(max(rec.decimate, 1)),
+                        PY_CHUNK_EVENTS if python else codegen.CHUNK_EVENTS,
+                        chatter_window, int(s.get("chatter_count") or 100), budget)
 
 
 #: a streamed recording's buffers in memory: about this many bytes (times and values); the
