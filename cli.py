@@ -1,13 +1,7 @@
-"""The ``blocksim`` command line: argument parsing and dispatch to the engine modules.
-
-    blocksim run FILE [--set k=v ...] [--final-time T] [--solver NAME] [--rtol X] [--atol X]
-                      [--max-step X] [--out DIR] [--plot]
-    blocksim validate FILE [--set k=v ...]
-    blocksim blocks [TYPE] [--markdown]
-    blocksim draw FILE [--set k=v ...] [--out PNG]
-    blocksim linearize FILE --input B.P ... --output B.P ... [--at T] [--steady] [--plot]
-    blocksim trim FILE [--input B.P[=V] ...] [--output B.P[=V] ...] [--fix-state S[=V] ...]
-    blocksim serve FILE|STUDY_DIR [--set k=v ...] [--port N] [--host ADDR]
+"""The ``blocksim`` command line: :func:`build_parser` (one subparser per command; ``blocksim
+--help`` and ``blocksim COMMAND --help`` list them and their options) and one ``cmd_*``
+function per command, which calls the engine's modules: run, validate, blocks, solvers,
+draw, import, export, cache, sweep, plot-sweep, serve, linearize, trim.
 
 Exit codes: 0 success; 1 the run failed (the result files are still written, with what was
 recorded), or its results could not be written; 2 a problem with the input (diagram, file,
