@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from blocksim.engine.block.helpers import helper
 from blocksim.engine.block.api import Block, Param
 from blocksim.engine.errors import ParameterError
 
@@ -28,7 +28,7 @@ XCOS_TYPES = {1: "double", 2: "double", 3: "int32", 4: "int16", 5: "int8", 6: "u
 RULES = ("wrap", "saturate", "error")
 
 
-@numba.njit(cache=True)
+@helper
 def wrap(v, bits, signed):
     """The integer ``v`` (a double) cast to a C integer of ``bits`` bits: modulo 2**bits,
     into the signed or unsigned range (what the C casts of Xcos's blocks give)."""
@@ -39,13 +39,13 @@ def wrap(v, bits, signed):
     return r
 
 
-@numba.njit(cache=True)
+@helper
 def type_range(bits, signed):
     m = 2.0 ** bits
     return (-m / 2.0, m / 2.0 - 1.0) if signed else (0.0, m - 1.0)
 
 
-@numba.njit(cache=True)
+@helper
 def convert_value(v, from_bits, to_bits, to_signed, rule):
     """One value converted as Xcos's convert.c does (bits 0: double)."""
     if to_bits == 0:
@@ -175,7 +175,7 @@ class IntSum(_IntBlock):
             y.y[j] = _overflow(acc, lo, hi, p.bits, p.signed, p.rule)
 
 
-@numba.njit(cache=True)
+@helper
 def _overflow(v, lo, hi, bits, signed, rule):
     if v < lo or v > hi:
         if rule == 0:
@@ -214,12 +214,12 @@ class IntProduct(_IntBlock):
         y.y[0] = _overflow(u.u1[0] * u.u2[0], lo, hi, p.bits, p.signed, p.rule)
 
 
-@numba.njit(cache=True)
+@helper
 def _to_unsigned(v, bits):
     return v if v >= 0 else v + 2.0 ** bits
 
 
-@numba.njit(cache=True)
+@helper
 def _from_unsigned(r, bits, signed):
     return wrap(r, bits, signed)
 

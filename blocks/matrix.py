@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from blocksim.engine.block.helpers import helper
 from blocksim.engine.block.api import Block, Param
 from blocksim.engine.errors import ParameterError
 
 
-@numba.njit(cache=True)
+@helper
 def _mat(v, m, n):
     """The column-major data ``v`` as an m x n array (a new array: LAPACK wants C order)."""
     a = np.empty((m, n))
@@ -27,7 +27,7 @@ def _mat(v, m, n):
     return a
 
 
-@numba.njit(cache=True)
+@helper
 def _put(a, out):
     m, n = a.shape
     for j in range(n):
@@ -533,7 +533,7 @@ _PADE13 = np.array([64764752532480000., 32382376266240000., 7771770303897600.,
                     33522128640., 1323241920., 40840800., 960960., 16380., 182., 1.])
 
 
-@numba.njit(cache=True)
+@helper
 def _expm(a):
     """exp(a) by Higham's (2005) scaling and squaring with the degree-13 Pade approximant."""
     n = a.shape[0]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from blocksim.engine.block.api import Block, Param, fit
+from blocksim.engine.block.helpers import helper
 from blocksim.engine.errors import ParameterError
 
 # Scilab's urand (modules/elementary_functions/src/fortran/urand.f, Forsythe, Malcolm and
@@ -20,13 +20,13 @@ _MIC = (_M2 - _IC) + _M2
 _S = 0.5 / _M2
 
 
-@numba.njit(cache=True)
+@helper
 def _wrap(v):
     """``v`` as a 32-bit signed integer (two's complement wrap-around)."""
     return ((v + 2147483648) % 4294967296) - 2147483648
 
 
-@numba.njit(cache=True)
+@helper
 def urand(iy):
     """One step of Scilab's urand: (the number in [0, 1), the new seed)."""
     iy = _wrap(iy * _IA)
@@ -40,7 +40,7 @@ def urand(iy):
     return iy * _S, iy
 
 
-@numba.njit(cache=True)
+@helper
 def draw(z, normal):
     """New values into z[1:], from the seed in z[0] (Xcos's rndblk_m flags 2 and 4:
     uniform on [0, 1), or normal by Marsaglia's polar method); the seed left in z[0]."""

@@ -214,3 +214,13 @@ def test_the_warm_ups_bar_says_what_it_compiles_and_how_far_along(tmp_path, monk
                                  (cost["glue"] + cost["loop-spec"] + cost["formatter"]),
                                  rel=1e-6)
     assert running == ["the CSV writer"]
+
+
+def test_the_palette_imports_without_numba():
+    """A warm run loads its machine code without numba (tests/test_aot.py checks the whole
+    run, slowly): no block module may import it; block helpers are ``@helper``'s."""
+    code = ("import sys, blocksim.blocks, blocksim.engine.compile.model\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'numba')[:3])")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0 and r.stdout.strip() == "[]", (r.stdout, r.stderr)

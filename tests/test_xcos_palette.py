@@ -7,6 +7,7 @@ the comment: 0 where Xcos's arithmetic is reproduced, else Xcos's solver error a
 rtol = atol = 1e-10, blocksim being nearer the exact value where one is known)."""
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -52,7 +53,10 @@ CASES = {
 
 
 def _compare(name, engine):
-    r = blocksim.run(load_xcos(HERE / f"{name}.zcos"), engine=engine)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)       # (no fallback to the other engine)
+        r = blocksim.run(load_xcos(HERE / f"{name}.zcos"), engine=engine)
+    assert r.solver["engine"] == engine
     exp = np.loadtxt(HERE / f"{name}.csv", delimiter=",", skiprows=1, ndmin=2)
     assert np.array_equal(r.t, exp[:, 0])                   # the event times: exactly
     y = np.asarray(r["Y"]).reshape(len(r.t), -1)
