@@ -21,8 +21,9 @@ It finds the files Scilab installs (``SCI/modules/xcos/demos``, ``SCI/modules/xc
 
 Each file runs in its own process with a timeout (``--timeout``; a Scilab batch of files too,
 whose unfinished files are retried one by one), at most ``--jobs`` (2) at a time. Xcos's
-outputs are cached under ``--work`` by the file's content and the run's settings, so a re-run
-after a change to blocksim costs blocksim's runs only.
+outputs are cached under ``--work`` by the file's content and the run's settings (a file Xcos
+does not finish alone is cached as such), so a re-run after a change to blocksim costs
+blocksim's runs only.
 """
 from __future__ import annotations
 
@@ -589,6 +590,11 @@ def _xcos_all(rows, work, args):
         retry = [j for j in jobs if not (Path(j["dir"]) / "done.txt").exists()
                  and not (Path(j["dir"]) / "error.txt").exists()]
         list(ex.map(lambda j: run_xcos_batch([j], 60 + args.timeout), retry))
+    for j in retry:                 # (kept, so that the next run does not wait for it again)
+        d = Path(j["dir"])
+        if not (d / "done.txt").exists() and not (d / "error.txt").exists():
+            d.mkdir(parents=True, exist_ok=True)
+            (d / "error.txt").write_text(f"did not finish within {60 + args.timeout:g} s\n")
     for r in rows:
         j = r.get("xcos_job")
         if j is None:
