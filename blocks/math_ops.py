@@ -21,21 +21,24 @@ class Gain(Block):
     """Gain.
 
     Equation: y = gain * u (element-wise for a scalar or vector gain; matrix product for a
-    matrix gain, y = K u).
+    matrix gain, y = K u; with ``multiply``, a one-row gain is a matrix too: y = k . u).
     Inputs: u. Outputs: y (size of u, or the number of rows of a matrix gain).
-    Parameters: gain (number, vector or matrix).
-    Xcos: GAINBLK (same).
+    Parameters: gain (number, vector or matrix), multiply (a one-row gain is a 1 x n matrix).
+    Xcos: GAINBLK (Xcos's gain is a scalar or a matrix: a row [1 2 3] is 1 x 3, y = K u,
+    which the import writes with ``multiply: true``).
     """
 
     type_name = "gain"
     category = "math"
     xcos = "GAINBLK"
     parameters = (Param("gain", "matrix", 1.0, "a number, a vector (element-wise) or a "
-                                                "matrix (y = K u)"),)
+                                                "matrix (y = K u)"),
+                  Param("multiply", "bool", False, "a one-row gain is a 1 x n matrix: "
+                                                   "y = K u (one output)"))
 
     def setup(self, p):
         k = p.gain
-        if k.size == 1 or k.shape[0] == 1:
+        if k.size == 1 or (k.shape[0] == 1 and not p.multiply):
             self.matrix = False
             n = k.size
             self.add_input("u", size=None if n == 1 else n)

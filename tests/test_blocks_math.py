@@ -43,6 +43,14 @@ def test_gain(gain, u, expected, compiled):
     assert y.tolist() == expected
 
 
+@BOTH
+def test_a_one_row_gain_with_multiply_is_a_row_times_the_input(compiled):
+    """Xcos's GAINBLK [1 -2 3] is a 1 x 3 matrix: y = K u, one output."""
+    blk, p = make(Gain, {"u": 3, "y": 1}, gain=[[1.0, -2.0, 3.0]], multiply=True)
+    (y,) = out(blk, p, [2.0, 0.5, -1.0], compiled=compiled)
+    assert y.tolist() == [2.0 - 1.0 - 3.0]
+
+
 # ---- sum -----------------------------------------------------------------------------------
 @BOTH
 @pytest.mark.parametrize("signs, u, expected", [

@@ -99,13 +99,15 @@ def _rezip(src: Path, dst: Path, edit):
 def test_an_unmapped_block_is_listed_with_its_path_and_nothing_is_imported(tmp_path, capsys):
     bad = tmp_path / "bad.zcos"
     _rezip(SHARED / "superblock.zcos", bad,
-           lambda s: s.replace('interfaceFunctionName="GAINBLK"', 'interfaceFunctionName="FOO_f"')
-           .replace('interfaceFunctionName="CONST_m"', 'interfaceFunctionName="BAR_f"'))
+           lambda s: s.replace('interfaceFunctionName="GAINBLK"', 'interfaceFunctionName="PDE"')
+           .replace('interfaceFunctionName="CONST_m"', 'interfaceFunctionName="TBX_FOO"'))
     with pytest.raises(DiagramError) as exc:
         import_file(bad)
     msgs = [str(p) for p in exc.value.problems]
-    assert any("super_f1/" in m and "FOO_f" in m and "no blocksim mapping" in m for m in msgs)
-    assert any("BAR_f" in m for m in msgs)
+    # an Xcos block without a mapping yet; a block that is not Xcos's (a toolbox's)
+    assert any("super_f1/" in m and "(PDE)" in m and "no blocksim mapping" in m for m in msgs)
+    assert any("(TBX_FOO)" in m and "a toolbox's block" in m for m in msgs)
+    assert exc.value.xcos_refusals == {"code"} and exc.value.xcos_unmapped == ["PDE"]
     assert main(["run", str(bad), "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "bad.zcos" in err

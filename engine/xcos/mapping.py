@@ -49,6 +49,8 @@ STRUCTURAL = {
     "EVTDLY_c": "fed back to itself (through CLKSPLIT_f): a `clock` (period: the delay, "
                 "offset: the initial event); fed by a clock (period P, offset o) and without "
                 "an initial event: a `clock` (P, o + delay); otherwise not mapped",
+    "END_c": "an `end` at the first activation of its event input: its own event fed back "
+             "(its final simulation time), or a clock's first tick; anything else: not mapped",
     "SPLIT_f": "dissolved: a data link with several targets",
     "CLKSPLIT_f": "dissolved: an activation link with several targets",
     "SUPER_f": "a subsystem file (its blocks, its IN_f/OUT_f as ports); the context names it "
@@ -202,11 +204,19 @@ def _step(b, P):
     Q.known = P.known
     r = s.real("realParameters")
     m = Mapped("step", {"time": Q.number(0, _step_time(s)),
-                        "before": Q.value(1, r[:len(r) // 2] if len(r) else [0]),
-                        "after": Q.value(2, r[len(r) // 2:] if len(r) else [1])},
+                        "before": _vector(Q.value(1, r[:len(r) // 2] if len(r) else [0])),
+                        "after": _vector(Q.value(2, r[len(r) // 2:] if len(r) else [1]))},
                [], ["y"])
     P.notes.extend(Q.notes)
     return m
+
+
+def _vector(v):
+    """A dialog's "vec" value: a matrix read as its elements, column by column (Scilab's
+    v(:), as STEP stores it)."""
+    if isinstance(v, list) and v and isinstance(v[0], list):
+        return [x for col in zip(*v) for x in col]
+    return v
 
 
 def _step_time(s: XBlock):
@@ -220,7 +230,25 @@ def _step_time(s: XBlock):
 # ---- math ----------------------------------------------------------------------------------
 @rule("GAINBLK", "GAIN_f", "GAINBLK_f", blocksim="gain", how="gain (a matrix K: y = K u)")
 def _gain(b, P):
-    return Mapped("gain", {"gain": P.value(0, b.real("realParameters"))}, ["u"], ["y"])
+    r = b.real("realParameters")
+    noted = len(P.notes)
+    k = P.value(0, r)
+    ins, outs = b.port_list("in"), b.port_list("out")
+    m, q = (ins[0].size if ins else None), (outs[0].size if outs else None)
+    if len(P.notes) > noted and m and q and m * q == r.size > 1:
+        # Xcos's value is K(:), column-major: the ports' sizes give its shape
+        k = [[_plain(x) for x in row] for row in r.reshape((q, m), order="F")]
+    elif isinstance(k, list) and k and not isinstance(k[0], list) and len(k) > 1:
+        # a vector (the translator reads [1 2 3] and [1;2;3] alike): Xcos's gain is a
+        # matrix, a row or a column as its ports' sizes say
+        if m == 1 and q == len(k):
+            k = [[x] for x in k]
+        elif m == len(k) and q == 1:
+            k = [k]
+    params = {"gain": k}
+    if isinstance(k, list) and len(k) == 1 and isinstance(k[0], list) and len(k[0]) > 1:
+        params["multiply"] = True          # one row: y = K u, one output
+    return Mapped("gain", params, ["u"], ["y"])
 
 
 def _signs_of(v, n):

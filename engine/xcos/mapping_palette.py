@@ -147,7 +147,8 @@ def _hyst(b, P):
 def _clss_from_model(b):
     """A, B, C, D, x0 from the model Xcos computed (rpar = [A(:); B(:); C(:); D(:)], the
     state), for a dialog the translator cannot read ("eye(A)"): the input and output sizes
-    are the ones that make rpar's length (unique, or 1 and 1)."""
+    are the ports' (where they make rpar's length), else the ones that do (unique, or 1 and
+    1)."""
     x0 = b.real("state")
     n = x0.size
     r = b.real("realParameters")
@@ -155,7 +156,12 @@ def _clss_from_model(b):
     sols = [(m, q) for m in range(1, 33) for q in range(1, 33) if n * m + q * n + q * m == rest]
     if n == 0 or not sols:
         raise Unmapped("its model does not hold a state space's matrices")
-    m, q = (1, 1) if (1, 1) in sols else (sols[0] if len(sols) == 1 else (None, None))
+    ins, outs = b.port_list("in"), b.port_list("out")
+    ports = (ins[0].size if ins else None, outs[0].size if outs else None)
+    if ports in sols:                     # the ports' sizes, where Xcos wrote them
+        m, q = ports
+    else:
+        m, q = (1, 1) if (1, 1) in sols else (sols[0] if len(sols) == 1 else (None, None))
     if m is None:
         raise Unmapped("its model's input and output sizes are ambiguous")
     A = r[:n * n].reshape((n, n), order="F")

@@ -97,8 +97,10 @@ def _rand(b, P, k0):
     r = b.real("realParameters")
     z = b.real("dState")
     n = r.size // 2
+    if k0 == 0 and 1 < z.size <= r.size:   # RAND_f: dstate = [seed; 0*a(:)] (rpar may be longer)
+        n = z.size - 1
     a = P.value(k0 + 1, r[:n])
-    bb = P.value(k0 + 2, r[n:])
+    bb = P.value(k0 + 2, r[n:2 * n])
     seed = P.value(k0 + 3, z[:1] if z.size else [0])
     seed = _vec(seed)[0]
     if not float(seed).is_integer():

@@ -18,6 +18,7 @@ import blocksim.engine.xcos.display as display
 import blocksim.engine.xcos.scilab as scilab
 from blocksim.engine.xcos.mapping import MAPPERS, STRUCTURAL, Mapped, Params, Unmapped
 from blocksim.engine.xcos.mapping import Rule
+from blocksim.engine.xcos.palette_names import XCOS_BLOCKS
 from blocksim.engine.xcos.xcosfile import XBlock, XDiagram
 from blocksim.engine.xcos.yamltext import Block, Commented, EmitError, Flow, dump
 
@@ -97,6 +98,9 @@ class _Level:
         self.port: dict[str, tuple[XBlock, str, int]] = {}
         self.src_of: dict[str, str] = {}
         self.figures: dict = {}
+        #: a subsystem's name -> {its event output k: the inner "block.port" firing it}
+        self.sub_evouts: dict[str, dict[int, str]] = {}
+        self.evouts: dict[int, str] = {}        # this level's own, when it is a subsystem
 
     def where(self, b: XBlock) -> str:
         n = self.names.get(b.id) or b.label or b.gui
@@ -138,8 +142,9 @@ class _Level:
         blocks_yaml = []
         records, rec_clocks, sinks = [], set(), []
         self.skip_evin: set[str] = set()
-        order = [b for b in xd.blocks if b.gui != "EVTDLY_c"] + \
-            [b for b in xd.blocks if b.gui == "EVTDLY_c"]   # after the clocks that feed them
+        order = [b for b in xd.blocks if b.gui not in ("EVTDLY_c", "END_c")] + \
+            [b for b in xd.blocks if b.gui == "EVTDLY_c"] + \
+            [b for b in xd.blocks if b.gui == "END_c"]      # after the clocks that feed them
         for b in order:
             self.tr.n_blocks += 1
             if b.gui in FROMS and self.goto_of(b) is None:
@@ -167,7 +172,11 @@ class _Level:
             if b.gui in SINKS:
                 sinks.append(b)
                 continue
-            if b.gui in ("SUPER_f", "DSUPER"):
+            if b.gui in ("SUPER_f", "DSUPER") or (
+                    b.gui not in MAPPERS and b.sim == "csuper" and b.child is not None
+                    and not b.exprs):
+                # (an Xcos composite without a mapping of its own, PID or DLATCH: its inner
+                # diagram, which holds its dialog's values, becomes the subsystem)
                 self.superblock(b, blocks_yaml)
                 continue
             if b.gui in PORT_BLOCKS:
@@ -180,13 +189,24 @@ class _Level:
                     blocks_yaml.append((self.names[b.id], Commented(
                         Flow(type="constant", value=0), above=f"Xcos IN_f {self.port_number(b)}"
                         " outside a superblock: an input of the diagram, held at 0")))
+                elif b.gui == "CLKINV_f":
+                    # (its event never comes: the blocks it activates never run, as in Xcos)
+                    self.mapped[b.id] = Mapped("event", {"time": 1e300}, [], [], [], ["out"])
+                    blocks_yaml.append((self.names[b.id], Commented(
+                        Flow(type="event", time=1e300), above=f"Xcos CLKINV_f "
+                        f"{self.port_number(b)} outside a superblock: an event that never "
+                        "comes")))
                 self.tr.notes.append(f"{self.where(b)}: a superblock's port outside a "
-                                     "superblock" + (": an input held at 0" if b.gui == "IN_f"
-                                                     else ": ignored"))
+                                     "superblock" + ({"IN_f": ": an input held at 0",
+                                                      "CLKINV_f": ": an event input that is "
+                                                                  "never activated"}
+                                                     .get(b.gui, ": ignored")))
                 continue
             r = MAPPERS.get(b.gui)
             if b.gui == "EVTDLY_c":
                 r = _Rule(self.event_delay)
+            elif b.gui == "END_c":
+                r = _Rule(self.end_c)
             if r is None:
                 self.tr.unmapped.append(b.gui)
                 self.problem(b, "no blocksim mapping for this Xcos block"
@@ -199,6 +219,12 @@ class _Level:
             except Unmapped as exc:
                 self.problem(b, str(exc))
                 continue
+            if b.gui == "DEMUX" and len(m.params.get("sizes", ())) == 1:
+                sizes = self.demux_sizes(b)
+                if sizes:
+                    m.params["sizes"] = sizes
+                    m.notes.append(f"output sizes {sizes}: the sizes Xcos infers from the "
+                                   "blocks they feed")
             m.notes.extend(P.notes)
             self.mapped[b.id] = m
             for note in m.notes:
@@ -227,6 +253,12 @@ class _Level:
         for b in sinks:                   # after every block is mapped: they read its ports
             self.sink(b, records, rec_clocks)
         links, events, sub_in, sub_out, sub_evin = self.connections()
+        self.evouts = {}
+        for k, (src, is_event) in sub_out.items():
+            if is_event:
+                n, _, pn = src.partition(".")
+                clk = self.clock_name(n, pn)
+                self.evouts[k] = clk + ("" if clk != n else f".{pn}")
         return self.emit(blocks_yaml, links, events, records, rec_clocks, sub_in, sub_out,
                          sub_evin)
 
@@ -295,6 +327,28 @@ class _Level:
         raise Unmapped("an event delay fed by anything but a clock (or with an initial event "
                        "besides one) is not mapped")
 
+    def end_c(self, b: XBlock, P: Params) -> Mapped:
+        """END_c: the run stops at the first activation of its event input: its own event
+        (at its initial firing time) fed back, as the palette draws it, or a clock's first
+        tick."""
+        ins = b.port_list("evin")
+        src = self.raw_driver(ins[0].id) if ins else None
+        firing = [p.initial for p in b.port_list("evout")]
+        t = firing[0] if firing and firing[0] is not None and firing[0] >= 0 else None
+        if src is not None and src[0] is not b:
+            m = self.mapped.get(src[0].id)
+            o = m.params.get("offset", 0) if m is not None and m.type == "clock" else None
+            if not isinstance(o, (int, float)):
+                raise Unmapped("an END_c activated by anything but its own event or a clock "
+                               "is not mapped")
+            t = o
+        elif src is None or t is None:
+            raise Unmapped("an END_c whose event input is never activated is not mapped")
+        else:
+            t = P.value(0, [t])
+        self.skip_evin.add(b.id)
+        return Mapped("end", {"time": t}, [], [], [], [])
+
     def raw_driver(self, port_id: str, depth: int = 0):
         """The (block, kind, order) of the port driving ``port_id``, through split blocks."""
         src = self.src_of.get(port_id)
@@ -305,6 +359,79 @@ class _Level:
         if through is not False:
             return self.raw_driver(through, depth + 1) if through else None
         return b, kind, order
+
+    def demux_sizes(self, b: XBlock) -> list | None:
+        """A DEMUX given a count: Xcos leaves its output sizes to what they feed. Each
+        output's size where a port it reaches fixes it (a port of a known size; a sum's
+        other input or its output; a superblock's input, inside), the last one the rest of
+        the input's, or None."""
+        outs = b.port_list("out")
+        sizes = [p.size if p.size and p.size > 0 else self.fed_size(self.xd, p.id, 0)
+                 for p in outs]
+        ins = b.port_list("in")
+        src = self.src_of.get(ins[0].id) if ins else None
+        total = self.port_size(self.xd, src) if src else None
+        unknown = [k for k, v in enumerate(sizes) if not v]
+        if len(unknown) == 1 and total:
+            sizes[unknown[0]] = total - sum(v for v in sizes if v)
+        if any(not v or v < 1 for v in sizes) or (total and sum(sizes) != total):
+            return None
+        return sizes
+
+    @staticmethod
+    def port_size(xd: XDiagram, pid: str) -> int | None:
+        for blk in xd.blocks:
+            for q in blk.ports:
+                if q.id == pid:
+                    return q.size if q.size and q.size > 0 else None
+        return None
+
+    def fed_size(self, xd: XDiagram, out_id: str, depth: int) -> int | None:
+        """The size an output port takes from the input ports it feeds (see demux_sizes)."""
+        if depth > 8:
+            return None
+        ports = {q.id: (blk, q) for blk in xd.blocks for q in blk.ports}
+        targets = [ln.target if ln.source == out_id else ln.source for ln in xd.links
+                   if out_id in (ln.source, ln.target)]
+        for t in targets:
+            if t not in ports:
+                continue
+            blk, q = ports[t]
+            if q.kind != "in":
+                continue
+            if q.size and q.size > 0:
+                return q.size
+            if blk.gui in SPLITS:
+                for o in blk.port_list("out"):
+                    v = self.fed_size(xd, o.id, depth + 1)
+                    if v:
+                        return v
+            elif blk.gui in ("SUM_f", "SUMMATION", "BIGSOM_f"):
+                for o in blk.port_list("out"):
+                    if o.size and o.size > 0:
+                        return o.size
+                for other in blk.port_list("in"):
+                    if other is q:
+                        continue
+                    src = next((ln.source if ln.target == other.id else ln.target
+                                for ln in xd.links if other.id in (ln.source, ln.target)), None)
+                    v = self.port_size(xd, src) if src else None
+                    if v:
+                        return v
+                for o in blk.port_list("out"):
+                    v = self.fed_size(xd, o.id, depth + 1)
+                    if v:
+                        return v
+            elif blk.gui == "SUPER_f" and blk.child is not None:
+                k = q.ordering
+                for inner in blk.child.blocks:
+                    if inner.gui == "IN_f" and self.port_number(inner) == k:
+                        for o in inner.port_list("out"):
+                            v = (o.size if o.size and o.size > 0 else
+                                 self.fed_size(blk.child, o.id, depth + 1))
+                            if v:
+                                return v
+        return None
 
     def through(self, b: XBlock):
         """The input port a split block or a FROM passes on (None: it has none), or False
@@ -419,6 +546,10 @@ class _Level:
             self.tr.refusals.add("code")
             return ("a block running its own Scilab, C or Fortran code, which blocksim does "
                     "not translate or run")
+        if b.gui not in XCOS_BLOCKS and b.gui not in MAPPERS and b.gui not in SINKS:
+            self.tr.refusals.add("code")
+            return (f"not one of Xcos's own blocks: a toolbox's block (simulation function "
+                    f"{b.sim or '?'!r}), running the toolbox's own code")
         return ""
 
     def sink(self, b: XBlock, records: list, clocks: set):
@@ -438,8 +569,8 @@ class _Level:
         for p in b.port_list("evin"):
             d = self.driver(p.id)
             if d is not None and d[0] == "block":
-                clock = d[1]
-                clocks.add(d[1])
+                clock = self.clock_name(d[1], d[2])
+                clocks.add(clock)
             elif d is not None:
                 self.problem(b, "a sink activated from a superblock's event input is not mapped")
             elif self.unmapped_driver(p.id):
@@ -467,6 +598,14 @@ class _Level:
         if kept:
             prefix = self.path.replace("/", ".")
             self.tr.sinks.append((b.id, b.gui, [prefix + n for n in kept]))
+
+    def clock_name(self, name: str, port: str) -> str:
+        """What ``record: on:`` names for an event source: the block, or for a subsystem's
+        event output the inner source that fires it (``sub.clock.out``, as flattened)."""
+        m = re.fullmatch(r"evout(\d+)", port)
+        if name in self.sub_evouts and m and int(m.group(1)) in self.sub_evouts[name]:
+            return f"{name}.{self.sub_evouts[name][int(m.group(1))]}"
+        return name
 
     def unmapped_driver(self, port_id: str) -> bool:
         """Is the port driven by a block that was not imported (already reported)?"""
@@ -498,6 +637,7 @@ class _Level:
         lvl.inner_context = inner_ctx
         lvl.mask = {k for k, _ in mask}
         doc = lvl.run()
+        self.sub_evouts[name] = dict(lvl.evouts)
         fname = self.tr.sub_file(self.path + name)
         self.tr.subsystems[fname] = doc
         values = dict(mask)
