@@ -112,13 +112,13 @@ def _register(b, P):
 
 
 @rule("DELAY_f", blocksim="discrete_delay",
-      how="period (its inner EVTDLY_f's), initial (its inner REGISTER_f's), first tick")
+      how="period, first tick (its inner EVTDLY_f's dialog), initial (its inner REGISTER_f's)")
 def _delay_f(b, P):
     e, Q = _inner_params(b, "EVTDLY_f", P)
     g, R = _inner_params(b, "REGISTER_f", P)
     m = Mapped("discrete_delay", {"period": Q.value(0, e.real("realParameters")[0:1]),
                                   "initial": R.value(0, g.real("dState")),
-                                  "first": _firing(e, 0, 0.0)}, ["u"], ["y"])
+                                  "first": Q.number(1, [_firing(e, 0, 0.0)])}, ["u"], ["y"])
     P.notes.extend(Q.notes + R.notes)
     return m
 
