@@ -71,3 +71,27 @@ def test_the_variable_delay_example_is_one_clock_period_late_in_xcos():
     assert err[:, 0].max() < 1e-12
     assert np.abs(ref[late, 2] - np.sin(1.256 * (t[late] - 2.1))).max() < 1e-9
     assert np.abs(got[late, 1] - np.sin(1.256 * (t[late] - 2.0))).max() < 1e-9
+
+
+def test_a_pid_is_its_inner_diagram_and_its_derivative_is_refused_with_the_reason():
+    """PID has no mapping of its own: its inner diagram (whose gains hold its dialog) is the
+    subsystem, and the import names the one block in it that has none, DERIV, and why."""
+    from blocksim.engine.errors import DiagramError
+    from blocksim.engine.xcos import import_file
+    with pytest.raises(DiagramError) as exc:
+        import_file(_shipped("examples/continuous_pal/PID_1_Example.zcos"))
+    msgs = [str(p) for p in exc.value.problems]
+    assert len(msgs) == 1 and "'pid1/s (DERIV)'" in msgs[0], msgs
+    assert "solver's previous call" in msgs[0]
+    assert exc.value.xcos_unmapped == ["DERIV"]
+
+
+def test_end_c_stops_the_run_at_its_time():
+    """END_c_Example: END_c, activated by a clock whose first tick is at 15 s, ends the run
+    there (the file's final time is 1e5 s): the last recorded tick is 14.9 s, as in Xcos."""
+    rel = "examples/sinks_pal/END_c_Example.zcos"
+    r = blocksim.run(load_xcos(_shipped(rel)), engine="interpreted")
+    ref = np.loadtxt(HERE / "examples__sinks_pal__END_c_Example.csv", delimiter=",",
+                     skiprows=1, ndmin=2)
+    assert r.t[-1] == pytest.approx(14.9, abs=1e-9) and r.t[-1] < 15.0
+    assert r.t[-1] == pytest.approx(ref[-1, 0], abs=1e-9)

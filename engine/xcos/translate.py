@@ -28,6 +28,11 @@ SINKS = display.SINKS
 CODE_BLOCKS = {"scifunc_block_m", "scifunc_block", "CBLOCK", "CBLOCK4", "c_block",
                "fortran_block", "GENERIC", "generic_block", "generic_block2", "generic_block3",
                "DEBUG", "DEBUG_SCICOS", "SUPER_f_code"}
+#: why a block of Xcos's palette has no mapping yet, where that is more than time
+NOT_YET = {g: "its output is computed from its input at the solver's previous call (Xcos's "
+              f"{c}.c keeps it between calls), so it follows the solver's steps"
+           for g, c in (("DERIV", "deriv"), ("BACKLASH", "backlash"),
+                        ("RATELIMITER", "ratelimiter"))}
 MODELICA_SOLVERS = {100: "IDA", 101: "DDaskr (Newton)", 102: "DDaskr (GMRes)"}
 SPLITS = ("SPLIT_f", "CLKSPLIT_f", "IMPSPLIT_f")
 #: Xcos's goto/from pairs (a link drawn by tag): dissolved like split blocks
@@ -210,7 +215,8 @@ class _Level:
             if r is None:
                 self.tr.unmapped.append(b.gui)
                 self.problem(b, "no blocksim mapping for this Xcos block"
-                             + (" (a superblock's port block)" if b.gui in STRUCTURAL else ""))
+                             + (" (a superblock's port block)" if b.gui in STRUCTURAL else "")
+                             + (f": {NOT_YET[b.gui]}" if b.gui in NOT_YET else ""))
                 continue
             P = Params(b, rename)
             P.known = set(self.visible) | {k for k, _ in getattr(self, "inner_context", [])}
