@@ -1,11 +1,7 @@
-"""The ``blocksim`` command line: argument parsing and dispatch to the engine modules.
-
-    blocksim run FILE [--set k=v ...] [--final-time T] [--solver NAME] [--rtol X] [--atol X]
-                      [--max-step X] [--out DIR] [--plot]
-    blocksim validate FILE [--set k=v ...]
-    blocksim blocks [TYPE] [--markdown]
-    blocksim draw FILE [--set k=v ...] [--out PNG]
-    blocksim serve FILE|STUDY_DIR [--set k=v ...] [--port N] [--host ADDR]
+"""The ``blocksim`` command line: :func:`build_parser` (one subparser per command; ``blocksim
+--help`` and ``blocksim COMMAND --help`` list them and their options) and one ``cmd_*``
+function per command, which calls the engine's modules: run, validate, blocks, solvers,
+draw, import, export, cache, sweep, plot-sweep, serve, linearize, trim.
 
 Exit codes: 0 success; 1 the run failed (the result files are still written, with what was
 recorded), or its results could not be written; 2 a problem with the input (diagram, file,
@@ -16,10 +12,41 @@ never as a traceback.
 """
 from __future__ import annotations
 
-import argparse
+import os
+import signal
 import sys
-import time
-from pathlib import Path
+
+#: the signals that stop a command (exit 128 + the number; 130 for Ctrl-C)
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+#: the signals that arrived before the command's own handling was in place (:func:`entry`)
+_EARLY: list[int] = []
+
+
+def _note_early(signum, frame) -> None:
+    _EARLY.append(signum)
+
+
+def _test_signal(where: str) -> None:
+    """A test hook: with ``BLOCKSIM_TEST_SIGNAL=<where>:<SIGNAME>`` the process signals
+    itself at that point (``early``: here, the first thing the command does; ``after-run``:
+    the moment the run returns; engine/native/interrupts.py has the engine's points)."""
+    spec = os.environ.get("BLOCKSIM_TEST_SIGNAL", "")
+    if spec and spec.partition(":")[0] == where:
+        os.kill(os.getpid(), getattr(signal, spec.partition(":")[2] or "SIGTERM"))
+
+
+# the first thing the command does, before its imports: a signal from here on is noted, and
+# entry() reports it (exit 130/143/129, one line); a signal the process inherited as ignored
+# (nohup, a background shell's SIGINT) stays ignored. Imported as a library, nothing changes.
+if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "blocksim":
+    for _sig in STOP_SIGNALS:
+        if signal.getsignal(_sig) in (signal.SIG_DFL, signal.default_int_handler):
+            signal.signal(_sig, _note_early)
+    _test_signal("early")
+
+import argparse  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -82,12 +109,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--final-time", type=_number_or_expr, metavar="T",
                    help="simulate until T (overrides solver.final_time)")
     r.add_argument("--solver", metavar="NAME",
-                   help="solver method: LSODA, RK45, DOP853, Radau, BDF, RK4 or RK8")
+                   help="solver method (`blocksim solvers` lists them): auto (the default, "
+                        "automatic), RK45, DOP853, Radau, BDF, RK4, RK8 (blocksim's, on both "
+                        "engines); LSODA (ODEPACK's), scipy.RK45, scipy.DOP853, scipy.Radau, "
+                        "scipy.BDF (scipy's, interpreted only)")
     r.add_argument("--engine", choices=("auto", "compiled", "interpreted"), default="auto",
                    help="compiled: fuse the diagram into one numba kernel (cached on disk); "
                         "interpreted: the same loop and block code as plain Python (the run "
                         "to debug in); auto (default): compiled when the run is long enough "
-                        "to pay for compiling, or already cached")
+                        "to pay for compiling, or already cached (the solver method is the "
+                        "same either way; scipy's methods run interpreted)")
     r.add_argument("--traceback", action="store_true",
                    help="when a block's own code raised, also print the Python traceback "
                         "into it (with --engine interpreted; pdb's breakpoint() works there)")
@@ -129,6 +160,11 @@ def build_parser() -> argparse.ArgumentParser:
                         "library: folders)")
     b.set_defaults(func=cmd_blocks)
 
+    sv = sub.add_parser("solvers", help="list the solver methods",
+                        description="The solver methods: each name one algorithm, and the "
+                                    "engines that run it (docs/solvers.md).")
+    sv.set_defaults(func=cmd_solvers)
+
     d = sub.add_parser("draw", help="draw a picture of a diagram",
                        description="Draw the diagram: blocks as boxes, data links as solid "
                                    "arrows, activation links dashed red.")
@@ -162,7 +198,8 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--final-time", type=_number_or_expr, metavar="T",
                     help="the final time to write (overrides solver.final_time)")
     ex.add_argument("--solver", metavar="NAME",
-                    help="solver method to write: LSODA (Xcos's LSodar), BDF (CVODE BDF), RK4 "
+                    help="solver method to write: auto or LSODA (Xcos's LSodar), BDF (CVODE "
+                         "BDF), RK4 "
                          "(Xcos's fixed-step Runge-Kutta); the others become LSodar")
     ex.add_argument("--rtol", type=_positive, metavar="X", help="relative tolerance")
     ex.add_argument("--atol", type=_positive, metavar="X", help="absolute tolerance")
@@ -175,15 +212,22 @@ def build_parser() -> argparse.ArgumentParser:
                                    "($BLOCKSIM_CACHE_DIR, default ~/.cache/blocksim).")
     c.add_argument("--clear", action="store_true", help="delete the cached code")
     c.add_argument("--warm", nargs="*", metavar="FILE",
-                   help="compile now what the first run would: the engine's loop (about a "
-                        "minute once per installation) and these diagrams' structures "
-                        "(default: the shipped diagrams/*.yaml)")
+                   help="compile now what the first run of these diagrams loads (default: "
+                        "the paper's, diagrams/mrac_master_slave.yaml), then the rest in the "
+                        "background (the engine's loop for new structures, sweeps, the "
+                        "shipped diagrams; once per installation)")
+    c.add_argument("--wait", action="store_true",
+                   help="with --warm: wait for the background part too")
+    c.add_argument("--progress", action="store_true",
+                   help="with --warm: draw the progress bar on stderr even when it is not "
+                        "a terminal")
     add_trust(c)
     c.set_defaults(func=cmd_cache)
 
     from blocksim.engine.study import cli as sweep_cli      # blocksim sweep / plot-sweep (studies)
     sweep_cli.register(sub, add_set)
     _add_serve(sub, add_set, add_trust)
+    _add_analysis_parsers(sub, add_set, add_trust)         # blocksim linearize / trim
     return p
 
 
@@ -207,6 +251,193 @@ def _add_serve(sub, add_set, add_trust) -> None:
                     help="as for blocksim run")
     sv.add_argument("--open", action="store_true", help="open the page in a browser")
     sv.set_defaults(func=cmd_serve)
+
+
+# -- linearize and trim (engine/analysis, docs/linearize.md) -------------------------------------
+def _port_value(text: str) -> tuple[str, str | None]:
+    name, sep, value = text.partition("=")
+    if not name.strip() or (sep and not value.strip()):
+        raise argparse.ArgumentTypeError(f"'{text}' must read BLOCK.PORT or BLOCK.PORT=VALUE")
+    return name.strip(), (value.strip() if sep else None)
+
+
+def _add_analysis_parsers(sub, add_set, add_trust) -> None:
+    def common(sp):
+        sp.add_argument("file", help="diagram file (YAML, or Xcos .xcos/.zcos)")
+        add_set(sp)
+        add_trust(sp)
+        sp.add_argument("--input", dest="inputs", action="append", type=_port_value,
+                        default=[], metavar="BLOCK.PORT[=VALUE]",
+                        help="where a perturbation enters: an output port (added to its "
+                             "signal, loops stay closed) or an input port (cut open: it reads "
+                             "the input instead of its driver); VALUE: the input's value "
+                             "(default: what the operating point gives it); repeatable")
+        sp.add_argument("--at", type=float, metavar="T",
+                        help="the operating point (trim: its start guess): the state at "
+                             "time T of a run (default: the initial state)")
+        sp.add_argument("--engine", choices=("auto", "compiled", "interpreted"),
+                        default="auto", help="the engine of the run to --at T")
+        sp.add_argument("--out", metavar="DIR",
+                        help="output directory (default: runs/<diagram file stem>)")
+
+    lin = sub.add_parser(
+        "linearize", help="the linear model (A, B, C, D) around an operating point",
+        description="Linearize the diagram's continuous part from --input to --output around "
+                    "the state at --at T of a run, or a trimmed steady state (--steady); "
+                    "print the matrices, write linearization.json (and with --plot, Bode, "
+                    "step and pole-zero plots). docs/linearize.md.")
+    common(lin)
+    lin.add_argument("--output", dest="outputs", action="append", default=[], required=True,
+                     metavar="BLOCK.PORT", help="a signal (output port) or the signal an "
+                                                "input port reads; repeatable")
+    lin.add_argument("--steady", action="store_true",
+                     help="around the equilibrium found from the operating point with the "
+                          "inputs fixed (what blocksim trim finds with its defaults)")
+    lin.add_argument("--plot", nargs="?", const="bode,step,pz", metavar="KINDS",
+                     help="write bode.png, step.png, pz.png (default all; or a list such as "
+                          "bode,pz)")
+    lin.set_defaults(func=cmd_linearize)
+
+    tr = sub.add_parser(
+        "trim", help="an equilibrium (steady state) for given inputs, as Xcos's steadycos",
+        description="Find states (and free inputs) where the derivatives vanish and the "
+                    "outputs meet their targets: states free unless --fix-state, inputs "
+                    "fixed unless --free-input, outputs free unless given =VALUE, every "
+                    "derivative zero unless --free-derivative. Writes trim.json. "
+                    "docs/linearize.md.")
+    common(tr)
+    tr.add_argument("--output", dest="outputs", action="append", type=_port_value,
+                    default=[], metavar="BLOCK.PORT[=TARGET]",
+                    help="an output to report, fixed at TARGET if given; repeatable")
+    tr.add_argument("--free-input", dest="free_inputs", action="append", default=[],
+                    metavar="BLOCK.PORT", help="an --input the solution may change")
+    tr.add_argument("--fix-state", dest="fixed", action="append", type=_port_value,
+                    default=[], metavar="STATE[=VALUE]",
+                    help="a state (block.i, or block for all its states) held at VALUE (or "
+                         "its starting value)")
+    tr.add_argument("--free-derivative", dest="free_derivatives", action="append",
+                    default=[], metavar="STATE", help="a state whose derivative need not "
+                                                      "vanish (an angle turning at a constant "
+                                                      "speed)")
+    tr.add_argument("--x0", dest="x0", action="append", type=_port_value, default=[],
+                    metavar="STATE=VALUE", help="the start guess of a state")
+    tr.set_defaults(func=cmd_trim)
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise _InputError(f"{what}: '{text}' is not a number") from None
+
+
+def _analysis_inputs(args):
+    names = [n for n, _ in args.inputs]
+    u = {n: _number(v, f"--input {n}") for n, v in args.inputs if v is not None}
+    return names, u
+
+
+def _matrix_text(name, M, rows, cols) -> str:
+    if M.size == 0:
+        return f"{name}: (empty)"
+    w = max([len(c) for c in cols] + [12])
+    rw = max(len(r) for r in rows)
+    lines = [f"{name}:", " " * (rw + 2) + "".join(f"{c:>{w + 1}}" for c in cols)]
+    for r, row in zip(rows, M):
+        lines.append(f"  {r:<{rw}}" + "".join(f" {v:>{w}.6g}" for v in row))
+    return "\n".join(lines)
+
+
+def cmd_linearize(args) -> int:
+    import json
+    from blocksim.engine.analysis.linearize import linear_model
+    if not args.inputs:
+        raise _InputError("linearize: give at least one --input BLOCK.PORT")
+    kinds = []
+    if args.plot:
+        from blocksim.engine.analysis.plots import KINDS
+        kinds = [k.strip() for k in args.plot.split(",") if k.strip()]
+        bad = [k for k in kinds if k not in KINDS]
+        if bad:
+            raise _InputError(f"--plot {args.plot}: unknown plot '{bad[0]}' (one of "
+                              f"{', '.join(KINDS)})")
+    model, _ = _load_model(args)
+    names, u = _analysis_inputs(args)
+    out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    lock = _claim_output(out_dir)
+    try:
+        lm = linear_model(model, inputs=names, outputs=args.outputs, at=args.at, u=u or None,
+                          steady=args.steady, engine=args.engine)
+        print(f"linear model at t = {lm.point.t:.9g}"
+              f"{' (steady state)' if args.steady else ''}: {len(lm.states)} states, "
+              f"{len(lm.inputs)} inputs, {len(lm.outputs)} outputs")
+        print(_matrix_text("A", lm.A, lm.states, lm.states))
+        print(_matrix_text("B", lm.B, lm.states, lm.inputs))
+        print(_matrix_text("C", lm.C, lm.outputs, lm.states))
+        print(_matrix_text("D", lm.D, lm.outputs, lm.inputs))
+        moving = float(max(abs(lm.dx0))) if lm.dx0.size else 0.0
+        if moving > 1e-9:
+            print(f"note: not an equilibrium (|dx/dt| up to {moving:.3g}): the model is of the "
+                  "deviations around this point of the trajectory")
+        num = sorted(b for b, k in lm.jacobians.items() if k == "numerical")
+        print(f"Jacobians: declared by {len(lm.jacobians) - len(num)} of the "
+              f"{len(lm.jacobians)} blocks linearized"
+              + (f"; numerical for {', '.join(num)} (largest estimated error "
+                 f"{max(lm.error.values()):.2g})" if num else ""))
+        info = lm.as_dict()
+        info["command"] = ["blocksim"] + list(args.argv)
+        written = [out_dir / "linearization.json"]
+        written[0].write_text(json.dumps(info, indent=1) + "\n")
+        if kinds:
+            from blocksim.engine.analysis.plots import plot
+            try:
+                sys_ = lm.state_space()
+            except ImportError as exc:
+                raise _InputError(str(exc)) from None
+            written += plot(sys_, kinds, out_dir, title=f"{Path(args.file).name} at t = "
+                                                         f"{lm.point.t:g}")
+        print(f"-> {out_dir}/ ({', '.join(p.name for p in written)})")
+    finally:
+        lock.close()
+    return EXIT_OK
+
+
+def cmd_trim(args) -> int:
+    import json
+    from blocksim.engine.analysis.trim import trim
+    model, _ = _load_model(args)
+    names, u = _analysis_inputs(args)
+    outs = [n for n, _ in args.outputs]
+    y = {n: _number(v, f"--output {n}") for n, v in args.outputs if v is not None}
+    fixed = {n: (None if v is None else _number(v, f"--fix-state {n}"))
+             for n, v in args.fixed}
+    x0 = {}
+    for n, v in args.x0:
+        if v is None:
+            raise _InputError(f"--x0 {n}: give STATE=VALUE")
+        x0[n] = _number(v, f"--x0 {n}")
+    out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
+    lock = _claim_output(out_dir)
+    try:
+        tr = trim(model, inputs=names, outputs=outs, u=u or None, y=y or None,
+                  x0=x0 or None, fixed_states=fixed or None, free_inputs=args.free_inputs,
+                  free_derivatives=args.free_derivatives, at=args.at, engine=args.engine)
+        print(f"{'equilibrium' if tr.success else 'no equilibrium'}: largest residual "
+              f"{tr.residual:.3g} ({tr.nfev} evaluations; {tr.message})")
+        w = max([len(n) for n in tr.states + tr.inputs + tr.outputs] + [5])
+        for n, v, d in zip(tr.states, tr.x, tr.dx):
+            print(f"  x {n:<{w}} {v:>16.10g}   dx/dt {d:.3g}")
+        for n, v in zip(tr.inputs, tr.w):
+            print(f"  u {n:<{w}} {v:>16.10g}")
+        for n, v in zip(tr.outputs, tr.y):
+            print(f"  y {n:<{w}} {v:>16.10g}")
+        info = tr.as_dict()
+        info["command"] = ["blocksim"] + list(args.argv)
+        (out_dir / "trim.json").write_text(json.dumps(info, indent=1) + "\n")
+        print(f"-> {out_dir}/ (trim.json)")
+    finally:
+        lock.close()
+    return EXIT_OK if tr.success else EXIT_FAILED
 
 
 # -- helpers ---------------------------------------------------------------------------------
@@ -283,40 +514,98 @@ class Progress:
 
 # -- commands --------------------------------------------------------------------------------
 def cmd_run(args) -> int:
+    """``blocksim run``. From the moment its output folder is claimed, the folder's
+    ``run.json`` is this run's, whatever signal comes when: ``running`` (claimed), then
+    ``writing`` (the results being written), then the run's status; a signal before the
+    results are written writes them with the status ``interrupted`` (what the run had
+    computed: all of it, for a signal just after its end), one while they are written leaves
+    ``writing`` (docs/reliability.md)."""
+    from blocksim.engine.output.results import mark_running
+    from blocksim.engine.simulate import check_engine
+
+    wall0 = time.perf_counter()
+    model, overrides = _load_model(args)  # (a signal before the folder is claimed: main's
+    out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem  # line)
+    check_engine(model, args.engine)      # (a method the engine lacks: before anything)
+    command = ["blocksim"] + list(args.argv)
+    with _Deferred() as held:  # (claimed and marked as this run's together; a signal
+        lock = _claim_output(out_dir)   # meanwhile stops the run at its start, below)
+        try:
+            mark_running(out_dir, model, overrides=overrides, command=command)
+        except OSError as exc:
+            lock.close()
+            raise _InputError(f"--out {out_dir}: cannot write there: "
+                              f"{exc.strerror or exc}") from None
+    try:
+        return _run_into(args, model, overrides, out_dir, command, wall0, held)
+    finally:
+        lock.close()
+
+
+def _notice(msg) -> None:
+    kind = "warning" if isinstance(msg, Warning) else "notice"
+    print(f"{kind}: {msg}", file=sys.stderr)
+
+
+def _run_into(args, model, overrides, out_dir: Path, command, wall0, held) -> int:
     from blocksim.engine.output.results import update_run_info, write_results
     from blocksim.engine.simulate import simulate
 
-    wall0 = time.perf_counter()
-    model, overrides = _load_model(args)
-    out_dir = Path(args.out) if args.out else Path("runs") / Path(args.file).stem
-    lock = _claim_output(out_dir)          # (before the run: a bad --out costs nothing)
     bar = Progress()
+    result = None
+    stage = "run"                  # run -> write -> written
+    record_dir = out_dir / f".recording.tmp{os.getpid()}"
     try:
-        result = simulate(model, progress=bar, engine=args.engine,
-                          notice=lambda msg: print(f"notice: {msg}", file=sys.stderr),
-                          first_tier=True)
-    finally:
-        bar.clear()
-    try:
-        paths = write_results(out_dir, result, model, overrides=overrides,
-                              command=["blocksim"] + list(args.argv),
-                              wall_time=time.perf_counter() - wall0)
-        written = [p.name for p in paths.values()]
-        if args.plot or args.figures:
-            from blocksim.engine.output.figures import draw_figures
-            from blocksim.engine.output.plotting import plot_signals
-            pngs = plot_signals(result, out_dir, model)
-            pngs += draw_figures(model.figures, result, model.context, out_dir)
-            written += [p.name for p in pngs]
-            update_run_info(paths["json"], plots=[p.name for p in pngs],
-                            wall_time=time.perf_counter() - wall0)
+        try:
+            held.deliver()         # (a signal while the folder was claimed)
+            try:
+                result = simulate(model, progress=bar, engine=args.engine, notice=_notice,
+                                  first_tier=True, record_dir=record_dir)
+            finally:
+                bar.clear()
+            _test_signal("after-run")
+            stage = "write"
+            paths = write_results(out_dir, result, model, overrides=overrides,
+                                  command=command, wall_time=time.perf_counter() - wall0)
+            stage = "written"
+            written = [p.name for p in paths.values()]
+            if args.plot or args.figures:
+                from blocksim.engine.output.figures import draw_figures
+                from blocksim.engine.output.plotting import plot_signals
+                pngs = plot_signals(result, out_dir, model)
+                pngs += draw_figures(model.figures, result, model.context, out_dir)
+                written += [p.name for p in pngs]
+                update_run_info(paths["json"], plots=[p.name for p in pngs],
+                                wall_time=time.perf_counter() - wall0)
+        except KeyboardInterrupt:
+            print(file=sys.stderr)
+            if stage == "write":
+                _err(f"interrupted while writing the results: {out_dir / 'run.json'} says "
+                     "'writing'")
+                return _interrupted_code()
+            if stage == "written":
+                _err(f"interrupted; the run's results were written -> {out_dir}/")
+                return _interrupted_code()
+            # the loop had ended (or the run had not started): what it computed, as an
+            # interrupted run's (a second signal now leaves 'running' or 'writing')
+            result = _interrupted(result, model)
+            write_results(out_dir, result, model, overrides=overrides, command=command,
+                          wall_time=time.perf_counter() - wall0)
+            _err(_stopped(result, out_dir))
+            return _interrupted_code()
     except OSError as exc:        # the run is done; its results could not all be written
         where = exc.filename or out_dir
+        state = ("succeeded" if result.ok else result.status) if result is not None \
+            else "stopped"
         _err(f"cannot write the results: {where}: {exc.strerror or exc} (the run itself "
-             f"{'succeeded' if result.ok else result.status})")
+             f"{state})")
+        if result is not None and result.error is not None and not result.ok:
+            _err(result.error)
         return EXIT_FAILED
     finally:
-        lock.close()
+        if record_dir.exists():            # (a recording not placed: not left behind)
+            import shutil
+            shutil.rmtree(record_dir, ignore_errors=True)
     if args.figures:
         failed = _figure_runs(args, model, overrides, out_dir, written)
         if failed and result.error is None:
@@ -333,7 +622,7 @@ def cmd_run(args) -> int:
         from blocksim.engine.native import aot
         aot.build_in_background(result.solver["structure"], spec)
     if result.status == "interrupted":
-        _err(f"interrupted at t = {result.t_end:.9g}; partial results written")
+        _err(_stopped(result, out_dir))
         return _interrupted_code()
     if result.error is not None:
         _err(result.error)
@@ -343,6 +632,40 @@ def cmd_run(args) -> int:
             traceback.print_exception(cause, file=sys.stderr)
         return EXIT_FAILED
     return EXIT_OK
+
+
+def _stopped(result, out_dir) -> str:
+    """The line of an interrupted run whose results were written."""
+    if result.t_end >= float(result.solver.get("final_time", float("inf"))):
+        return f"interrupted as the run ended (t = {result.t_end:.9g}); its results written"
+    if not result.stats.recorded_samples:
+        return (f"interrupted at t = {result.t_end:.9g}, before the run recorded anything; "
+                f"{out_dir / 'run.json'} says 'interrupted'")
+    return f"interrupted at t = {result.t_end:.9g}; partial results written"
+
+
+def _interrupted(result, model):
+    """``result`` as an interrupted run's (all it computed), or, without one (a signal
+    before the run's loop, or as its results were made), an interrupted run that recorded
+    nothing."""
+    import dataclasses
+
+    import numpy as np
+
+    from blocksim.engine.errors import SimulationError
+    from blocksim.engine.run.result import Result, Stats
+    if result is not None:
+        if result.status == "interrupted":
+            return result
+        return dataclasses.replace(result, status="interrupted",
+                                   error=SimulationError("interrupted", result.t_end))
+    t0 = float(model.solver["start_time"])
+    return Result(t=np.zeros(0),
+                  signals={r.name: np.zeros(0) if r.size == 1 else np.zeros((0, r.size))
+                           for r in model.record},
+                  stats=Stats(), status="interrupted",
+                  error=SimulationError("interrupted", t0), t_end=t0,
+                  solver=dict(model.solver), context=dict(model.context))
 
 
 def _claim_output(out_dir: Path):
@@ -363,6 +686,9 @@ def _claim_output(out_dir: Path):
         lock.close()
         raise _InputError(f"--out {out_dir}: another blocksim run is writing its results "
                           "there; wait for it or choose another --out")
+    import shutil
+    for old in out_dir.glob(".recording.tmp*"):   # (a killed run's stream: no run owns it
+        shutil.rmtree(old, ignore_errors=True)    # now, the lock is ours)
     return lock
 
 
@@ -371,6 +697,50 @@ def _on_signal(signum, frame):
     from blocksim.engine.errors import STOP_SIGNAL
     STOP_SIGNAL[0] = signum
     raise KeyboardInterrupt
+
+
+def _install_handlers() -> None:
+    """The command's handlers (in the main thread): SIGTERM and SIGHUP raise
+    KeyboardInterrupt as Ctrl-C does (:func:`_on_signal`), Ctrl-C is Python's own (which
+    engine/native/interrupts.py's guard counts); a signal ignored when the process started
+    (nohup, a background shell) stays ignored."""
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(sig) in (signal.SIG_DFL, _note_early, _on_signal):
+            signal.signal(sig, _on_signal)
+    if signal.getsignal(signal.SIGINT) is _note_early:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+class _Deferred:
+    """A few statements that must happen together (the output folder claimed and marked
+    as this run's): a signal meanwhile is noted, and :meth:`deliver` runs the handler it
+    would have met, where the caller handles what it raises."""
+
+    def __enter__(self):
+        import threading
+        self.noted = []
+        self.old = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in STOP_SIGNALS:
+                h = signal.getsignal(sig)
+                if callable(h):
+                    self.old[sig] = h
+                    signal.signal(sig, lambda signum, frame: self.noted.append(signum))
+        return self
+
+    def __exit__(self, *exc):
+        for sig, h in self.old.items():
+            signal.signal(sig, h)
+        return False
+
+    def deliver(self) -> None:
+        """The handler of the first signal noted runs now (raising KeyboardInterrupt)."""
+        if self.noted:
+            sig = self.noted.pop(0)
+            self.old.get(sig, signal.default_int_handler)(sig, None)
 
 
 def _interrupted_code() -> int:
@@ -402,8 +772,7 @@ def _figure_runs(args, model, overrides, out_dir, written) -> bool:
         bar = Progress()
         try:
             res = simulate(m, progress=bar, engine=args.engine,
-                           notice=lambda msg: print(f"notice: {msg}", file=sys.stderr),
-                           first_tier=True)
+                           notice=_notice, first_tier=True)
         finally:
             bar.clear()
         write_results(out_dir / name, res, m, overrides={**overrides, **ctx},
@@ -427,7 +796,7 @@ def cmd_cache(args) -> int:
     if args.warm is not None:
         from blocksim.engine.native.interrupts import guard
         with guard():           # (a Ctrl-C in numba's callbacks is not lost)
-            return _warm(args.warm)
+            return _warm(args.warm, args.wait, args.progress)
     d = cache_dir()
     files = [p for p in d.rglob("*") if p.is_file()] if d.exists() else []
     size = sum(p.stat().st_size for p in files)
@@ -451,102 +820,17 @@ def shipped_diagrams() -> list[Path]:
     return sorted(d.glob("*.yaml")) if d.is_dir() else []
 
 
-def _warm(files) -> int:
-    """``blocksim cache --warm [FILE ...]``: compile the engine's loop (numba caches it next
-    to engine/run/loop.py, once per installation), the call that runs a study's rows
-    (engine/run/batch.py) and each diagram's structure (its glue, and the blocks' functions
-    it calls), so that their first run only loads machine code."""
-    from blocksim.engine.native import aot
-    from blocksim.engine.errors import BlocksimError, DiagramError
-
-    t0 = time.perf_counter()
-    files = list(files) if files else shipped_diagrams()
-    n = _bytecode()
-    if n:
-        print(f"blocksim's bytecode: {n} modules", flush=True)
-    # the ahead-of-time libraries (engine/native/aot.py), built by a second process on the
-    # other core meanwhile: a warm run of these diagrams then loads them without numba; and
-    # a third builds their specialised loops meanwhile, which the second then links
-    # (otherwise compiled one after the other: the general loop, then each specialised one)
-    existing = [f for f in files if Path(f).exists()]
-    builder = aot.build_in_subprocess(["--beside-loops", *existing] if existing else [],
-                                      block=False) if aot.enabled() else None
-    loops = aot.build_in_subprocess(["--loops", *existing], block=False) \
-        if builder is not None and existing else None
-    from blocksim.engine.run import loop  # noqa: F401  (compiled here, or loaded)
-    print(f"engine loop: {time.perf_counter() - t0:.1f} s", flush=True)
-    t1 = time.perf_counter()
-    from blocksim.engine.run import batch  # noqa: F401  (a study's rows: `blocksim sweep`)
-    print(f"a study's rows: {time.perf_counter() - t1:.1f} s", flush=True)
-    from blocksim.engine.compile.model import compile_diagram
-    from blocksim.engine.native.codegen import Unsupported, cache_dir, generate, load_module
-    from blocksim.engine.diagram.reader import load
-    code = EXIT_OK
-    for f in files:
-        t1 = time.perf_counter()
-        try:
-            if not Path(f).exists():
-                raise _InputError(f"{f}: no such file")
-            model = compile_diagram(load(f))
-            load_module(generate(model))
-            _warm_table(model)
-        except DiagramError as exc:
-            for p in exc.problems:
-                _err(p)
-            code = EXIT_INPUT
-            continue
-        except (BlocksimError, _InputError) as exc:
-            _err(exc)
-            code = EXIT_INPUT
-            continue
-        except Unsupported as exc:
-            print(f"{f}: not compiled ({exc}; it runs interpreted)", flush=True)
-            continue
-        print(f"{f}: {time.perf_counter() - t1:.1f} s", flush=True)
-    if builder is not None:
-        rc = aot.wait(builder)
-        if loops is not None:
-            aot.wait(loops)
-        print(f"ahead-of-time libraries: {time.perf_counter() - t0:.1f} s"
-              + ("" if rc == 0 else " (some not built: those runs load through numba)"),
-              flush=True)
-    elif aot.enabled():
+def _warm(files, wait: bool = False, progress: bool = False) -> int:
+    """``blocksim cache --warm [FILE ...] [--wait] [--progress]``: engine/native/warmup.py
+    (with ahead-of-time libraries: the first runs' libraries now, the rest in the
+    background; without: numba's compiles, here)."""
+    from blocksim.engine.native import aot, warmup
+    if aot.enabled() and aot.compiler() is not None:
+        return warmup.warm(files, wait_all=wait, show=True if progress else None,
+                           report=_err)
+    if aot.enabled():
         print("ahead-of-time libraries: not built (no C compiler: runs load through numba)")
-    print(f"warm: {time.perf_counter() - t0:.1f} s (the diagrams' code in {cache_dir()})")
-    return code
-
-
-def _bytecode() -> int:
-    """Write the bytecode of blocksim's modules (``__pycache__``, as ``pip install`` does for
-    a package it copies, but not for an editable one): with ``PYTHONDONTWRITEBYTECODE`` set,
-    as on our CI machines, Python would otherwise compile their text at every start (0.2 s of
-    a warm run there). Modules whose folder is read-only are left alone. Returns how many
-    have their bytecode (written now, or already up to date)."""
-    import compileall
-    import py_compile
-    root = Path(__file__).resolve().parent
-    count = 0
-    for path in [root / "__init__.py", root / "cli.py", *(root / "engine").rglob("*.py"),
-                 *(root / "blocks").rglob("*.py")]:
-        try:
-            if compileall.compile_file(str(path), quiet=2, invalidation_mode=
-                                       py_compile.PycInvalidationMode.TIMESTAMP):
-                count += 1
-        except OSError:
-            continue
-    return count
-
-
-def _warm_table(model) -> None:
-    """The table glue and the adapters of ``model``'s calls (engine/native/table.py):
-    a diagram edited from this one then runs its first run without compiling, unless it
-    makes a call of a kind none of these diagrams makes."""
-    from blocksim.engine.native import table
-    from blocksim.engine.native.codegen import Unsupported
-    try:
-        table.load(table.generate(model))
-    except Unsupported:
-        pass                    # (its edits run on the text glue's first tier)
+    return warmup.numba_only(files)
 
 
 def cmd_validate(args) -> int:
@@ -680,18 +964,34 @@ def cmd_blocks(args) -> int:
     return EXIT_OK
 
 
+def cmd_solvers(args) -> int:
+    from blocksim.engine.compile.model import (SCIPY_METHODS, SOLVER_ALGORITHMS, SOLVER_ALIASES,
+                                               SOLVER_DEFAULTS)
+
+    rows = [(name, "interpreted" if name in SCIPY_METHODS else "compiled, interpreted",
+             algo + (" (the default)" if name == SOLVER_DEFAULTS["method"] else ""))
+            for name, algo in SOLVER_ALGORITHMS.items()]
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    for name, engines, algo in [("method", "engines", "algorithm")] + rows:
+        print(f"{name:<{w0}}  {engines:<{w1}}  {algo}")
+    for alias, name in SOLVER_ALIASES.items():
+        print(f"({alias} is {name})")
+    return EXIT_OK
+
+
 # -- entry point -----------------------------------------------------------------------------
 def main(argv: list[str] | None = None) -> int:
     from blocksim.engine.errors import BlocksimError, DiagramError, SimulationError
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    import signal
-    import threading
-    if threading.current_thread() is threading.main_thread():
-        for sig in (signal.SIGTERM, signal.SIGHUP):
-            signal.signal(sig, _on_signal)
+    _install_handlers()
     from blocksim.engine.errors import STOP_SIGNAL
     STOP_SIGNAL[0] = None
+    if _EARLY:                 # (a signal before the handlers: the command stops here)
+        STOP_SIGNAL[0] = _EARLY[0] if _EARLY[0] != signal.SIGINT else None
+        _EARLY.clear()
+        raise KeyboardInterrupt
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:          # argparse: usage errors exit 2, --help exits 0
@@ -716,9 +1016,9 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:             # cannot write the output directory, ...
         _err(f"{exc.filename}: {exc.strerror or exc}" if exc.filename else exc)
         return EXIT_INPUT
-    except KeyboardInterrupt:          # outside the run (the run itself reports it)
+    except KeyboardInterrupt:          # outside a run (cmd_run reports its own)
         print(file=sys.stderr)
-        _err("interrupted (results not written, or marked 'writing' in run.json)")
+        _err("interrupted")
         return _interrupted_code()
     finally:
         if trust_before is None:
@@ -729,8 +1029,8 @@ def main(argv: list[str] | None = None) -> int:
 
 #: the commands whose process may end at once when they return (no pools, no threads):
 #: the interpreter's own teardown after a compiled run (freeing numba's and LLVM's objects)
-#: took 0.3-0.45 s, a third of the paper's warm run end to end (docs/performance.md)
-FAST_EXIT = ("run", "validate", "blocks", "draw", "cache")
+#: is time the user waits for nothing (benchmarks/startup.py; docs/performance.md, "Start-up")
+FAST_EXIT = ("run", "validate", "blocks", "solvers", "draw", "cache", "linearize", "trim")
 
 
 def entry() -> None:
@@ -738,14 +1038,14 @@ def entry() -> None:
     :data:`FAST_EXIT` (and with no other thread left) it ends without the interpreter's
     teardown: the exit handlers run, the streams are flushed, then ``os._exit`` with the
     command's code (every file the command wrote is closed by then)."""
-    import os
     import threading
     argv = sys.argv[1:]
     try:
+        _install_handlers()
         code = main(argv)
     except KeyboardInterrupt:   # (before main's own handling: its imports, the parser)
         print(file=sys.stderr)
-        _err("interrupted")
+        _err("interrupted (before the command began: nothing written)")
         sys.exit(_interrupted_code())
     if argv and argv[0] in FAST_EXIT and threading.active_count() == 1:
         import atexit

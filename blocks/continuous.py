@@ -108,6 +108,14 @@ class Integrator(Block):
                 dx[i] = bc(u.u, i)
 
     @staticmethod
+    def jacobians(t, x, z, u, p, A, B, C, D):
+        # held at a limit (mode HIGH or LOW): neither the state nor the output moves
+        for i in range(x.size):
+            free = not p.limits or z[i] == FREE
+            B[i, i if u.u.size > 1 else 0] = 1.0 if free else 0.0
+            C[i, i] = 1.0 if free else 0.0
+
+    @staticmethod
     def zero_crossings(t, x, z, u, p, g):
         # only with limits: g[i] for the upper limit, g[n + i] for the lower
         n = x.size
@@ -169,6 +177,20 @@ def _strip_leading_zeros(v: np.ndarray) -> np.ndarray:
     return v[nz[0]:] if nz.size else v[-1:]
 
 
+def proper_ratio(num, den, improper: str) -> tuple[np.ndarray, np.ndarray]:
+    """num and den without leading zeros, checked: a zero denominator and a numerator of
+    higher degree (``improper`` says why that cannot run) are parameter errors."""
+    num = _strip_leading_zeros(np.asarray(num, dtype=float))
+    den = _strip_leading_zeros(np.asarray(den, dtype=float))
+    if not np.any(den):
+        raise ParameterError("den", "the denominator must not be zero")
+    if num.size > den.size:
+        raise ParameterError("num", f"the transfer function is improper (numerator degree "
+                                    f"{num.size - 1} > denominator degree {den.size - 1}"
+                                    f"){improper}")
+    return num, den
+
+
 class TransferFunction(Block):
     """Transfer function (SISO, proper), realised in controllable canonical form.
 
@@ -198,14 +220,7 @@ class TransferFunction(Block):
     )
 
     def setup(self, p):
-        num = _strip_leading_zeros(np.asarray(p.num, dtype=float))
-        den = _strip_leading_zeros(np.asarray(p.den, dtype=float))
-        if not np.any(den):
-            raise ParameterError("den", "the denominator must not be zero")
-        if num.size > den.size:
-            raise ParameterError("num", f"the transfer function is improper (numerator degree "
-                                        f"{num.size - 1} > denominator degree {den.size - 1}); "
-                                        "blocksim cannot differentiate its input")
+        num, den = proper_ratio(p.num, p.den, "; blocksim cannot differentiate its input")
         self.order = den.size - 1
         self.feedthrough = num.size == den.size and bool(num[0])
         self.add_input("u", size=1)
@@ -249,6 +264,19 @@ class TransferFunction(Block):
         dx[0] = u.u[0] - acc
         for k in range(1, n):
             dx[k] = x[k - 1]
+
+    @staticmethod
+    def jacobians(t, x, z, u, p, A, B, C, D):
+        n = x.size
+        for k in range(n):
+            A[0, k] = -p.a[k]
+            C[0, k] = p.c[k]
+        for k in range(1, n):
+            A[k, k - 1] = 1.0
+        if n:
+            B[0, 0] = 1.0
+        if p.direct:
+            D[0, 0] = p.d
 
 
 class StateSpace(Block):
@@ -348,3 +376,11 @@ class StateSpace(Block):
             for k in range(m):
                 acc2 += p.B[r, k] * u.u[k]
             dx[r] = acc + acc2
+
+    @staticmethod
+    def jacobians(t, x, z, u, p, A, B, C, D):
+        A[:, :] = p.A
+        B[:, :] = p.B
+        C[:, :] = p.C
+        if p.feedthrough:
+            D[:, :] = p.D

@@ -22,6 +22,10 @@ HEAVY_FIRST = ("test_aot.py", "test_implicit.py", "test_compiled.py", "test_firs
 
 
 def pytest_configure(config):
+    # `blocksim cache --warm`'s background stage (engine/native/warmup.py), if it is still
+    # compiling: waited for, so that the tests do not compile the engine a second time
+    from blocksim.engine.native import warmlock
+    warmlock.wait(lambda text: print(f"\n{text}", flush=True))
     # the controller (or a run without xdist) names a file where the collection writes how many
     # tests carry the slow mark, for the summary below; pytest-xdist's workers inherit it
     if not hasattr(config, "workerinput") and "BLOCKSIM_TEST_SPLIT" not in os.environ:

@@ -108,7 +108,7 @@ def _same(a, b):
     assert da == db
 
 
-@pytest.mark.parametrize("method", ["RK4", "LSODA", "Radau", "BDF", "DOP853", "RK45"])
+@pytest.mark.parametrize("method", ["RK4", "auto", "Radau", "BDF", "DOP853", "RK45"])
 def test_the_paper_computes_the_same_loaded_ahead_of_time(cache, monkeypatch, method):
     kw = dict(final_time=1.0, solver={"method": method} if method == "RK4" else
               {"method": method, "rtol": 1e-8, "atol": 1e-8})
@@ -197,16 +197,107 @@ def test_a_new_structure_gets_its_library_in_the_background(cache, tmp_path):
         return json.loads((out / "run.json").read_text())["solver"]
 
     first = run(tmp_path / "o1")
-    assert first["machine_code"] == "numba"
+    # (on the table glue's library, its kinds of call the adapters lack through numba)
+    assert first["machine_code"] == "ahead-of-time" and first["tier"].startswith("first")
     lib = aot.library_path(first["structure"])
     deadline = time.monotonic() + 600
     while not lib.exists() and time.monotonic() < deadline:
         time.sleep(0.5)
     assert lib.exists()
-    assert run(tmp_path / "o2")["machine_code"] == "ahead-of-time"
+    second = run(tmp_path / "o2")
+    assert second["machine_code"] == "ahead-of-time" and "tier" not in second
     a, b = np.load(tmp_path / "o1" / "signals.npz"), np.load(tmp_path / "o2" / "signals.npz")
     assert all(np.array_equal(a[k], b[k]) for k in a.files)
     assert not list(aot.directory().glob("*.lock"))        # (the build cleaned up)
+
+
+#: a user's plugin outside the palette (a file beside the diagram): a friction whose
+#: continuous state is a bristle's deflection, and a zero crossing where the speed changes
+#: sign (the mode: the side it slides to)
+PLUGIN = """
+import math
+import numpy as np
+from blocksim.engine.block import Block, Param
+
+
+class Bristle(Block):
+    type_name = "aot_bristle"
+    parameters = (Param("k", "float", 400.0), Param("Fc", "float", 1.0))
+
+    def setup(self, p):
+        self.add_input("v", size=1)
+        self.add_output("F", size=1, depends_on=())
+
+    def initial_continuous_state(self, p):
+        return np.zeros(1)
+
+    def initial_discrete_state(self, p):
+        return np.ones(1)
+
+    @property
+    def n_zero_crossings(self):
+        return 1
+
+    @staticmethod
+    def outputs(t, x, z, u, p, y):
+        y.F[0] = -p.k * x[0]
+
+    @staticmethod
+    def derivatives(t, x, z, u, p, dx):
+        dx[0] = u.v[0] * (1.0 - p.k * x[0] / p.Fc * z[0])
+
+    @staticmethod
+    def zero_crossings(t, x, z, u, p, g):
+        g[0] = u.v[0]
+
+    @staticmethod
+    def select_modes(t, x, z, u, p, crossed, fresh):
+        if fresh:
+            z[0] = -1.0 if u.v[0] < 0 else 1.0
+        elif crossed[0] != 0:
+            z[0] = float(crossed[0])
+"""
+
+
+@pytest.mark.slow
+def test_a_plugin_structure_is_warm_on_its_second_run_and_equal_to_its_python_run(cache,
+                                                                                 tmp_path):
+    """A diagram with a user's block gets its library as a shipped one does: the background
+    build started by its first run loads the plugin file by itself (the generated code names
+    it, with its hash), and the second run loads the library without numba."""
+    (tmp_path / "bristle.py").write_text(PLUGIN)
+    path = tmp_path / "d.yaml"
+    path.write_text("blocksim: 1\nplugins: [bristle.py]\nblocks:\n"
+                    "  v: {type: sine, amplitude: 0.2, frequency: 3.0}\n"
+                    "  fr: {type: aot_bristle}\n  i: {type: integrator}\n"
+                    "links: [v.y -> fr.v, fr.F -> i.u]\n"
+                    "solver: {method: RK4, step: 1e-3, final_time: 4}\n"
+                    "record: {signals: {F: fr.F, I: i.y}}\n")
+    env = {**os.environ, "BLOCKSIM_AOT": "1", "BLOCKSIM_AOT_BACKGROUND": "1",
+           "BLOCKSIM_AOT_SPECIALISE": "0"}      # (the general loop's library: no new loop)
+
+    def run(out, engine="compiled"):
+        r = subprocess.run([sys.executable, "-m", "blocksim.cli", "run", str(path), "--engine",
+                            engine, "--out", str(out)], env=env, capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        return json.loads((out / "run.json").read_text())["solver"]
+
+    first = run(tmp_path / "o1")       # (the table glue's library; the plugin's calls
+    assert first["engine"] == "compiled" and first["tier"].startswith("first")  # numba's)
+    lib = aot.library_path(first["structure"])
+    deadline = time.monotonic() + 600
+    while not lib.exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert lib.exists()
+    second = run(tmp_path / "o2")
+    assert second["machine_code"] == "ahead-of-time" and "tier" not in second
+    assert run(tmp_path / "o3", "interpreted")["engine"] == "interpreted"
+    a, b, c = (np.load(tmp_path / o / "signals.npz") for o in ("o1", "o2", "o3"))
+    assert all(np.array_equal(a[k], b[k]) for k in a.files)
+    assert np.max(np.abs(b["F"])) > 0.9                # (it slid: the bristle saturated)
+    for k in b.files:       # (the same steps and crossings; as Python to rounding)
+        np.testing.assert_allclose(b[k], c[k], rtol=0, atol=1e-12, err_msg=k)
 
 
 def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, capsys):
@@ -215,10 +306,12 @@ def test_cache_warm_builds_the_libraries_of_the_diagrams_it_is_given(cache, caps
     skeleton = ROOT / "diagrams" / "skeleton.yaml"
     plan = codegen.generate(compile_diagram(blocksim.load(skeleton)))
     assert not aot.library_path(plan.key).exists()
-    assert cli.main(["cache", "--warm", str(skeleton)]) == 0
-    assert "ahead-of-time libraries: " in capsys.readouterr().out
+    assert cli.main(["cache", "--warm", str(skeleton), "--wait"]) == 0
+    out = capsys.readouterr().out
+    assert "ahead-of-time libraries: " in out and "the rest: " in out
+    assert f"{skeleton}: its library (the general loop)" in out
     assert aot.library_path(plan.key).exists() and aot.load(plan.key) is not None
-    # (and its kinds of call for the table glue, by the second builder: --loops)
+    # (and its kinds of call for the table glue, by the background stage: --rest)
     from blocksim.engine.native import table
     model = compile_diagram(blocksim.load(skeleton))
     assert table.aot_addresses(table.generate(model)) is not None
@@ -346,7 +439,7 @@ def test_the_specialised_loop_is_the_loops_text_with_its_configuration_as_consta
     assert len(changed) > 20
     assert all("C.cfg[0]." in a for a, _ in changed)
     assert "    METHOD = (0)" in out and "    NSTAGES = (4)" in out
-    assert aot.specialisation(np.array([0, abi.AUTO] + [0] * 11)) is None      # (LSODA)
+    assert aot.specialisation(np.array([0, abi.AUTO] + [0] * 11)) is None      # (auto)
     with pytest.raises(ValueError):
         aot_build.specialized_source(cfg[:-1])
 

@@ -95,9 +95,10 @@ def test_a_pure_function_of_time_is_computed_once_per_time():
     t + h: a pure source is computed twice a step (and once at the start), the same source
     not declared pure at every call: 4 a step and the passes at the recorded samples."""
     n = 10
-    CALLS.update(pure=0, plain=0)
-    pure = run_interpreted(_model("test_counted_sine", n))
-    plain = run_interpreted(_model("test_plain_sine", n))
+    models = _model("test_counted_sine", n), _model("test_plain_sine", n)
+    CALLS.update(pure=0, plain=0)       # (the compile step called them once: checks.py)
+    pure = run_interpreted(models[0])
+    plain = run_interpreted(models[1])
     assert pure.status == plain.status == "ok"
     assert CALLS["pure"] == 1 + 2 * n
     assert CALLS["plain"] >= 4 * n + n
@@ -133,7 +134,7 @@ def test_which_blocks_are_stamped():
         assert f"    if sig[{s}] != t:" in src and f"sig[{s}] = t" in src
 
 
-@pytest.mark.parametrize("method", ["RK4", "LSODA"])
+@pytest.mark.parametrize("method", ["RK4", "auto"])
 @pytest.mark.slow
 def test_the_papers_run_is_the_same_without_stamps(method, monkeypatch):
     """Compiled, with the stamps and with every block computed at every call (a structure

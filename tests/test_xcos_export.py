@@ -131,8 +131,8 @@ def test_the_papers_diagram_exports_its_domain_blocks_as_groups(tmp_path, capsys
     assert 'solver="0.0"' in text and 'integratorRelativeTolerance="1e-10"' in text
     for label in ("motor/qdd", "motor/Qe", "master/q", "rfpt/sigma", "tissue/Q", "record_every"):
         assert f'value="{label}"' in text, label
-    # and blocksim reads its own export back and runs it (its first second: the whole 30 s,
-    # compiled, was 43 s of the suite for the same check)
+    # and blocksim reads its own export back and runs it (its first second: the whole 30 s
+    # would compile the structure for the same check)
     model = blocksim.run(load_xcos(out), final_time=1.0)
     assert model.ok and model.t_end == 1.0 and model.t.size >= 999   # (dt = 1e-3)
 
@@ -181,8 +181,10 @@ def test_the_export_keeps_the_context_and_the_expressions_that_use_it(tmp_path):
     b = doc["blocks"]
     assert b["gensin_f1"]["amplitude"] == "a" and b["gensin_f1"]["frequency"] == "w"
     assert b["gainblk1"]["gain"] == "a" and b["integral_m1"]["initial"] == "-a / w"
-    r0 = blocksim.run(load_xcos(FILES / "shared" / "context.zcos"), final_time=0.5)
-    r1 = blocksim.run(load_xcos(out), set={"a": 2}, final_time=0.5)
+    # (one engine for both: `auto` may take either, and the two agree to rounding, not bits)
+    r0 = blocksim.run(load_xcos(FILES / "shared" / "context.zcos"), final_time=0.5,
+                      engine="interpreted")
+    r1 = blocksim.run(load_xcos(out), set={"a": 2}, final_time=0.5, engine="interpreted")
     assert np.array_equal(np.asarray(r0["Y"]), np.asarray(r1["Y"]))
 
 

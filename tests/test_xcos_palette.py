@@ -26,8 +26,8 @@ CASES = {
     "ev_and": [0.0] * 4,
     # NEGTOPOS_f, POSTONEG_f, ZCROSS_f, EVTVARDLY after NEGTOPOS_f, x at the crossing;
     # CLKSOM_f of the first two; ENDBLK: 1.27e-8, 3.1e-9, 1.27e-8, 1.27e-8, 7.8e-13 (x at the
-    # crossing, compiled; 1.4e-16 with scipy's LSODA), 1.27e-8 (Xcos's crossings are 1.25e-8
-    # late)
+    # crossing; LSodar imports as auto, the same on both engines), 1.27e-8 (Xcos's crossings
+    # are 1.25e-8 late)
     "ev_zcross": [3e-8, 1e-8, 3e-8, 3e-8, 3e-12, 3e-8],
     # SELECT_m, SELECT_f, RELAY_f, M_SWITCH, Counter up and down, Modulo_Count, SAWTOOTH_f,
     # REGISTER, DELAY_f, QUANT_f x4, HYSTHERESIS, SAT_f: 0; TCLSS, CLSS_f, CLR_f: 4.3e-10,

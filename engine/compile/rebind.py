@@ -204,6 +204,7 @@ class Rebinder:
                 return None
             blk, params_b = built
             blk.sizes = dict(cb.block.sizes)
+            blk.shapes = dict(cb.block.shapes)     # (the compile step's, as the sizes)
             try:
                 if blk.check_sizes():
                     return None

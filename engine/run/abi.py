@@ -19,13 +19,16 @@ STRUCTURE_DTYPE = np.dtype([(n, np.int64) for n in (
     "n_programmed", "rec_on_maybe")],
     align=True)
 #: what a run carries from one call of the loop to the next (a pause, a buffer grown): its
-#: progress, flags and counters, one record (field names of the counters are Stats's)
+#: progress, flags and counters, one record (field names of the counters are Stats's);
+#: ``rec_room``: free recording entries kept beyond ROOM (a streamed grid recording: the
+#: most grid points one step covers, engine/simulate.py); ``stiffness``: the last |Δf|/|Δy|
+#: of an explicit pair's stiffness test that found the step at the stability boundary
 STATE_DTYPE = np.dtype(
     [(n, np.int64) for n in ("phase", "cold", "f_valid", "n_rec", "rec_count", "rec_k",
                              "n_same", "status", "fresh_start", "resume", "overflow",
-                             "stiff", "n_stiff", "n_nonstiff")]
+                             "stiff", "n_stiff", "n_nonstiff", "rec_room")]
     + [(n, np.float64) for n in ("t", "h_abs", "t_last_crossing", "t_fail", "h_window",
-                                 "t_point", "t_point_prev")]
+                                 "t_point", "t_point_prev", "stiffness")]
     + [(n, np.int64) for n in ("steps", "rhs_evaluations", "output_passes", "events",
                                "restarts", "continuations", "zero_crossings", "breakpoints",
                                "root_find_evaluations", "jacobians", "lu_decompositions",
@@ -68,8 +71,9 @@ ROOM = 8
 #: the bound; take one step (the new state into ``out``, returns the new time, NaN if the
 #: solver failed); write the last step's dense output at ``t`` into ``out``
 EXT_RESTART, EXT_EXTEND, EXT_STEP, EXT_DENSE = 0, 1, 2, 3
-#: the solver methods the loop knows (C[0][1]); EXTERNAL: through FN[8]; AUTO: the automatic
-#: non-stiff/stiff method that runs for LSODA (Dormand-Prince 5(4) <-> BDF)
+#: the solver methods the loop knows (C[0][1]); EXTERNAL: scipy's, through FN[8] (the
+#: interpreted engine's alone); AUTO: the automatic method ``auto``, Dormand-Prince 5(4)
+#: while non-stiff, Radau IIA (5) while stiff (AUTO_STIFF)
 RK4, RK8, RK45, EXTERNAL, DOP853, BDF, RADAU, AUTO = 0, 1, 2, 3, 4, 5, 6, 7
 #: the automatic method's stiff member (docs/solvers.md: why Radau IIA rather than BDF)
 AUTO_STIFF = RADAU

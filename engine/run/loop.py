@@ -18,12 +18,15 @@ Every array belongs to the caller, the solver's work arrays too, and is used her
 its reference count (``run_kernel``): the loop allocates nothing, and returns with status
 GROW when a history line or the recording needs more room.
 
-Solvers. Every method is the loop's own and runs both ways: RK4 and RK8 (fixed step), RK45 and
-DOP853 (scipy's Dormand-Prince pairs, their step control and dense output), Radau and BDF
-(engine/run/implicit.py), and the automatic method (RK45 while non-stiff, Radau while stiff).
-The plain-Python run can instead take scipy's own solver for an adaptive method, reached
-through ``FN[8]``, the *external solver* seam (``EXT_*`` operations: restart, extend, step,
-dense output; engine/run/solvers.py): the reference the loop's methods are tested against.
+Solvers. Every method of blocksim's own is the loop's and runs both ways, the same arithmetic
+in the same order: RK4 and RK8 (fixed step), RK45 and DOP853 (scipy's Dormand-Prince pairs,
+their step control and dense output), Radau and BDF (engine/run/implicit.py, as Python too in
+the plain-Python run), and ``auto``, the automatic method (RK45 while non-stiff, Radau while
+stiff). The plain-Python run alone can take a scipy solver instead (``LSODA``, ODEPACK's, and
+the ``scipy.*`` references), reached through ``FN[8]``, the *external solver* seam (``EXT_*``
+operations: restart, extend, step, dense output; engine/run/solvers.py). A whole power is
+written as a product here and in engine/run/implicit.py: numba multiplies ``x ** 2`` out where
+Python calls libm's pow, which rounds otherwise, and the two runs would part in the last bit.
 """
 import warnings
 
@@ -41,7 +44,11 @@ try:
     PYTHON = __blocksim_python__        # noqa: F821  (set by engine.run.pymode)
 except NameError:
     PYTHON = False
-from blocksim.engine.run import implicit
+if PYTHON:      # (the implicit kernels as Python too: they call the Python glue's f)
+    from blocksim.engine.run.pymode import implicit_module
+    implicit = implicit_module()
+else:
+    from blocksim.engine.run import implicit
 from blocksim.engine.run.abi import (  # noqa: F401  (the loop's records and codes)
     AUTO, AUTO_STIFF, BDF, BREAK_OVERFLOW, CHATTER, COUNTERS, DOP853, EXT_DENSE, EXT_EXTEND,
     EXT_RESTART, EXT_STEP, EXTERNAL, GROW, NONFINITE, OK, PAUSED, RADAU, RK4, RK45, RK8, ROOM,
@@ -252,7 +259,7 @@ def _room(H, n_lines, st, rec_t, rec_on):
             if meta[l, 1] - meta[l, 0] > cap // 2:
                 return False
             _hist_compact(H, l)
-    if rec_on and rec_t.size - st.n_rec < ROOM:
+    if rec_on and rec_t.size - st.n_rec < ROOM + st.rec_room:
         return False
     return True
 
@@ -373,8 +380,10 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     d1 = 0.0
     for i in range(y0.size):
         sc = atol + abs(y0[i]) * rtol
-        d0 += (y0[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
+        v = y0[i] / sc
+        d0 += v * v
+        v = f0[i] / sc
+        d1 += v * v
     d0 = np.sqrt(d0 / y0.size)
     d1 = np.sqrt(d1 / y0.size)
     if d0 < 1e-5 or d1 < 1e-5:
@@ -389,7 +398,8 @@ def _initial_step(FN, C, t0, y0, t_bound, max_step, f0, rtol, atol, z, sig, P, H
     d2 = 0.0
     for i in range(y0.size):
         sc = atol + abs(y0[i]) * rtol
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
+        v = (f1[i] - f0[i]) / sc
+        d2 += v * v
     d2 = np.sqrt(d2 / y0.size) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -556,9 +566,11 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                    H):
     """An adaptive step of an embedded explicit pair, scipy's RungeKutta._step_impl: the
     Dormand-Prince 5(4) pair (RK45, and the automatic method's non-stiff phase) or DOP853
-    with its 5th and 3rd order estimators. After an accepted step of the automatic method,
-    Hairer's stiffness test (DOPRI5: h·|Δf|/|Δy| between the last stage and the new end point
-    against the stability boundary 3.25, 15 times of late) switches it to its stiff phase."""
+    with its 5th and 3rd order estimators. After an accepted step, Hairer's stiffness test
+    (h·|Δf|/|Δy| between the last stage and the new end point against the pair's stability
+    boundary, 3.25 or DOP853's 6.1): 15 times of late switch the automatic method to its
+    stiff phase, and make the driver warn on RK45 and DOP853 (``st.n_stiff``,
+    ``st.stiffness`` the last |Δf|/|Δy|)."""
     _rhs = FN.rhs
     METHOD = C.cfg[0].method
     NSTAGES = C.cfg[0].n_stages
@@ -608,8 +620,10 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                     a5 += K[j, i] * RK_E[j]
                     a3 += K[j, i] * RK_E[NSTAGES + 1 + j]
                 sc = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-                e5 += (a5 / sc) ** 2
-                e3 += (a3 / sc) ** 2
+                a5 /= sc
+                a3 /= sc
+                e5 += a5 * a5
+                e3 += a3 * a3
             if e5 == 0.0 and e3 == 0.0:
                 err = 0.0
             else:
@@ -631,17 +645,23 @@ def _step_embedded(FN, C, t, y, t_bound, K, ynew, tmp, st, rtol, atol, max_step,
                 factor = min(10.0, 0.9 * err ** exponent)
             if rejected:
                 factor = min(1.0, factor)
-            if METHOD == AUTO:
-                # Hairer's test: tmp is the last stage's point (c = 1), K[NSTAGES - 1] its f
+            if METHOD == AUTO or METHOD == RK45 or is853:
+                # Hairer's test: tmp is the last stage's point (c = 1), K[NSTAGES - 1] its f;
+                # |df|/|dy| estimates |lambda| along the step, against the pair's stability
+                # boundary (DOPRI5 3.25, DOP853 6.1); RK45 and DOP853 only count (the run's
+                # driver warns, engine/simulate.py), the automatic method switches
                 num = 0.0
                 den = 0.0
                 for i in range(n):
-                    num += (K[NSTAGES, i] - K[NSTAGES - 1, i]) ** 2
-                    den += (ynew[i] - tmp[i]) ** 2
-                if den > 0 and h_abs * np.sqrt(num / den) > 3.25:
+                    dk = K[NSTAGES, i] - K[NSTAGES - 1, i]
+                    dd = ynew[i] - tmp[i]
+                    num += dk * dk
+                    den += dd * dd
+                if den > 0 and h_abs * np.sqrt(num / den) > (6.1 if is853 else 3.25):
                     st.n_nonstiff = 0
                     st.n_stiff += 1
-                    if st.n_stiff >= 15:
+                    st.stiffness = np.sqrt(num / den)
+                    if METHOD == AUTO and st.n_stiff >= 15:
                         st.stiff = 2            # (becomes 1 at the end of this step)
                 else:
                     st.n_nonstiff += 1
@@ -770,8 +790,9 @@ def _dense(FN, C, tq, out, a, b, ya, yb, K, fb, Q, st, IS):
             out[i] = yb[i]
         return
     s = (tq - a) / h
-    h00 = (1 + 2 * s) * (1 - s) ** 2
-    h10 = s * (1 - s) ** 2
+    r2 = (1 - s) * (1 - s)
+    h00 = (1 + 2 * s) * r2
+    h10 = s * r2
     h01 = s * s * (3 - 2 * s)
     h11 = s * s * (s - 1)
     f0 = _row(K, 0)

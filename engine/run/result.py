@@ -22,7 +22,7 @@ class Stats:
     root_find_evaluations: int = 0
     jacobians: int = 0         # Jacobians evaluated (the implicit methods, by differences)
     lu_decompositions: int = 0  # Newton matrices factorised (the implicit methods)
-    method_switches: int = 0   # the automatic method (LSODA) changing non-stiff <-> stiff
+    method_switches: int = 0   # the automatic method (auto) changing non-stiff <-> stiff
     recorded_samples: int = 0
     wall_time: float = 0.0
 
@@ -42,6 +42,12 @@ class Result:
     t_end: float = 0.0
     solver: dict[str, Any] = field(default_factory=dict)
     context: dict[str, Any] = field(default_factory=dict)
+    #: a recording streamed to disk (engine/run/recording.py's Stream): then ``t`` and the
+    #: signals are read-only memory maps of its files, read as they are used
+    stream: Any = None
+    #: the run's last state: ``x``, ``z`` and the signal vector ``signals`` at ``t_end``
+    #: (an operating point for engine/analysis: held outputs as the run left them)
+    final: dict[str, np.ndarray] | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
