@@ -397,6 +397,9 @@ class MatSolve(_MatBlock):
     gives a basic solution).
     """
 
+    interpreted_only = ("calls LAPACK, whose results are allocated, and the compiled "
+                        "engine's code allocates nothing")
+
     type_name = "mat_solve"
     category = "matrix"
     xcos = "MATBKSL"
@@ -435,6 +438,9 @@ class MatDivide(_MatBlock):
     Inputs: A (m x n), B (p x n). Outputs: y (m x p).
     Xcos: MATDIV (its first input is A, its second B, as A / B in Scilab).
     """
+
+    interpreted_only = ("calls LAPACK, whose results are allocated, and the compiled "
+                        "engine's code allocates nothing")
 
     type_name = "mat_divide"
     category = "matrix"
@@ -479,6 +485,9 @@ class MatFunction(_MatBlock):
     pseudo-inverse and a degree-13 Pade approximant with scaling and squaring, Higham's:
     the same values to rounding).
     """
+
+    interpreted_only = ("calls LAPACK, whose results are allocated, and the compiled "
+                        "engine's code allocates nothing")
 
     type_name = "mat_function"
     category = "matrix"

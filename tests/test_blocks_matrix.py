@@ -51,7 +51,7 @@ def _col(a):
     return np.asarray(a, dtype=float).flatten(order="F")
 
 
-def _check(r):
+def _check(r, skip=()):
     A = np.array([[1, 2, 0], [3, 4, 1.0]])
     B = np.array([[5, 6], [7, 8], [1, -1.0]])
     S = np.array([[2, 1], [1, 3.0]])
@@ -66,6 +66,8 @@ def _check(r):
            "ex2": expS, "pi": np.linalg.pinv(A), "dg": np.diag(_col(AB)),
            "rsh": _col(A)}
     for k, v in exp.items():
+        if k in skip:
+            continue
         got = np.ravel(np.asarray(r[k])[-1])
         assert np.allclose(got, _col(v), rtol=1e-13, atol=1e-13), (k, got, _col(v))
 
@@ -74,9 +76,36 @@ def test_matrix_blocks_compute_what_numpy_does():
     _check(blocksim.run(loads(DIAGRAM, "matrix.yaml"), engine="interpreted"))
 
 
+#: the blocks that call LAPACK (Block.interpreted_only), and the diagram without them
+LAPACK = ("sv", "dv", "inv", "det", "ex2", "pi", "dg")
+
+
+def _without_lapack(text):
+    import yaml
+    d = yaml.safe_load(text)
+    d["blocks"] = {k: v for k, v in d["blocks"].items() if k not in LAPACK}
+    links = []
+    for link in d["links"]:
+        src, dsts = (s.strip() for s in link.split("->"))
+        keep = [x.strip() for x in dsts.split(",") if x.strip().split(".")[0] not in LAPACK]
+        if keep:
+            links.append(f"{src} -> {', '.join(keep)}")
+    d["links"] = links
+    d["record"]["signals"] = {k: v for k, v in d["record"]["signals"].items()
+                              if k not in LAPACK}
+    return yaml.safe_dump(d)
+
+
 @pytest.mark.slow
 def test_matrix_blocks_compiled():
-    _check(blocksim.run(loads(DIAGRAM, "matrix.yaml"), engine="compiled"))
+    r = blocksim.run(loads(_without_lapack(DIAGRAM), "matrix.yaml"), engine="compiled")
+    assert r.solver["engine"] == "compiled"
+    _check(r, skip=LAPACK)
+
+
+def test_the_lapack_blocks_run_interpreted_only_and_compiled_says_which():
+    with pytest.raises(DiagramError, match=r"block 'sv' \(mat_solve\) runs interpreted only"):
+        blocksim.run(loads(DIAGRAM, "matrix.yaml"), engine="compiled")
 
 
 def test_a_shape_mismatch_is_a_compile_error_naming_the_block():

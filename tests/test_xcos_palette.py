@@ -70,10 +70,22 @@ def test_a_palette_case_reproduces_xcos(name):
     _compare(name, "interpreted")
 
 
+#: cases with blocks the compiled engine refuses (``Block.interpreted_only``: MATBKSL, MATDIV,
+#: MATINV, MATDET, MATEXPM and MATPINV call LAPACK, whose results are allocated)
+INTERPRETED_ONLY = {"pal_matrix"}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", sorted(set(CASES) - INTERPRETED_ONLY))
 def test_a_palette_case_reproduces_xcos_compiled(name):
     _compare(name, "compiled")
+
+
+@pytest.mark.parametrize("name", sorted(INTERPRETED_ONLY))
+def test_the_compiled_engine_refuses_a_block_it_cannot_run_naming_it(name):
+    with pytest.raises(blocksim.DiagramError, match=r"block '\w+' \(mat_\w+\) runs "
+                       "interpreted only: it calls LAPACK"):
+        blocksim.run(load_xcos(HERE / f"{name}.zcos"), engine="compiled")
 
 
 def test_the_xml_files_import_as_the_zip_files_do():

@@ -267,6 +267,11 @@ class Block:
     #: parameter values the listings build the block with, for required parameters or
     #: where the defaults alone do not make a valid block
     doc_example: ClassVar[dict[str, Any]] = {}
+    #: why the compiled engine cannot run the block, if it cannot, completing "it ..." (its
+    #: functions allocate arrays, which the compiled engine's code refuses): such a diagram
+    #: runs interpreted on the ``auto`` engine and is an input error for ``--engine
+    #: compiled`` (engine/native/codegen.py)
+    interpreted_only: ClassVar[str] = ""
 
     def __init__(self, name: str, params: Any, context: dict | None = None):
         self.name = name

@@ -169,6 +169,10 @@ def palette_markdown(reg) -> str:
                     f"{cls.summary()}", ""]
             if cls.xcos:
                 out += [f"Mirrors Xcos `{cls.xcos}`.", ""]
+            if cls.interpreted_only:
+                out += [f"Runs interpreted only: it {cls.interpreted_only} (a diagram with "
+                        "it runs interpreted on the `auto` engine; `--engine compiled` "
+                        "refuses it).", ""]
             body = _doc_body(cls)
             if body:
                 out += ["```text", body, "```", ""]
