@@ -274,3 +274,42 @@ def test_an_exported_discrete_transfer_function_runs_in_xcos_with_the_same_outpu
     after = r.t > 0.005
     assert np.array_equal(x[after, 1:], y[after])
     assert y[0, 1] == 0.0 and x[0, 2] == pytest.approx(0.1 * np.sin(0.2), abs=1e-15)
+
+
+VECTOR_GAIN = """
+blocksim: 1
+context: {g: [2.0, 3.0, -0.5]}
+blocks:
+  c:   {type: constant, value: [1.5, -2.0, 4.0]}
+  k:   {type: gain, gain: g}
+  rec: {type: clock, period: 0.1}
+links: [c.y -> k.u]
+record: {on: rec, signals: {Y: k.y}}
+solver: {final_time: 0.3}
+"""
+
+
+def test_an_element_wise_vector_gain_exports_as_the_diagonal_matrix(tmp_path):
+    """blocksim's vector gain is element-wise (Simulink's); Xcos's GAINBLK multiplies
+    matrices (a row [2 3 -0.5] would sum the products), so the export writes the diagonal
+    matrix; read back, the file gives the same numbers (and Xcos's run too: below)."""
+    model = blocksim.compile(blocksim.loads(VECTOR_GAIN))
+    out = tmp_path / "vg.xcos"
+    out.write_bytes(export_model(model))
+    assert 'value="[2 0 0;0 3 0;0 0 -0.5]"' in out.read_text()
+    r1 = blocksim.run(model, engine="interpreted")
+    r2 = blocksim.run(load_xcos(out), engine="interpreted")
+    assert np.array_equal(np.asarray(r1["Y"])[-1], [3.0, -6.0, -2.0])
+    assert np.array_equal(np.asarray(r1["Y"]), np.asarray(r2["Y"]))
+
+
+@needs_scilab
+@pytest.mark.slow
+def test_an_exported_vector_gain_runs_in_xcos_with_the_same_output(tmp_path):
+    model = blocksim.compile(blocksim.loads(VECTOR_GAIN))
+    out = tmp_path / "vg.xcos"
+    out.write_bytes(export_model(model))
+    x = _xcos_runs(tmp_path, [(out, "Y")])[out]
+    r = blocksim.run(model, engine="interpreted")
+    assert np.array_equal(x[:, 0], r.t)
+    assert np.array_equal(x[:, 1:], np.asarray(r["Y"]))

@@ -28,6 +28,12 @@ from blocksim.engine.xcos.scitext import (  # noqa: F401  (scilab_expr: the expo
 from blocksim.engine.xcos.templates import load as load_templates
 
 
+def _element_wise(p) -> bool:
+    """A gain of several elements in one row, element-wise (blocks/math_ops.py's Gain)."""
+    k = np.asarray(p.gain, dtype=float)
+    return k.size > 1 and (k.ndim < 2 or k.shape[0] == 1) and not getattr(p, "multiply", False)
+
+
 def _block_exprs(cb, model) -> tuple[str, list[str]]:
     """(gui, exprs) of a compiled block."""
     t = cb.block.type_name
@@ -47,6 +53,8 @@ def _block_exprs(cb, model) -> tuple[str, list[str]]:
         return "RAMP", [_vec(g("slope")), _num(g("start")), _vec(g("initial"))]
     if t == "gain":
         k = np.asarray(g("gain"), dtype=float)
+        if _element_wise(p):        # (Xcos's GAINBLK multiplies matrices)
+            return "GAINBLK", [_mat(np.diag(k.ravel())), "0"]
         return "GAINBLK", [_mat(k) if k.ndim == 2 else _vec(k), "0"]
     if t == "sum":
         signs = getattr(cb.block, "signs", None)
@@ -598,6 +606,8 @@ def _with_expressions(cb, exprs: list[str], raw: dict) -> list[str]:
         if k in ("upper", "lower") and cb.block.type_name == "integrator" and \
                 not bool(getattr(cb.params, "limits", False)):
             continue                      # (placeholders of the dialog without limits)
+        if cb.block.type_name == "gain" and _element_wise(cb.params):
+            continue                      # (written as the diagonal matrix: _block_exprs)
         try:
             out[i] = scilab_expr(v, {})
         except ExportError:
