@@ -4,7 +4,9 @@ it with Scilab 6.1.1's Xcos (NAME.zcos, NAME.xcos) and simulates it (NAME.csv: t
 "Y"'s times and values); blocksim imports the file and runs it. The event times must be
 Xcos's exactly; the values within the tolerance given per column (the measured difference in
 the comment: 0 where Xcos's arithmetic is reproduced, else Xcos's solver error at
-rtol = atol = 1e-10, blocksim being nearer the exact value where one is known)."""
+rtol = atol = 1e-10, blocksim being nearer the exact value where one is known), and never
+tighter than ``ULPS`` units in the last place of the column's largest value, the rounding
+another CPU's libm or BLAS may differ by."""
 from __future__ import annotations
 
 import warnings
@@ -52,6 +54,10 @@ CASES = {
 }
 
 
+#: the rounding a column may differ by on another CPU, in units of its largest value's ulp
+ULPS = 8
+
+
 def _compare(name, engine):
     with warnings.catch_warnings():
         warnings.simplefilter("error", UserWarning)       # (no fallback to the other engine)
@@ -62,7 +68,10 @@ def _compare(name, engine):
     y = np.asarray(r["Y"]).reshape(len(r.t), -1)
     assert y.shape[1] == exp.shape[1] - 1
     err = np.abs(y - exp[:, 1:]).max(axis=0)
-    assert np.all(err <= np.array(CASES[name])), err
+    # (a measured 0 is this machine's: Xcos's and blocksim's libm and BLAS may round a
+    # computed value otherwise on another CPU, by an ulp or so; a wrong block is off by far more)
+    ulps = ULPS * np.finfo(float).eps * np.abs(exp[:, 1:]).max(axis=0)
+    assert np.all(err <= np.maximum(np.array(CASES[name]), ulps)), err
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
